@@ -23,3 +23,11 @@ if(TARGET locus_cli)
                          ENVIRONMENT "LOCUS_TEST_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data")
   endforeach()
 endif()
+
+# Fuzzing smoke test (the ci preset): builds tests/fuzz with clang in build/<preset>-fuzz and runs
+# every fuzzer on its regression inputs and for a short while on its seed corpus.
+if(LOCUS_FUZZ_SMOKE)
+  add_test(NAME fuzz.smoke
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 20 ${CMAKE_BINARY_DIR}-fuzz)
+  set_tests_properties(fuzz.smoke PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)
+endif()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <numbers>
@@ -78,8 +79,8 @@ int SecondOpinionPadeOrder(double delay_s, double omega_top, double* band) {
   return std::min(order, tol::kStabilityPadeMaxOrder);
 }
 
-ClosedLoopPoles PoleCheck(const TransferFunction& loop, double omega_top) {
-  ClosedLoopPoles out;
+ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, double omega_top) {
+  ClosedLoopPoleCheck out;
   Polynomial cl;
   if (loop.HasDelay()) {
     double band = 0.0;
@@ -198,7 +199,45 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   req.gain_hi_rad_s = rep.range.hi_rad_s;
   req.phase_lo_rad_s = rep.range.lo_rad_s;
   req.phase_hi_rad_s = rep.range.hi_rad_s;
-  const detail::SearchResult found = detail::FindCrossings(ev, req);
+  // A delay turns the phase by pi every pi/T rad/s: cap the search at
+  // tol::kSearchMaxDelayHalfTurns half-turns, and find the gain crossovers above the cap by a
+  // magnitude-only search (|L| does not depend on the delay).
+  bool delay_capped = false;
+  double gain_only_hi = 0.0;
+  if (f.delay_s > 0.0) {
+    const double cap = tol::kSearchMaxDelayHalfTurns * kPi / f.delay_s;
+    if (req.hi_rad_s > cap) {
+      delay_capped = true;
+      gain_only_hi = std::max(req.hi_rad_s, req.gain_hi_rad_s);
+      req.hi_rad_s = std::max(cap, req.lo_rad_s);
+      req.gain_hi_rad_s = std::min(req.gain_hi_rad_s, req.hi_rad_s);
+      req.phase_hi_rad_s = std::min(req.phase_hi_rad_s, req.hi_rad_s);
+      Note(&rep, "the delay turns the phase by more than " +
+                     io::Format(tol::kSearchMaxDelayHalfTurns) + " half-turns below " +
+                     io::Format(gain_only_hi) + " rad/s: phase crossovers are searched up to " +
+                     io::Format(req.hi_rad_s) +
+                     " rad/s only, gain crossovers above by magnitude alone, and the Nyquist "
+                     "count is not attempted");
+    }
+  }
+  detail::SearchResult found = detail::FindCrossings(ev, req);
+  if (delay_capped && gain_only_hi > req.hi_rad_s) {
+    detail::SearchRequest upper = req;
+    upper.phase = false;
+    upper.lo_rad_s = req.hi_rad_s;
+    upper.hi_rad_s = gain_only_hi;
+    upper.gain_lo_rad_s = std::max(rep.range.lo_rad_s, req.hi_rad_s);
+    upper.gain_hi_rad_s = std::min(rep.range.hi_rad_s, gain_only_hi);
+    upper.phase_lo_rad_s = upper.phase_hi_rad_s = gain_only_hi;
+    const detail::SearchResult more = detail::FindCrossings(ev, upper);
+    for (const auto& c : more.gain) {
+      if (c.omega_rad_s > req.hi_rad_s) found.gain.push_back(c);
+    }
+    found.capped = found.capped || more.capped;
+    for (const auto& n : more.notes) found.notes.push_back(n);
+    found.intervals += more.intervals;
+    found.nodes += more.nodes;
+  }
   rep.search_lo_rad_s = req.lo_rad_s;
   rep.search_hi_rad_s = req.hi_rad_s;
   rep.search_nodes = found.nodes;
@@ -238,6 +277,13 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
     }
   }
   for (const auto& g : rep.gain_crossovers) {
+    const double phase_error = std::numeric_limits<double>::epsilon() * g.omega_rad_s * f.delay_s;
+    if (phase_error > tol::kDelayPhaseTrustRad) {
+      Note(&rep, "gain crossover at " + io::Format(g.omega_rad_s) +
+                     " rad/s: the delay phase omega T = " + io::Format(g.omega_rad_s * f.delay_s) +
+                     " rad is known only to about " + io::Format(phase_error) +
+                     " rad in double precision: its phase and delay margins cannot be trusted");
+    }
     if (!g.converged)
       Note(&rep, "gain crossover near " + io::Format(g.omega_rad_s) +
                      " rad/s: the root finder did not reach the tolerance");
@@ -302,7 +348,8 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   if (f.delay_s > 0.0) {
     Note(&rep, "the delay gives infinitely many phase crossovers: " +
                    std::to_string(rep.phase_crossovers.size()) + " in the range up to " +
-                   io::Format(hi) + " rad/s, more beyond");
+                   io::Format(delay_capped ? std::min(hi, req.hi_rad_s) : hi) +
+                   " rad/s, more beyond");
   }
   if (!rep.range.certified && default_range) {
     Note(&rep, "crossovers outside the default range could not be excluded");
@@ -316,7 +363,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   nin.phase_on_level = found.phase_on_level;
   nin.lo_rad_s = req.lo_rad_s;
   nin.hi_rad_s = req.hi_rad_s;
-  nin.search_capped = found.capped;
+  nin.search_capped = found.capped || delay_capped;
   nin.low = low;
   nin.high = high;
   rep.nyquist = detail::CountEncirclements(nin);
@@ -335,7 +382,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
       Note(&rep, std::string("closed-loop poles not computed: ") + e.what());
     }
   }
-  const ClosedLoopPoles& cp = rep.closed_loop_poles;
+  const ClosedLoopPoleCheck& cp = rep.closed_loop_poles;
   if (rep.nyquist.stable.has_value()) {
     rep.closed_loop_stable = rep.nyquist.stable;
   } else if (cp.computed && cp.stable.has_value() && cp.model == "rational") {

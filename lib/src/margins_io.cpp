@@ -63,7 +63,7 @@ nlohmann::ordered_json MarginsToJson(const MarginReport& r) {
                       {"gain_margin_db", N(p.gain_margin_db)}});
   }
   Json poles = Json::object();
-  const ClosedLoopPoles& cp = r.closed_loop_poles;
+  const ClosedLoopPoleCheck& cp = r.closed_loop_poles;
   if (cp.computed) {
     poles = {{"model", cp.model},
              {"stable", Optional(cp.stable)},
@@ -152,7 +152,7 @@ std::string MarginsTable(const MarginReport& r, const std::string& model) {
   } else {
     o << "  Nyquist        not applied: " << n.reason << "\n";
   }
-  const ClosedLoopPoles& cp = r.closed_loop_poles;
+  const ClosedLoopPoleCheck& cp = r.closed_loop_poles;
   if (cp.computed) {
     o << "  poles          " << Verdict(cp.stable) << " (" << cp.model << "): " << cp.rhp
       << " in the right half-plane, " << cp.on_axis << " on the j omega axis, of "

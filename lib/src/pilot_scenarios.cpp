@@ -327,7 +327,9 @@ Parameters BuiltinScenario::Defaults() const {
 Parameters BuiltinScenario::Resolve(const Parameters& overrides,
                                     const std::string& input_name) const {
   Parameters out = Defaults();
-  for (const auto& [key, value] : overrides) {
+  for (const auto& entry : overrides) {
+    const std::string& key = entry.first;  // not a structured binding: clang 14 cannot capture one
+    const double value = entry.second;
     const bool known = std::any_of(parameters.begin(), parameters.end(),
                                    [&](const ScenarioParameter& p) { return p.name == key; });
     if (!known) {

@@ -106,7 +106,7 @@ struct NyquistCount {
   std::string reason;                          ///< why not applied, undecided, or not stable
 };
 
-struct ClosedLoopPoles {
+struct ClosedLoopPoleCheck {  ///< the closed-loop-pole second opinion
   bool computed = false;
   std::string model;           ///< "rational" or "pade:N"
   std::vector<Complex> poles;  ///< roots of the closed-loop characteristic polynomial
@@ -132,7 +132,7 @@ struct MarginReport {
   double delay_margin_omega_rad_s = std::numeric_limits<double>::quiet_NaN();
   std::optional<bool> closed_loop_stable;  ///< Nyquist, else the poles; empty if neither decides
   NyquistCount nyquist;
-  ClosedLoopPoles closed_loop_poles;
+  ClosedLoopPoleCheck closed_loop_poles;
   /// Searched interval (wider than `range` when the Nyquist count needs it) and its cost.
   double search_lo_rad_s = 0.0;
   double search_hi_rad_s = 0.0;

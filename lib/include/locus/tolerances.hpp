@@ -76,6 +76,15 @@ inline constexpr int kSearchPointsPerDecade = 3;
 inline constexpr double kSearchDelayStepFraction = 1.0;
 /// Most delay grid points added (beyond, the certified bisection alone resolves the delay).
 inline constexpr int kSearchMaxDelayPoints = 4096;
+/// Most half-turns of the delay phase (omega T / pi) the crossing search covers. A loop whose
+/// gain stays >= 1 beyond that (K e^(-sT)/s with K T = 1e31) would need ~1e31 phase crossovers;
+/// the search stops at this many half-turns, the Nyquist count is then undecided, and the gain
+/// crossovers above are found by a magnitude-only search (|L| does not depend on the delay).
+inline constexpr double kSearchMaxDelayHalfTurns = 20000.0;
+/// The phase of e^(-j omega T) is known to about eps omega T rad in double precision. Beyond
+/// this many radians of error a phase margin (and a delay margin) cannot be trusted; the
+/// report says so.
+inline constexpr double kDelayPhaseTrustRad = 1e-6;
 /// Bisection of a search interval stops below this relative width (omega_hi/omega_lo - 1).
 inline constexpr double kSearchMinRelWidth = 1e-13;
 /// Most intervals one crossing search may examine before it stops and says so.

@@ -55,15 +55,8 @@
 
 #include "locus/frequency.hpp"
 #include "locus/pilot/scenarios.hpp"
-// margins.hpp declares struct ClosedLoopPoles and root_locus.hpp a function ClosedLoopPoles: with
-// both in one translation unit gcc's -Wshadow reports that the function hides the struct's
-// constructor. Both names stay usable (the function by a call, the struct as a member type), so
-// the warning is silenced for these two includes only until one of them is renamed.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wshadow"
 #include "locus/margins.hpp"
 #include "locus/root_locus.hpp"
-#pragma GCC diagnostic pop
 #include "locus/tolerances.hpp"
 #include "locus/transfer_function.hpp"
 
