@@ -199,4 +199,32 @@ inline constexpr double kPaperFormMagnitudeDb = 2.0;
 inline constexpr double kPaperFormPhaseDeg = 10.0;
 inline constexpr double kPaperFormSlope = 0.25;
 
+// --- Design studies (study.hpp) ---------------------------------------------------------------
+/// Most grid points one sweep may have (a larger grid is an InputError: split it into studies).
+inline constexpr double kStudyMaxGridPoints = 1e8;
+/// dominant_pole of a loop with delay: the rightmost pole of the Pade-substituted closed loop
+/// is refined by Newton on the exact quasi-polynomial D(s) + N(s) exp(-s T) until the step is
+/// below this relative to max(|s|, 1) ...
+inline constexpr double kStudyNewtonStepRel = 1e-14;
+/// ... and accepted when |D + N e^(-sT)| <= this times (|D| + |N e^(-sT)|) ...
+inline constexpr double kStudyQuasiPolynomialResidual = 1e-10;
+/// ... after at most this many iterations ...
+inline constexpr int kStudyNewtonMaxIterations = 50;
+/// ... and only when the refined root is within this of the Pade estimate, relative to its
+/// modulus (else Newton found another root of the quasi-polynomial, and the point says so).
+inline constexpr double kStudyPadePoleMatch = 1e-2;
+/// inner_real_root: a root of the inner characteristic polynomial is real when |Im r| <= this
+/// times |r|.
+inline constexpr double kStudyRealRoot = 1e-9;
+/// `solve`: Brent stops when its bracket is below 2 eps |x| + this times max(|LO|, |HI|) ...
+inline constexpr double kStudySolveRelTol = 1e-12;
+/// ... within this many evaluations of the measure (else NumericalError) ...
+inline constexpr int kStudySolveMaxEvaluations = 100;
+/// ... and the point found is a root only when |measure - target| <= this times
+/// max(1, |target|); a larger residual means the bracket held a jump of the measure, not a root.
+inline constexpr double kStudySolveResidual = 1e-6;
+/// `solve` without --bracket: the bracket is searched on the geometric grid v 2^(+-k),
+/// k = 1 .. this, around the parameter's nominal value v.
+inline constexpr int kStudySolveBracketDoublings = 8;
+
 }  // namespace locus::tol

@@ -1,0 +1,161 @@
+// Stacked line plots of measures against a parameter (line_plot.hpp).
+#include "locus/plots/line_plot.hpp"
+
+#include <gnuplot-iostream.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "gnuplot_process.hpp"
+#include "locus/error.hpp"
+#include "locus/io.hpp"
+#include "locus_style.hpp"
+#include "script.hpp"
+
+namespace locus::plots {
+namespace {
+
+constexpr std::size_t kMaxPanels = 8;
+
+int FinitePoints(const LineSeries& s, bool log_x) {
+  int n = 0;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!log_x || s.x[i] > 0.0)) ++n;
+  }
+  return n;
+}
+
+void Size(const LinePlot& plot, ImageFormat format, const RenderOptions& options, int* w, int* h) {
+  const double scale = format == ImageFormat::kSvg ? 0.76 : 1.0;
+  *w = options.width_px > 0 ? options.width_px : static_cast<int>(std::lround(800 * scale));
+  *h = options.height_px > 0
+           ? options.height_px
+           : static_cast<int>(
+                 std::lround((90.0 + 230.0 * static_cast<double>(plot.panels.size())) * scale));
+}
+
+}  // namespace
+
+bool LinePlot::IsValid(std::string* why) const {
+  const auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (panels.empty() || panels.size() > kMaxPanels) {
+    return fail("a line plot needs 1 to " + std::to_string(kMaxPanels) + " panels");
+  }
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    const auto& panel = panels[p];
+    bool drawable = false;
+    for (const auto& s : panel.series) {
+      if (s.x.size() != s.y.size()) {
+        return fail("panel " + std::to_string(p + 1) + ": x and y of a series differ in length");
+      }
+      for (double x : s.x) {
+        if (log_x && std::isfinite(x) && x <= 0.0) {
+          return fail("a logarithmic x axis needs x > 0");
+        }
+      }
+      drawable = drawable || FinitePoints(s, log_x) >= 2;
+    }
+    if (!drawable) {
+      return fail("panel " + std::to_string(p + 1) + " (" + panel.y_label +
+                  ") has no series with two finite points");
+    }
+  }
+  return true;
+}
+
+std::string LinePlotScript(const LinePlot& plot, ImageFormat format, const RenderOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError({.input = "figure"}, "render options: " + why);
+  if (!plot.IsValid(&why)) throw InputError({.input = "figure"}, "line plot: " + why);
+  int width = 0, height = 0;
+  Size(plot, format, options, &width, &height);
+  std::ostringstream out;
+  out << "locus_format = '" << (format == ImageFormat::kPng ? "png" : "svg") << "'\n";
+  out << "locus_window_terminal = ''\n";
+  out << "locus_kind = 'time'\n";
+  out << "locus_width = " << width << "\nlocus_height = " << height << "\n";
+  out << detail::kStyle << "\n";
+  char buf[40];
+  for (std::size_t p = 0; p < plot.panels.size(); ++p) {
+    for (std::size_t s = 0; s < plot.panels[p].series.size(); ++s) {
+      const auto& series = plot.panels[p].series[s];
+      out << "$panel_" << p + 1 << "_" << s + 1 << " << EOD\n";
+      for (std::size_t i = 0; i < series.x.size(); ++i) {
+        const double xy[2] = {series.x[i], series.y[i]};
+        for (int k = 0; k < 2; ++k) {
+          if (std::isfinite(xy[k])) {
+            std::snprintf(buf, sizeof buf, "%.17g", xy[k]);
+            out << buf;
+          } else {
+            out << "NaN";
+          }
+          out << (k == 0 ? " " : "\n");
+        }
+      }
+      out << "EOD\n";
+    }
+  }
+  const double top_margin = plot.title.empty() ? 0.03 : 0.07;
+  const double bottom_margin = 70.0 / height;
+  const double panel_h =
+      (1.0 - top_margin - bottom_margin) / static_cast<double>(plot.panels.size());
+  out << "set multiplot" << (plot.title.empty() ? "" : " title " + detail::QuoteLiteral(plot.title))
+      << "\n";
+  out << "set lmargin at screen 0.12\nset rmargin at screen 0.96\n";
+  if (plot.log_x) out << "set logscale x\nset format x '%g'\n";
+  out << "set key top right opaque\n";
+  for (std::size_t p = 0; p < plot.panels.size(); ++p) {
+    const auto& panel = plot.panels[p];
+    const double top = 1.0 - top_margin - panel_h * static_cast<double>(p);
+    out << "set tmargin at screen " << detail::Num(top) << "\n";
+    out << "set bmargin at screen " << detail::Num(top - panel_h + 0.045) << "\n";
+    out << "set ylabel " << detail::QuoteLiteral(panel.y_label) << "\n";
+    const bool last = p + 1 == plot.panels.size();
+    out << (last ? "set xlabel " + detail::QuoteLiteral(plot.x_label) + "\nset format x '%g'\n"
+                 : "unset xlabel\nset format x ''\n");
+    std::string cmd = "plot ";
+    for (std::size_t s = 0; s < panel.series.size(); ++s) {
+      const auto& series = panel.series[s];
+      cmd += std::string(s ? ", " : "") + "$panel_" + std::to_string(p + 1) + "_" +
+             std::to_string(s + 1) + " using 1:2 with linespoints lt " + std::to_string(s % 8 + 1) +
+             " pt 7 ps 0.5 " +
+             (series.label.empty() ? "notitle" : "title " + detail::QuoteLiteral(series.label));
+    }
+    out << cmd << "\n";
+  }
+  out << "unset multiplot\n";
+  return out.str();
+}
+
+RenderReport RenderLinePlot(const LinePlot& plot, const std::string& path,
+                            const RenderOptions& options) {
+  const ImageFormat format = FormatFromPath(path);
+  if (options.show) {
+    throw InputError({.input = path}, "a line plot is drawn to a file only (no --show)");
+  }
+  const std::string script = LinePlotScript(plot, format, options);
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
+    throw InputError({.input = path}, "the directory '" + dir.string() + "' does not exist");
+  }
+  const detail::GnuplotRun run = detail::RunGnuplot(
+      options.gnuplot_program, {"-d"}, [&](Gnuplot& gp) { gp << script; }, true);
+  const bool image = format == ImageFormat::kPng ? run.output.rfind("\x89PNG\r\n\x1a\n", 0) == 0
+                                                 : run.output.find("</svg>") != std::string::npos;
+  if (run.signal != 0 || run.exit_status != 0 || !image) {
+    throw NumericalError("cannot draw '" + path + "': gnuplot failed" +
+                         (run.errors.empty() ? std::string() : ":\n" + run.errors));
+  }
+  io::WriteFileAtomic(path, run.output);
+  RenderReport report;
+  report.gnuplot_warnings = run.errors;
+  return report;
+}
+
+}  // namespace locus::plots

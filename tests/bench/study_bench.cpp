@@ -1,0 +1,53 @@
+// Points per second of a 10,000-point sweep of the row-6 loop (hess-row6, T1 from 5 s to 0.2 s
+// times K_v from 0.5 to 2, 100 x 100) with the exact-delay margins (gain, phase and delay
+// margins, both crossovers, Nyquist stability): on one core (the baseline) and on all cores, in
+// one run, with the ratio. tests/bench/octave_sweep.sh runs the same study as an Octave loop.
+//
+//   build/dev/bin/study_bench                    (or --benchmark_format=json)
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <thread>
+
+#include "locus/study.hpp"
+
+namespace {
+
+using namespace locus::study;
+
+const std::vector<std::string>& Measures() {
+  static const std::vector<std::string> m = {
+      "gain_margin",     "gain_margin_db",        "phase_margin_deg",  "delay_margin_s",
+      "crossover_rad_s", "phase_crossover_rad_s", "closed_loop_stable"};
+  return m;
+}
+
+double PointsPerSecond(const StudyTarget& target, const Grid& grid, int jobs) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const SweepResult r = RunSweep(target, grid, Measures(), SweepOptions{.jobs = jobs});
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  benchmark::DoNotOptimize(r.rows.data());
+  return static_cast<double>(r.rows.size()) / s;
+}
+
+void BM_Row6Sweep10k(benchmark::State& state) {
+  const StudyTarget target = StudyTarget::Load("hess-row6");
+  const Grid grid =
+      MakeGrid({ParseParameterAxis("T1=5:0.2:100"), ParseParameterAxis("K_v=0.5:2:100")});
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  double one = 0.0, all = 0.0;
+  for (auto _ : state) {
+    one = PointsPerSecond(target, grid, 1);
+    all = PointsPerSecond(target, grid, cores);
+  }
+  state.counters["points"] = static_cast<double>(grid.Size());
+  state.counters["cores"] = cores;
+  state.counters["points_per_s_1_core"] = one;
+  state.counters["points_per_s_all_cores"] = all;
+  state.counters["speedup"] = all / one;
+}
+BENCHMARK(BM_Row6Sweep10k)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
