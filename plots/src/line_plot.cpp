@@ -108,7 +108,6 @@ std::string LinePlotScript(const LinePlot& plot, ImageFormat format, const Rende
       << "\n";
   out << "set lmargin at screen 0.12\nset rmargin at screen 0.96\n";
   if (plot.log_x) out << "set logscale x\nset format x '%g'\n";
-  out << "set key top right opaque\n";
   for (std::size_t p = 0; p < plot.panels.size(); ++p) {
     const auto& panel = plot.panels[p];
     const double top = 1.0 - top_margin - panel_h * static_cast<double>(p);
@@ -118,6 +117,9 @@ std::string LinePlotScript(const LinePlot& plot, ImageFormat format, const Rende
     const bool last = p + 1 == plot.panels.size();
     out << (last ? "set xlabel " + detail::QuoteLiteral(plot.x_label) + "\nset format x '%g'\n"
                  : "unset xlabel\nset format x ''\n");
+    bool labelled = false;
+    for (const auto& series : panel.series) labelled = labelled || !series.label.empty();
+    out << (labelled ? "set key top right opaque\n" : "unset key\n");
     std::string cmd = "plot ";
     for (std::size_t s = 0; s < panel.series.size(); ++s) {
       const auto& series = panel.series[s];

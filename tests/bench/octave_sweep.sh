@@ -3,17 +3,17 @@
 # Octave loop: the row-6 loop written out from Table 1,
 #   L(s) = K_e K_v wn^2 (s + 1/T1) e^(-tau0 s) / (s [(s^2 + 2 zeta wn s + wn^2)(s + 1/T1)
 #          + K1 K2 wn^2 s]),
-# with the delay as Octave's pade(tau0, 4) ([4/4]; Octave's margin has no delays), then margin()
-# and isstable(feedback(L, 1)) per point. Octave takes seconds per hundred points, so it runs the
-# 100-point T1 axis at K_V_VALUES evenly picked K_v values (default 10: 1,000 points) and reports
-# points per second; then study_bench runs the full 10,000 points with exact delays on one core
-# and on all cores, and the script prints the three rates and the ratios.
+# with the delay as its [4/4] Pade approximant (Octave's margin has no delays), then margin()
+# and isstable(feedback(L, 1)) per point. Octave takes about 50 ms per point, so it runs the
+# 100-point T1 axis at K_V_VALUES evenly picked K_v values (default 2: 200 points, about 10 s)
+# and reports points per second; then study_bench runs the full 10,000 points with exact delays
+# on one core and on all cores, and the script prints the three rates and the ratios.
 #
 # Usage: tests/bench/octave_sweep.sh [path/to/study_bench] [K_V_VALUES]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bench="${1:-}"
-kv_count="${2:-10}"
+kv_count="${2:-2}"
 if [[ -z "$bench" ]]; then
   for b in build/bench/bin/study_bench build/dev/bin/study_bench; do
     [[ -x "$b" ]] && bench="$b" && break
@@ -29,8 +29,13 @@ Ke = 0.77; K1 = 1; K2 = 10; tau0 = 0.5; zeta = 0.707; wn = 10;
 T1s = linspace(5, 0.2, 100);
 Kvs = linspace(0.5, 2, 100);
 Kvs = Kvs(round(linspace(1, 100, $kv_count)));
-[pn, pd] = pade(tau0, 4);
-D = tf(pn, pd);
+% [4/4] Pade approximant of exp(-tau0 s) = P(-s tau0)/P(s tau0), P(x) = sum c_k x^k with
+% c_k = (2N-k)! N! / ((2N)! k! (N-k)!) (the control package has no pade()).
+N = 4; c = zeros(1, N + 1);
+for k = 0:N
+  c(k + 1) = factorial(2*N - k) * factorial(N) / (factorial(2*N) * factorial(k) * factorial(N - k));
+end
+D = tf(fliplr(c .* (-tau0) .^ (0:N)), fliplr(c .* tau0 .^ (0:N)));
 n = 0; pm_sum = 0;
 t0 = tic;
 for Kv = Kvs
@@ -56,7 +61,7 @@ n, t = int(o["octave_points"]), float(o["octave_seconds"])
 b = json.load(open(sys.argv[2]))["benchmarks"][0]
 one, every, cores = b["points_per_s_1_core"], b["points_per_s_all_cores"], int(b["cores"])
 octave = n / t
-print(f"Octave loop (pade(0.5, 4), margin + isstable): {n} points in {t:.2f} s = {octave:.1f} points/s")
+print(f"Octave loop (Pade [4/4], margin + isstable): {n} points in {t:.2f} s = {octave:.1f} points/s")
 print(f"locus sweep, exact delay, 1 core:   {one:.1f} points/s (10000 points)")
 print(f"locus sweep, exact delay, {cores} cores:  {every:.1f} points/s (x{every / one:.2f} over 1 core)")
 print(f"ratio locus/Octave: {one / octave:.1f} (1 core), {every / octave:.1f} ({cores} cores)")

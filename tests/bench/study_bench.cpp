@@ -24,7 +24,9 @@ const std::vector<std::string>& Measures() {
 
 double PointsPerSecond(const StudyTarget& target, const Grid& grid, int jobs) {
   const auto t0 = std::chrono::steady_clock::now();
-  const SweepResult r = RunSweep(target, grid, Measures(), SweepOptions{.jobs = jobs});
+  SweepOptions options;
+  options.jobs = jobs;
+  const SweepResult r = RunSweep(target, grid, Measures(), options);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   benchmark::DoNotOptimize(r.rows.data());
   return static_cast<double>(r.rows.size()) / s;

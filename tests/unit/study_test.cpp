@@ -26,6 +26,12 @@ std::size_t Column(const SweepResult& r, const std::string& name) {
   return 0;
 }
 
+SweepOptions Jobs(int jobs) {
+  SweepOptions o;
+  o.jobs = jobs;
+  return o;
+}
+
 Grid OneAxis(const std::string& spec) {
   return MakeGrid({ParseParameterAxis(spec)});
 }
@@ -96,8 +102,7 @@ TEST(StudyMeasures, ListsAndRejects) {
 // crosses at w = sqrt(2) for K = 6; characteristic polynomial s^3 + 3 s^2 + 2 s + K.
 TEST(StudySweep, CubicLoopAgainstClosedForms) {
   const StudyTarget target = StudyTarget::Load(kCubic);
-  const SweepResult r =
-      RunSweep(target, OneAxis("K=1:8:8"), DefaultMeasures(false), SweepOptions{.jobs = 2});
+  const SweepResult r = RunSweep(target, OneAxis("K=1:8:8"), DefaultMeasures(false), Jobs(2));
   ASSERT_EQ(r.rows.size(), 8u);
   for (const auto& row : r.rows) {
     const double k = row.parameters[0];
@@ -107,13 +112,17 @@ TEST(StudySweep, CubicLoopAgainstClosedForms) {
     EXPECT_NEAR(row.values[Column(r, "phase_crossover_rad_s")], std::sqrt(2.0), 1e-11);
     EXPECT_NEAR(row.values[Column(r, "jw_crossing_rad_s")], std::sqrt(2.0), 1e-11);
     EXPECT_NEAR(row.values[Column(r, "jw_crossing_gain")], 6.0 / k, 1e-10 * 6.0 / k);
-    if (k != 6.0) EXPECT_EQ(row.values[Column(r, "closed_loop_stable")], k < 6.0 ? 1.0 : 0.0);
+    if (k != 6.0) {
+      EXPECT_EQ(row.values[Column(r, "closed_loop_stable")], k < 6.0 ? 1.0 : 0.0);
+    }
     // The gain crossover w_c: w sqrt(w^2 + 1) sqrt(w^2 + 4) = K; PM = 180 - 90 - atan w - atan w/2.
     const double wc = row.values[Column(r, "crossover_rad_s")];
     EXPECT_NEAR(wc * std::sqrt(wc * wc + 1) * std::sqrt(wc * wc + 4), k, 1e-10 * k);
     const double pm = 90.0 - (std::atan(wc) + std::atan(wc / 2)) * 180.0 / kPi;
     EXPECT_NEAR(row.values[Column(r, "phase_margin_deg")], pm, 1e-9);
-    EXPECT_NEAR(row.values[Column(r, "delay_margin_s")], pm * kPi / 180.0 / wc, 1e-9);
+    // DM = (PM wrapped to [0, 360) deg) / w_c (margins.hpp: MATLAB's DelayMargin).
+    const double pm_wrapped = pm < 0.0 ? pm + 360.0 : pm;
+    EXPECT_NEAR(row.values[Column(r, "delay_margin_s")], pm_wrapped * kPi / 180.0 / wc, 1e-9);
     if (k == 6.0) {  // poles -3 and +-j sqrt(2)
       EXPECT_NEAR(row.values[Column(r, "dominant_pole_re_1_s")], 0.0, 1e-12);
       EXPECT_NEAR(row.values[Column(r, "dominant_pole_im_rad_s")], std::sqrt(2.0), 1e-12);
@@ -126,8 +135,7 @@ TEST(StudySweep, ValuesEqualSinglePointAnalyses) {
   const StudyTarget target = StudyTarget::Load("hess-row6");
   const SweepResult r =
       RunSweep(target, OneAxis("T1=5:0.2:4"),
-               {"phase_margin_deg", "crossover_rad_s", "gain_margin", "delay_margin_s"},
-               SweepOptions{.jobs = 3});
+               {"phase_margin_deg", "crossover_rad_s", "gain_margin", "delay_margin_s"}, Jobs(3));
   EXPECT_EQ(r.parameter_columns, std::vector<std::string>{"T1_s"});
   for (const auto& row : r.rows) {
     const MarginReport m =
@@ -175,8 +183,8 @@ TEST(StudySweep, IdenticalOutputForAnyJobs) {
   const StudyTarget target = StudyTarget::Load("hess-row6");
   const Grid grid = MakeGrid({ParseParameterAxis("T1=5:0.2:7"), ParseParameterAxis("K_v=0.5:2:3")});
   const auto measures = DefaultMeasures(true);
-  const SweepResult one = RunSweep(target, grid, measures, SweepOptions{.jobs = 1});
-  const SweepResult four = RunSweep(target, grid, measures, SweepOptions{.jobs = 4});
+  const SweepResult one = RunSweep(target, grid, measures, Jobs(1));
+  const SweepResult four = RunSweep(target, grid, measures, Jobs(4));
   EXPECT_EQ(SweepToCsv(one), SweepToCsv(four));
   EXPECT_EQ(SweepToJson(one), SweepToJson(four));
 }

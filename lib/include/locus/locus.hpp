@@ -15,5 +15,6 @@
 #include "locus/polynomial.hpp"
 #include "locus/root_locus.hpp"
 #include "locus/scenario.hpp"
+#include "locus/study.hpp"
 #include "locus/tolerances.hpp"
 #include "locus/transfer_function.hpp"
