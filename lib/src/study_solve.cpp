@@ -83,7 +83,7 @@ SolveResult Solve(const StudyTarget& target, const std::string& parameter,
     lo = bracket->first;
     hi = bracket->second;
     const InputLocation where{.input = "--bracket",
-                              .text = io::Format(lo, 17) + ":" + io::Format(hi, 17)};
+                              .text = io::Format(lo) + ":" + io::Format(hi)};
     f_lo = f(lo);
     if (std::isnan(f_lo)) throw InputError(where, undefined(lo));
     f_hi = f(hi);

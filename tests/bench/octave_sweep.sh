@@ -52,7 +52,8 @@ end
 t = toc(t0);
 printf("octave_points %d\noctave_seconds %.6f\noctave_pm_sum %.6f\n", n, t, pm_sum);
 OCTAVE
-octave-cli --no-gui --quiet "$tmp/sweep.m" > "$tmp/octave.txt"
+octave-cli --no-gui --quiet "$tmp/sweep.m" > "$tmp/octave.txt" 2> "$tmp/octave.err" ||
+  { cat "$tmp/octave.err" >&2; exit 1; }
 "$bench" --benchmark_format=json > "$tmp/bench.json" 2> /dev/null
 /usr/bin/python3 - "$tmp/octave.txt" "$tmp/bench.json" <<'PY'
 import json, sys
