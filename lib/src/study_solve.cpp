@@ -82,8 +82,7 @@ SolveResult Solve(const StudyTarget& target, const std::string& parameter,
   if (bracket) {
     lo = bracket->first;
     hi = bracket->second;
-    const InputLocation where{.input = "--bracket",
-                              .text = io::Format(lo) + ":" + io::Format(hi)};
+    const InputLocation where{.input = "--bracket", .text = io::Format(lo) + ":" + io::Format(hi)};
     f_lo = f(lo);
     if (std::isnan(f_lo)) throw InputError(where, undefined(lo));
     f_hi = f(hi);
