@@ -1,74 +1,89 @@
-// `locus bode MODEL [--range WMIN:WMAX] [--points N] [--csv FILE] [--json]`: magnitude (dB) and
-// unwrapped phase (deg) of L(j omega) with the exact delay, on the adaptive grid of
-// locus/frequency.hpp (denser near resonances and crossovers). CSV
-// "omega_rad_s,magnitude_db,phase_deg" on stdout by default; --csv FILE writes it to FILE
-// (atomically) instead; --json prints JSON. Bad options exit 2 naming the option, and no file
-// is written.
+// `locus bode MODEL [--delay exact|pade:N] [--range WMIN:WMAX] [--points N] [--csv FILE]
+//  [--json] [--plot FILE] [--show]`: magnitude (dB) and unwrapped phase (deg) of L(j omega) with
+// the exact delay (or its [N/N] Pade approximant), on the adaptive grid of locus/frequency.hpp
+// (denser near resonances and crossovers). CSV "omega_rad_s,magnitude_db,phase_deg" on stdout
+// unless --csv FILE (written atomically), --plot or --show is given; --json prints JSON. --plot
+// draws the Bode plot with every gain and phase crossover in the range marked with its margin.
+// A scenario file's [analysis] delay, range_rad_s and points apply unless given here. Bad
+// options exit 2 naming the option, and no file is written.
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "command.hpp"
-#include "frequency_options.hpp"
+#include "figures.hpp"
+#include "frequency_inputs.hpp"
 #include "locus/frequency.hpp"
 #include "locus/io.hpp"
 #include "locus/io/margins_io.hpp"
-#include "locus/model_source.hpp"
+#include "locus/margins.hpp"
 #include "locus/tolerances.hpp"
+#include "staged_outputs.hpp"
 
 namespace locus::cli {
 namespace {
 
-int RunBode(const std::string& spec, const std::string& range, const std::string& points,
-            const std::string& csv, bool json) {
-  BodeOptions options;
-  if (!range.empty()) {
-    const auto [lo, hi] = ParseRange(range);
-    options.omega_min_rad_s = lo;
-    options.omega_max_rad_s = hi;
+struct State {
+  std::string model;
+  std::string delay;
+  std::string range;
+  std::string points;
+  std::string csv;
+  bool json = false;
+  PlotRequest plot;
+};
+
+int RunBode(const State& st) {
+  const FrequencyInputs in =
+      ResolveFrequencyInputs(st.model, st.delay, st.range, st.points, /*uses_points=*/true);
+  const BodeData bode = Bode(in.loop, in.bode);
+  StagedOutputs out;
+  if (!st.csv.empty()) out.WriteText(st.csv, io::BodeCsv(bode));
+#if LOCUS_HAVE_PLOTS
+  if (st.plot.Requested()) {
+    MarginOptions mo = in.margins;
+    mo.omega_min_rad_s = bode.omega_rad_s.front();
+    mo.omega_max_rad_s = bode.omega_rad_s.back();
+    mo.closed_loop_poles = false;
+    const MarginReport margins = Margins(in.input.model.loop, mo);
+    out.Plot(st.plot,
+             BodeFigure(bode, &margins, in.Title("Bode"), "L(jω), " + in.DelayModel() + " delay"));
   }
-  if (!points.empty()) options.points = ParseCount(points, "--points", 2, tol::kBodeMaxPoints);
-  const ModelSource model = LoadModel(spec, "MODEL");
-  const BodeData bode = Bode(model.loop, options);
-  if (!csv.empty()) {
-    io::WriteFileAtomic(csv, io::BodeCsv(bode));
-    if (!json) {
-      std::cout << "wrote " << bode.omega_rad_s.size() << " points (" << bode.base_points
-                << " base, " << bode.added_points << " adaptive) to " << csv << "\n";
-    }
+#endif
+  out.Commit();
+  if (!st.csv.empty() && !st.json) {
+    std::cout << "wrote " << bode.omega_rad_s.size() << " points (" << bode.base_points << " base, "
+              << bode.added_points << " adaptive) to " << st.csv << "\n";
   }
-  if (json) {
-    std::cout << io::BodeToJson(bode).dump(2) << "\n";
-  } else if (csv.empty()) {
+  if (!st.plot.path.empty() && !st.json) std::cout << "wrote " << st.plot.path << "\n";
+  if (st.json) {
+    nlohmann::ordered_json j = io::BodeToJson(bode);
+    j["delay_model"] = in.DelayModel();
+    std::cout << j.dump(2) << "\n";
+  } else if (st.csv.empty() && !st.plot.Requested()) {
     std::cout << io::BodeCsv(bode);
   }
-  if (!json) {
+  if (!st.json) {
     for (const std::string& n : bode.notes) std::cerr << "locus: note: " << n << "\n";
   }
   return 0;
 }
 
 Runner Setup(CLI::App& sub) {
-  struct State {
-    std::string model;
-    std::string range;
-    std::string points;
-    std::string csv;
-    bool json = false;
-  };
   auto state = std::make_shared<State>();
   sub.add_option("MODEL", state->model,
                  "open loop L(s): an expression, a built-in scenario or a scenario file")
       ->required();
+  sub.add_option("--delay", state->delay,
+                 "exact (default) or pade:N to replace the delay by its [N/N] Pade approximant");
   sub.add_option("--range", state->range, "WMIN:WMAX in rad/s (default: from the model)");
   sub.add_option("--points", state->points,
                  "base log-spaced points (default " + std::to_string(tol::kBodeDefaultPoints) +
                      "); the adaptive grid adds more");
   sub.add_option("--csv", state->csv, "write omega_rad_s,magnitude_db,phase_deg to FILE");
   sub.add_flag("--json", state->json, "print JSON");
-  return [state] {
-    return RunBode(state->model, state->range, state->points, state->csv, state->json);
-  };
+  AddPlotOptions(sub, &state->plot);
+  return [state] { return RunBode(*state); };
 }
 
 }  // namespace

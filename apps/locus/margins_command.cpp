@@ -1,48 +1,99 @@
-// `locus margins MODEL [--delay exact|pade:N] [--range WMIN:WMAX] [--json]`: every gain and
-// phase crossover of the loop L(s) = MODEL with its phase, gain and delay margins, the headline
-// margins as MATLAB's margin chooses them, and the closed-loop stability of 1 + L (Nyquist on
-// the exact response, cross-checked with the closed-loop poles). A table by default; --json
-// prints the schema of locus/io/margins_io.hpp. Bad options exit 2 naming the option.
+// `locus margins MODEL [--delay exact|pade:N] [--range WMIN:WMAX] [--json] [--csv FILE]
+//  [--plot FILE] [--show]`: every gain and phase crossover of the loop L(s) = MODEL with its
+// phase, gain and delay margins, the headline margins as MATLAB's margin chooses them, and the
+// closed-loop stability of 1 + L (Nyquist on the exact response, cross-checked with the
+// closed-loop poles). A table by default; --json prints the schema of locus/io/margins_io.hpp;
+// --csv FILE writes one row per crossover:
+//   kind,omega_rad_s,phase_deg,phase_margin_deg,delay_margin_s,magnitude,gain_margin,gain_margin_db
+// (kind "gain" or "phase"; the cells that do not apply to the kind are empty). --plot draws the
+// Bode plot over the crossover range with every gain and phase crossover and its margin marked.
+// A scenario file's [analysis] delay and range_rad_s apply unless given here. Bad options exit 2
+// naming the option; no file is written when the command fails.
+#include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "command.hpp"
-#include "frequency_options.hpp"
+#include "figures.hpp"
+#include "frequency_inputs.hpp"
+#include "locus/io.hpp"
 #include "locus/io/margins_io.hpp"
 #include "locus/margins.hpp"
-#include "locus/model_source.hpp"
+#include "staged_outputs.hpp"
 
 namespace locus::cli {
 namespace {
 
-int RunMargins(const std::string& spec, const std::string& delay, const std::string& range,
-               bool json) {
-  MarginOptions options;
-  options.pade_order = ParseDelayModel(delay);
-  if (!range.empty()) {
-    const auto [lo, hi] = ParseRange(range);
-    options.omega_min_rad_s = lo;
-    options.omega_max_rad_s = hi;
+struct State {
+  std::string model;
+  std::string delay;
+  std::string range;
+  bool json = false;
+  std::string csv;
+  PlotRequest plot;
+};
+
+std::string Cell(double x) {
+  if (!std::isfinite(x)) return io::Format(x);
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+std::string MarginsCsv(const MarginReport& r) {
+  std::string out =
+      "kind,omega_rad_s,phase_deg,phase_margin_deg,delay_margin_s,magnitude,gain_margin,"
+      "gain_margin_db\n";
+  for (const GainCrossover& g : r.gain_crossovers) {
+    out += "gain," + Cell(g.omega_rad_s) + "," + Cell(g.phase_deg) + "," +
+           Cell(g.phase_margin_deg) + "," + Cell(g.delay_margin_s) + ",1,,\n";
   }
-  const ModelSource model = LoadModel(spec, "MODEL");
-  const MarginReport report = Margins(model.loop, options);
-  if (json) {
+  for (const PhaseCrossover& p : r.phase_crossovers) {
+    out += "phase," + Cell(p.omega_rad_s) + "," + Cell(p.phase_deg) + ",,," + Cell(p.magnitude) +
+           "," + Cell(p.gain_margin) + "," + Cell(p.gain_margin_db) + "\n";
+  }
+  return out;
+}
+
+#if LOCUS_HAVE_PLOTS
+// The Bode data behind the margins plot: the crossover range, the same delay model.
+BodeData BodeForMargins(const FrequencyInputs& in, const MarginReport& report) {
+  BodeOptions bo = in.bode;
+  bo.omega_min_rad_s = report.range.lo_rad_s;
+  bo.omega_max_rad_s = report.range.hi_rad_s;
+  return Bode(in.loop, bo);
+}
+#endif
+
+int RunMargins(const State& st) {
+  const FrequencyInputs in =
+      ResolveFrequencyInputs(st.model, st.delay, st.range, "", /*uses_points=*/false);
+  const MarginReport report = Margins(in.input.model.loop, in.margins);
+  StagedOutputs out;
+  if (!st.csv.empty()) out.WriteText(st.csv, MarginsCsv(report));
+#if LOCUS_HAVE_PLOTS
+  if (st.plot.Requested()) {
+    const BodeData bode = BodeForMargins(in, report);
+    out.Plot(st.plot, BodeFigure(bode, &report, in.Title("Margins"),
+                                 "L(jω), " + in.DelayModel() + " delay"));
+  }
+#endif
+  out.Commit();
+  if (st.json) {
     std::cout << io::MarginsToJson(report).dump(2) << "\n";
   } else {
-    std::cout << io::MarginsTable(report, model.name);
-    for (const std::string& a : model.assumptions) std::cout << "  - assumes: " << a << "\n";
+    std::cout << io::MarginsTable(report, in.input.model.name);
+    for (const std::string& a : in.input.model.assumptions)
+      std::cout << "  - assumes: " << a << "\n";
+    if (!st.csv.empty()) std::cout << "wrote " << st.csv << "\n";
+    if (!st.plot.path.empty()) std::cout << "wrote " << st.plot.path << "\n";
   }
   return 0;
 }
 
 Runner Setup(CLI::App& sub) {
-  struct State {
-    std::string model;
-    std::string delay = "exact";
-    std::string range;
-    bool json = false;
-  };
   auto state = std::make_shared<State>();
   sub.add_option("MODEL", state->model,
                  "open loop L(s): an expression such as \"2*exp(-0.3*s)/(s*(s+1))\", a built-in "
@@ -54,7 +105,11 @@ Runner Setup(CLI::App& sub) {
                  "WMIN:WMAX in rad/s for the listed crossovers (default: from the poles, zeros "
                  "and delay); the stability verdict always covers every frequency");
   sub.add_flag("--json", state->json, "print JSON instead of a table");
-  return [state] { return RunMargins(state->model, state->delay, state->range, state->json); };
+  sub.add_option("--csv", state->csv,
+                 "write one row per crossover to FILE: kind,omega_rad_s,phase_deg,"
+                 "phase_margin_deg,delay_margin_s,magnitude,gain_margin,gain_margin_db");
+  AddPlotOptions(sub, &state->plot);
+  return [state] { return RunMargins(*state); };
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// `locus pade T N [--num-order M] [--phase-error-deg DEG] [--json]`: the [M/N] Pade
+// `locus pade T N [--num-order M] [--phase-error-deg DEG] [--json] [--csv FILE]`: the [M/N] Pade
 // approximant of exp(-T s) (M = N unless given).
 //
 //   exp(-T s) ~ R(s) = N(s) / D(s),   D(0) = N(0) = 1,
@@ -8,7 +8,9 @@
 // tol::kPadeRootAccuracy relative), and the accurate band. The JSON is
 // {"delay_s", "order", "num_order", "num", "den", "poles", "zeros", "band_rad_s",
 //  "phase_error_deg"}, num/den descending, complex numbers {"re", "im"}, band_rad_s null when
-// unbounded (T = 0). Bad T, N, M or DEG exit 2 naming the argument.
+// unbounded (T = 0). The CSV (--csv FILE, atomic): part,power_of_s,coefficient,re_rad_s,im_rad_s
+// with rows num/den (coefficients, descending powers) and pole/zero (roots). Bad T, N, M or DEG
+// exit 2 naming the argument.
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -84,7 +86,29 @@ struct Arguments {
   std::string num_order;  // empty: M = N
   double phase_error_deg = tol::kPadePhaseErrorDeg;
   bool json = false;
+  std::string csv;
 };
+
+// part,power_of_s,coefficient,re_rad_s,im_rad_s: the coefficients of N and D (descending powers),
+// then the poles and zeros.
+std::string PadeCsv(const PadeApproximant& p) {
+  std::string out = "part,power_of_s,coefficient,re_rad_s,im_rad_s\n";
+  const auto coefficients = [&out](const char* part, const Polynomial& poly) {
+    const std::vector<double> d = poly.Descending();
+    for (std::size_t i = 0; i < d.size(); ++i)
+      out +=
+          std::string(part) + "," + std::to_string(d.size() - 1 - i) + "," + Exact(d[i]) + ",,\n";
+  };
+  const auto roots = [&out](const char* part, const std::vector<Complex>& zs) {
+    for (const Complex& z : zs)
+      out += std::string(part) + ",,," + Exact(z.real()) + "," + Exact(z.imag()) + "\n";
+  };
+  coefficients("num", p.num);
+  coefficients("den", p.den);
+  roots("pole", p.poles);
+  roots("zero", p.zeros);
+  return out;
+}
 
 // Pade() names its inputs delay_s / order / den_order / num_order / PadeOptions; the command
 // names them as the user typed them.
@@ -115,6 +139,7 @@ int RunPade(const Arguments& a) {
     RethrowForCommandLine(e, a);
   }
 
+  if (!a.csv.empty()) io::WriteFileAtomic(a.csv, PadeCsv(p));
   if (a.json) {
     const nlohmann::json out = {{"delay_s", io::Number(p.delay_s)},
                                 {"order", p.den_order},
@@ -154,6 +179,7 @@ int RunPade(const Arguments& a) {
               << " (the same bound in radians, since M != N)";
   }
   std::cout << "\n";
+  if (!a.csv.empty()) std::cout << "wrote " << a.csv << "\n";
   return 0;
 }
 
@@ -171,6 +197,9 @@ Runner Setup(CLI::App& sub) {
   sub.add_flag("--json", a->json,
                "print {\"delay_s\", \"order\", \"num_order\", \"num\", \"den\", \"poles\", "
                "\"zeros\", \"band_rad_s\", \"phase_error_deg\"}; num/den in descending powers");
+  sub.add_option("--csv", a->csv,
+                 "write part,power_of_s,coefficient,re_rad_s,im_rad_s to FILE (num and den "
+                 "coefficients in descending powers, then the poles and zeros)");
   return [a] { return RunPade(*a); };
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "figures.hpp"
 #include "locus/io.hpp"
 
 namespace locus::cli {
@@ -12,49 +13,14 @@ namespace locus::cli {
 namespace {
 
 plots::RootLocusPlot LocusPlot(const RootLocusResult& r, std::string title) {
-  plots::RootLocusPlot p;
-  for (const auto& branch : r.branches) {
-    plots::RootLocusBranch b;
-    for (const auto& pt : branch) {
-      b.s.push_back(pt.s);
-      b.gain.push_back(std::abs(pt.gain));
-    }
-    if (b.s.size() >= 2) p.branches.push_back(std::move(b));
-  }
-  p.open_loop_poles = r.poles;
-  p.open_loop_zeros = r.zeros;
-  if (r.asymptotes.centroid && !r.asymptotes.angles_deg.empty()) {
-    p.asymptotes = plots::RootLocusAsymptotes{*r.asymptotes.centroid, r.asymptotes.angles_deg};
-  }
-  for (const auto& b : r.breakaway) p.breakaway_points.push_back({b.s, std::abs(b.gain)});
-  for (const auto& c : r.jw_crossings) p.axis_crossings.push_back({c.omega_rad_s, c.gain});
-  if (r.at_gain) p.closed_loop_poles.push_back({r.at_gain->gain, r.at_gain->poles});
-  p.title = std::move(title);
-  return p;
+  return RootLocusFigure(r, std::move(title));
 }
 
 plots::BodePlot BodeFigure(const pilot::LoopStudy& l, std::string title) {
-  plots::BodePlot p;
-  p.omega_rad_s = l.bode.omega_rad_s;
-  p.magnitude_db = l.bode.magnitude_db;
-  p.phase_deg = l.bode.phase_deg;
-  const double lo = l.bode.omega_rad_s.front();
-  const double hi = l.bode.omega_rad_s.back();
-  for (const auto& gc : l.margins.gain_crossovers) {
-    if (gc.omega_rad_s < lo || gc.omega_rad_s > hi) continue;
-    p.gain_crossovers.push_back(
-        {gc.omega_rad_s, gc.phase_margin_deg, gc.phase_deg - gc.phase_margin_deg});
-  }
   // The headline gain margin only: a delay loop has a phase crossover every 360 deg.
-  for (const auto& pc : l.margins.phase_crossovers) {
-    if (pc.omega_rad_s == l.margins.gain_margin_omega_rad_s && pc.omega_rad_s >= lo &&
-        pc.omega_rad_s <= hi) {
-      p.phase_crossovers.push_back({pc.omega_rad_s, pc.gain_margin_db, pc.phase_deg});
-    }
-  }
-  p.title = std::move(title);
-  p.curve_label = "L = Y_p Y_c (" + l.scenario + ", exact delay)";
-  return p;
+  return cli::BodeFigure(l.bode, &l.margins, std::move(title),
+                         "L = Y_p Y_c (" + l.scenario + ", exact delay)",
+                         PhaseCrossoverMarks::kHeadline);
 }
 
 plots::BodePlot Table2Figure(const std::vector<pilot::Table2Row>& rows) {

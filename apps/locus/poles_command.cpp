@@ -1,12 +1,14 @@
-// `locus poles MODEL [--json] [--param NAME=VALUE]...`: gain, delay, poles and zeros of a model.
+// `locus poles MODEL [--json] [--csv FILE] [--param NAME=VALUE]...`: gain, delay, poles and zeros
+// of a model.
 //
 //   G(s) = gain * prod(s - z) / prod(s - p) * exp(-delay_s s),   gain = lead(N) / lead(D)
 //
 // The table lists each distinct root once with its multiplicity, natural frequency |r| and
 // damping ratio -Re(r)/|r|; the JSON {"gain", "delay_s", "poles", "zeros"} repeats every root
-// by its multiplicity, complex numbers as {"re", "im"}. A bad MODEL exits 2 with the expression
-// and a caret under the offending text on stderr; roots that miss their backward-error test
-// exit 1 (NumericalError).
+// by its multiplicity, complex numbers as {"re", "im"}; the CSV (--csv FILE, written
+// atomically) has one row per distinct root: kind,re_1_s,im_rad_s,wn_rad_s,zeta,multiplicity. A bad
+// MODEL exits 2 with the expression and a caret under the offending text on stderr; roots that miss
+// their backward-error test exit 1 (NumericalError).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -99,7 +101,31 @@ void AddParameter(const std::string& assignment, Parameters* parameters) {
   (*parameters)[name] = value.Num()[0] / value.Den()[0];
 }
 
-int RunPoles(const std::string& spec, bool json, const std::vector<std::string>& assignments) {
+std::string Num17(double x) {
+  if (!std::isfinite(x)) return io::Format(x);
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+// kind,re_1_s,im_rad_s,wn_rad_s,zeta,multiplicity: one row per distinct root.
+std::string RootsCsv(const RootsResult& poles, const RootsResult& zeros) {
+  std::string out = "kind,re_1_s,im_rad_s,wn_rad_s,zeta,multiplicity\n";
+  const auto rows = [&out](const char* kind, const RootsResult& r) {
+    for (const Root& root : r.roots) {
+      const double wn = std::abs(root.value);
+      out += std::string(kind) + "," + Num17(root.value.real()) + "," + Num17(root.value.imag()) +
+             "," + Num17(wn) + "," + (wn == 0.0 ? std::string() : Num17(-root.value.real() / wn)) +
+             "," + std::to_string(root.multiplicity) + "\n";
+    }
+  };
+  rows("pole", poles);
+  rows("zero", zeros);
+  return out;
+}
+
+int RunPoles(const std::string& spec, bool json, const std::vector<std::string>& assignments,
+             const std::string& csv) {
   Parameters parameters;
   for (const std::string& a : assignments) AddParameter(a, &parameters);
 
@@ -115,6 +141,7 @@ int RunPoles(const std::string& spec, bool json, const std::vector<std::string>&
   const TransferFunction& g = model.loop;
   const RootsResult poles = RootsOf(g.Den(), "denominator");
   const RootsResult zeros = RootsOf(g.Num(), "numerator");
+  if (!csv.empty()) io::WriteFileAtomic(csv, RootsCsv(poles, zeros));
 
   if (json) {
     const nlohmann::json out = {{"gain", io::Number(g.ZpkGain())},
@@ -133,6 +160,7 @@ int RunPoles(const std::string& spec, bool json, const std::vector<std::string>&
   if (g.Num().IsZero()) std::cout << "G = 0: no zeros, no gain\n";
   PrintRoots("poles", poles);
   PrintRoots("zeros", zeros);
+  if (!csv.empty()) std::cout << "\nwrote " << csv << "\n";
   return 0;
 }
 
@@ -141,6 +169,7 @@ Runner Setup(CLI::App& sub) {
     std::string model;
     bool json = false;
     std::vector<std::string> parameters;
+    std::string csv;
   };
   auto state = std::make_shared<State>();
   sub.add_option(
@@ -152,7 +181,10 @@ Runner Setup(CLI::App& sub) {
   sub.add_flag("--json", state->json, "print {\"gain\", \"delay_s\", \"poles\", \"zeros\"}");
   sub.add_option("-p,--param", state->parameters,
                  "NAME=VALUE: a value for a name used in MODEL (repeatable)");
-  return [state] { return RunPoles(state->model, state->json, state->parameters); };
+  sub.add_option("--csv", state->csv,
+                 "write one row per distinct root to FILE: "
+                 "kind,re_1_s,im_rad_s,wn_rad_s,zeta,multiplicity");
+  return [state] { return RunPoles(state->model, state->json, state->parameters, state->csv); };
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // `locus rlocus MODEL [--pade N] [--gains KMIN:KMAX] [--negative] [--at-gain K]
-//  [--at-point RE,IM] [--json] [--csv FILE] [-p NAME=VALUE]...`: the root locus of 1 + K G = 0.
+//  [--at-point RE,IM] [--json] [--csv FILE] [-p NAME=VALUE]... [--plot FILE] [--show]
+//  [--zeta Z,...] [--wn W,...] [--no-gain-ticks]`: the root locus of 1 + K G = 0.
 //
 // The model's loop L is taken at its nominal gain: G = L / nominal_gain, K is the model's gain
 // variable (K for an expression, the visual gain of a scenario), and the closed-loop poles at the
@@ -13,7 +14,15 @@
 // "jw_crossings": [{"omega_rad_s", "gain"}], "branches": [[{"gain", "re", "im"}, ...], ...],
 // "at_gain": {"gain", "poles"}} plus the model, gain variable, range, ends of the branches,
 // exact delay crossings, --at-point and the diagnostics. Complex numbers are {"re", "im"}.
-// CSV (--csv): one row per traced point, branch,gain,re,im. Bad options exit 2 naming the option.
+// CSV (--csv): one row per traced point, branch,gain,re,im (re in 1/s, im in rad/s).
+//
+// --plot FILE / --show draw the locus: branches coloured by branch, open-loop poles x and zeros
+// o, asymptotes, breakaway points, j omega crossings labelled with their gains, the closed-loop
+// poles at --at-gain (default the nominal gain), gain ticks at K = 10^n (--no-gain-ticks: none),
+// constant-damping lines (--zeta 0.2,0.5,0.7) and constant-omega_n circles (--wn 1,2). A delay
+// loop is drawn only with --pade N (nothing else is traced). A scenario file's [analysis] delay
+// (pade:N as --pade N), gains and at_gain apply unless given here. Bad options exit 2 naming the
+// option; no file is written when the command fails.
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -26,12 +35,15 @@
 #include <vector>
 
 #include "command.hpp"
+#include "figures.hpp"
 #include "locus/error.hpp"
 #include "locus/expression.hpp"
 #include "locus/io.hpp"
 #include "locus/model_source.hpp"
 #include "locus/pade.hpp"
 #include "locus/root_locus.hpp"
+#include "model_input.hpp"
+#include "staged_outputs.hpp"
 
 namespace locus::cli {
 namespace {
@@ -46,6 +58,10 @@ struct State {
   bool json = false;
   std::string csv;
   std::vector<std::string> parameters;
+  std::string zeta;
+  std::string wn;
+  bool no_gain_ticks = false;
+  PlotRequest plot;
 };
 
 // A whole-string floating-point number, or InputError naming the option.
@@ -75,6 +91,27 @@ void ParseGains(const std::string& text, RootLocusOptions* o) {
   }
   o->gain_min = lo;
   o->gain_max = hi;
+}
+
+// "A,B,C": numbers, each checked by `ok` (message `need`).
+std::vector<double> ParseList(const std::string& text, const std::string& option,
+                              bool (*ok)(double), const std::string& need) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const double x = ParseNumber(item, option, text);
+    if (!ok(x)) {
+      throw InputError({.input = option, .position = start, .text = text},
+                       "'" + item + "': " + need);
+    }
+    out.push_back(x);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
 }
 
 Complex ParsePoint(const std::string& text) {
@@ -331,10 +368,28 @@ int Run(const State& st) {
     throw InputError({.input = "--pade", .text = std::to_string(*st.pade)},
                      "the Pade order must be in 1.." + std::to_string(tol::kPadeMaxOrder));
   }
-  const ModelSource model = LoadModel(st.model, "MODEL", parameters);
+  LocusFigureExtras extras;
+  if (!st.zeta.empty())
+    extras.damping_ratios = ParseList(
+        st.zeta, "--zeta", [](double z) { return z > 0.0 && z < 1.0; },
+        "a damping ratio must be in (0, 1)");
+  if (!st.wn.empty())
+    extras.natural_frequencies_rad_s = ParseList(
+        st.wn, "--wn", [](double w) { return w > 0.0; }, "a natural frequency must be > 0 rad/s");
+  extras.gain_ticks = !st.no_gain_ticks;
+  const ModelInput input = LoadModelInput(st.model, parameters);
+  const ModelSource& model = input.model;
+  AnalysisChoices choices(input.scenario);
+  const std::optional<int> pade = choices.PadeOrder(st.pade);
+  if (const auto g = choices.Gains(!st.gains.empty())) {
+    options.gain_min = g->first;
+    options.gain_max = g->second;
+  }
+  const std::optional<double> at_gain = choices.AtGain(st.at_gain);
+  choices.Report();
   const TransferFunction g = model.loop.Scaled(1.0 / model.nominal_gain);
   options.negative = st.negative;
-  options.at_gain = st.at_gain ? *st.at_gain : model.nominal_gain;
+  options.at_gain = at_gain ? *at_gain : model.nominal_gain;
   Report rep;
   rep.model = &model;
   TransferFunction traced = g;
@@ -342,20 +397,40 @@ int Run(const State& st) {
     RootLocusOptions exact_options = options;
     exact_options.at_gain.reset();
     rep.exact = JwCrossings(g, exact_options);
-    if (st.pade) {
-      traced = SubstitutePade(g, *st.pade);
-      rep.pade = *st.pade;
+    if (pade) {
+      traced = SubstitutePade(g, *pade);
+      rep.pade = *pade;
     }
   }
   rep.g = &traced;
   const RootLocusResult r = RootLocus(traced, options);
   rep.r = &r;
   if (point) rep.point = GainForPoint(g, *point, st.negative);
-  if (!st.csv.empty()) io::WriteFileAtomic(st.csv, ToCsv(r));
+  StagedOutputs out;
+  if (!st.csv.empty()) out.WriteText(st.csv, ToCsv(r));
+#if LOCUS_HAVE_PLOTS
+  if (st.plot.Requested()) {
+    if (!r.diagnostics.traced) {
+      throw InputError({.input = "--plot"}, "nothing to draw: the branches were not traced (" +
+                                                r.diagnostics.why_not_traced + ")");
+    }
+    const std::string name = input.scenario && !input.scenario->description.empty()
+                                 ? input.scenario->description
+                                 : model.name;
+    std::string title = "Root locus of " + name + " in " + model.gain_name;
+    if (rep.pade > 0)
+      title +=
+          ", delay as [" + std::to_string(rep.pade) + "/" + std::to_string(rep.pade) + "] Pade";
+    out.Plot(st.plot, RootLocusFigure(r, title, extras));
+  }
+#endif
+  out.Commit();
   if (st.json) {
     std::cout << ToJson(rep).dump(1) << "\n";
   } else {
     PrintTable(rep);
+    if (!st.csv.empty()) std::cout << "wrote " << st.csv << "\n";
+    if (!st.plot.path.empty()) std::cout << "wrote " << st.plot.path << "\n";
   }
   return 0;
 }
@@ -381,6 +456,13 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("--csv", state->csv, "write the traced points to FILE: branch,gain,re,im");
   sub.add_option("-p,--param", state->parameters,
                  "NAME=VALUE: a value for a name used in MODEL (repeatable)");
+  AddPlotOptions(sub, &state->plot);
+  sub.add_option("--zeta", state->zeta,
+                 "Z1,Z2,...: constant-damping lines on the plot, each in (0, 1), e.g. 0.2,0.5,0.7");
+  sub.add_option("--wn", state->wn,
+                 "W1,W2,...: constant natural-frequency circles on the plot, rad/s, e.g. 1,2");
+  sub.add_flag("--no-gain-ticks", state->no_gain_ticks,
+               "leave out the gain marks at K = 10^n along the branches");
   return [state] { return Run(*state); };
 }
 

@@ -1,5 +1,6 @@
-// `locus scenarios [--json]`: the built-in scenarios with their one-line descriptions, their
-// parameters and defaults, and (with --json) their assumptions.
+// `locus scenarios [--json] [--csv FILE]`: the built-in scenarios with their one-line
+// descriptions, their parameters and defaults, and (with --json) their assumptions. --csv FILE
+// writes scenario,parameter,default,description, one row per parameter (atomically).
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -53,6 +54,24 @@ nlohmann::ordered_json ToJson() {
           {"note", "a parameter default of null is '—' in Table 1: not used by that row"}};
 }
 
+// scenario,parameter,default,description: one row per parameter (default empty when unused).
+std::string ToCsv() {
+  const auto quote = [](const std::string& t) {
+    std::string q = "\"";
+    for (char c : t) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  std::string out = "scenario,parameter,default,description\n";
+  for (const auto& s : pilot::ListBuiltinScenarios()) {
+    for (const auto& p : s.parameters) {
+      out += s.name + "," + p.name + "," +
+             (p.default_value ? io::Format(*p.default_value, 17) : std::string()) + "," +
+             quote(p.description) + "\n";
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 LOCUS_COMMAND(Command{
@@ -60,8 +79,19 @@ LOCUS_COMMAND(Command{
     .description = "List the built-in scenarios (Hess 1983, Table 1 rows and Fig. 13)",
     .setup = [](CLI::App& sub) -> Runner {
       auto json = std::make_shared<bool>(false);
+      auto csv = std::make_shared<std::string>();
       sub.add_flag("--json", *json, "print JSON: names, descriptions, parameters, assumptions");
-      return [json]() {
+      sub.add_option("--csv", *csv,
+                     "write scenario,parameter,default,description to FILE (one row per "
+                     "parameter)");
+      return [json, csv]() {
+        if (!csv->empty()) {
+          io::WriteFileAtomic(*csv, ToCsv());
+          if (!*json) {
+            std::cout << "wrote " << *csv << "\n";
+            return 0;
+          }
+        }
         if (*json) {
           std::cout << ToJson().dump(2) << "\n";
         } else {

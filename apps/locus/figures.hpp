@@ -1,0 +1,59 @@
+// Result -> figure converters shared by every command that draws (bode, margins, nyquist,
+// nichols, rlocus, run) and by `locus paper`: plain locus::plots structs filled from the
+// analysis results, no drawing here.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "locus/frequency.hpp"
+#include "locus/frequency_curves.hpp"
+// margins.hpp (struct ClosedLoopPoles) and root_locus.hpp (function ClosedLoopPoles) together
+// trip gcc's -Wshadow; silenced for these two includes as in locus/pilot/paper_study.hpp.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
+#include "locus/margins.hpp"
+#include "locus/root_locus.hpp"
+#pragma GCC diagnostic pop
+
+#if LOCUS_HAVE_PLOTS
+#include "locus/plots/figure.hpp"
+#endif
+
+namespace locus::cli {
+
+#if LOCUS_HAVE_PLOTS
+
+/// Which phase crossovers a Bode figure marks.
+enum class PhaseCrossoverMarks {
+  kAll,       ///< every one inside the data's frequency range (`locus margins`)
+  kHeadline,  ///< only the one of the headline gain margin (a delay loop has one per 360 deg)
+};
+
+/// Magnitude and phase of `bode`. With `margins`, every gain crossover inside the data's range
+/// is marked with its phase margin (measured from the -180 + 360 k line the curve passes through
+/// there), and the phase crossovers chosen by `marks` with their gain margins.
+plots::BodePlot BodeFigure(const BodeData& bode, const MarginReport* margins, std::string title,
+                           std::string curve_label,
+                           PhaseCrossoverMarks marks = PhaseCrossoverMarks::kAll);
+
+plots::NyquistPlot NyquistFigure(const NyquistData& nyquist, std::string title);
+plots::NicholsPlot NicholsFigure(const BodeData& nichols, std::string title);
+
+/// What a root-locus figure adds to the result: constant-damping rays and constant-omega_n arcs.
+struct LocusFigureExtras {
+  std::vector<double> damping_ratios;             ///< each in (0, 1)
+  std::vector<double> natural_frequencies_rad_s;  ///< each > 0
+  bool gain_ticks = true;
+};
+
+/// Branches (by branch), open-loop poles and zeros, asymptotes, breakaway points, j omega
+/// crossings with their gains and the closed-loop poles at RootLocusResult::at_gain. Gains are
+/// drawn as |K| (the 0-degree locus has K <= 0). Branches with fewer than two points are left
+/// out (the plots library needs two).
+plots::RootLocusPlot RootLocusFigure(const RootLocusResult& locus, std::string title,
+                                     const LocusFigureExtras& extras = {});
+
+#endif
+
+}  // namespace locus::cli

@@ -1,0 +1,56 @@
+#include "frequency_inputs.hpp"
+
+#include <iostream>
+
+#include "frequency_options.hpp"
+#include "locus/pade.hpp"
+#include "locus/tolerances.hpp"
+
+namespace locus::cli {
+
+std::string FrequencyInputs::DelayModel() const {
+  return pade_order > 0 ? "pade:" + std::to_string(pade_order) : "exact";
+}
+
+std::string FrequencyInputs::Title(const std::string& what) const {
+  const ModelSource& m = input.model;
+  const std::string name =
+      input.scenario && !input.scenario->description.empty() ? input.scenario->description : m.name;
+  std::string delay;
+  if (input.model.loop.HasDelay()) {
+    delay = pade_order > 0 ? ", delay as [" + std::to_string(pade_order) + "/" +
+                                 std::to_string(pade_order) + "] Pade"
+                           : ", exact delay";
+  }
+  return what + ": " + name + delay;
+}
+
+FrequencyInputs ResolveFrequencyInputs(const std::string& spec, const std::string& delay,
+                                       const std::string& range, const std::string& points,
+                                       bool uses_points, const Parameters& parameters,
+                                       bool report) {
+  FrequencyInputs in;
+  // Options first (a bad option is reported before the model is loaded), then the model, then
+  // the scenario's [analysis] for the options not given.
+  if (!delay.empty()) (void)ParseDelayModel(delay);
+  if (!range.empty()) (void)ParseRange(range);
+  if (uses_points && !points.empty()) (void)ParseCount(points, "--points", 2, tol::kBodeMaxPoints);
+  in.input = LoadModelInput(spec, parameters);
+  AnalysisChoices choices(in.input.scenario);
+  in.pade_order = choices.Delay(delay);
+  if (const auto r = choices.Range(range)) {
+    in.bode.omega_min_rad_s = in.margins.omega_min_rad_s = r->first;
+    in.bode.omega_max_rad_s = in.margins.omega_max_rad_s = r->second;
+  }
+  if (uses_points) {
+    if (const auto n = choices.Points(points, tol::kBodeMaxPoints)) in.bode.points = *n;
+  }
+  in.margins.pade_order = in.pade_order;
+  in.loop =
+      in.pade_order > 0 ? SubstitutePade(in.input.model.loop, in.pade_order) : in.input.model.loop;
+  in.analysis_summary = choices.Summary();
+  if (report) choices.Report();
+  return in;
+}
+
+}  // namespace locus::cli
