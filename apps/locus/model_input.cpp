@@ -165,9 +165,9 @@ std::string AnalysisChoices::Summary() const {
   for (const std::string& k : KeysSet(scenario_->analysis)) {
     bool consumed = false;
     for (const std::string& c : consumed_keys_) consumed = consumed || c == k;
-    if (!consumed) unused += (unused.empty() ? "" : ", ") + k;
+    if (!consumed) unused += (unused.empty() ? "analysis." : ", analysis.") + k;
   }
-  if (!unused.empty()) out += "; not used by this command: analysis." + unused;
+  if (!unused.empty()) out += "; not used by this command: " + unused;
   return out;
 }
 

@@ -213,11 +213,15 @@ bool LabelPlacer::Place(Script& s, const std::string& text, double x, double y, 
              Num(t.dx_char) + ", " + Num(t.dy_char) + (small ? " font locus_font_small " : " ") +
              style;
   };
+  // A forced label goes to the first placement inside the plotting area (overlapping what it
+  // must), or to the first one when none is inside.
+  const Placement* inside = nullptr;
   for (const auto& t : tries) {
     const double ax = px + 7.0 * t.dx_char, ay = py + 15.0 * t.dy_char;
     const double cx = t.align == "left" ? ax + w / 2.0 : t.align == "right" ? ax - w / 2.0 : ax;
     const Box box{cx - w / 2.0, cx + w / 2.0, ay - h / 2.0, ay + h / 2.0};
     if (box.x0 < 0.0 || box.x1 > width_px_ || box.y0 < 0.0 || box.y1 > height_px_) continue;
+    if (inside == nullptr) inside = &t;
     const bool clash = std::any_of(taken_.begin(), taken_.end(), [&](const Box& o) {
       return box.x0 < o.x1 && o.x0 < box.x1 && box.y0 < o.y1 && o.y0 < box.y1;
     });
@@ -226,7 +230,7 @@ bool LabelPlacer::Place(Script& s, const std::string& text, double x, double y, 
     emit(t);
     return true;
   }
-  if (force && !tries.empty()) emit(tries.front());
+  if (force && !tries.empty()) emit(inside != nullptr ? *inside : tries.front());
   return false;
 }
 

@@ -112,7 +112,8 @@ class LabelPlacer {
   /// Emits `set label` for `text` (unquoted, enhanced-text markup allowed) at (x, y) with the
   /// first of `tries` whose box is free; `small` selects locus_font_small. `style` is appended
   /// (colour, "boxed", ...). Returns false, emitting nothing, when none is free, unless
-  /// `force`: then the first placement is used anyway.
+  /// `force`: then the first placement inside the plotting area is used anyway (the first of
+  /// all when none is inside).
   bool Place(Script& s, const std::string& text, double x, double y, bool small,
              const std::vector<Placement>& tries, const std::string& style, bool force = false);
 

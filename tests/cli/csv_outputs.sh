@@ -3,7 +3,7 @@
 # carries the units, the rows hold closed-form values, --json still works beside it, and a CSV
 # that cannot be written is exit 2 with no file.
 set -u
-locus="$1"
+locus="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 py=/usr/bin/python3
 [ -x "$py" ] || py=python3
 fail=0
@@ -33,7 +33,8 @@ def rows(name, header):
     return r
 p = rows("poles", ["kind", "re_1_s", "im_rad_s", "wn_rad_s", "zeta", "multiplicity"])
 poles = sorted((float(x["re_1_s"]), float(x["im_rad_s"])) for x in p if x["kind"] == "pole")
-assert len(poles) == 3 and all(abs(a - b) < 1e-12 for x, y in zip(poles, [(-1, -2), (-1, 0), (-1, 2)]) for a, b in zip(x, y)), poles
+want = [(-1, -2), (-1, 0), (-1, 2)]
+assert len(poles) == 3 and all(min(abs(complex(*x) - complex(*y)) for x in poles) < 1e-12 for y in want), poles
 pair = [x for x in p if float(x["im_rad_s"]) > 0][0]
 assert abs(float(pair["wn_rad_s"]) - math.sqrt(5)) < 1e-12 and abs(float(pair["zeta"]) - 1 / math.sqrt(5)) < 1e-12
 # [1/1] Pade of exp(-0.5 s): (1 - 0.25 s)/(1 + 0.25 s), pole -4, zero +4

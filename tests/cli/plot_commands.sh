@@ -4,7 +4,7 @@
 # per root-locus branch; the expected numbers are closed forms computed here. And: no plot file
 # is left behind when a command fails.
 set -u
-locus="$1"
+locus="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 py=/usr/bin/python3
 [ -x "$py" ] || py=python3
 fail=0
@@ -74,15 +74,16 @@ run margins_svg "$locus" margins "$loop" --plot "$tmp/margins.svg" &&
   check_svg "$tmp/margins.svg" "$gm_label" "$pm_label" "Magnitude (dB)"
 run margins_png "$locus" margins "$loop" --plot "$tmp/margins.PNG" && check_png "$tmp/margins.PNG" 800 800
 
-# Every crossover is marked: 2 exp(-0.5 s)/s crosses -180 deg at w = (2k+1) pi/... three times
-# within --range 0.1:20 (0.5 w = pi/2 + 2 pi k: w = pi, 5 pi, 9 pi -> pi and 5 pi below 20).
+# Every crossover is marked: the phase -90 - 0.5 w (deg, w in rad/s) of 2 exp(-0.5 s)/s crosses
+# -180 - 360 k at w = pi (1 + 4 k): pi and 5 pi within --range 0.1:20.
 run margins_delay "$locus" margins "2*exp(-0.5*s)/s" --range 0.1:20 --plot "$tmp/delay.svg" &&
   "$py" - "$tmp/delay.svg" <<'PY' || { echo "FAIL: margins delay labels"; fail=$((fail + 1)); }
 import math, sys, xml.etree.ElementTree as ET
 SVG = "{http://www.w3.org/2000/svg}"
 texts = ["".join(t.itertext()) for t in ET.parse(sys.argv[1]).getroot().iter(SVG + "text")]
-gms = [t for t in texts if t.startswith("GM = ")]
-pms = [t for t in texts if t.startswith("PM = ")]
+# (a boxed label is written twice in gnuplot's SVG: background and text)
+gms = sorted({t for t in texts if t.startswith("GM = ")})
+pms = sorted({t for t in texts if t.startswith("PM = ")})
 # phase crossovers: -90 - 0.5 w (deg) = -180 - 360 k  ->  w = pi (1 + 4 k)
 want = [f"at {math.pi * (1 + 4 * k):.3g} rad/s" for k in range(2)]
 assert all(any(w in g for g in gms) for w in want), (gms, want)
@@ -111,7 +112,7 @@ d = json.load(open(sys.argv[1]))
 assert d["delay_model"] == "exact"
 for p in d["points"]:
     w = p["omega_rad_s"]
-    assert abs(p["magnitude_db"] + 30 * math.log10(math.hypot(1, w))) < 1e-10, p
+    assert abs(p["magnitude_db"] + 60 * math.log10(math.hypot(1, w))) < 1e-10, p
     assert abs(p["phase_deg"] + 3 * math.degrees(math.atan(w))) < 1e-10, p
 PY
 run nichols_png "$locus" nichols "1/(s+1)^3" --plot "$tmp/nichols.png" && check_png "$tmp/nichols.png" 800 600
@@ -144,7 +145,7 @@ nofile() {  # nofile NAME FILE COMMAND...: must exit 2 and leave no FILE (nor a 
   "${@:3}" > "$tmp/$1.out" 2> "$tmp/$1.err"; rc=$?
   if [ $rc -ne 2 ]; then echo "FAIL: $1: exit $rc, expected 2: $(cat "$tmp/$1.err")"; fail=$((fail + 1)); fi
   if [ -e "$2" ]; then echo "FAIL: $1: $2 was left behind"; fail=$((fail + 1)); fi
-  if ls -a "$(dirname "$2")" | grep -q "locus-staged\|\.tmp"; then
+  if ls -a "$(dirname "$2")" 2> /dev/null | grep -q "locus-staged\|\.tmp"; then
     echo "FAIL: $1: a temporary file was left behind: $(ls -a "$(dirname "$2")")"; fail=$((fail + 1))
   fi
 }

@@ -3,7 +3,7 @@
 # prints the margins summary; every command applies the file's [analysis] options unless its
 # own option is given, and says which it used. A failing plot leaves no plot file behind.
 set -u
-locus="$1"
+locus="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 py=/usr/bin/python3
 [ -x "$py" ] || py=python3
@@ -49,7 +49,7 @@ assert b["delay_model"] == "exact" and b["range_rad_s"] == [0.1, 10.0], (b["dela
 PY
 grep -q "range_rad_s = \[0.01, 100\] (\[analysis\])" "$tmp/m1.err" || { echo "FAIL: m1 note: $(cat "$tmp/m1.err")"; fail=$((fail + 1)); }
 grep -q "delay = exact (--delay)" "$tmp/m2.err" || { echo "FAIL: m2 note: $(cat "$tmp/m2.err")"; fail=$((fail + 1)); }
-grep -q "not used by this command: analysis.gains, analysis.at_gain" "$tmp/m1.err" ||
+grep -q "not used by this command: analysis.points, analysis.gains, analysis.at_gain" "$tmp/m1.err" ||
   { echo "FAIL: m1 does not list the unused keys: $(cat "$tmp/m1.err")"; fail=$((fail + 1)); }
 
 # bode: range and points from the file

@@ -4,7 +4,7 @@
 # expected in its first two lines: "# expect-line: N" (or "none": no line, e.g. a missing
 # table) and "# expect-key: KEY" (or "none": a TOML syntax error has no key).
 set -u
-locus="$1"
+locus="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 data="${LOCUS_TEST_DATA_DIR:-$root/tests/data}/bad"
 fail=0
