@@ -46,8 +46,7 @@ int RunBode(const State& st) {
     mo.omega_max_rad_s = bode.omega_rad_s.back();
     mo.closed_loop_poles = false;
     const MarginReport margins = Margins(in.input.model.loop, mo);
-    out.Plot(st.plot,
-             BodeFigure(bode, &margins, in.Title("Bode"), "L(jω), " + in.DelayModel() + " delay"));
+    out.Plot(st.plot, BodeFigure(bode, &margins, in.Title("Bode"), in.CurveLabel()));
   }
 #endif
   out.Commit();

@@ -12,17 +12,23 @@ std::string FrequencyInputs::DelayModel() const {
   return pade_order > 0 ? "pade:" + std::to_string(pade_order) : "exact";
 }
 
+namespace {
+std::string DelayWords(const FrequencyInputs& in) {
+  if (!in.input.model.loop.HasDelay()) return "";
+  const std::string n = std::to_string(in.pade_order);
+  return in.pade_order > 0 ? ", delay as [" + n + "/" + n + "] Pade" : ", exact delay";
+}
+}  // namespace
+
 std::string FrequencyInputs::Title(const std::string& what) const {
-  const ModelSource& m = input.model;
-  const std::string name =
-      input.scenario && !input.scenario->description.empty() ? input.scenario->description : m.name;
-  std::string delay;
-  if (input.model.loop.HasDelay()) {
-    delay = pade_order > 0 ? ", delay as [" + std::to_string(pade_order) + "/" +
-                                 std::to_string(pade_order) + "] Pade"
-                           : ", exact delay";
-  }
-  return what + ": " + name + delay;
+  const std::string name = input.scenario && !input.scenario->description.empty()
+                               ? input.scenario->description
+                               : input.model.name;
+  return what + ": " + name + DelayWords(*this);
+}
+
+std::string FrequencyInputs::CurveLabel() const {
+  return "L(jω)" + DelayWords(*this);
 }
 
 FrequencyInputs ResolveFrequencyInputs(const std::string& spec, const std::string& delay,

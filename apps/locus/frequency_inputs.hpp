@@ -25,6 +25,9 @@ struct FrequencyInputs {
   /// "<what> of <model> (<delay model>)" for figure titles; the scenario's description when
   /// there is one.
   std::string Title(const std::string& what) const;
+  /// The key entry of the curve: "L(jω)", with ", exact delay" or ", delay as [N/N] Pade" for a
+  /// loop with a delay.
+  std::string CurveLabel() const;
 };
 
 /// Resolves the inputs; empty strings mean "option not given". `uses_points` is false for

@@ -76,8 +76,7 @@ int RunMargins(const State& st) {
 #if LOCUS_HAVE_PLOTS
   if (st.plot.Requested()) {
     const BodeData bode = BodeForMargins(in, report);
-    out.Plot(st.plot, BodeFigure(bode, &report, in.Title("Margins"),
-                                 "L(jω), " + in.DelayModel() + " delay"));
+    out.Plot(st.plot, BodeFigure(bode, &report, in.Title("Margins"), in.CurveLabel()));
   }
 #endif
   out.Commit();

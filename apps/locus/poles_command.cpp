@@ -23,6 +23,7 @@
 #include "locus/io.hpp"
 #include "locus/model_source.hpp"
 #include "locus/polynomial.hpp"
+#include "model_input.hpp"
 
 namespace locus::cli {
 namespace {
@@ -131,7 +132,10 @@ int RunPoles(const std::string& spec, bool json, const std::vector<std::string>&
 
   ModelSource model;
   try {
-    model = LoadModel(spec, "MODEL", parameters);
+    ModelInput input = LoadModelInput(spec, parameters);
+    // poles takes no analysis option: a scenario file's [analysis] keys are listed as unused.
+    AnalysisChoices(input.scenario).Report();
+    model = std::move(input.model);
   } catch (const InputError& e) {
     if (e.where().input != "MODEL" || !e.where().position) throw;
     std::cerr << "locus: error: " << e.what() << "\n";

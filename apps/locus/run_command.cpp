@@ -105,7 +105,7 @@ plots::Figure MakeFigure(const FrequencyInputs& in, const MarginReport& margins,
                                 mo.omega_max_rad_s == margins.range.hi_rad_s)
                                    ? margins
                                    : Margins(in.input.model.loop, mo);
-    return BodeFigure(bode, &shown, in.Title("Bode"), "L(jω), " + in.DelayModel() + " delay");
+    return BodeFigure(bode, &shown, in.Title("Bode"), in.CurveLabel());
   }
   if (plot.type == "nyquist")
     return NyquistFigure(NyquistCurve(in.loop, in.bode), in.Title("Nyquist"));

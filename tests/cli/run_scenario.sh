@@ -35,7 +35,7 @@ png = open(f"{d}/tracking-loop-rlocus.png", "rb").read()
 assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10000
 PY
 grep -q "phase margin" "$tmp/run.out" || { echo "FAIL: no margins summary: $(cat "$tmp/run.out")"; fail=$((fail + 1)); }
-grep -q "delay = pade:4 (\[analysis\])" "$tmp/run.err" ||
+grep -q "delay = pade:2 (\[analysis\])" "$tmp/run.err" ||
   { echo "FAIL: run does not say which analysis options it used: $(cat "$tmp/run.err")"; fail=$((fail + 1)); }
 
 # margins takes delay and range from the file; the command line overrides them
@@ -44,10 +44,10 @@ grep -q "delay = pade:4 (\[analysis\])" "$tmp/run.err" ||
 "$py" - "$tmp/m1.json" "$tmp/m2.json" <<'PY' || { echo "FAIL: margins analysis"; fail=$((fail + 1)); }
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
-assert a["delay_model"] == "pade:4" and a["range_rad_s"] == [0.01, 100.0], (a["delay_model"], a["range_rad_s"])
+assert a["delay_model"] == "pade:2" and a["range_rad_s"] == [0.01, 8.0], (a["delay_model"], a["range_rad_s"])
 assert b["delay_model"] == "exact" and b["range_rad_s"] == [0.1, 10.0], (b["delay_model"], b["range_rad_s"])
 PY
-grep -q "range_rad_s = \[0.01, 100\] (\[analysis\])" "$tmp/m1.err" || { echo "FAIL: m1 note: $(cat "$tmp/m1.err")"; fail=$((fail + 1)); }
+grep -q "range_rad_s = \[0.01, 8\] (\[analysis\])" "$tmp/m1.err" || { echo "FAIL: m1 note: $(cat "$tmp/m1.err")"; fail=$((fail + 1)); }
 grep -q "delay = exact (--delay)" "$tmp/m2.err" || { echo "FAIL: m2 note: $(cat "$tmp/m2.err")"; fail=$((fail + 1)); }
 grep -q "not used by this command: analysis.points, analysis.gains, analysis.at_gain" "$tmp/m1.err" ||
   { echo "FAIL: m1 does not list the unused keys: $(cat "$tmp/m1.err")"; fail=$((fail + 1)); }
@@ -57,7 +57,7 @@ grep -q "not used by this command: analysis.points, analysis.gains, analysis.at_
 "$py" - "$tmp/b.json" <<'PY' || { echo "FAIL: bode analysis"; fail=$((fail + 1)); }
 import json, sys
 d = json.load(open(sys.argv[1]))
-assert d["base_points"] == 300 and d["range_rad_s"] == [0.01, 100.0] and d["delay_model"] == "pade:4", d["base_points"]
+assert d["base_points"] == 300 and d["range_rad_s"] == [0.01, 8.0] and d["delay_model"] == "pade:2", d["base_points"]
 PY
 
 # rlocus: delay (as --pade 4), gains and at_gain from the file; --at-gain overrides
@@ -66,8 +66,8 @@ PY
 "$py" - "$tmp/r1.json" "$tmp/r2.json" <<'PY' || { echo "FAIL: rlocus analysis"; fail=$((fail + 1)); }
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
-assert a["pade_order"] == 4 and a["at_gain"]["gain"] == 2.0, (a["pade_order"], a["at_gain"])
-assert a["gain_range"]["min"] == 1e-4 and a["gain_range"]["max"] == 1e3, a["gain_range"]
+assert a["pade_order"] == 2 and a["at_gain"]["gain"] == 2.0, (a["pade_order"], a["at_gain"])
+assert a["gain_range"]["min"] == 1e-4 and a["gain_range"]["max"] == 20.0, a["gain_range"]
 assert b["at_gain"]["gain"] == 0.5
 PY
 grep -q "at_gain = 0.5 (--at-gain)" "$tmp/r2.err" || { echo "FAIL: r2 note: $(cat "$tmp/r2.err")"; fail=$((fail + 1)); }
