@@ -24,6 +24,18 @@ double DbStep(double span_db, int max_ticks) {
   return std::max(NiceStep(span_db, max_ticks), 100.0);
 }
 
+// Indices 0..n-1 ordered by |margin(i)| ascending (ties: by index): the margin closest to
+// instability first.
+template <typename Margin>
+std::vector<std::size_t> ByMagnitude(std::size_t n, Margin margin) {
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::abs(margin(a)) < std::abs(margin(b));
+  });
+  return order;
+}
+
 }  // namespace
 
 Script BuildBode(const BodePlot& p, const Canvas& canvas) {
@@ -193,10 +205,24 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
       s << "set arrow from " + At(pc.omega_rad_s, y) + " to " + At(pc.omega_rad_s, 0.0) +
                " as 1 front";
     }
+  }
+  // Labels, the smallest |GM| (MATLAB's headline margin) first and always; the others where they
+  // overlap nothing (a delay loop has a phase crossover every 360 deg; their arrows stay).
+  const auto gm_order = ByMagnitude(p.phase_crossovers.size(), [&](std::size_t k) {
+    return p.phase_crossovers[k].gain_margin_db;
+  });
+  for (const std::size_t i : gm_order) {
+    const auto& pc = p.phase_crossovers[i];
     // Right of the arrow first: a falling magnitude curve is below -GM there.
-    magnitude_labels.Place(
-        s, "GM = " + Short(pc.gain_margin_db) + " dB at " + Short(pc.omega_rad_s) + " rad/s",
-        pc.omega_rad_s, y / 2.0, false, right_first, margin_style, true);
+    const std::string text =
+        "GM = " + Short(pc.gain_margin_db) + " dB at " + Short(pc.omega_rad_s) + " rad/s";
+    if (i == gm_order.front()) {
+      magnitude_labels.Place(s, text, pc.omega_rad_s, -pc.gain_margin_db / 2.0, false, right_first,
+                             margin_style, true);
+    } else {
+      magnitude_labels.PlaceOverMarkers(s, text, pc.omega_rad_s, -pc.gain_margin_db / 2.0, false,
+                                        right_first, margin_style);
+    }
   }
   for (const auto& gc : p.gain_crossovers) {
     gc_points.push_back({gc.omega_rad_s, 0.0, gc.reference_phase_deg + gc.phase_margin_deg});
@@ -247,10 +273,24 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
       s << "set arrow from " + At(gc.omega_rad_s, y0) + " to " + At(gc.omega_rad_s, y1) +
                " as 1 front";
     }
+  }
+  const auto pm_order = ByMagnitude(p.gain_crossovers.size(), [&](std::size_t k) {
+    return p.gain_crossovers[k].phase_margin_deg;
+  });
+  for (const std::size_t i : pm_order) {
+    const auto& gc = p.gain_crossovers[i];
+    const double y0 = gc.reference_phase_deg;
+    const double y1 = gc.reference_phase_deg + gc.phase_margin_deg;
     // Left of the arrow first: a falling phase curve is above the arrow's top there.
-    phase_labels.Place(
-        s, "PM = " + Short(gc.phase_margin_deg) + "° at " + Short(gc.omega_rad_s) + " rad/s",
-        gc.omega_rad_s, (y0 + y1) / 2.0, false, left_first, margin_style, true);
+    const std::string text =
+        "PM = " + Short(gc.phase_margin_deg) + "° at " + Short(gc.omega_rad_s) + " rad/s";
+    if (i == pm_order.front()) {
+      phase_labels.Place(s, text, gc.omega_rad_s, (y0 + y1) / 2.0, false, left_first, margin_style,
+                         true);
+    } else {
+      phase_labels.PlaceOverMarkers(s, text, gc.omega_rad_s, (y0 + y1) / 2.0, false, left_first,
+                                    margin_style);
+    }
   }
   plot = "plot " + bode + " using 1:3 with lines lt 1 notitle";
   for (std::size_t c = 0; c < extra_data.size(); ++c) {

@@ -205,6 +205,18 @@ int PrintedChars(const std::string& text) {
 
 bool LabelPlacer::Place(Script& s, const std::string& text, double x, double y, bool small,
                         const std::vector<Placement>& tries, const std::string& style, bool force) {
+  return PlaceImpl(s, text, x, y, small, tries, style, force ? Fallback::kForce : Fallback::kNone);
+}
+
+bool LabelPlacer::PlaceOverMarkers(Script& s, const std::string& text, double x, double y,
+                                   bool small, const std::vector<Placement>& tries,
+                                   const std::string& style) {
+  return PlaceImpl(s, text, x, y, small, tries, style, Fallback::kAvoidLabels);
+}
+
+bool LabelPlacer::PlaceImpl(Script& s, const std::string& text, double x, double y, bool small,
+                            const std::vector<Placement>& tries, const std::string& style,
+                            Fallback fallback) {
   const double char_w = small ? 6.0 : 7.2, char_h = small ? 12.0 : 15.0;
   const double w = char_w * PrintedChars(text) + 6.0, h = char_h + 2.0;
   const double px = Px(x), py = (y - y0_) * px_per_y_;
@@ -213,24 +225,47 @@ bool LabelPlacer::Place(Script& s, const std::string& text, double x, double y, 
              Num(t.dx_char) + ", " + Num(t.dy_char) + (small ? " font locus_font_small " : " ") +
              style;
   };
+  const auto clashes = [](const Box& box, const std::vector<Box>& others) {
+    return std::any_of(others.begin(), others.end(), [&](const Box& o) {
+      return box.x0 < o.x1 && o.x0 < box.x1 && box.y0 < o.y1 && o.y0 < box.y1;
+    });
+  };
   // A forced label goes to the first placement inside the plotting area (overlapping what it
-  // must), or to the first one when none is inside.
+  // must), or to the first one when none is inside; kAvoidLabels takes the first inside one
+  // that overlaps no other label, or none.
   const Placement* inside = nullptr;
+  Box inside_box{};
+  const Placement* clear_of_labels = nullptr;
+  Box clear_box{};
   for (const auto& t : tries) {
     const double ax = px + 7.0 * t.dx_char, ay = py + 15.0 * t.dy_char;
     const double cx = t.align == "left" ? ax + w / 2.0 : t.align == "right" ? ax - w / 2.0 : ax;
     const Box box{cx - w / 2.0, cx + w / 2.0, ay - h / 2.0, ay + h / 2.0};
     if (box.x0 < 0.0 || box.x1 > width_px_ || box.y0 < 0.0 || box.y1 > height_px_) continue;
-    if (inside == nullptr) inside = &t;
-    const bool clash = std::any_of(taken_.begin(), taken_.end(), [&](const Box& o) {
-      return box.x0 < o.x1 && o.x0 < box.x1 && box.y0 < o.y1 && o.y0 < box.y1;
-    });
-    if (clash) continue;
+    if (inside == nullptr) {
+      inside = &t;
+      inside_box = box;
+    }
+    if (clear_of_labels == nullptr && !clashes(box, labels_)) {
+      clear_of_labels = &t;
+      clear_box = box;
+    }
+    if (clashes(box, taken_)) continue;
     taken_.push_back(box);
+    labels_.push_back(box);
     emit(t);
     return true;
   }
-  if (force && !tries.empty()) emit(inside != nullptr ? *inside : tries.front());
+  if (fallback == Fallback::kForce && !tries.empty()) {
+    emit(inside != nullptr ? *inside : tries.front());
+    if (inside != nullptr) labels_.push_back(inside_box);
+  }
+  if (fallback == Fallback::kAvoidLabels && clear_of_labels != nullptr) {
+    emit(*clear_of_labels);
+    taken_.push_back(clear_box);
+    labels_.push_back(clear_box);
+    return true;
+  }
   return false;
 }
 

@@ -116,15 +116,24 @@ class LabelPlacer {
   /// all when none is inside).
   bool Place(Script& s, const std::string& text, double x, double y, bool small,
              const std::vector<Placement>& tries, const std::string& style, bool force = false);
+  /// Like Place, but when no placement is free it takes the first one inside the plotting area
+  /// that overlaps no other label (markers and curves may be under it: use a boxed style);
+  /// returns false, emitting nothing, when there is none.
+  bool PlaceOverMarkers(Script& s, const std::string& text, double x, double y, bool small,
+                        const std::vector<Placement>& tries, const std::string& style);
 
  private:
   struct Box {
     double x0, x1, y0, y1;
   };
+  enum class Fallback { kNone, kForce, kAvoidLabels };
+  bool PlaceImpl(Script& s, const std::string& text, double x, double y, bool small,
+                 const std::vector<Placement>& tries, const std::string& style, Fallback fallback);
   double Px(double x) const;
   double px_per_x_, px_per_y_, width_px_, height_px_, x0_, y0_;
   bool log_x_ = false;
   std::vector<Box> taken_;
+  std::vector<Box> labels_;  ///< the labels among taken_ (and forced ones)
 };
 
 /// Expands [x0, x1] x [y0, y1] about its centre so that its aspect (x span / y span) is

@@ -61,7 +61,9 @@ struct BodeCurve {
 /// frequency axis. Gain crossovers are marked on the phase panel by an arrow from the reference
 /// line to the curve, labelled with the phase margin; phase crossovers on the magnitude panel by
 /// an arrow from the curve to 0 dB, labelled with the gain margin. Dashed vertical lines at the
-/// crossover frequencies run through both panels.
+/// crossover frequencies run through both panels. Labels are placed closest-to-instability
+/// first (smallest |PM|, smallest |GM in dB|): that one always, the others only where they
+/// overlap no other label (their arrows are always drawn).
 struct BodePlot {
   std::vector<double> omega_rad_s;   ///< > 0, increasing
   std::vector<double> magnitude_db;  ///< 20 log10 |L(jw)|
