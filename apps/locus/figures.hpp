@@ -8,13 +8,8 @@
 
 #include "locus/frequency.hpp"
 #include "locus/frequency_curves.hpp"
-// margins.hpp (struct ClosedLoopPoles) and root_locus.hpp (function ClosedLoopPoles) together
-// trip gcc's -Wshadow; silenced for these two includes as in locus/pilot/paper_study.hpp.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wshadow"
 #include "locus/margins.hpp"
 #include "locus/root_locus.hpp"
-#pragma GCC diagnostic pop
 
 #if LOCUS_HAVE_PLOTS
 #include "locus/plots/figure.hpp"

@@ -8,13 +8,8 @@
 #include "locus/pade.hpp"
 #include "locus/study.hpp"
 #include "locus/tolerances.hpp"
-// margins.hpp declares struct ClosedLoopPoles and root_locus.hpp a function ClosedLoopPoles; gcc's
-// -Wshadow reports that the function hides the struct's constructor (see paper_study.hpp).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wshadow"
 #include "locus/margins.hpp"
 #include "locus/root_locus.hpp"
-#pragma GCC diagnostic pop
 
 namespace locus::study {
 namespace {
