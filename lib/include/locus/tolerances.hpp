@@ -199,4 +199,13 @@ inline constexpr double kPaperFormMagnitudeDb = 2.0;
 inline constexpr double kPaperFormPhaseDeg = 10.0;
 inline constexpr double kPaperFormSlope = 0.25;
 
+// --- Simulation (sim.hpp) ---------------------------------------------------------------------
+/// Largest accepted dt * max|lambda| (step times the fastest mode of any block). The
+/// zero-order-hold discretization is exact for held inputs at any step; the limit bounds the
+/// error of holding signals that are not piecewise constant (the hold's half-step lag and its
+/// aliasing, both of the order of dt |lambda| / 2 at the block's own frequencies).
+inline constexpr double kSimMaxStepMode = 0.5;
+/// A run has diverged when |y|, |u_delta| or |e_d| exceeds this times the forcing's scale.
+inline constexpr double kSimDivergenceFactor = 1e6;
+
 }  // namespace locus::tol
