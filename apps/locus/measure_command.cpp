@@ -115,7 +115,7 @@ int Run(const SimCliState& state) {
 #if LOCUS_HAVE_PLOTS
   if (state.plot.Requested()) {
     plots::BodePlot b;
-    b.title = "Measured and model describing functions: " + description;
+    b.title = "Y_p and Y_p Y_c, model and measured: " + state.scenario;
     b.curve_label = "Y_p model";
     b.omega_rad_s = curves.omega;
     for (std::size_t i = 0; i < curves.omega.size(); ++i) {
