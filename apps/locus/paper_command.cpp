@@ -25,6 +25,7 @@
 #include "locus/pilot/paper_study.hpp"
 #include "paper_figures.hpp"
 #include "paper_report.hpp"
+#include "paper_time_histories.hpp"
 
 #if LOCUS_HAVE_PLOTS
 #include "locus/plots/render.hpp"
@@ -193,7 +194,9 @@ int RunPaper(const std::string& out, double fig7_gain) {
   CheckOutDir(out);
   const auto t0 = std::chrono::steady_clock::now();
   const pilot::PaperStudy study = pilot::RunPaperStudy(options);
-  const std::vector<PaperFigure> figures = PaperFigures(study);
+  std::vector<PaperFigure> figures = PaperFigures(study);
+  const std::vector<PaperTimeHistory> histories = RunPaperTimeHistories();  // Figs. 2 and 3
+  AddTimeHistoryFigures(histories, &figures);
   const double compute_s = Seconds(t0);
 
   const auto t1 = std::chrono::steady_clock::now();
@@ -204,8 +207,11 @@ int RunPaper(const std::string& out, double fig7_gain) {
 #endif
   names.push_back("report.md");
   names.push_back("summary.json");
-  io::WriteFileAtomic(staging.Path("report.md"), PaperReportMarkdown(study, figures));
-  io::WriteFileAtomic(staging.Path("summary.json"), PaperSummaryJson(study, names));
+  io::WriteFileAtomic(staging.Path("report.md"), PaperReportMarkdown(study, figures) + "\n" +
+                                                     PaperTimeHistoryMarkdown(histories, figures));
+  nlohmann::json summary = nlohmann::json::parse(PaperSummaryJson(study, names));
+  summary["time_histories"] = PaperTimeHistoryJson(histories);
+  io::WriteFileAtomic(staging.Path("summary.json"), summary.dump(2) + "\n");
   staging.Commit(names);
   const double write_s = Seconds(t1);
 

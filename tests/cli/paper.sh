@@ -21,7 +21,8 @@ grep -q "Hess (1983) reproduced" "$tmp/stdout" || say "stdout lacks the header l
 grep -q "fig11.real_root" "$tmp/stdout" || say "stdout lacks the Fig. 11 line"
 
 stems="fig11_inner_locus fig11_inner_locus_detail fig12_outer_locus fig12_outer_locus_detail
-       fig6_bode_ap1 fig9_bode_rate_control fig10_bode_displacement table2_pilot_forms"
+       fig6_bode_ap1 fig9_bode_rate_control fig10_bode_displacement table2_pilot_forms
+       fig2_time_history_K fig3_time_history_K_over_s"
 for s in $stems; do
   for ext in png svg; do
     [ -s "$out/$s.$ext" ] || say "missing or empty $s.$ext"
@@ -69,7 +70,9 @@ for k in ["fig12/vehicle", "fig12/delay_model", "fig12/jw_crossings", "instabili
           "instability/ks_idealisation/crossing_omega_rad_s",
           "instability/lag_for_flight_test/T_lag_s",
           "instability/gain_for_flight_test/K_v_at_table1_K_e",
-          "instability/gain_for_flight_test/pole", "instability/crossover_model"]:
+          "instability/gain_for_flight_test/pole", "instability/crossover_model",
+          "time_histories/fig2/u_mean_frequency_rad_s",
+          "time_histories/fig3/u_mean_frequency_rad_s", "time_histories/claim_agrees"]:
     need(j, k)
 xs = j.get("fig12", {}).get("jw_crossings", [])
 if not xs: bad.append("fig12 has no jw crossings")
