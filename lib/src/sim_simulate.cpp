@@ -16,19 +16,56 @@ namespace {
 using detail::ContinuousSystem;
 using detail::DiscreteSystem;
 
-/// One discretized block with its state.
+/// One discretized block with its state, the matrices copied into plain row-major arrays: the
+/// per-step update of these small systems is a few short loops (Eigen's dynamic-size kernels
+/// cost more than the arithmetic at orders 1 to 10); above order 16 Eigen's product is used.
 struct Block {
   std::string name;
   DiscreteSystem sys;
-  Eigen::VectorXd x;
-  Eigen::VectorXd next;
+  int n = 0;
+  std::vector<double> phi;  // row-major n x n
+  std::vector<double> gamma, c, x, next;
+  double d = 0.0;
   double fastest_rad_s = 0.0;
 
-  double Output(double u) const { return (sys.Order() > 0 ? sys.C.dot(x) : 0.0) + sys.D * u; }
+  void Load(const DiscreteSystem& s) {
+    sys = s;
+    n = s.Order();
+    const auto un = static_cast<std::size_t>(n);
+    phi.assign(un * un, 0.0);
+    gamma.assign(un, 0.0);
+    c.assign(un, 0.0);
+    x.assign(un, 0.0);
+    next.assign(un, 0.0);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) phi[static_cast<std::size_t>(i * n + j)] = s.Phi(i, j);
+      gamma[static_cast<std::size_t>(i)] = s.Gamma(i);
+      c[static_cast<std::size_t>(i)] = s.C(i);
+    }
+    d = s.D;
+  }
+  double Output(double u) const {
+    double y = d * u;
+    for (std::size_t i = 0; i < x.size(); ++i) y += c[i] * x[i];
+    return y;
+  }
   void Advance(double u) {
-    if (sys.Order() == 0) return;
-    next.noalias() = sys.Phi * x;
-    next += sys.Gamma * u;
+    const std::size_t un = x.size();
+    if (n > 16) {  // Eigen's vectorised product is faster from here on
+      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      const Eigen::Map<const RowMajor> m(phi.data(), n, n);
+      Eigen::Map<Eigen::VectorXd> out(next.data(), n);
+      out.noalias() = m * Eigen::Map<const Eigen::VectorXd>(x.data(), n);
+      out += u * Eigen::Map<const Eigen::VectorXd>(gamma.data(), n);
+      x.swap(next);
+      return;
+    }
+    for (std::size_t i = 0; i < un; ++i) {
+      const double* row = phi.data() + i * un;
+      double acc = gamma[i] * u;
+      for (std::size_t j = 0; j < un; ++j) acc += row[j] * x[j];
+      next[i] = acc;
+    }
     x.swap(next);
   }
 };
@@ -37,9 +74,7 @@ Block MakeBlock(const std::string& name, const TransferFunction& g, double dt) {
   const ContinuousSystem c = detail::Realize(g.WithDelay(0.0), name);
   Block b;
   b.name = name;
-  b.sys = detail::ZeroOrderHold(c, dt);
-  b.x = Eigen::VectorXd::Zero(c.Order());
-  b.next = Eigen::VectorXd::Zero(c.Order());
+  b.Load(detail::ZeroOrderHold(c, dt));
   for (const Complex& p : c.poles) b.fastest_rad_s = std::max(b.fastest_rad_s, std::abs(p));
   return b;
 }
