@@ -3,7 +3,7 @@
 // their results must hold together:
 //   * every margin is finite, +inf, or (phase/delay margin of no crossover) +inf: never NaN;
 //   * |L(jw)| - 1 (gain crossover) or Im L (phase crossover, with Re L < 0) changes sign within
-//     1e-9 relative of each reported crossover frequency;
+//     1e-12 .. 1e-9 relative of each reported crossover frequency;
 //   * when both stability verdicts exist for a rational loop they agree (the report says so);
 //   * every traced root-locus point satisfies |D + K N| <= 1e-6 (|D| + |K N|), plus the rounding
 //     that double precision allows at s (see CheckLocus).
@@ -38,9 +38,14 @@ void CheckMargins(const locus::TransferFunction& g) {
   // A crossover is refined to 1e-12 relative in omega; near a pole/zero pair |L| can change by
   // far more than 1e-6 within that, so the check is that the condition changes sign (or holds
   // to 1e-6) in omega (1 -+ 1e-9). Tangent crossovers (direction 0) need not change sign.
+  // The bracket must be narrower than the distance to the nearest pole or zero (a crossover
+  // can lie within 1e-12 of an undamped mode), so several widths are tried.
   auto bracket = [&](double w, auto&& f) {
-    const double a = f(w * (1.0 - 1e-9)), b = f(w * (1.0 + 1e-9)), c = f(w);
-    return (a <= 0.0) != (b <= 0.0) || std::abs(c) <= 1e-6;
+    if (std::abs(f(w)) <= 1e-6) return true;
+    for (double width : {1e-12, 1e-11, 1e-10, 1e-9}) {
+      if ((f(w * (1.0 - width)) <= 0.0) != (f(w * (1.0 + width)) <= 0.0)) return true;
+    }
+    return false;
   };
   for (const auto& c : r.gain_crossovers) {
     if (!c.converged || c.direction == 0) continue;
