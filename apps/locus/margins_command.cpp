@@ -14,6 +14,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "figures.hpp"
@@ -21,6 +22,7 @@
 #include "locus/io.hpp"
 #include "locus/io/margins_io.hpp"
 #include "locus/margins.hpp"
+#include "param_option.hpp"
 #include "staged_outputs.hpp"
 
 namespace locus::cli {
@@ -28,6 +30,7 @@ namespace {
 
 struct State {
   std::string model;
+  std::vector<std::string> parameters;  ///< -p NAME=VALUE
   std::string delay;
   std::string range;
   bool json = false;
@@ -69,7 +72,8 @@ BodeData BodeForMargins(const FrequencyInputs& in, const MarginReport& report) {
 
 int RunMargins(const State& st) {
   const FrequencyInputs in =
-      ResolveFrequencyInputs(st.model, st.delay, st.range, "", /*uses_points=*/false);
+      ResolveFrequencyInputs(st.model, st.delay, st.range, "", /*uses_points=*/false,
+                             ParseParamAssignments(st.parameters));
   const MarginReport report = Margins(in.input.model.loop, in.margins);
   StagedOutputs out;
   if (!st.csv.empty()) out.WriteText(st.csv, MarginsCsv(report));
@@ -98,6 +102,7 @@ Runner Setup(CLI::App& sub) {
                  "open loop L(s): an expression such as \"2*exp(-0.3*s)/(s*(s+1))\", a built-in "
                  "scenario or a scenario file")
       ->required();
+  AddParamOption(sub, &state->parameters);
   sub.add_option("--delay", state->delay,
                  "exact (default) or pade:N to replace the delay by its [N/N] Pade approximant");
   sub.add_option("--range", state->range,

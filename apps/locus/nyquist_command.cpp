@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "figures.hpp"
@@ -20,6 +21,7 @@
 #include "locus/io/margins_io.hpp"
 #include "locus/margins.hpp"
 #include "locus/tolerances.hpp"
+#include "param_option.hpp"
 #include "staged_outputs.hpp"
 
 namespace locus::cli {
@@ -27,6 +29,7 @@ namespace {
 
 struct State {
   std::string model;
+  std::vector<std::string> parameters;  ///< -p NAME=VALUE
   std::string delay;
   std::string range;
   std::string points;
@@ -37,7 +40,8 @@ struct State {
 
 int Run(const State& st) {
   const FrequencyInputs in =
-      ResolveFrequencyInputs(st.model, st.delay, st.range, st.points, /*uses_points=*/true);
+      ResolveFrequencyInputs(st.model, st.delay, st.range, st.points, /*uses_points=*/true,
+                             ParseParamAssignments(st.parameters));
   const NyquistData data = NyquistCurve(in.loop, in.bode);
   StagedOutputs out;
   if (!st.csv.empty()) out.WriteText(st.csv, io::NyquistCsv(data));
@@ -73,6 +77,7 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("MODEL", state->model,
                  "open loop L(s): an expression, a built-in scenario or a scenario file")
       ->required();
+  AddParamOption(sub, &state->parameters);
   sub.add_option("--delay", state->delay,
                  "exact (default) or pade:N to replace the delay by its [N/N] Pade approximant");
   sub.add_option("--range", state->range, "WMIN:WMAX in rad/s (default: from the model)");

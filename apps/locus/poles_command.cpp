@@ -24,6 +24,7 @@
 #include "locus/model_source.hpp"
 #include "locus/polynomial.hpp"
 #include "model_input.hpp"
+#include "param_option.hpp"
 
 namespace locus::cli {
 namespace {
@@ -86,22 +87,6 @@ void PrintRoots(const char* title, const RootsResult& r) {
   }
 }
 
-// NAME=VALUE, the value being any constant expression ("0.5", "1/3", "0x1p-2").
-void AddParameter(const std::string& assignment, Parameters* parameters) {
-  const std::size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    throw InputError({.input = "--param", .text = assignment}, "expected NAME=VALUE");
-  }
-  const std::string name = assignment.substr(0, eq);
-  const std::string input = "--param " + name;
-  const TransferFunction value = ParseTransferFunction(assignment.substr(eq + 1), {}, input);
-  if (value.Num().Degree() > 0 || value.Den().Degree() != 0 || value.HasDelay()) {
-    throw InputError({.input = input, .text = assignment.substr(eq + 1)},
-                     "a parameter value must be a constant (no s, no exp)");
-  }
-  (*parameters)[name] = value.Num()[0] / value.Den()[0];
-}
-
 std::string Num17(double x) {
   if (!std::isfinite(x)) return io::Format(x);
   char buf[40];
@@ -128,7 +113,7 @@ std::string RootsCsv(const RootsResult& poles, const RootsResult& zeros) {
 int RunPoles(const std::string& spec, bool json, const std::vector<std::string>& assignments,
              const std::string& csv) {
   Parameters parameters;
-  for (const std::string& a : assignments) AddParameter(a, &parameters);
+  parameters = ParseParamAssignments(assignments);
 
   ModelSource model;
   try {

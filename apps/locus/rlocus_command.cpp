@@ -43,6 +43,7 @@
 #include "locus/pade.hpp"
 #include "locus/root_locus.hpp"
 #include "model_input.hpp"
+#include "param_option.hpp"
 #include "staged_outputs.hpp"
 
 namespace locus::cli {
@@ -121,21 +122,6 @@ Complex ParsePoint(const std::string& text) {
   }
   return {ParseNumber(text.substr(0, comma), "--at-point", text),
           ParseNumber(text.substr(comma + 1), "--at-point", text)};
-}
-
-void AddParameter(const std::string& assignment, Parameters* parameters) {
-  const std::size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    throw InputError({.input = "--param", .text = assignment}, "expected NAME=VALUE");
-  }
-  const std::string name = assignment.substr(0, eq);
-  const TransferFunction value =
-      ParseTransferFunction(assignment.substr(eq + 1), {}, "--param " + name);
-  if (value.Num().Degree() > 0 || value.Den().Degree() != 0 || value.HasDelay()) {
-    throw InputError({.input = "--param " + name, .text = assignment.substr(eq + 1)},
-                     "a parameter value must be a constant (no s, no exp)");
-  }
-  (*parameters)[name] = value.Num()[0] / value.Den()[0];
 }
 
 nlohmann::json CrossingsJson(const std::vector<JwCrossing>& c) {
@@ -357,7 +343,7 @@ std::string ToCsv(const RootLocusResult& r) {
 
 int Run(const State& st) {
   Parameters parameters;
-  for (const std::string& a : st.parameters) AddParameter(a, &parameters);
+  parameters = ParseParamAssignments(st.parameters);
   RootLocusOptions options;
   if (!st.gains.empty()) ParseGains(st.gains, &options);
   std::optional<Complex> point;

@@ -27,6 +27,7 @@
 #include "locus/pade.hpp"
 #include "locus/root_locus.hpp"
 #include "locus/tolerances.hpp"
+#include "param_option.hpp"
 #include "staged_outputs.hpp"
 
 namespace locus::cli {
@@ -37,21 +38,6 @@ struct State {
   std::vector<std::string> parameters;
   bool json = false;
 };
-
-void AddParameter(const std::string& assignment, Parameters* parameters) {
-  const std::size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    throw InputError({.input = "--param", .text = assignment}, "expected NAME=VALUE");
-  }
-  const std::string name = assignment.substr(0, eq);
-  const TransferFunction value =
-      ParseTransferFunction(assignment.substr(eq + 1), {}, "--param " + name);
-  if (value.Num().Degree() > 0 || value.Den().Degree() != 0 || value.HasDelay()) {
-    throw InputError({.input = "--param " + name, .text = assignment.substr(eq + 1)},
-                     "a parameter value must be a constant (no s, no exp)");
-  }
-  (*parameters)[name] = value.Num()[0] / value.Den()[0];
-}
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
@@ -122,7 +108,7 @@ int Run(const State& st) {
                      "nichols or rlocus");
   }
   Parameters parameters;
-  for (const std::string& a : st.parameters) AddParameter(a, &parameters);
+  parameters = ParseParamAssignments(st.parameters);
   const FrequencyInputs in =
       ResolveFrequencyInputs(st.scenario, "", "", "", true, parameters, /*report=*/false);
   const Scenario& sc = *in.input.scenario;

@@ -13,6 +13,7 @@
 #include "locus/expression.hpp"
 #include "locus/io.hpp"
 #include "locus/scenario.hpp"
+#include "param_option.hpp"
 
 namespace locus::cli {
 namespace {
@@ -26,15 +27,6 @@ double Number(const std::string& text, const std::string& option) {
     throw InputError({.input = option, .text = text}, "'" + text + "' is not a finite number");
   }
   return x;
-}
-
-void AddParameter(const std::string& assignment, Parameters* parameters) {
-  const std::size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    throw InputError({.input = "--param", .text = assignment}, "expected NAME=VALUE");
-  }
-  (*parameters)[assignment.substr(0, eq)] =
-      Number(assignment.substr(eq + 1), "--param " + assignment.substr(0, eq));
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
@@ -90,7 +82,7 @@ void AddSimOptions(CLI::App& sub, SimCliState* s, const std::string& csv_help,
 
 pilot::PilotVehicleModel LoadPilotVehicle(const SimCliState& state, std::string* description) {
   Parameters overrides;
-  for (const std::string& a : state.parameters) AddParameter(a, &overrides);
+  for (const auto& [name, value] : ParseParamAssignments(state.parameters)) overrides[name] = value;
   if (const pilot::BuiltinScenario* b = pilot::FindBuiltinScenario(state.scenario)) {
     *description = b->name + ": " + b->description;
     return b->Build(overrides, "SCENARIO");
