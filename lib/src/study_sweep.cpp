@@ -241,7 +241,10 @@ SweepResult RunSweep(const StudyTarget& target, const Grid& grid,
   result.measure_columns = MeasureColumns(measures);
   result.shard_index = options.shard_index;
   result.shard_count = options.shard_count;
-  const auto [first, end] = ShardRange(grid.Size(), options.shard_index, options.shard_count);
+  // Not a structured binding: clang 14 cannot capture one in the lambda below.
+  const auto shard = ShardRange(grid.Size(), options.shard_index, options.shard_count);
+  const std::size_t first = shard.first;
+  const std::size_t end = shard.second;
   result.first_point = first;
   result.end_point = end;
   const std::size_t n = end - first;
