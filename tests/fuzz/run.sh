@@ -10,6 +10,7 @@
 # leaves the input in BUILD_DIR/artifacts/; add it to tests/fuzz/regressions/<target>/ once it
 # is fixed. Needs clang++ and libFuzzer (bash cmake/install-deps.sh --fuzz).
 set -euo pipefail
+shopt -s nullglob
 seconds="${1:-20}"
 here="$(cd "$(dirname "$0")" && pwd)"
 src="$(cd "$here/../.." && pwd)"
@@ -29,7 +30,7 @@ status=0
 for fuzzer in "$build"/bin/*_fuzz; do
   name="$(basename "$fuzzer" _fuzz)"
   regressions=("$here/regressions/$name"/*)
-  if [[ -e "${regressions[0]}" ]]; then
+  if [[ ${#regressions[@]} -gt 0 ]]; then
     "$fuzzer" -timeout=10 "${regressions[@]}" >"$build/artifacts/$name.regressions.log" 2>&1 || {
       echo "fuzz: $name fails a regression input; see $build/artifacts/$name.regressions.log" >&2
       tail -n 20 "$build/artifacts/$name.regressions.log" >&2
