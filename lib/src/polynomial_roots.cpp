@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "locus/error.hpp"
@@ -311,6 +312,36 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
                         io::Format(r.backward_error, 3) + " > " +
                         io::Format(options.backward_error, 3);
       break;
+    }
+  }
+  // Forward-error estimates from the condition numbers (see Root::forward_error_estimate).
+  {
+    const double eps = std::numeric_limits<double>::epsilon();
+    const Root* worst = nullptr;
+    for (Root& r : result.roots) {
+      const double ar = std::abs(r.value);
+      const int m = r.multiplicity;
+      Complex dm = p.Derivative(m).Evaluate(r.value);
+      double factorial = 1.0;
+      for (int i = 2; i <= m; ++i) factorial *= i;
+      dm /= factorial;
+      const double scale = ar > 0.0 ? std::pow(ar, m) : 1.0;
+      const double denom = scale * std::abs(dm);
+      const double kappa = denom > 0.0 ? p.AbsSum(ar) / denom : INFINITY;
+      r.forward_error_estimate = eps * kappa;
+      if (r.value == Complex(0.0, 0.0) && result.zero_roots > 0) r.forward_error_estimate = 0.0;
+      if (!worst || r.forward_error_estimate > worst->forward_error_estimate) worst = &r;
+    }
+    if (worst) {
+      result.worst_forward_error_estimate = worst->forward_error_estimate;
+      if (!(worst->forward_error_estimate <= tol::kRootForwardErrorWarn)) {
+        result.accurate = false;
+        if (!result.message.empty()) result.message += "; ";
+        result.message += "ill-conditioned: root " + io::Format(worst->value, 6) +
+                          " is known only to about " +
+                          io::Format(worst->forward_error_estimate, 2) +
+                          " relative (condition number times eps of the coefficients)";
+      }
     }
   }
   std::sort(result.roots.begin(), result.roots.end(), [](const Root& x, const Root& y) {

@@ -55,7 +55,8 @@ void CheckMargins(const locus::TransferFunction& g) {
   for (const auto& c : r.phase_crossovers) {
     // w = 0: L(0) is a limit (an integrator cancelled by a zero), not a value to evaluate.
     if (!c.converged || c.direction == 0 || c.omega_rad_s == 0.0) continue;
-    if (!(g.FrequencyResponse(c.omega_rad_s).real() < 0.0)) Finding("phase crossover with Re L >= 0");
+    if (!(g.FrequencyResponse(c.omega_rad_s).real() < 0.0))
+      Finding("phase crossover with Re L >= 0");
     auto f = [&](double w) {
       const locus::Complex l = g.FrequencyResponse(w);
       return l.imag() / std::abs(l);
@@ -75,8 +76,7 @@ void CheckLocus(const locus::TransferFunction& g) {
   for (std::size_t b = 0; b < r.branches.size(); ++b) {
     // A pole/zero pair within tol::kPoleZeroCancel is cancelled on purpose: its branch is the
     // stationary closed-loop pole at the pair, not a root of the uncancelled D + K N.
-    if (b < r.branch_ends.size() &&
-        r.branch_ends[b].kind == locus::BranchEnd::Kind::kStationary) {
+    if (b < r.branch_ends.size() && r.branch_ends[b].kind == locus::BranchEnd::Kind::kStationary) {
       continue;
     }
     for (const auto& p : r.branches[b]) {
@@ -89,9 +89,10 @@ void CheckLocus(const locus::TransferFunction& g) {
       const locus::Complex slope =
           g.Den().Derivative().Evaluate(p.s) + p.gain * g.Num().Derivative().Evaluate(p.s);
       const double eps = std::numeric_limits<double>::epsilon();
-      const double bound = 1e-6 * (std::abs(d) + std::abs(p.gain * n)) +
-                           64.0 * eps * (g.Den().AbsSum(as) + std::abs(p.gain) * g.Num().AbsSum(as)) +
-                           4.0 * eps * as * std::abs(slope);
+      const double bound =
+          1e-6 * (std::abs(d) + std::abs(p.gain * n)) +
+          64.0 * eps * (g.Den().AbsSum(as) + std::abs(p.gain) * g.Num().AbsSum(as)) +
+          4.0 * eps * as * std::abs(slope);
       if (!(std::abs(d + p.gain * n) <= bound)) Finding("locus point off 1 + K G = 0");
     }
   }

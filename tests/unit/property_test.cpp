@@ -30,7 +30,9 @@ using locus::TransferFunction;
 double Uniform(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
-double Between(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * Uniform(rng); }
+double Between(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * Uniform(rng);
+}
 // Log-uniform magnitude in [lo, hi].
 double LogBetween(std::mt19937_64& rng, double lo, double hi) {
   return std::exp(Between(rng, std::log(lo), std::log(hi)));
@@ -61,7 +63,7 @@ struct RandomLoop {
 };
 
 RandomLoop MakeLoop(std::mt19937_64& rng, bool allow_rhp) {
-  const int n = 1 + static_cast<int>(rng() % 6);               // 1 .. 6 poles
+  const int n = 1 + static_cast<int>(rng() % 6);                     // 1 .. 6 poles
   const int m = static_cast<int>(rng() % static_cast<unsigned>(n));  // 0 .. n-1 zeros
   const std::vector<Complex> poles = RandomRoots(rng, n, allow_rhp);
   const std::vector<Complex> zeros = RandomRoots(rng, m, true);
@@ -77,8 +79,10 @@ std::optional<bool> Hurwitz(const Polynomial& p) {
   if (n < 1) return true;
   // Rows in descending powers.
   std::vector<long double> r0, r1;
-  for (int k = n; k >= 0; k -= 2) r0.push_back(static_cast<long double>(a[static_cast<std::size_t>(k)]));
-  for (int k = n - 1; k >= 0; k -= 2) r1.push_back(static_cast<long double>(a[static_cast<std::size_t>(k)]));
+  for (int k = n; k >= 0; k -= 2)
+    r0.push_back(static_cast<long double>(a[static_cast<std::size_t>(k)]));
+  for (int k = n - 1; k >= 0; k -= 2)
+    r1.push_back(static_cast<long double>(a[static_cast<std::size_t>(k)]));
   long double scale = 0.0L;
   for (double c : a) scale = std::max(scale, std::abs(static_cast<long double>(c)));
   const long double lead = r0[0];
@@ -199,8 +203,8 @@ TEST(PropertyRootLocus, EveryTracedPointSatisfiesTheCharacteristicEquation) {
         }
         const long double k = p.gain;
         const long double residual = std::abs(d + k * n);
-        const long double bound = 1e-6L * (std::abs(d) + std::abs(k * n)) +
-                                  1e-13L * (dabs + std::abs(k) * nabs);
+        const long double bound =
+            1e-6L * (std::abs(d) + std::abs(k * n)) + 1e-13L * (dabs + std::abs(k) * nabs);
         EXPECT_LE(residual, bound) << loop.g.ToString() << " branch " << b << " K " << p.gain;
       }
     }

@@ -34,6 +34,12 @@ struct Root {
   double backward_error =
       0.0;                 ///< |p(r)| / sum|a_k||r|^k at the accepted value (of p^(m-1) for m>1)
   bool clustered = false;  ///< found inside a cluster of close eigenvalues
+  /// Estimated relative forward error: eps * kappa, kappa = sum|a_k||r|^k / (|r| |p'(r)|)
+  /// for a simple root (|r| replaced by 1 at r = 0). For an m-fold root it is eps kappa_m,
+  /// kappa_m = sum|a_k||r|^k / (|r|^m |p^(m)(r)|/m!): the accuracy of the cluster's centre (the
+  /// mean of the m nearby roots, as well conditioned as a simple root); each copy alone can
+  /// move by about (eps kappa_m)^(1/m) under a perturbation of the coefficients.
+  double forward_error_estimate = 0.0;
 };
 
 struct RootsOptions {
@@ -53,6 +59,12 @@ struct RootsResult {
   int trimmed_leading = 0;  ///< leading coefficients dropped as negligible (see leading_trim)
   int degree = 0;           ///< degree actually solved: Degree() - trimmed_leading
   bool converged = true;    ///< every root met the backward-error test
+  /// Every root's forward_error_estimate is at most tol::kRootForwardErrorWarn. A root can meet
+  /// the backward-error test (it is an exact root of a polynomial within eps of p) and still be
+  /// far from the root of p itself when p is ill-conditioned (roots crowded in one sector,
+  /// Wilkinson-like polynomials); then this is false and `message` names the worst root.
+  bool accurate = true;
+  double worst_forward_error_estimate = 0.0;
   std::string message;      ///< why not, or what was trimmed; empty when all is plain
   std::vector<Complex> All() const;  ///< every root repeated by multiplicity
 };

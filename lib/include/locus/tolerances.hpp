@@ -20,6 +20,10 @@ inline constexpr double kCancellation = 64 * kEps;  // 1.4e-14
 inline constexpr double kLeadingTrim = 1e-13;
 /// A root is accepted when its backward error |p(r)| / sum|a_k||r|^k is at most this.
 inline constexpr double kRootBackwardError = 1e3 * kEps;  // 2.2e-13
+/// A simple root's relative forward error is about eps times its condition number
+/// kappa = sum|a_k||r|^k / (|r| |p'(r)|) (the coefficients of p known to eps). When that
+/// estimate exceeds this, RootsResult::accurate is false and the message names the worst root.
+inline constexpr double kRootForwardErrorWarn = 1e-6;
 /// Eigenvalues closer than this, relative to the larger of their moduli, are examined as a
 /// possible multiple root. An m-fold root splits into eigenvalues about eps^(1/m) apart
 /// (2.5e-3 for m = 6, 1.1e-2 for m = 8), so 0.05 covers multiplicities up to about 10.
