@@ -199,4 +199,37 @@ inline constexpr double kPaperFormMagnitudeDb = 2.0;
 inline constexpr double kPaperFormPhaseDeg = 10.0;
 inline constexpr double kPaperFormSlope = 0.25;
 
+// --- State-space models (state_space.hpp, sparse_state_space.hpp) ---------------------------
+/// StateSpace::ToTransferFunction is refused above this many states: the characteristic-
+/// polynomial route loses about one digit per few states in the low coefficients.
+inline constexpr int kStateSpaceToTransferMaxStates = 40;
+/// SparseStateSpace::ToDense is refused above this many states (n^2 doubles).
+inline constexpr int kSparseToDenseMaxStates = 4000;
+/// Response functions of sparse models: the open-loop right-half-plane pole count is computed
+/// from the dense eigenvalues up to this many states (O(n^3)); above, it must be stated by the
+/// model (the mass-chain generator does, from passivity) or the Nyquist verdict is undecided.
+inline constexpr int kSparseDenseEigenMaxStates = 1200;
+/// An eigenvalue with |Re| <= this * max(|lambda|, 1) is on the j omega axis (dense count).
+inline constexpr double kSparseAxisEigenvalue = 1e-9;
+/// Shift-and-invert eigenvalues (Spectra): convergence tolerance and iteration cap.
+inline constexpr double kShiftInvertTol = 1e-12;
+inline constexpr int kShiftInvertMaxIterations = 1000;
+/// A shift-and-invert eigenvalue is accepted when its relative residual
+/// ||A v - lambda E v|| / ((||A||_1 + |lambda| ||E||_1) ||v||) is at most this.
+inline constexpr double kShiftInvertResidual = 1e-8;
+/// Response-based margins and Bode (ResponseFunction): an interval between two frequencies is
+/// bisected (in ln w) while the principal phase step of L (or of 1 + L, for the Nyquist
+/// winding) exceeds this many degrees or the magnitude step exceeds kBodeMaxMagnitudeStepDb ...
+inline constexpr double kResponseMaxPhaseStepDeg = 20.0;
+/// ... or while it is wider than this relative (w_b / w_a - 1) and undecided; narrower
+/// intervals that still step more than kResponseMaxPhaseStepDeg make the winding undecided.
+inline constexpr double kResponseMinRelWidth = 1e-9;
+/// Base log-spaced points per decade of the response-based search grid.
+inline constexpr int kResponsePointsPerDecade = 40;
+/// Most frequencies one response-based margin query evaluates (each one sparse LU).
+inline constexpr int kResponseMaxPoints = 40000;
+/// Estimated origin order q (slope of ln|L| in ln w at the bottom of the range) must be within
+/// this of an integer, else the Nyquist count is undecided.
+inline constexpr double kResponseOriginSlope = 0.05;
+
 }  // namespace locus::tol
