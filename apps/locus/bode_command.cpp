@@ -14,6 +14,7 @@
 #include "locus/io.hpp"
 #include "locus/io/margins_io.hpp"
 #include "locus/model_source.hpp"
+#include "locus/sparse_model.hpp"
 #include "locus/tolerances.hpp"
 
 namespace locus::cli {
@@ -28,8 +29,8 @@ int RunBode(const std::string& spec, const std::string& range, const std::string
     options.omega_max_rad_s = hi;
   }
   if (!points.empty()) options.points = ParseCount(points, "--points", 2, tol::kBodeMaxPoints);
-  const ModelSource model = LoadModel(spec, "MODEL");
-  const BodeData bode = Bode(model.loop, options);
+  const ModelSource model = LoadAnyModel(spec, "MODEL");
+  const BodeData bode = Bode(model, options);
   if (!csv.empty()) {
     io::WriteFileAtomic(csv, io::BodeCsv(bode));
     if (!json) {

@@ -12,6 +12,7 @@
 #include "locus/io/margins_io.hpp"
 #include "locus/margins.hpp"
 #include "locus/model_source.hpp"
+#include "locus/sparse_model.hpp"
 
 namespace locus::cli {
 namespace {
@@ -25,8 +26,8 @@ int RunMargins(const std::string& spec, const std::string& delay, const std::str
     options.omega_min_rad_s = lo;
     options.omega_max_rad_s = hi;
   }
-  const ModelSource model = LoadModel(spec, "MODEL");
-  const MarginReport report = Margins(model.loop, options);
+  const ModelSource model = LoadAnyModel(spec, "MODEL");
+  const MarginReport report = Margins(model, options);
   if (json) {
     std::cout << io::MarginsToJson(report).dump(2) << "\n";
   } else {

@@ -85,7 +85,15 @@ ModelSource LoadModel(const std::string& spec, const std::string& input_name,
   if (const pilot::BuiltinScenario* scenario = pilot::FindBuiltinScenario(spec)) {
     return LoadBuiltin(*scenario, input_name, parameters);
   }
-  if (EndsWith(spec, ".toml")) return LoadScenarioFile(spec).Build(parameters);
+  if (EndsWith(spec, ".toml")) {
+    ModelSource out = LoadScenarioFile(spec).Build(parameters);
+    if (out.sparse) {
+      throw InputError({.input = input_name, .text = spec},
+                       "the scenario holds a sparse state-space model: only `locus bode` and "
+                       "`locus margins` accept one");
+    }
+    return out;
+  }
   ModelSource out;
   out.loop = ParseTransferFunction(spec, parameters, input_name);
   out.kind = "expression";

@@ -11,6 +11,7 @@
 
 #include "locus/error.hpp"
 #include "locus/io.hpp"
+#include "locus/sparse_model.hpp"
 
 namespace locus {
 
@@ -103,16 +104,84 @@ std::vector<Complex> Roots(const Context& ctx, const toml::node& node, const std
   return out;
 }
 
-void ParseModel(const Context& ctx, const toml::table& model, Scenario& sc) {
+// [model] state_space = {...} or mass_chain = "..." (sparse_model.hpp), with series / pilot.
+void ParseSparseModel(const Context& ctx, const toml::table& model, const std::string& base_dir,
+                      Scenario& sc) {
+  ScenarioSparseModel& sp = sc.sparse;
+  auto resolve = [&](const std::string& f) {
+    const std::filesystem::path p(f);
+    return p.is_absolute() ? p.string() : (std::filesystem::path(base_dir) / p).string();
+  };
+  if (const auto* node = model.get("state_space")) {
+    sc.model_kind = "state_space";
+    const auto* t = node->as_table();
+    if (t == nullptr) ctx.Fail(*node, "model.state_space", "expected a table { a = \"A.mtx\", ... }");
+    RejectUnknownKeys(ctx, *t, "model.state_space.",
+                      {"a", "b", "c", "d", "e", "delay_s", "open_loop_rhp_poles"});
+    for (const char* key : {"a", "b", "c"}) {
+      if (!t->contains(key)) {
+        ctx.Fail(*node, std::string("model.state_space.") + key, "missing (A, B and C are needed)");
+      }
+    }
+    auto file = [&](const char* key) {
+      const auto* n = t->get(key);
+      return n ? resolve(String(ctx, *n, std::string("model.state_space.") + key)) : std::string();
+    };
+    sp.a = file("a");
+    sp.b = file("b");
+    sp.c = file("c");
+    sp.d = file("d");
+    sp.e = file("e");
+    if (const auto* n = t->get("delay_s")) {
+      sp.delay_s = Number(ctx, *n, "model.state_space.delay_s");
+      if (!(sp.delay_s >= 0.0) || !std::isfinite(sp.delay_s)) {
+        ctx.Fail(*n, "model.state_space.delay_s", "a delay must be finite and >= 0");
+      }
+    }
+    if (const auto* n = t->get("open_loop_rhp_poles")) {
+      const auto* i = n->as_integer();
+      if (i == nullptr || i->get() < 0 || i->get() > 1000000000) {
+        ctx.Fail(*n, "model.state_space.open_loop_rhp_poles", "expected an integer >= 0");
+      }
+      sp.open_loop_rhp_poles = static_cast<int>(i->get());
+    }
+  } else {
+    sc.model_kind = "mass_chain";
+    sp.mass_chain = String(ctx, *model.get("mass_chain"), "model.mass_chain");
+  }
+  if (const auto* n = model.get("series")) sp.series = String(ctx, *n, "model.series");
+  if (const auto* n = model.get("pilot")) sp.pilot = String(ctx, *n, "model.pilot");
+}
+
+void ParseModel(const Context& ctx, const toml::table& model, const std::string& base_dir,
+                Scenario& sc) {
   RejectUnknownKeys(ctx, model, "model.",
-                    {"expression", "zeros", "poles", "gain", "delay_s", "builtin", "gain_name"});
+                    {"expression", "zeros", "poles", "gain", "delay_s", "builtin", "gain_name",
+                     "state_space", "mass_chain", "series", "pilot"});
   const bool has_expr = model.contains("expression");
   const bool has_zpk = model.contains("poles") || model.contains("zeros") || model.contains("gain");
   const bool has_builtin = model.contains("builtin");
-  if (int(has_expr) + int(has_zpk) + int(has_builtin) != 1) {
-    ctx.Fail(model, "model", "give exactly one of: expression, poles/zeros/gain, builtin");
+  const bool has_sparse = model.contains("state_space") || model.contains("mass_chain");
+  if (int(has_expr) + int(has_zpk) + int(has_builtin) + int(model.contains("state_space")) +
+          int(model.contains("mass_chain")) !=
+      1) {
+    ctx.Fail(model, "model",
+             "give exactly one of: expression, poles/zeros/gain, builtin, state_space, "
+             "mass_chain");
   }
-  if (has_expr) {
+  for (const char* key : {"series", "pilot"}) {
+    if (model.contains(key) && !has_sparse) {
+      ctx.Fail(*model.get(key), std::string("model.") + key,
+               "only with state_space or mass_chain (write the factor into the expression)");
+    }
+  }
+  if (has_sparse) {
+    if (model.contains("delay_s")) {
+      ctx.Fail(*model.get("delay_s"), "model.delay_s",
+               "give the delay inside state_space (delay_s) or in the series expression");
+    }
+    ParseSparseModel(ctx, model, base_dir, sc);
+  } else if (has_expr) {
     sc.model_kind = "expression";
     sc.expression = String(ctx, *model.get("expression"), "model.expression");
     if (model.contains("delay_s"))
@@ -204,7 +273,7 @@ Scenario ParseScenario(const std::string& text, const std::string& name,
   if (!model) throw InputError({.input = name, .key = "model"}, "missing [model] table");
   if (!model->as_table()) ctx.Fail(*model, "model", "expected a table");
   sc.model_line = model->source().begin.line;
-  ParseModel(ctx, *model->as_table(), sc);
+  ParseModel(ctx, *model->as_table(), base_dir, sc);
   if (const auto* a = root.get("analysis")) {
     if (!a->as_table()) ctx.Fail(*a, "analysis", "expected a table");
     ParseAnalysis(ctx, *a->as_table(), sc.analysis);
@@ -262,6 +331,8 @@ ModelSource Scenario::Build(const Parameters& overrides) const {
     out.loop = ParseTransferFunction(expression, values, file + ", key 'model.expression'");
   } else if (model_kind == "zpk") {
     out.loop = TransferFunction::FromZpk(zeros, poles, gain, delay_s);
+  } else if (model_kind == "state_space" || model_kind == "mass_chain") {
+    out = BuildSparseModelSource(sparse, values, file);
   } else {
     out = LoadModel(builtin, where, values);
   }

@@ -1,6 +1,7 @@
 // SparseStateSpace: construction, conversions, interconnections and the mass-chain generator.
 #include <Eigen/SparseLU>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -338,6 +339,13 @@ SparseStateSpace MassChain(const MassChainOptions& o) {
                              "pole") +
                  (o.free_ends ? "; rigid-body pair at s = 0" : "") +
                  (c == 0.0 ? "; undamped: every flexible mode on the j omega axis" : "");
+  const double w_max = MassChainNaturalFrequencies(o).back();
+  const double scale = std::abs(o.gain) / (m * (1.0 - 4.0 * mu));
+  const bool velocity = o.velocity_output;
+  facts.magnitude_bound = [w_max, scale, velocity](double w) {
+    if (!(w > w_max)) return std::numeric_limits<double>::infinity();
+    return scale * (velocity ? w : 1.0) / (w * w - w_max * w_max);
+  };
   return SparseStateSpace(Build(2 * n, ta), Build(2 * n, te), b, cvec, 0.0)
       .WithPoleFacts(std::move(facts));
 }

@@ -48,6 +48,7 @@ namespace locus {
 namespace detail {
 struct LoopFactors;
 }
+class ResponseFunction;  // locus/response_function.hpp
 
 /// A frequency range with the rule that chose it.
 struct FrequencyRange {
@@ -122,5 +123,11 @@ struct BodeData {
 /// Bode data of `loop`. Throws InputError when options are invalid (the message names the
 /// option), NumericalError when the roots of N or D cannot be computed.
 BodeData Bode(const TransferFunction& loop, const BodeOptions& options = {});
+/// Bode data of a loop known by its response only (a sparse model: response_function.hpp). The
+/// range rule is loop.DefaultRange(); the adaptive rule bisects while a phase step exceeds
+/// kBodeMaxPhaseStepDeg or a magnitude step kBodeMaxMagnitudeStepDb (no resonance or crossover
+/// points: there are no roots); the phase is unwrapped along the grid from the branch nearest
+/// -q 90 deg at the lowest frequency (q: the net poles at s = 0 from the slope of ln|L|).
+BodeData Bode(const ResponseFunction& loop, const BodeOptions& options = {});
 
 }  // namespace locus

@@ -146,4 +146,13 @@ struct MarginReport {
 /// all. Everything else is reported in the result.
 MarginReport Margins(const TransferFunction& loop, const MarginOptions& options = {});
 
+/// Margins of the unity negative-feedback loop around a loop known by its frequency response
+/// only (a sparse model: locus/response_function.hpp, which states the method, what it assumes
+/// and when the stability verdict is undecided). Crossovers: sign changes of ln|L| and of the
+/// unwrapped phase minus -180 - 360 k on the refined grid, each refined by Brent's method in
+/// ln w to tol::kCrossoverRelTol. Stability: Z = N + P with N from the winding of 1 + L(jw) and P
+/// from loop.OpenLoopPoles(). pade_order is ignored (noted): the response has the exact delay.
+/// closed_loop_poles stays uncomputed (ClosedLoopPolesNear gives poles nearest a point).
+MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options = {});
+
 }  // namespace locus

@@ -18,6 +18,7 @@
 // nominal gain (for example K_e = 0 with P1 = 0) is an InputError: the loop would be zero.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@
 #include "locus/transfer_function.hpp"
 
 namespace locus {
+
+class SparseLoop;  // locus/response_function.hpp
 
 struct ModelSource {
   TransferFunction loop;                 ///< L(s) at the nominal gain, exact delays kept
@@ -34,6 +37,10 @@ struct ModelSource {
   std::string gain_name = "K";           ///< the root-locus gain variable: L = gain * G
   double nominal_gain = 1.0;             ///< its value in `loop`
   std::vector<std::string> assumptions;  ///< what the model rests on, for reports
+  /// Set for a sparse state-space model (locus/sparse_model.hpp: LoadAnyModel); `loop` is then
+  /// zero and only the analyses of sparse_model.hpp apply. LoadModel never sets it (it refuses
+  /// a scenario file with a sparse model, naming the commands that accept one).
+  std::shared_ptr<const SparseLoop> sparse;
 };
 
 /// Resolves `spec` (see above). `input_name` is how errors name the argument ("MODEL").

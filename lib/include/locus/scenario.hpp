@@ -12,6 +12,9 @@
 //   # poles = [0.0, -2.0]
 //   # gain = 3.0                      ZPK gain; delay_s = 0.1 optional
 //   # builtin = "hess-row6"           a built-in scenario; [parameters] override its parameters
+//   # state_space = { a = "A.mtx", b = "B.mtx", c = "C.mtx" }   a sparse model (Matrix Market
+//   # mass_chain = "5000,c=0.02"        files) or the mass-chain generator; optional series =
+//   #                                   "EXPR" and pilot = "hess-row6": see sparse_model.hpp
 //   gain_name = "K"           # optional: the parameter that is the loop gain (the locus gain)
 //
 //   [analysis]                # every key optional
@@ -46,6 +49,17 @@ struct ScenarioAnalysis {
   std::optional<double> at_gain;
 };
 
+/// A sparse model of a scenario (locus/sparse_model.hpp); file names resolved against the
+/// scenario's folder.
+struct ScenarioSparseModel {
+  std::string a, b, c, d, e;  ///< Matrix Market files (d and e optional)
+  double delay_s = 0.0;
+  std::optional<int> open_loop_rhp_poles;
+  std::string mass_chain;  ///< "N[,key=value...]" (the text after "mass-chain:")
+  std::string series;      ///< a transfer-function expression in series (may be empty)
+  std::string pilot;       ///< a built-in scenario whose pilot is put in series (may be empty)
+};
+
 struct ScenarioPlot {
   std::string type;  ///< bode | nyquist | nichols | rlocus
   std::string file;  ///< resolved against the scenario's folder
@@ -61,7 +75,7 @@ struct Scenario {
   std::vector<ScenarioPlot> plots;
 
   // The model recipe (exactly one kind is set).
-  std::string model_kind;  ///< "expression", "zpk", "builtin"
+  std::string model_kind;  ///< "expression", "zpk", "builtin", "state_space", "mass_chain"
   std::string expression;
   std::vector<Complex> zeros, poles;
   double gain = 1.0;
@@ -69,6 +83,7 @@ struct Scenario {
   std::string builtin;
   std::string gain_name;
   std::size_t model_line = 0;  ///< where [model] is, for error messages
+  ScenarioSparseModel sparse;  ///< for "state_space" and "mass_chain"
 
   /// The model with `overrides` applied on top of `parameters` (an override of a name that is
   /// not a parameter is an InputError listing the known ones).

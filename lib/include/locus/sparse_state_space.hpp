@@ -40,10 +40,16 @@
 //   poles                         m (1 - mu l_j) s^2 + c l_j s + k l_j = 0.
 // Poles: none in the open right half-plane (M > 0, K >= 0, C >= 0: a passive system); on the
 // j omega axis the rigid-body pair at 0 (free ends) and, for c = 0, every flexible mode.
+// Magnitude bound (PoleFacts::magnitude_bound): in modal form G = sum_j g phi_j(1) phi_j(n) /
+// (m_j s^2 + c_j s + k_j) with orthonormal phi_j and m_j = m (1 - mu l_j) >= m (1 - 4 mu);
+// |k_j - m_j w^2 + j c_j w| >= m_j (w^2 - w_max^2) and sum |phi_j(1) phi_j(n)| <= 1 give
+// |G(jw)| <= |g| w^r / (m (1 - 4 mu) (w^2 - w_max^2)) for w > w_max (r = 1 for velocity output,
+// 0 for position), decreasing in w; w_max is the largest undamped natural frequency.
 #pragma once
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -61,6 +67,9 @@ struct PoleFacts {
   std::optional<int> rhp_poles;           ///< poles with Re p > 0; empty: unknown
   std::optional<bool> nonzero_axis_poles;  ///< poles on the j omega axis at w != 0
   std::string source;                     ///< where the facts come from, in words
+  /// Optional: an upper bound of |G(j w')| (delay factor excluded) valid for all w' >= w, +inf
+  /// where none holds. The mass chain sets its modal bound (see MassChain).
+  std::function<double(double)> magnitude_bound;
 };
 
 class SparseStateSpace {

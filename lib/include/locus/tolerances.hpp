@@ -224,6 +224,9 @@ inline constexpr double kResponseMaxPhaseStepDeg = 20.0;
 /// ... or while it is wider than this relative (w_b / w_a - 1) and undecided; narrower
 /// intervals that still step more than kResponseMaxPhaseStepDeg make the winding undecided.
 inline constexpr double kResponseMinRelWidth = 1e-9;
+/// ... except where |L| is at most this at both ends of the interval (gain margin above 40 dB,
+/// far from -1): there the phase is not tracked (see response_function.hpp).
+inline constexpr double kResponseTrackMagnitude = 0.01;
 /// Base log-spaced points per decade of the response-based search grid.
 inline constexpr int kResponsePointsPerDecade = 40;
 /// Most frequencies one response-based margin query evaluates (each one sparse LU).

@@ -1,0 +1,73 @@
+// Sparse models as MODEL arguments: Matrix Market input, the mass-chain generator spec, a
+// built-in pilot in series, and the analyses that accept them (`locus bode`, `locus margins`).
+//
+// MODEL forms added to those of model_source.hpp (LoadAnyModel):
+//   * "mass-chain:N[,key=value...]"  the chain of sparse_state_space.hpp with N masses (2N
+//     states); keys m (kg), k (N/m), c (N s/m), mu (mass coupling), ends = fixed | free,
+//     output = position | velocity, gain, pilot = NAME (a built-in scenario whose pilot
+//     Y_de Y_p, at its default parameters, is put in series: the pilot/vehicle loop).
+//     Defaults: m = 1, k = 1, c = 0.01, mu = 0, ends = fixed, output = position, gain = 1.
+//   * a scenario file whose [model] has
+//       state_space = { a = "A.mtx", b = "B.mtx", c = "C.mtx", d = "D.mtx", e = "E.mtx",
+//                       delay_s = 0.0, open_loop_rhp_poles = 0 }   (d, e, delay_s, the count
+//                       optional; file names relative to the scenario's folder)
+//     or mass_chain = "N[,key=value...]", optionally with series = "EXPR" (a transfer function
+//     in series, using [parameters]) and pilot = "NAME".
+// open_loop_rhp_poles states P for the Nyquist count (an assumption the report repeats); without
+// it P is computed from dense eigenvalues up to tol::kSparseDenseEigenMaxStates states, else the
+// stability verdict is undecided.
+//
+// Matrix Market (NIST format, https://math.nist.gov/MatrixMarket/formats.html): the banner
+// "%%MatrixMarket matrix coordinate|array real|integer|pattern general|symmetric|skew-symmetric"
+// (case-insensitive), comment lines starting with %, a size line, then entries (1-based
+// "i j value" for coordinate, column-major values for array). Errors are InputErrors naming the
+// file, the 1-based line and column and the offending text: a bad banner, complex or hermitian
+// fields, a missing or bad size line, an index out of range, a non-number or non-finite value,
+// too few or too many entries, a duplicate entry. B must be n x 1, C 1 x n, D 1 x 1, A and E
+// n x n.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "locus/frequency.hpp"
+#include "locus/margins.hpp"
+#include "locus/model_source.hpp"
+#include "locus/response_function.hpp"
+#include "locus/scenario.hpp"
+#include "locus/sparse_state_space.hpp"
+
+namespace locus {
+
+/// Parses Matrix Market text; `name` is the file name used in errors.
+SparseMatrixD ParseMatrixMarket(const std::string& text, const std::string& name);
+/// Reads and parses a Matrix Market file (InputError when it cannot be opened).
+SparseMatrixD ReadMatrixMarket(const std::string& path);
+
+/// Builds the sparse model of a scenario's [model] (state_space or mass_chain), with the series
+/// factors; `file` names the scenario in errors.
+ModelSource BuildSparseModelSource(const ScenarioSparseModel& recipe, const Parameters& values,
+                                   const std::string& file);
+
+/// The options of "mass-chain:N[,key=value...]" (the text after "mass-chain:"), and the pilot
+/// name if a pilot= key is given. InputError naming the key.
+MassChainOptions ParseMassChainSpec(const std::string& text, const std::string& input_name,
+                                    std::string* pilot = nullptr);
+
+/// Y_de Y_p of built-in scenario `name` at its default parameters (the vehicle left out): one
+/// delay exact; two delays (0 < P1 < 1) with the relative one replaced by its [N/N] Pade
+/// approximant, N = tol::kScenarioRelativeDelayPadeOrder (said in *assumptions).
+TransferFunction PilotFactor(const std::string& name, const std::string& input_name,
+                             std::vector<std::string>* assumptions);
+
+/// LoadModel (model_source.hpp) plus the sparse forms above (ModelSource::sparse set, loop left
+/// zero).
+ModelSource LoadAnyModel(const std::string& spec, const std::string& input_name = "MODEL",
+                         const Parameters& parameters = {});
+
+/// Bode / Margins of whichever the model holds: the transfer function or the sparse loop.
+BodeData Bode(const ModelSource& model, const BodeOptions& options = {});
+MarginReport Margins(const ModelSource& model, const MarginOptions& options = {});
+
+}  // namespace locus

@@ -1,0 +1,414 @@
+// Sparse models as MODEL arguments: Matrix Market reader, mass-chain specs, pilot factors,
+// LoadAnyModel and the Bode/Margins dispatch.
+#include "locus/sparse_model.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "locus/error.hpp"
+#include "locus/expression.hpp"
+#include "locus/io.hpp"
+#include "locus/pade.hpp"
+#include "locus/pilot/scenarios.hpp"
+#include "locus/tolerances.hpp"
+
+namespace locus {
+
+namespace {
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+struct Token {
+  std::string text;
+  std::size_t column = 0;  // 1-based
+};
+
+std::vector<Token> Split(const std::string& line) {
+  std::vector<Token> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i >= line.size()) break;
+    const std::size_t start = i;
+    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    out.push_back({line.substr(start, i - start), start + 1});
+  }
+  return out;
+}
+
+class MarketParser {
+ public:
+  MarketParser(const std::string& text, const std::string& name) : in_(text), name_(name) {}
+
+  SparseMatrixD Parse() {
+    std::string line;
+    if (!Next(&line, false)) Fail(1, 1, "", "empty file: expected the %%MatrixMarket banner");
+    const std::vector<Token> banner = Split(line);
+    if (banner.size() != 5 || Lower(banner[0].text) != "%%matrixmarket" ||
+        Lower(banner[1].text) != "matrix") {
+      Fail(line_, 1, line,
+           "expected the banner '%%MatrixMarket matrix coordinate|array real|integer|pattern "
+           "general|symmetric|skew-symmetric'");
+    }
+    const std::string format = Lower(banner[2].text), field = Lower(banner[3].text),
+                      symmetry = Lower(banner[4].text);
+    if (format != "coordinate" && format != "array") {
+      Fail(line_, banner[2].column, banner[2].text, "format must be coordinate or array");
+    }
+    if (field != "real" && field != "integer" && field != "pattern" && field != "double") {
+      Fail(line_, banner[3].column, banner[3].text,
+           "field must be real, integer or pattern (a complex model is not supported)");
+    }
+    if (symmetry != "general" && symmetry != "symmetric" && symmetry != "skew-symmetric") {
+      Fail(line_, banner[4].column, banner[4].text,
+           "symmetry must be general, symmetric or skew-symmetric");
+    }
+    if (format == "array" && field == "pattern") {
+      Fail(line_, banner[3].column, banner[3].text, "an array file cannot be a pattern");
+    }
+    const bool pattern = field == "pattern";
+    const bool integer = field == "integer";
+    const int sym = symmetry == "general" ? 0 : (symmetry == "symmetric" ? 1 : -1);
+    if (!Next(&line, true)) Fail(line_ + 1, 1, "", "missing the size line");
+    const std::vector<Token> size = Split(line);
+    const std::size_t want = format == "coordinate" ? 3 : 2;
+    if (size.size() != want) {
+      Fail(line_, 1, line,
+           format == "coordinate" ? "expected the size line 'rows columns entries'"
+                                  : "expected the size line 'rows columns'");
+    }
+    const long rows = Index(size[0], 0, 1L << 30, "rows");
+    const long cols = Index(size[1], 0, 1L << 30, "columns");
+    if (sym != 0 && rows != cols) {
+      Fail(line_, 1, line, "a symmetric or skew-symmetric matrix must be square");
+    }
+    std::vector<Eigen::Triplet<double>> t;
+    if (format == "coordinate") {
+      const long entries = Index(size[2], 0, 1L << 40, "entries");
+      std::set<std::pair<long, long>> seen;
+      for (long e = 0; e < entries; ++e) {
+        if (!Next(&line, true)) {
+          Fail(line_ + 1, 1, "",
+               "expected " + std::to_string(entries) + " entries, found " + std::to_string(e));
+        }
+        const std::vector<Token> tok = Split(line);
+        if (tok.size() != (pattern ? 2u : 3u)) {
+          Fail(line_, 1, line, pattern ? "expected 'row column'" : "expected 'row column value'");
+        }
+        const long i = Index(tok[0], 1, rows, "row index");
+        const long j = Index(tok[1], 1, cols, "column index");
+        const double v = pattern ? 1.0 : Value(tok[2], integer);
+        if (sym != 0 && j > i) {
+          Fail(line_, tok[1].column, tok[1].text,
+               "a symmetric file lists the lower triangle only (row >= column)");
+        }
+        if (sym == -1 && i == j) {
+          Fail(line_, tok[0].column, tok[0].text, "a skew-symmetric matrix has a zero diagonal");
+        }
+        if (!seen.insert({i, j}).second) {
+          Fail(line_, tok[0].column, tok[0].text,
+               "duplicate entry (" + std::to_string(i) + ", " + std::to_string(j) + ")");
+        }
+        t.emplace_back(i - 1, j - 1, v);
+        if (sym != 0 && i != j) t.emplace_back(j - 1, i - 1, sym * v);
+      }
+    } else {
+      const long total = rows * cols;
+      long k = 0;
+      for (long j = 0; j < cols; ++j) {
+        for (long i = 0; i < rows; ++i) {
+          if (sym != 0 && i < j) continue;
+          if (sym == -1 && i == j) continue;
+          if (!Next(&line, true)) {
+            Fail(line_ + 1, 1, "",
+                 "expected " + std::to_string(total) + " values, found " + std::to_string(k));
+          }
+          const std::vector<Token> tok = Split(line);
+          if (tok.size() != 1) Fail(line_, 1, line, "expected one value per line");
+          const double v = Value(tok[0], integer);
+          ++k;
+          if (v != 0.0) {
+            t.emplace_back(i, j, v);
+            if (sym != 0 && i != j) t.emplace_back(j, i, sym * v);
+          }
+        }
+      }
+    }
+    if (Next(&line, true)) Fail(line_, 1, line, "more entries than the size line announces");
+    SparseMatrixD m(rows, cols);
+    m.setFromTriplets(t.begin(), t.end());
+    m.makeCompressed();
+    return m;
+  }
+
+ private:
+  // Next line; with skip_comments, comment (%) and blank lines are skipped.
+  bool Next(std::string* line, bool skip_comments) {
+    while (std::getline(in_, *line)) {
+      ++line_;
+      if (!line->empty() && line->back() == '\r') line->pop_back();
+      if (!skip_comments) return true;
+      const std::vector<Token> tok = Split(*line);
+      if (tok.empty() || tok[0].text[0] == '%') continue;
+      return true;
+    }
+    return false;
+  }
+
+  [[noreturn]] void Fail(std::size_t line, std::size_t column, const std::string& text,
+                         const std::string& message) const {
+    throw InputError({.input = name_, .line = line, .column = column, .text = text}, message);
+  }
+
+  long Index(const Token& tok, long lo, long hi, const std::string& what) const {
+    const bool digits = !tok.text.empty() && tok.text.size() <= 12 &&
+                        tok.text.find_first_not_of("0123456789") == std::string::npos;
+    const long v = digits ? std::stol(tok.text) : -1;
+    if (!digits || v < lo || v > hi) {
+      Fail(line_, tok.column, tok.text,
+           what + " must be an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
+    }
+    return v;
+  }
+
+  double Value(const Token& tok, bool integer) const {
+    const char* begin = tok.text.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(begin, &end);
+    if (end != begin + tok.text.size() || errno == ERANGE || !std::isfinite(v)) {
+      Fail(line_, tok.column, tok.text, "not a finite number");
+    }
+    if (integer && v != std::floor(v)) Fail(line_, tok.column, tok.text, "not an integer");
+    return v;
+  }
+
+  std::istringstream in_;
+  std::string name_;
+  std::size_t line_ = 0;
+};
+
+void RequireShape(const SparseMatrixD& m, long rows, long cols, const std::string& file,
+                  const std::string& what) {
+  if (m.rows() != rows || m.cols() != cols) {
+    throw InputError({.input = file, .line = 1},
+                     what + " must be " + std::to_string(rows) + "x" + std::to_string(cols) +
+                         ", the file holds " + std::to_string(m.rows()) + "x" +
+                         std::to_string(m.cols()));
+  }
+}
+
+double ParseValue(const std::string& text, const std::string& key, const std::string& input) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  if (text.empty() || end != begin + text.size() || errno == ERANGE || !std::isfinite(v)) {
+    throw InputError({.input = input, .key = key, .text = text}, "'" + text + "' is not a number");
+  }
+  return v;
+}
+
+SparseLoop MakeLoop(const SparseStateSpace& plant, const std::string& series,
+                    const std::string& pilot, const Parameters& values,
+                    const std::string& input_name, std::vector<std::string>* assumptions) {
+  TransferFunction factor = TransferFunction::Gain(1.0);
+  if (!pilot.empty()) factor = factor * PilotFactor(pilot, input_name, assumptions);
+  if (!series.empty()) {
+    const TransferFunction s = ParseTransferFunction(series, values, input_name + ", key 'series'");
+    factor = factor * s;
+    assumptions->push_back("in series: " + s.ToString());
+  }
+  return SparseLoop(plant, factor);
+}
+
+}  // namespace
+
+SparseMatrixD ParseMatrixMarket(const std::string& text, const std::string& name) {
+  return MarketParser(text, name).Parse();
+}
+
+SparseMatrixD ReadMatrixMarket(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({.input = path}, "cannot open the Matrix Market file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseMatrixMarket(text.str(), path);
+}
+
+MassChainOptions ParseMassChainSpec(const std::string& text, const std::string& input_name,
+                                    std::string* pilot) {
+  MassChainOptions o;
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) parts.push_back(part);
+  if (parts.empty() || parts[0].empty() ||
+      parts[0].find_first_not_of("0123456789") != std::string::npos || parts[0].size() > 8) {
+    throw InputError({.input = input_name, .text = text},
+                     "expected mass-chain:N[,key=value...] with N the number of masses");
+  }
+  o.masses = std::stoi(parts[0]);
+  const std::set<std::string> keys = {"m", "k", "c", "mu", "ends", "output", "gain", "pilot"};
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const std::size_t eq = parts[i].find('=');
+    const std::string key = parts[i].substr(0, eq);
+    const std::string value = eq == std::string::npos ? "" : parts[i].substr(eq + 1);
+    if (eq == std::string::npos || !keys.contains(key)) {
+      throw InputError({.input = input_name, .key = key, .text = parts[i]},
+                       "expected key=value with key one of m, k, c, mu, ends, output, gain, pilot");
+    }
+    if (key == "ends") {
+      if (value != "fixed" && value != "free") {
+        throw InputError({.input = input_name, .key = key, .text = value},
+                         "ends must be fixed or free");
+      }
+      o.free_ends = value == "free";
+    } else if (key == "output") {
+      if (value != "position" && value != "velocity") {
+        throw InputError({.input = input_name, .key = key, .text = value},
+                         "output must be position or velocity");
+      }
+      o.velocity_output = value == "velocity";
+    } else if (key == "pilot") {
+      if (pilot == nullptr) {
+        throw InputError({.input = input_name, .key = key}, "pilot= is not accepted here");
+      }
+      *pilot = value;
+    } else {
+      const double v = ParseValue(value, key, input_name);
+      if (key == "m") o.mass_kg = v;
+      if (key == "k") o.stiffness_n_m = v;
+      if (key == "c") o.damping_n_s_m = v;
+      if (key == "mu") o.mass_coupling = v;
+      if (key == "gain") o.gain = v;
+    }
+  }
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError({.input = input_name, .text = text}, why);
+  return o;
+}
+
+TransferFunction PilotFactor(const std::string& name, const std::string& input_name,
+                             std::vector<std::string>* assumptions) {
+  const pilot::BuiltinScenario* scenario = pilot::FindBuiltinScenario(name);
+  if (scenario == nullptr) {
+    std::string names;
+    for (const auto& s : pilot::ListBuiltinScenarios()) names += (names.empty() ? "" : ", ") + s.name;
+    throw InputError({.input = input_name, .key = "pilot", .text = name},
+                     "not a built-in scenario (" + names + ")");
+  }
+  const pilot::PilotVehicleModel model = scenario->Build({}, input_name);
+  const DelaySum y = model.pilot.OuterLoop(TransferFunction::Gain(1.0));
+  TransferFunction out;
+  if (y.HasSingleDelay()) {
+    out = y.ToTransferFunction();
+  } else {
+    out = y.ToPadeKeepingCommonDelay(tol::kScenarioRelativeDelayPadeOrder);
+    assumptions->push_back("pilot " + name + ": the relative delay tau1 is replaced by its [" +
+                           std::to_string(tol::kScenarioRelativeDelayPadeOrder) + "/" +
+                           std::to_string(tol::kScenarioRelativeDelayPadeOrder) +
+                           "] Pade approximant");
+  }
+  assumptions->push_back("pilot Y_de Y_p of built-in scenario " + name +
+                         " at its default parameters (its vehicle left out): " + out.ToString());
+  return out;
+}
+
+ModelSource BuildSparseModelSource(const ScenarioSparseModel& r, const Parameters& values,
+                                   const std::string& file) {
+  ModelSource out;
+  SparseStateSpace plant;
+  if (!r.mass_chain.empty() || r.a.empty()) {
+    std::string pilot;
+    const MassChainOptions o = ParseMassChainSpec(r.mass_chain, file + ", key 'model.mass_chain'",
+                                                  &pilot);
+    if (!pilot.empty()) {
+      throw InputError({.input = file, .key = "model.mass_chain"},
+                       "give the pilot as [model] pilot = \"...\"");
+    }
+    plant = MassChain(o);
+    out.description = "mass chain of " + std::to_string(o.masses) + " masses (" +
+                      std::to_string(2 * o.masses) + " states)";
+  } else {
+    const SparseMatrixD a = ReadMatrixMarket(r.a);
+    const long n = a.rows();
+    RequireShape(a, n, n, r.a, "A");
+    const SparseMatrixD b = ReadMatrixMarket(r.b);
+    RequireShape(b, n, 1, r.b, "B");
+    const SparseMatrixD c = ReadMatrixMarket(r.c);
+    RequireShape(c, 1, n, r.c, "C");
+    double d = 0.0;
+    if (!r.d.empty()) {
+      const SparseMatrixD dm = ReadMatrixMarket(r.d);
+      RequireShape(dm, 1, 1, r.d, "D");
+      d = dm.coeff(0, 0);
+    }
+    SparseMatrixD e(0, 0);
+    if (!r.e.empty()) {
+      e = ReadMatrixMarket(r.e);
+      RequireShape(e, n, n, r.e, "E");
+    }
+    plant = SparseStateSpace(a, e, Eigen::VectorXd(b.col(0)), Eigen::RowVectorXd(c.row(0)), d,
+                             r.delay_s);
+    if (r.open_loop_rhp_poles) {
+      PoleFacts f;
+      f.rhp_poles = *r.open_loop_rhp_poles;
+      f.source = "stated in " + file + " (open_loop_rhp_poles = " +
+                 std::to_string(*r.open_loop_rhp_poles) + ")";
+      plant = plant.WithPoleFacts(f);
+      out.assumptions.push_back("open-loop right-half-plane poles of the state-space model: " +
+                                std::to_string(*r.open_loop_rhp_poles) + " (stated, not checked)");
+    }
+    out.description = std::to_string(n) + "-state sparse model from " + r.a;
+  }
+  out.sparse =
+      std::make_shared<const SparseLoop>(MakeLoop(plant, r.series, r.pilot, values,
+                                                  file, &out.assumptions));
+  out.loop = TransferFunction();
+  out.kind = "scenario-file";
+  out.name = file;
+  return out;
+}
+
+ModelSource LoadAnyModel(const std::string& spec, const std::string& input_name,
+                         const Parameters& parameters) {
+  const std::string prefix = "mass-chain:";
+  if (spec.rfind(prefix, 0) == 0) {
+    std::string pilot;
+    const MassChainOptions o = ParseMassChainSpec(spec.substr(prefix.size()), input_name, &pilot);
+    ModelSource out;
+    out.kind = "mass-chain";
+    out.name = spec;
+    out.description = "mass chain of " + std::to_string(o.masses) + " masses (" +
+                      std::to_string(2 * o.masses) + " states)";
+    const SparseStateSpace chain = MassChain(o);
+    out.assumptions.push_back(chain.Facts().source);
+    out.sparse = std::make_shared<const SparseLoop>(
+        MakeLoop(chain, "", pilot, parameters, input_name, &out.assumptions));
+    return out;
+  }
+  if (spec.size() >= 5 && spec.compare(spec.size() - 5, 5, ".toml") == 0) {
+    return LoadScenarioFile(spec).Build(parameters);
+  }
+  return LoadModel(spec, input_name, parameters);
+}
+
+BodeData Bode(const ModelSource& model, const BodeOptions& options) {
+  return model.sparse ? Bode(*model.sparse, options) : Bode(model.loop, options);
+}
+
+MarginReport Margins(const ModelSource& model, const MarginOptions& options) {
+  return model.sparse ? Margins(*model.sparse, options) : Margins(model.loop, options);
+}
+
+}  // namespace locus
