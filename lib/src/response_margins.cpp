@@ -161,8 +161,12 @@ BodeData Bode(const ResponseFunction& loop, const BodeOptions& options) {
   double q_estimate = 0.0;
   const std::optional<int> q = OriginOrder(s, &q_estimate);
   const std::vector<double> phi = UnwrappedPhase(s, q.value_or(0));
+  int dropped = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (!std::isfinite(std::abs(s[i].l)) || std::abs(s[i].l) == 0.0) continue;
+    if (!std::isfinite(std::abs(s[i].l)) || std::abs(s[i].l) == 0.0) {
+      ++dropped;
+      continue;
+    }
     out.omega_rad_s.push_back(s[i].w);
     out.magnitude_db.push_back(Db(s[i].l));
     out.phase_deg.push_back(phi[i] * kRadToDeg);
@@ -176,6 +180,10 @@ BodeData Bode(const ResponseFunction& loop, const BodeOptions& options) {
     out.notes.push_back("the low-frequency slope " + io::Format(-q_estimate) +
                         " is not an integer: the range does not reach the asymptote, the phase "
                         "branch may be off by a multiple of 90 deg");
+  }
+  if (dropped > 0) {
+    out.notes.push_back(std::to_string(dropped) +
+                        " points where |L| is 0 or infinite in double precision are left out");
   }
   if (grid.Capped()) {
     out.notes.push_back("refinement stopped at " + std::to_string(tol::kBodeMaxPoints) +
@@ -209,16 +217,15 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
   double hi = std::max(rep.range.hi_rad_s, def.hi_rad_s);
   const bool tail_proven = loop.MagnitudeBoundAbove(hi) < 1.0;
   const double decades = std::log10(hi / lo);
-  const int base = std::max(
-      16, static_cast<int>(std::ceil(decades * tol::kResponsePointsPerDecade)) + 1);
+  const int base =
+      std::max(16, static_cast<int>(std::ceil(decades * tol::kResponsePointsPerDecade)) + 1);
   Grid grid(loop, lo, hi, base);
   const double max_step = tol::kResponseMaxPhaseStepDeg;
   grid.Refine(
       [max_step](const Sample& a, const Sample& b) {
         if (!Tracked(a, b)) return false;
         const double dl = std::abs(Wrap(std::arg(b.l) - std::arg(a.l))) * kRadToDeg;
-        const double df =
-            std::abs(Wrap(std::arg(1.0 + b.l) - std::arg(1.0 + a.l))) * kRadToDeg;
+        const double df = std::abs(Wrap(std::arg(1.0 + b.l) - std::arg(1.0 + a.l))) * kRadToDeg;
         return dl > max_step || df > max_step ||
                std::abs(Db(b.l) - Db(a.l)) > tol::kBodeMaxMagnitudeStepDb;
       },
@@ -246,9 +253,9 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
     auto phase_at = [&](Complex l) { return phi[i] + Wrap(std::arg(l) - std::arg(a.l)); };
     const double ga = std::log(std::abs(a.l)), gb = std::log(std::abs(b.l));
     if ((ga < 0.0) != (gb < 0.0) && std::isfinite(ga) && std::isfinite(gb)) {
-      const detail::BrentResult r = detail::BrentZero(
-          [&](double t) { return std::log(std::abs(eval(std::exp(t)))); }, ta, tb, ga, gb,
-          tol::kCrossoverRelTol);
+      const detail::BrentResult r =
+          detail::BrentZero([&](double t) { return std::log(std::abs(eval(std::exp(t)))); }, ta, tb,
+                            ga, gb, tol::kCrossoverRelTol);
       const double w = std::exp(r.x);
       GainCrossover g = MakeGain(w, phase_at(eval(w)), r.converged);
       g.direction = gb > ga ? 1 : -1;
@@ -261,9 +268,9 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
     for (double k = kmin; k <= kmax; k += 1.0) {
       const double level = -kPi + 2.0 * kPi * k;
       if (p0 == level && i > 0) continue;  // counted on the previous interval
-      const detail::BrentResult r = detail::BrentZero(
-          [&](double t) { return phase_at(eval(std::exp(t))) - level; }, ta, tb, p0 - level,
-          p1 - level, tol::kCrossoverRelTol);
+      const detail::BrentResult r =
+          detail::BrentZero([&](double t) { return phase_at(eval(std::exp(t))) - level; }, ta, tb,
+                            p0 - level, p1 - level, tol::kCrossoverRelTol);
       const double w = std::exp(r.x);
       const Complex l = eval(w);
       PhaseCrossover p;
@@ -279,8 +286,8 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
   }
   rep.search_nodes = grid.Evaluations();
   if (untracked > 0) {
-    note(std::to_string(untracked) + " grid intervals have |L| <= " +
-         io::Format(tol::kResponseTrackMagnitude) +
+    note(std::to_string(untracked) +
+         " grid intervals have |L| <= " + io::Format(tol::kResponseTrackMagnitude) +
          " at both ends: the phase is not tracked there and their phase crossovers (gain "
          "margins above " +
          io::Format(-20.0 * std::log10(tol::kResponseTrackMagnitude)) +
@@ -291,10 +298,11 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
     note("the grid reached " + std::to_string(tol::kResponseMaxPoints) +
          " points before every step was resolved: crossovers may be missing");
   }
-  note("assumption: no resonance peak narrower than the final grid spacing rises to |L| >= 1 "
-       "between grid points (the grid is refined where |L| > " +
-       io::Format(tol::kResponseTrackMagnitude) + " until steps are below " +
-       io::Format(max_step) + " deg and " + io::Format(tol::kBodeMaxMagnitudeStepDb) + " dB)");
+  note(
+      "assumption: no resonance peak narrower than the final grid spacing rises to |L| >= 1 "
+      "between grid points (the grid is refined where |L| > " +
+      io::Format(tol::kResponseTrackMagnitude) + " until steps are below " + io::Format(max_step) +
+      " deg and " + io::Format(tol::kBodeMaxMagnitudeStepDb) + " dB)");
 
   // Headline margins (MATLAB margin's choice).
   for (const auto& p : rep.phase_crossovers) {
@@ -392,8 +400,8 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
       ny.closed_loop_rhp_poles = n + *facts.rhp_poles;
       ny.stable = *ny.closed_loop_rhp_poles == 0;
       ny.detail += "; N = " + std::to_string(n) + ", P = " + std::to_string(*facts.rhp_poles) +
-                   " (" + facts.source + "), Z = N + P = " +
-                   std::to_string(*ny.closed_loop_rhp_poles);
+                   " (" + facts.source +
+                   "), Z = N + P = " + std::to_string(*ny.closed_loop_rhp_poles);
       if (!*ny.stable) {
         ny.reason = std::to_string(*ny.closed_loop_rhp_poles) +
                     " closed-loop pole(s) in the right half-plane";
@@ -412,8 +420,9 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
       "point)";
   if (rep.closed_loop_stable.has_value() && !*rep.closed_loop_stable &&
       !rep.gain_crossovers.empty()) {
-    note("the closed loop is not stable: the delay margins are the delays at which a crossover "
-         "reaches -1 (MATLAB's definition), not margins to instability");
+    note(
+        "the closed loop is not stable: the delay margins are the delays at which a crossover "
+        "reaches -1 (MATLAB's definition), not margins to instability");
   }
   return rep;
 }

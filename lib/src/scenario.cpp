@@ -115,7 +115,8 @@ void ParseSparseModel(const Context& ctx, const toml::table& model, const std::s
   if (const auto* node = model.get("state_space")) {
     sc.model_kind = "state_space";
     const auto* t = node->as_table();
-    if (t == nullptr) ctx.Fail(*node, "model.state_space", "expected a table { a = \"A.mtx\", ... }");
+    if (t == nullptr)
+      ctx.Fail(*node, "model.state_space", "expected a table { a = \"A.mtx\", ... }");
     RejectUnknownKeys(ctx, *t, "model.state_space.",
                       {"a", "b", "c", "d", "e", "delay_s", "open_loop_rhp_poles"});
     for (const char* key : {"a", "b", "c"}) {

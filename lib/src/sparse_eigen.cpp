@@ -1,6 +1,7 @@
 // Eigenvalues of a sparse pencil nearest a complex shift: shift-and-invert Arnoldi (Spectra)
 // on one KLU complex factorization of A - sigma E.
-// gcc 12 reports a false -Wuse-after-free inside Spectra's UpperHessenbergEigen (Eigen temporaries).
+// gcc 12 reports a false -Wuse-after-free inside Spectra's UpperHessenbergEigen (Eigen
+// temporaries).
 #pragma GCC diagnostic ignored "-Wuse-after-free"
 
 #include <Spectra/GenEigsComplexShiftSolver.h>
@@ -16,10 +17,10 @@
 
 namespace locus {
 
-using Eigen::Index;
 using detail::NumericFactor;
 using detail::PencilPattern;
 using detail::SparseMatrixC;
+using Eigen::Index;
 
 namespace {
 
@@ -76,10 +77,13 @@ EigenvaluesNear NearestEigenvalues(const SparseStateSpace& g, Complex sigma,
   std::string why;
   if (!options.IsValid(&why)) throw InputError({.input = "NearestOptions"}, why);
   const int n = g.States();
-  if (n < options.count + 3) {
+  // Spectra's real-part operator gives lambda and conj(lambda) together: ask for 2 count and
+  // keep the count nearest sigma.
+  const int nev = 2 * options.count;
+  if (n < nev + 3) {
     throw InputError({.input = "NearestEigenvalues"},
                      std::to_string(n) + " states are too few for " +
-                         std::to_string(options.count) +
+                         std::to_string(options.count) + " (2 x that, with conjugates) " +
                          " shift-and-invert eigenvalues: use the dense eigenvalues");
   }
   const SparseMatrixC pattern = PencilPattern(g);
@@ -91,11 +95,11 @@ EigenvaluesNear NearestEigenvalues(const SparseStateSpace& g, Complex sigma,
   EigenvaluesNear out;
   try {
     ShiftInvertOp op(g, pattern, symbolic);
-    const int ncv = std::min(
-        n, options.krylov_dimension > 0 ? options.krylov_dimension
-                                        : std::max(2 * options.count + 1, 20));
-    Spectra::GenEigsComplexShiftSolver<ShiftInvertOp> solver(op, options.count, ncv,
-                                                             sigma.real(), sigma.imag());
+    const int ncv =
+        std::min(n, options.krylov_dimension > 0 ? std::max(options.krylov_dimension, nev + 3)
+                                                 : std::max(2 * nev + 1, 20));
+    Spectra::GenEigsComplexShiftSolver<ShiftInvertOp> solver(op, nev, ncv, sigma.real(),
+                                                             sigma.imag());
     solver.init();
     const double tolerance = options.tolerance > 0.0 ? options.tolerance : tol::kShiftInvertTol;
     solver.compute(Spectra::SortRule::LargestMagn, tol::kShiftInvertMaxIterations, tolerance);
@@ -132,9 +136,16 @@ EigenvaluesNear NearestEigenvalues(const SparseStateSpace& g, Complex sigma,
     return std::abs(out.values[a] - sigma) < std::abs(out.values[b] - sigma);
   });
   EigenvaluesNear sorted = out;
-  for (std::size_t i = 0; i < order.size(); ++i) {
+  const std::size_t keep = std::min(order.size(), static_cast<std::size_t>(options.count));
+  sorted.values.resize(keep);
+  sorted.residuals.resize(keep);
+  for (std::size_t i = 0; i < keep; ++i) {
     sorted.values[i] = out.values[order[i]];
     sorted.residuals[i] = out.residuals[order[i]];
+  }
+  if (keep < static_cast<std::size_t>(options.count)) {
+    sorted.converged = false;
+    if (sorted.message.empty()) sorted.message = "fewer converged eigenvalues than requested";
   }
   return sorted;
 }

@@ -30,6 +30,9 @@ class NumericFactor {
  public:
   NumericFactor(klu_symbolic* symbolic, const SparseMatrixC& pattern) : symbolic_(symbolic) {
     klu_defaults(&common_);
+    // Plain partial pivoting (KLU's default 0.001 prefers the diagonal; a stiff chain at low
+    // frequency then loses digits).
+    common_.tol = 1.0;
     ap_ = const_cast<int*>(pattern.outerIndexPtr());
     ai_ = const_cast<int*>(pattern.innerIndexPtr());
     values_.resize(2 * static_cast<std::size_t>(pattern.nonZeros()));

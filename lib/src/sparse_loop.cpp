@@ -95,7 +95,8 @@ PlantSpectrum DenseSpectrum(const SparseStateSpace& g) {
   return out;
 }
 
-// Largest |lambda| of E^-1 A: 30 power iterations (an estimate, not a bound).
+// Largest |lambda| of E^-1 A: (||(E^-1 A)^30 x|| / ||x||)^(1/30) (Gelfand's formula; an
+// estimate, not a bound).
 double LargestModulusEstimate(const SparseStateSpace& g) {
   const int n = g.States();
   const detail::SparseMatrixC pattern = detail::PencilPattern(g);
@@ -118,7 +119,8 @@ double LargestModulusEstimate(const SparseStateSpace& g) {
       return kInf;  // E singular: infinite eigenvalues
     }
   }
-  double estimate = 0.0;
+  double log_growth = 0.0;
+  int steps = 0;
   std::vector<double> buf;
   for (int it = 0; it < 30; ++it) {
     Eigen::VectorXd y = g.A() * x;
@@ -130,9 +132,11 @@ double LargestModulusEstimate(const SparseStateSpace& g) {
     }
     const double norm = y.norm();
     if (!(norm > 0.0)) break;
-    estimate = std::max(estimate, norm);
+    log_growth += std::log(norm);
+    ++steps;
     x = y / norm;
   }
+  const double estimate = steps > 0 ? std::exp(log_growth / steps) : 0.0;
   e_factor.reset();
   if (symbolic != nullptr) klu_free_symbolic(&symbolic, &common);
   return estimate;
@@ -157,8 +161,10 @@ PlantSpectrum SparseSpectrum(const SparseStateSpace& g) {
   std::sort(out.natural_rad_s.begin(), out.natural_rad_s.end());
   out.natural_rad_s.push_back(top);
   out.computed = true;
-  out.how = "shift-and-invert eigenvalues nearest 0 and a power-iteration estimate of the "
-            "largest modulus (" + io::Format(top) + " rad/s)";
+  out.how =
+      "shift-and-invert eigenvalues nearest 0 and a power-iteration estimate of the "
+      "largest modulus (" +
+      io::Format(top) + " rad/s)";
   return out;
 }
 

@@ -200,10 +200,10 @@ class MarketParser {
 void RequireShape(const SparseMatrixD& m, long rows, long cols, const std::string& file,
                   const std::string& what) {
   if (m.rows() != rows || m.cols() != cols) {
-    throw InputError({.input = file, .line = 1},
-                     what + " must be " + std::to_string(rows) + "x" + std::to_string(cols) +
-                         ", the file holds " + std::to_string(m.rows()) + "x" +
-                         std::to_string(m.cols()));
+    throw InputError({.input = file, .line = 1}, what + " must be " + std::to_string(rows) + "x" +
+                                                     std::to_string(cols) + ", the file holds " +
+                                                     std::to_string(m.rows()) + "x" +
+                                                     std::to_string(m.cols()));
   }
 }
 
@@ -303,7 +303,8 @@ TransferFunction PilotFactor(const std::string& name, const std::string& input_n
   const pilot::BuiltinScenario* scenario = pilot::FindBuiltinScenario(name);
   if (scenario == nullptr) {
     std::string names;
-    for (const auto& s : pilot::ListBuiltinScenarios()) names += (names.empty() ? "" : ", ") + s.name;
+    for (const auto& s : pilot::ListBuiltinScenarios())
+      names += (names.empty() ? "" : ", ") + s.name;
     throw InputError({.input = input_name, .key = "pilot", .text = name},
                      "not a built-in scenario (" + names + ")");
   }
@@ -330,8 +331,8 @@ ModelSource BuildSparseModelSource(const ScenarioSparseModel& r, const Parameter
   SparseStateSpace plant;
   if (!r.mass_chain.empty() || r.a.empty()) {
     std::string pilot;
-    const MassChainOptions o = ParseMassChainSpec(r.mass_chain, file + ", key 'model.mass_chain'",
-                                                  &pilot);
+    const MassChainOptions o =
+        ParseMassChainSpec(r.mass_chain, file + ", key 'model.mass_chain'", &pilot);
     if (!pilot.empty()) {
       throw InputError({.input = file, .key = "model.mass_chain"},
                        "give the pilot as [model] pilot = \"...\"");
@@ -363,17 +364,16 @@ ModelSource BuildSparseModelSource(const ScenarioSparseModel& r, const Parameter
     if (r.open_loop_rhp_poles) {
       PoleFacts f;
       f.rhp_poles = *r.open_loop_rhp_poles;
-      f.source = "stated in " + file + " (open_loop_rhp_poles = " +
-                 std::to_string(*r.open_loop_rhp_poles) + ")";
+      f.source = "stated in " + file +
+                 " (open_loop_rhp_poles = " + std::to_string(*r.open_loop_rhp_poles) + ")";
       plant = plant.WithPoleFacts(f);
       out.assumptions.push_back("open-loop right-half-plane poles of the state-space model: " +
                                 std::to_string(*r.open_loop_rhp_poles) + " (stated, not checked)");
     }
     out.description = std::to_string(n) + "-state sparse model from " + r.a;
   }
-  out.sparse =
-      std::make_shared<const SparseLoop>(MakeLoop(plant, r.series, r.pilot, values,
-                                                  file, &out.assumptions));
+  out.sparse = std::make_shared<const SparseLoop>(
+      MakeLoop(plant, r.series, r.pilot, values, file, &out.assumptions));
   out.loop = TransferFunction();
   out.kind = "scenario-file";
   out.name = file;

@@ -14,10 +14,10 @@
 
 namespace locus {
 
-using Eigen::Index;
 using detail::NumericFactor;
 using detail::PencilPattern;
 using detail::SparseMatrixC;
+using Eigen::Index;
 
 struct SparseFrequencyEvaluator::Impl {
   SparseStateSpace model;
@@ -31,9 +31,7 @@ struct SparseFrequencyEvaluator::Impl {
     const Complex delay = std::exp(Complex(0.0, -w * model.Delay()));
     if (n == 0) return model.D() * delay;
     const Complex* z = pattern.valuePtr();
-    const bool ok = f->Factor([&](std::size_t k) {
-      return Complex(z[k].real(), w * z[k].imag());
-    });
+    const bool ok = f->Factor([&](std::size_t k) { return Complex(z[k].real(), w * z[k].imag()); });
     if (!ok) {
       const double inf = std::numeric_limits<double>::infinity();
       return {inf, inf};
@@ -60,9 +58,8 @@ SparseFrequencyEvaluator::SparseFrequencyEvaluator(const SparseStateSpace& g)
   if (g.States() == 0) return;
   impl_->pattern = PencilPattern(g);
   klu_defaults(&impl_->common);
-  impl_->symbolic =
-      klu_analyze(g.States(), const_cast<int*>(impl_->pattern.outerIndexPtr()),
-                  const_cast<int*>(impl_->pattern.innerIndexPtr()), &impl_->common);
+  impl_->symbolic = klu_analyze(g.States(), const_cast<int*>(impl_->pattern.outerIndexPtr()),
+                                const_cast<int*>(impl_->pattern.innerIndexPtr()), &impl_->common);
   if (impl_->symbolic == nullptr) {
     throw NumericalError("KLU could not analyse the " + std::to_string(g.States()) +
                          "-state pencil jwE - A (status " + std::to_string(impl_->common.status) +
@@ -88,14 +85,14 @@ Complex SparseFrequencyEvaluator::Response(double omega_rad_s) const {
   return impl_->Evaluate(&f, &x, omega_rad_s);
 }
 
-std::vector<Complex> SparseFrequencyEvaluator::Responses(const std::vector<double>& omega_rad_s,
-                                                         const SparseResponseOptions& options) const {
+std::vector<Complex> SparseFrequencyEvaluator::Responses(
+    const std::vector<double>& omega_rad_s, const SparseResponseOptions& options) const {
   std::string why;
   if (!options.IsValid(&why)) throw InputError({.input = "SparseResponseOptions"}, why);
   std::vector<Complex> out(omega_rad_s.size());
   if (out.empty()) return out;
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency());
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, static_cast<int>(out.size()));
   if (impl_->model.States() < 64) threads = 1;  // a thread costs more than such a solve
   auto work = [&](std::size_t begin, std::size_t step) {

@@ -248,8 +248,7 @@ SparseStateSpace Feedback(const SparseStateSpace& g, const SparseStateSpace& h, 
   }
   Eigen::VectorXd b(n);
   b << g.B() * s, h.B() * dy;
-  return SparseStateSpace(Build(n, ta), descriptor ? Build(n, te) : SparseMatrixD(0, 0), b, cy,
-                          dy);
+  return SparseStateSpace(Build(n, ta), descriptor ? Build(n, te) : SparseMatrixD(0, 0), b, cy, dy);
 }
 
 SparseStateSpace Feedback(const SparseStateSpace& g, const TransferFunction& h, int sign) {
@@ -335,8 +334,9 @@ SparseStateSpace MassChain(const MassChainOptions& o) {
   PoleFacts facts;
   facts.rhp_poles = 0;
   facts.nonzero_axis_poles = c == 0.0 && !(o.free_ends && n == 1);
-  facts.source = std::string("mass chain: M > 0, K >= 0, C >= 0 (passive): no right-half-plane "
-                             "pole") +
+  facts.source = std::string(
+                     "mass chain: M > 0, K >= 0, C >= 0 (passive): no right-half-plane "
+                     "pole") +
                  (o.free_ends ? "; rigid-body pair at s = 0" : "") +
                  (c == 0.0 ? "; undamped: every flexible mode on the j omega axis" : "");
   const double w_max = MassChainNaturalFrequencies(o).back();

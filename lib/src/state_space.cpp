@@ -19,8 +19,8 @@ std::string Dims(const MatrixXd& m) {
 
 void CheckFinite(const MatrixXd& m, const char* name) {
   if (!m.allFinite()) {
-    throw InputError({.input = "StateSpace", .key = name}, std::string(name) +
-                                                               " has a non-finite entry");
+    throw InputError({.input = "StateSpace", .key = name},
+                     std::string(name) + " has a non-finite entry");
   }
 }
 
@@ -96,7 +96,8 @@ TransferFunction StateSpace::ToTransferFunction() const {
 std::vector<Complex> StateSpace::Poles() const {
   if (States() == 0) return {};
   Eigen::EigenSolver<MatrixXd> es(a_, false);
-  if (es.info() != Eigen::Success) throw NumericalError("state space: eigenvalues did not converge");
+  if (es.info() != Eigen::Success)
+    throw NumericalError("state space: eigenvalues did not converge");
   return {es.eigenvalues().begin(), es.eigenvalues().end()};
 }
 

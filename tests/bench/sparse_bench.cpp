@@ -126,7 +126,12 @@ void BM_DenseBode(benchmark::State& state) {
   state.counters["max_rel_diff_vs_sparse"] = diff;
 }
 
-BENCHMARK(BM_SparseBode)->Arg(100)->Arg(1000)->Arg(10000)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SparseBode)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DenseBode)->Arg(100)->Arg(1000)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
@@ -137,8 +142,8 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   std::printf("\nMass-chain Bode, %d frequencies (time of the whole response, peak extra RSS)\n",
               kFrequencies);
-  std::printf("%8s %12s %12s %10s %10s %10s %14s\n", "states", "sparse_s", "dense_s",
-              "dense/sp", "sparse_MB", "dense_MB", "max_rel_diff");
+  std::printf("%8s %12s %12s %10s %10s %10s %14s\n", "states", "sparse_s", "dense_s", "dense/sp",
+              "sparse_MB", "dense_MB", "max_rel_diff");
   double prev_sparse = 0.0;
   int prev_n = 0;
   for (const auto& [n, r] : Rows()) {

@@ -13,6 +13,7 @@
 #include "locus/margins.hpp"
 #include "locus/response_function.hpp"
 #include "locus/sparse_model.hpp"
+#include "locus/tolerances.hpp"
 
 namespace locus {
 namespace {
@@ -72,32 +73,45 @@ TEST(SparseMargins, OpenLoopRightHalfPlanePoleCounted) {
   EXPECT_FALSE(*u.closed_loop_stable);
 }
 
-// A 3-mass chain with a lead compensator: the response-based margins equal the
-// transfer-function margins (a different algorithm: certified roots-based search).
+// A 3-mass chain between walls with an integrating lead compensator and a delay: the
+// response-based margins equal the transfer-function margins (a different algorithm: the
+// certified roots-based search on chain.ToTransferFunction()).
 TEST(SparseMargins, SmallChainEqualsTransferFunctionPath) {
   MassChainOptions o;
   o.masses = 3;
   o.damping_n_s_m = 0.2;
-  o.free_ends = true;
-  o.velocity_output = true;
   const SparseStateSpace chain = MassChain(o);
-  const TransferFunction lead = Tf({4.0, 2.0}, {0.05, 1.0}, 0.05);
+  const TransferFunction lead = Tf({4.0, 8.0}, {0.05, 1.0, 0.0}, 0.05);
   const SparseLoop sparse(chain, lead);
-  const TransferFunction dense = lead * chain.ToTransferFunction().Minimal();
-  const MarginReport a = Margins(sparse);
-  const MarginReport b = Margins(dense);
+  const TransferFunction dense = lead * chain.ToTransferFunction();
+  MarginOptions mo;
+  mo.omega_min_rad_s = 0.01;
+  mo.omega_max_rad_s = 100.0;
+  const MarginReport a = Margins(sparse, mo);
+  const MarginReport b = Margins(dense, mo);
+  ASSERT_FALSE(b.gain_crossovers.empty());
   ASSERT_EQ(a.gain_crossovers.size(), b.gain_crossovers.size());
   for (std::size_t i = 0; i < a.gain_crossovers.size(); ++i) {
     EXPECT_NEAR(a.gain_crossovers[i].omega_rad_s, b.gain_crossovers[i].omega_rad_s,
                 1e-9 * b.gain_crossovers[i].omega_rad_s);
-    EXPECT_NEAR(a.gain_crossovers[i].phase_margin_deg, b.gain_crossovers[i].phase_margin_deg,
-                1e-7);
+    EXPECT_NEAR(a.gain_crossovers[i].phase_margin_deg, b.gain_crossovers[i].phase_margin_deg, 1e-7);
+  }
+  // The response-based search lists the phase crossovers where |L| > kResponseTrackMagnitude.
+  std::vector<PhaseCrossover> tracked;
+  for (const auto& p : b.phase_crossovers) {
+    if (p.magnitude > tol::kResponseTrackMagnitude) tracked.push_back(p);
+  }
+  ASSERT_EQ(a.phase_crossovers.size(), tracked.size());
+  for (std::size_t i = 0; i < tracked.size(); ++i) {
+    EXPECT_NEAR(a.phase_crossovers[i].omega_rad_s, tracked[i].omega_rad_s,
+                1e-9 * tracked[i].omega_rad_s);
+    EXPECT_NEAR(a.phase_crossovers[i].gain_margin_db, tracked[i].gain_margin_db, 1e-7);
   }
   EXPECT_NEAR(a.gain_margin_db, b.gain_margin_db, 1e-7);
   ASSERT_TRUE(a.closed_loop_stable.has_value()) << a.nyquist.reason;
   ASSERT_TRUE(b.closed_loop_stable.has_value());
   EXPECT_EQ(*a.closed_loop_stable, *b.closed_loop_stable);
-  // Bode: the same magnitude, and the same unwrapped phase, at the response-based grid.
+  // Bode: the same magnitude and unwrapped phase on the response-based grid.
   BodeOptions bo;
   bo.omega_min_rad_s = 0.01;
   bo.omega_max_rad_s = 100.0;
@@ -110,22 +124,20 @@ TEST(SparseMargins, SmallChainEqualsTransferFunctionPath) {
   }
 }
 
-// Closed-loop poles nearest a point: K/(s (s + 1) (s + 2)) + 1 = 0 for K = 6 has the poles
-// +-j sqrt(2) (on the stability boundary) and -3.
+// Closed-loop poles nearest a point: shift-and-invert on the sparse closed loop against the
+// dense eigenvalues of the same closed loop.
 TEST(SparseMargins, ClosedLoopPolesNear) {
   MassChainOptions o;
   o.masses = 40;
   o.damping_n_s_m = 0.05;
-  // Chain in series with a gain: compare the shift-invert poles with the dense closed loop.
   const SparseLoop loop(MassChain(o), Tf({30.0, 3.0}, {1.0, 10.0}));
   const SparseStateSpace cl = loop.ClosedLoop(1);
   const Eigen::MatrixXd a = cl.ToDense().A();
   Eigen::EigenSolver<Eigen::MatrixXd> es(a, false);
   const Complex sigma(-0.05, 1.0);
   std::vector<Complex> all(es.eigenvalues().begin(), es.eigenvalues().end());
-  std::sort(all.begin(), all.end(), [&](Complex x, Complex y) {
-    return std::abs(x - sigma) < std::abs(y - sigma);
-  });
+  std::sort(all.begin(), all.end(),
+            [&](Complex x, Complex y) { return std::abs(x - sigma) < std::abs(y - sigma); });
   NearestOptions no;
   no.count = 4;
   const EigenvaluesNear near = ClosedLoopPolesNear(loop, sigma, no);
@@ -160,10 +172,13 @@ TEST(SparseMargins, TenThousandStatePilotVehicleLoop) {
   const auto t2 = std::chrono::steady_clock::now();
   const double bode_s = std::chrono::duration<double>(t1 - t0).count();
   const double margins_s = std::chrono::duration<double>(t2 - t1).count();
-  std::printf("[timing] 10000-state pilot/vehicle loop: Bode (1000 points, range %.3g..%.3g "
-              "rad/s) %.2f s; margins %.2f s (%d evaluations)\n",
-              bode.range.lo_rad_s, bode.range.hi_rad_s, bode_s, margins_s, r.search_nodes);
-  EXPECT_EQ(bode.omega_rad_s.size(), 1000u);
+  std::printf(
+      "[timing] 10000-state pilot/vehicle loop: Bode (1000 points, range %.3g..%.3g "
+      "rad/s) %.2f s; margins %.2f s (%d evaluations)\n",
+      bode.range.lo_rad_s, bode.range.hi_rad_s, bode_s, margins_s, r.search_nodes);
+  // Points where |L| underflows (far above the chain's modes, ~w^-(2n)) are left out.
+  EXPECT_GT(bode.omega_rad_s.size(), 500u);
+  EXPECT_LE(bode.omega_rad_s.size(), 1000u);
   ASSERT_FALSE(r.gain_crossovers.empty());
   // Below the first flexible mode the chain is a rigid body, y/f = 1/(M s) with M = 1 kg: the
   // loop there equals the pilot times 1/s, whose margins the transfer-function path gives.

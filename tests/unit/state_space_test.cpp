@@ -144,7 +144,10 @@ TEST(MassChain, UndampedNaturalFrequenciesEqualClosedForm) {
     Eigen::EigenSolver<Eigen::MatrixXd> es(a, false);
     std::vector<double> omega;
     for (const Complex& l : es.eigenvalues()) {
-      EXPECT_NEAR(l.real(), 0.0, 1e-9 * std::max(1.0, std::abs(l)));
+      // (the rigid-body double pole at 0 is defective: it splits by about sqrt(eps))
+      if (std::abs(l) > 1e-6) {
+        EXPECT_NEAR(l.real(), 0.0, 1e-9 * std::max(1.0, std::abs(l)));
+      }
       if (l.imag() >= -1e-6) omega.push_back(std::abs(l.imag()));
     }
     std::sort(omega.begin(), omega.end());
@@ -153,9 +156,12 @@ TEST(MassChain, UndampedNaturalFrequenciesEqualClosedForm) {
     const int j0 = free_ends ? 0 : 1;
     const double d = free_ends ? 2.0 * o.masses : 2.0 * (o.masses + 1);
     for (int i = 0; i < o.masses; ++i) {
-      const double closed = 2.0 * std::sqrt(o.stiffness_n_m / o.mass_kg) *
-                            std::sin((i + j0) * std::numbers::pi / d);
-      EXPECT_NEAR(omega[i], closed, 1e-9 * std::max(1.0, closed)) << "mode " << i + j0;
+      const double closed =
+          2.0 * std::sqrt(o.stiffness_n_m / o.mass_kg) * std::sin((i + j0) * std::numbers::pi / d);
+      // The rigid-body pair (free ends, mode 0) is a defective double eigenvalue: computed to
+      // about sqrt(eps) (k/m)^(1/2).
+      const double tolerance = closed == 0.0 ? 1e-6 : 1e-9 * std::max(1.0, closed);
+      EXPECT_NEAR(omega[i], closed, tolerance) << "mode " << i + j0;
       EXPECT_NEAR(MassChainNaturalFrequencies(o)[i], closed, 1e-12 * std::max(1.0, closed));
     }
   }
@@ -186,9 +192,8 @@ TEST(MassChain, ShiftInvertFindsTheClosedFormPoles) {
   no.count = 6;
   const EigenvaluesNear near = NearestEigenvalues(chain, sigma, no);
   ASSERT_TRUE(near.converged) << near.message;
-  std::sort(closed.begin(), closed.end(), [&](Complex x, Complex y) {
-    return std::abs(x - sigma) < std::abs(y - sigma);
-  });
+  std::sort(closed.begin(), closed.end(),
+            [&](Complex x, Complex y) { return std::abs(x - sigma) < std::abs(y - sigma); });
   ASSERT_EQ(near.values.size(), 6u);
   for (std::size_t i = 0; i < near.values.size(); ++i) {
     EXPECT_LT(std::abs(near.values[i] - closed[i]), 1e-9 * std::abs(closed[i]))

@@ -59,8 +59,7 @@ struct SparseLoopOptions {
 class SparseLoop : public ResponseFunction {
  public:
   /// Throws InputError for an improper factor, NumericalError when KLU cannot analyse the plant.
-  explicit SparseLoop(SparseStateSpace plant,
-                      TransferFunction factor = TransferFunction::Gain(1.0),
+  explicit SparseLoop(SparseStateSpace plant, TransferFunction factor = TransferFunction::Gain(1.0),
                       SparseLoopOptions options = {});
 
   const SparseStateSpace& Plant() const { return plant_; }
@@ -71,7 +70,7 @@ class SparseLoop : public ResponseFunction {
   /// From 10^-kRangeDecades times the smallest to 10^kRangeDecades times the largest nonzero
   /// natural frequency: of the factor's poles and zeros and of the plant's eigenvalues (dense
   /// eigenvalues up to tol::kSparseDenseEigenMaxStates states; above, the shift-and-invert
-  /// eigenvalues nearest 0 and the largest-modulus estimate of 30 power iterations on E^-1 A);
+  /// eigenvalues nearest 0 and the largest-modulus estimate (||(E^-1 A)^30 x||/||x||)^(1/30));
   /// with a delay T the top is at least (2 kDelayTurnsShown + 1) pi / T. Then the top is raised
   /// (x10, at most 12 times) until MagnitudeBoundAbove < 1 there, else `certified` is false.
   /// Computed once (the constructor does not; the first call does, thread-safe).

@@ -10,8 +10,9 @@
 // Frequency response (SparseFrequencyEvaluator): the pattern of jwE - A is the union of the
 // patterns of A and E (the diagonal when E = I), fixed for every w. KLU (SuiteSparse) analyses it
 // once (BTF + AMD ordering, klu_analyze); every frequency is one complex numeric factorization
-// (klu_z_factor, partial pivoting with KLU's default tolerance 0.001 and row scaling) and one
-// solve, G = C x + D. Frequencies are split over std::thread workers; each worker has its own
+// (klu_z_factor, plain partial pivoting: KLU's tol = 1 instead of its default 0.001,
+// which prefers the diagonal and loses digits on a stiff chain at low frequency; row scaling) and
+// one solve, G = C x + D. Frequencies are split over std::thread workers; each worker has its own
 // klu_common and numeric object, the symbolic analysis is shared read-only. Cost per frequency
 // about the fill of the LU factors (O(n) for banded models such as the mass chain); memory one
 // factorization per worker. A singular jwE - A (w on a j omega axis pole) gives inf.
@@ -20,7 +21,9 @@
 // GenEigsComplexShiftSolver) on Re[(A - sigma E)^-1 E] for a complex shift sigma, the operator
 // applied through one KLU complex factorization of A - sigma E (the same symbolic/numeric
 // split). Spectra recovers lambda from the real-part operator and picks the root with the
-// smaller residual; every returned eigenvalue is then checked by its residual
+// smaller residual; since that operator has lambda and conj(lambda) as one eigenvalue, 2 count
+// are computed and the count nearest sigma kept; every returned eigenvalue is checked by its
+// residual
 // ||A v - lambda E v|| / (||A||_1 + |lambda| ||E||_1) ||v|| <= tol::kShiftInvertResidual.
 //
 // Mass chain (MassChain): n masses in a line, neighbours joined by a spring k and a damper c
@@ -64,9 +67,9 @@ using SparseMatrixD = Eigen::SparseMatrix<double>;
 
 /// What is known about a model's open-loop poles without computing all of them.
 struct PoleFacts {
-  std::optional<int> rhp_poles;           ///< poles with Re p > 0; empty: unknown
+  std::optional<int> rhp_poles;            ///< poles with Re p > 0; empty: unknown
   std::optional<bool> nonzero_axis_poles;  ///< poles on the j omega axis at w != 0
-  std::string source;                     ///< where the facts come from, in words
+  std::string source;                      ///< where the facts come from, in words
   /// Optional: an upper bound of |G(j w')| (delay factor excluded) valid for all w' >= w, +inf
   /// where none holds. The mass chain sets its modal bound (see MassChain).
   std::function<double(double)> magnitude_bound;
@@ -144,20 +147,20 @@ class SparseFrequencyEvaluator {
 
 /// Eigenvalues of the pencil (A, E) nearest `sigma` (complex), closest first.
 struct EigenvaluesNear {
-  std::vector<Complex> values;  ///< conjugate pairs both listed
+  std::vector<Complex> values;    ///< the `count` nearest sigma, closest first
   std::vector<double> residuals;  ///< per value, as in the header comment
   int iterations = 0;
   bool converged = false;
   std::string message;
 };
 struct NearestOptions {
-  int count = 6;  ///< eigenvalues wanted (>= 1, < n - 2)
+  int count = 6;  ///< eigenvalues wanted (>= 1, 2 count + 3 <= n)
   /// Krylov dimension; <= 0 means max(2 count + 1, 20), capped at n.
   int krylov_dimension = 0;
   double tolerance = 0.0;  ///< <= 0: tol::kShiftInvertTol
   bool IsValid(std::string* why) const;
 };
-/// Throws InputError for invalid options or a model too small (n < count + 3: use the dense
+/// Throws InputError for invalid options or a model too small (n < 2 count + 3: use the dense
 /// eigenvalues), NumericalError when A - sigma E cannot be factored (sigma is an eigenvalue:
 /// move it).
 EigenvaluesNear NearestEigenvalues(const SparseStateSpace& g, Complex sigma,

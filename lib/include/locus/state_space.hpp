@@ -74,8 +74,8 @@ class DenseFrequencyEvaluator {
   std::vector<Complex> Responses(const std::vector<double>& omega_rad_s) const;
 
  private:
-  Eigen::MatrixXd h_;    ///< upper Hessenberg, Q^T A Q
-  Eigen::VectorXd qb_;   ///< Q^T B
+  Eigen::MatrixXd h_;      ///< upper Hessenberg, Q^T A Q
+  Eigen::VectorXd qb_;     ///< Q^T B
   Eigen::RowVectorXd cq_;  ///< C Q
   double d_ = 0.0;
   double delay_s_ = 0.0;
