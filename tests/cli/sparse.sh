@@ -54,8 +54,9 @@ cat >"$tmp/B.mtx" <<'EOF'
 EOF
 cat >"$tmp/C.mtx" <<'EOF'
 %%MatrixMarket matrix coordinate real general
-1 2 1
+1 2 2
 1 1 1
+1 2 1
 EOF
 cat >"$tmp/m.toml" <<'EOF'
 [model]
@@ -97,8 +98,9 @@ fi
 # 5. A sparse scenario refused by a command that needs a transfer function (rlocus): exit 2.
 cat >"$tmp/C.mtx" <<'EOF'
 %%MatrixMarket matrix coordinate real general
-1 2 1
+1 2 2
 1 1 1
+1 2 1
 EOF
 "$locus" rlocus "$tmp/m.toml" >"$tmp/out" 2>"$tmp/err"
 rc=$?
