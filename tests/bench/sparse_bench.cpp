@@ -40,7 +40,11 @@ locus::SparseStateSpace Chain(int states) {
 
 std::vector<double> Frequencies() {
   std::vector<double> w(kFrequencies);
-  for (int i = 0; i < kFrequencies; ++i) w[i] = std::pow(10.0, -4.0 + 5.0 * i / (kFrequencies - 1));
+  // 1e-3 .. 3 rad/s: the chain's band (its top mode is near 2 sqrt(k/m) / sqrt(1 - 4 mu) = 3.46;
+  // above, |G| falls like w^-(2n) to underflow and a relative comparison means nothing).
+  for (int i = 0; i < kFrequencies; ++i) {
+    w[i] = std::pow(10.0, -3.0 + std::log10(3000.0) * i / (kFrequencies - 1));
+  }
   return w;
 }
 
@@ -96,6 +100,11 @@ void BM_SparseBode(benchmark::State& state) {
   }
   Row& row = Rows()[states];
   row.sparse_s = seconds;
+  {
+    const locus::SparseFrequencyEvaluator ev(g);
+    (void)ev.Response(1.0);
+    state.counters["lu_nnz"] = static_cast<double>(ev.FactorNonzeros());
+  }
   row.sparse_mb = ChildPeakMb([&] { return SparseBode(g, w); });
   state.counters["peak_MB"] = row.sparse_mb;
   state.counters["us_per_freq"] = 1e6 * seconds / kFrequencies;
@@ -113,8 +122,11 @@ void BM_DenseBode(benchmark::State& state) {
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   const std::vector<Complex> sparse = SparseBode(g, w);
-  double diff = 0.0;
+  // Relative difference where |G| is above 1e-8 of its largest value on the grid.
+  double top = 0.0, diff = 0.0;
+  for (const Complex& d : dense) top = std::max(top, std::abs(d));
   for (std::size_t i = 0; i < w.size(); ++i) {
+    if (std::abs(dense[i]) < 1e-8 * top) continue;
     diff = std::max(diff, std::abs(sparse[i] - dense[i]) / std::abs(dense[i]));
   }
   Row& row = Rows()[states];
