@@ -149,8 +149,18 @@ BodeData Bode(const ResponseFunction& loop, const BodeOptions& options) {
   const int points = options.points > 0 ? options.points : tol::kBodeDefaultPoints;
   Grid grid(loop, out.range.lo_rad_s, out.range.hi_rad_s, points);
   if (options.adaptive) {
+    double peak = 0.0;
+    for (const Sample& x : grid.Samples()) {
+      if (std::isfinite(std::abs(x.l))) peak = std::max(peak, std::abs(x.l));
+    }
+    const double floor = tol::kResponseBodeFloor * peak;
     grid.Refine(
-        [](const Sample& a, const Sample& b) {
+        [floor](const Sample& a, const Sample& b) {
+          const double ma = std::abs(a.l), mb = std::abs(b.l);
+          if (!(ma > 0.0) || !(mb > 0.0) || !std::isfinite(ma) || !std::isfinite(mb)) {
+            return false;
+          }
+          if (ma < floor && mb < floor) return false;
           return std::abs(Wrap(std::arg(b.l) - std::arg(a.l))) * kRadToDeg >
                      tol::kBodeMaxPhaseStepDeg ||
                  std::abs(Db(b.l) - Db(a.l)) > tol::kBodeMaxMagnitudeStepDb;
@@ -180,6 +190,11 @@ BodeData Bode(const ResponseFunction& loop, const BodeOptions& options) {
     out.notes.push_back("the low-frequency slope " + io::Format(-q_estimate) +
                         " is not an integer: the range does not reach the asymptote, the phase "
                         "branch may be off by a multiple of 90 deg");
+  }
+  if (options.adaptive) {
+    out.notes.push_back("no refinement where |L| is below " + io::Format(tol::kResponseBodeFloor) +
+                        " x its largest base-grid value (the phase there may step more than " +
+                        io::Format(tol::kBodeMaxPhaseStepDeg) + " deg)");
   }
   if (dropped > 0) {
     out.notes.push_back(std::to_string(dropped) +

@@ -126,8 +126,9 @@ BodeData Bode(const TransferFunction& loop, const BodeOptions& options = {});
 /// Bode data of a loop known by its response only (a sparse model: response_function.hpp). The
 /// range rule is loop.DefaultRange(); the adaptive rule bisects while a phase step exceeds
 /// kBodeMaxPhaseStepDeg or a magnitude step kBodeMaxMagnitudeStepDb (no resonance or crossover
-/// points: there are no roots); the phase is unwrapped along the grid from the branch nearest
-/// -q 90 deg at the lowest frequency (q: the net poles at s = 0 from the slope of ln|L|).
+/// points: there are no roots), except where |L| < tol::kResponseBodeFloor x its peak; the phase is
+/// unwrapped along the grid from the branch nearest -q 90 deg at the lowest frequency (q: the net
+/// poles at s = 0 from the slope of ln|L|).
 BodeData Bode(const ResponseFunction& loop, const BodeOptions& options = {});
 
 }  // namespace locus

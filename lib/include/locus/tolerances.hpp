@@ -227,6 +227,9 @@ inline constexpr double kResponseMinRelWidth = 1e-9;
 /// ... except where |L| is at most this at both ends of the interval (gain margin above 40 dB,
 /// far from -1): there the phase is not tracked (see response_function.hpp).
 inline constexpr double kResponseTrackMagnitude = 0.01;
+/// Response-based Bode: no refinement where |L| is below this times its largest base-grid value
+/// at both ends of an interval (a large chain has thousands of resonances far below the peak).
+inline constexpr double kResponseBodeFloor = 1e-8;
 /// Base log-spaced points per decade of the response-based search grid.
 inline constexpr int kResponsePointsPerDecade = 40;
 /// Most frequencies one response-based margin query evaluates (each one sparse LU).
