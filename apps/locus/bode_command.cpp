@@ -14,12 +14,16 @@
 #include "command.hpp"
 #include "figures.hpp"
 #include "frequency_inputs.hpp"
+#include "frequency_options.hpp"
+#include "locus/error.hpp"
 #include "locus/frequency.hpp"
 #include "locus/io.hpp"
 #include "locus/io/margins_io.hpp"
 #include "locus/margins.hpp"
+#include "locus/sparse_model.hpp"
 #include "locus/tolerances.hpp"
 #include "param_option.hpp"
+#include "sparse_input.hpp"
 #include "staged_outputs.hpp"
 
 namespace locus::cli {
@@ -36,7 +40,41 @@ struct State {
   PlotRequest plot;
 };
 
+// A sparse state-space loop (sparse_input.hpp): the response-based Bode, no plot or Pade.
+int RunSparseBode(const State& st, const ModelSource& model) {
+  if (!st.delay.empty() || st.plot.Requested()) {
+    throw InputError({.input = "MODEL", .text = st.model},
+                     "--delay, --plot and --show are not available for a sparse state-space "
+                     "model (its delay is always exact)");
+  }
+  BodeOptions options;
+  if (!st.range.empty()) {
+    const auto [lo, hi] = ParseRange(st.range);
+    options.omega_min_rad_s = lo;
+    options.omega_max_rad_s = hi;
+  }
+  if (!st.points.empty()) {
+    options.points = ParseCount(st.points, "--points", 2, tol::kBodeMaxPoints);
+  }
+  const BodeData bode = Bode(model, options);
+  StagedOutputs out;
+  if (!st.csv.empty()) out.WriteText(st.csv, io::BodeCsv(bode));
+  out.Commit();
+  if (st.json) {
+    std::cout << io::BodeToJson(bode).dump(2) << "\n";
+  } else if (st.csv.empty()) {
+    std::cout << io::BodeCsv(bode);
+  } else {
+    std::cout << "wrote " << bode.omega_rad_s.size() << " points to " << st.csv << "\n";
+  }
+  for (const std::string& n : bode.notes) std::cerr << "locus: note: " << n << "\n";
+  return 0;
+}
+
 int RunBode(const State& st) {
+  if (const auto sparse = LoadSparseModel(st.model, ParseParamAssignments(st.parameters))) {
+    return RunSparseBode(st, *sparse);
+  }
   const FrequencyInputs in =
       ResolveFrequencyInputs(st.model, st.delay, st.range, st.points, /*uses_points=*/true,
                              ParseParamAssignments(st.parameters));

@@ -19,10 +19,14 @@
 #include "command.hpp"
 #include "figures.hpp"
 #include "frequency_inputs.hpp"
+#include "frequency_options.hpp"
+#include "locus/error.hpp"
 #include "locus/io.hpp"
 #include "locus/io/margins_io.hpp"
 #include "locus/margins.hpp"
+#include "locus/sparse_model.hpp"
 #include "param_option.hpp"
+#include "sparse_input.hpp"
 #include "staged_outputs.hpp"
 
 namespace locus::cli {
@@ -70,7 +74,37 @@ BodeData BodeForMargins(const FrequencyInputs& in, const MarginReport& report) {
 }
 #endif
 
+// A sparse state-space loop (sparse_input.hpp): the response-based margins, no plot or Pade.
+int RunSparseMargins(const State& st, const ModelSource& model) {
+  if (!st.delay.empty() || st.plot.Requested()) {
+    throw InputError({.input = "MODEL", .text = st.model},
+                     "--delay, --plot and --show are not available for a sparse state-space "
+                     "model (its delay is always exact)");
+  }
+  MarginOptions options;
+  if (!st.range.empty()) {
+    const auto [lo, hi] = ParseRange(st.range);
+    options.omega_min_rad_s = lo;
+    options.omega_max_rad_s = hi;
+  }
+  const MarginReport report = Margins(model, options);
+  StagedOutputs out;
+  if (!st.csv.empty()) out.WriteText(st.csv, MarginsCsv(report));
+  out.Commit();
+  if (st.json) {
+    std::cout << io::MarginsToJson(report).dump(2) << "\n";
+  } else {
+    std::cout << io::MarginsTable(report, model.name);
+    for (const std::string& a : model.assumptions) std::cout << "  - assumes: " << a << "\n";
+    if (!st.csv.empty()) std::cout << "wrote " << st.csv << "\n";
+  }
+  return 0;
+}
+
 int RunMargins(const State& st) {
+  if (const auto sparse = LoadSparseModel(st.model, ParseParamAssignments(st.parameters))) {
+    return RunSparseMargins(st, *sparse);
+  }
   const FrequencyInputs in =
       ResolveFrequencyInputs(st.model, st.delay, st.range, "", /*uses_points=*/false,
                              ParseParamAssignments(st.parameters));
