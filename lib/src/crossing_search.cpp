@@ -444,10 +444,14 @@ SearchResult Search::Run() {
   };
   for (auto* list : {&out_.gain, &out_.phase}) {
     std::sort(list->begin(), list->end(), by_omega);
-    // A tangent crossing can be seen from two neighbouring tiny intervals: keep one.
+    // A tangent crossing can be seen from two neighbouring tiny intervals: keep one. Two
+    // crossings of opposite directions are two crossings however close (|L| = 1 just below and
+    // just above an undamped pole, 5e-12 apart for 1/(s^2 + 2e11 + 1)): never merged.
     list->erase(std::unique(list->begin(), list->end(),
                             [](const Crossing& x, const Crossing& y) {
-                              return x.level == y.level &&
+                              const bool opposite = x.direction != 0 && y.direction != 0 &&
+                                                    x.direction != y.direction;
+                              return !opposite && x.level == y.level &&
                                      std::abs(x.omega_rad_s - y.omega_rad_s) <=
                                          1e-10 * y.omega_rad_s;
                             }),

@@ -180,3 +180,23 @@ TEST(StressFrequency, DelayPhaseBeyondDoublePrecisionIsFlagged) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(StressFrequency, CrossoversOnBothSidesOfAnUndampedPole) {
+  // 1/(s^2 + a), a = 2e11 + 1: |L| = 1 at w^2 = a - 1 (L = +1, PM 180 deg) and w^2 = a + 1
+  // (L = -1, PM 0 deg), 2.5e-12 relative on either side of the pole (found by analysis_fuzz).
+  const double a = 2e11 + 1.0;
+  const TransferFunction g(Polynomial::Constant(1.0), Polynomial::FromAscending({a, 0.0, 1.0}));
+  const locus::MarginReport r = locus::Margins(g);
+  ASSERT_EQ(r.gain_crossovers.size(), 2u);
+  const long double al = a;
+  EXPECT_NEAR(r.gain_crossovers[0].omega_rad_s, static_cast<double>(std::sqrt(al - 1.0L)),
+              1e-13 * std::sqrt(a));
+  EXPECT_NEAR(r.gain_crossovers[1].omega_rad_s, static_cast<double>(std::sqrt(al + 1.0L)),
+              1e-13 * std::sqrt(a));
+  EXPECT_NEAR(r.gain_crossovers[1].phase_margin_deg, 0.0, 1e-6);
+  EXPECT_NEAR(r.phase_margin_deg, 0.0, 1e-6);
+}
+
+}  // namespace
