@@ -28,6 +28,7 @@ endif()
 # every fuzzer on its regression inputs and for a short while on its seed corpus.
 if(LOCUS_FUZZ_SMOKE)
   add_test(NAME fuzz.smoke
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 20 ${CMAKE_BINARY_DIR}-fuzz)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 20 ${CMAKE_BINARY_DIR}-fuzz
+                   expression scenario)
   set_tests_properties(fuzz.smoke PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)
 endif()

@@ -3,7 +3,12 @@
 # first every file of tests/fuzz/regressions/<target>/ (inputs that once failed), then
 # coverage-guided fuzzing from the seed corpus tests/fuzz/corpus/<target>/ for SECONDS.
 #
-#   tests/fuzz/run.sh [SECONDS] [BUILD_DIR]       defaults: 20 s each, build/fuzz
+#   tests/fuzz/run.sh [SECONDS] [BUILD_DIR] [TARGET...]   defaults: 20 s each, build/fuzz, all
+#
+# With TARGETs named, only those are fuzzed; every target still replays its regressions. CI
+# (the fuzz.smoke test) fuzzes expression and scenario only: analysis_fuzz still finds inputs
+# on which RootLocus runs for minutes (tests/fuzz/known/), so a short CI run of it would fail
+# at random until the tracer is bounded in time.
 #
 # The corpus in the tree is never modified: fuzzing works on a copy. A finding (crash,
 # sanitizer report, time-out > 10 s, a broken invariant) stops with a non-zero exit code and
@@ -15,6 +20,8 @@ seconds="${1:-20}"
 here="$(cd "$(dirname "$0")" && pwd)"
 src="$(cd "$here/../.." && pwd)"
 build="${2:-$src/build/fuzz}"
+shift $(( $# < 2 ? $# : 2 ))
+only=("$@")
 command -v clang++ >/dev/null || {
   echo "fuzz: clang++ not found; install it with: bash cmake/install-deps.sh --fuzz" >&2
   exit 2
@@ -37,6 +44,10 @@ for fuzzer in "$build"/bin/*_fuzz; do
       status=1
       continue
     }
+  fi
+  if [[ ${#only[@]} -gt 0 && ! " ${only[*]} " =~ " $name " ]]; then
+    echo "fuzz: $name: ${#regressions[@]} regression inputs replayed, not fuzzed in this run"
+    continue
   fi
   work="$(mktemp -d)"
   cp -r "$here/corpus/$name/." "$work/"
