@@ -5,11 +5,11 @@
 
 #include "locus/error.hpp"
 #include "locus/io.hpp"
+#include "locus/margins.hpp"
 #include "locus/pade.hpp"
+#include "locus/root_locus.hpp"
 #include "locus/study.hpp"
 #include "locus/tolerances.hpp"
-#include "locus/margins.hpp"
-#include "locus/root_locus.hpp"
 
 namespace locus::study {
 namespace {

@@ -65,7 +65,7 @@ struct RootsResult {
   /// Wilkinson-like polynomials); then this is false and `message` names the worst root.
   bool accurate = true;
   double worst_forward_error_estimate = 0.0;
-  std::string message;      ///< why not, or what was trimmed; empty when all is plain
+  std::string message;               ///< why not, or what was trimmed; empty when all is plain
   std::vector<Complex> All() const;  ///< every root repeated by multiplicity
 };
 

@@ -54,8 +54,8 @@
 #include <vector>
 
 #include "locus/frequency.hpp"
-#include "locus/pilot/scenarios.hpp"
 #include "locus/margins.hpp"
+#include "locus/pilot/scenarios.hpp"
 #include "locus/root_locus.hpp"
 #include "locus/tolerances.hpp"
 #include "locus/transfer_function.hpp"
