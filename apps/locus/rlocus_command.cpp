@@ -141,6 +141,8 @@ std::string EndKind(BranchEnd::Kind k) {
       return "infinity";
     case BranchEnd::Kind::kStationary:
       return "stationary";
+    case BranchEnd::Kind::kStopped:
+      return "stopped";
     case BranchEnd::Kind::kOpen:
       break;
   }
@@ -219,6 +221,9 @@ nlohmann::json ToJson(const Report& rep) {
   const RootLocusDiagnostics& d = r.diagnostics;
   j["diagnostics"] = {{"traced", d.traced},
                       {"why_not_traced", d.why_not_traced},
+                      {"complete", d.complete},
+                      {"why_incomplete", d.why_incomplete},
+                      {"work", d.work},
                       {"points", d.points},
                       {"steps_accepted", d.steps_accepted},
                       {"steps_rejected", d.steps_rejected},
@@ -319,6 +324,7 @@ void PrintTable(const Report& rep) {
               << (d.jumps_detected == 0 ? std::string("no jump")
                                         : std::to_string(d.jumps_detected) + " jump(s) repaired")
               << "\n";
+    if (!d.complete) std::cout << "INCOMPLETE    " << d.why_incomplete << "\n";
     for (std::size_t i = 0; i < r.branches.size(); ++i) {
       std::cout << "              " << i << ": from " << io::Format(r.branches[i].front().s, 8)
                 << " to " << r.branch_ends[i].Describe() << "\n";

@@ -25,6 +25,7 @@ RootLocusOptions Resolved(const RootLocusOptions& o) {
   if (r.real_gain_tolerance <= 0.0) r.real_gain_tolerance = tol::kLocusRealGain;
   if (r.pole_zero_cancel <= 0.0) r.pole_zero_cancel = tol::kPoleZeroCancel;
   if (r.max_points_per_branch <= 0) r.max_points_per_branch = tol::kLocusMaxPointsPerBranch;
+  if (r.max_work <= 0) r.max_work = tol::kLocusMaxWork;
   if (r.max_delay_crossings <= 0) r.max_delay_crossings = tol::kLocusMaxDelayCrossings;
   return r;
 }
@@ -148,6 +149,8 @@ std::string BranchEnd::Describe() const {
       return "infinity (finite escape)";
     case Kind::kStationary:
       return "stationary at the cancelled pair " + io::Format(target);
+    case Kind::kStopped:
+      return "stopped (the trace reached its work bound)";
     case Kind::kOpen:
       break;
   }
@@ -209,6 +212,7 @@ RootLocusResult RootLocus(const TransferFunction& g, const RootLocusOptions& opt
   settings.end = o.end_tolerance;
   settings.pc = o.predictor_tolerance;
   settings.max_points = o.max_points_per_branch;
+  settings.max_work = o.max_work;
   settings.gain_min = o.gain_min;
   settings.gain_max = o.gain_max;
   settings.auto_gain_max = diag.gain_max;

@@ -138,6 +138,7 @@ struct TraceSettings {
   double end = 0.0;
   double pc = tol::kLocusPredictorCorrector;
   int max_points = 0;
+  long max_work = 0;
   double gain_min = 0.0;  ///< magnitudes
   double gain_max = 0.0;  ///< > 0 fixed; <= 0 automatic (estimate in auto_gain_max)
   double auto_gain_max = 0.0;

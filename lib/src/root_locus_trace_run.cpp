@@ -204,6 +204,7 @@ std::vector<std::size_t> Tracer::Check(double mag, bool resolve) {
 }
 
 void Tracer::Rollback(Branch& b, double t_keep) {
+  if (!diag_->complete) return;
   while (b.nodes.size() > 1 && b.Last().t > t_keep && !b.Last().special) b.nodes.pop_back();
   b.law_failed_at = std::numeric_limits<std::size_t>::max();
   b.h = std::min(b.h, 0.5);
@@ -238,6 +239,7 @@ void Tracer::HardRepair(const std::vector<std::size_t>& dups, double t_prev, dou
     const auto j = static_cast<std::size_t>(col[i]);
     if (j >= pool.size()) continue;
     if (std::abs(at[i] - pool[j]) <= tol::kLocusDistinct * loop_.LocalScale(at[i])) continue;
+    if (!diag_->complete) return;
     Branch& b = branches_[dups[i]];
     Rollback(b, t_prev);
     const Complex r = pool[j];
@@ -265,6 +267,7 @@ void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from)
   cps.push_back(mag_to);
   std::vector<int> rounds(cps.size(), 0);
   for (std::size_t c = 0; c < cps.size();) {
+    if (Spend(1, Gain(cps[c]))) break;
     const bool sync = c + 1 == cps.size();
     const bool resolve = sync || (++decade_checks_ % kResolveEvery == 0);
     const std::vector<std::size_t> dups = Check(cps[c], resolve);
@@ -425,7 +428,22 @@ BranchEnd Tracer::Classify(const Branch& b) const {
   return end;
 }
 
+void Tracer::FinishNotes(std::size_t first) {
+  std::vector<std::string>& notes = diag_->notes;
+  for (std::size_t i = first; i < notes.size(); ++i) {
+    const auto it = note_count_.find(notes[i]);
+    if (it != note_count_.end() && it->second > 1)
+      notes[i] += " (" + std::to_string(it->second) + " times)";
+  }
+  if (notes.size() > first + kMaxNotes) {
+    const std::size_t more = notes.size() - first - kMaxNotes;
+    notes.resize(first + kMaxNotes);
+    notes.push_back(std::to_string(more) + " further notes of the trace are not shown");
+  }
+}
+
 TraceOutput Tracer::Run(const std::vector<BreakawayPoint>& breakaways) {
+  const std::size_t first_note = diag_->notes.size();
   ComputeConvergenceBounds();
   const bool automatic = set_.gain_max <= 0.0;
   double gmax = automatic ? set_.auto_gain_max : set_.gain_max;
@@ -446,6 +464,7 @@ TraceOutput Tracer::Run(const std::vector<BreakawayPoint>& breakaways) {
   }
   int extensions = 0;
   for (std::size_t k = 0; k < syncs.size(); ++k) {
+    if (!diag_->complete) break;
     const Sync sync = syncs[k];
     pending_ = sync.event >= 0 ? &events_[static_cast<std::size_t>(sync.event)] : nullptr;
     const double t_sync = std::log(sync.mag);
@@ -490,12 +509,16 @@ TraceOutput Tracer::Run(const std::vector<BreakawayPoint>& breakaways) {
     }
     diag_->points += static_cast<int>(pts.size());
     out.branches.push_back(std::move(pts));
-    out.ends.push_back(Classify(b));
+    BranchEnd end = Classify(b);
+    if (!diag_->complete && end.kind == BranchEnd::Kind::kOpen)
+      end.kind = BranchEnd::Kind::kStopped;
+    out.ends.push_back(end);
   }
   if (extensions >= kMaxExtensions) {
     Note("the automatic gain range stopped at K = " + io::Format(Gain(gmax)) +
          " with branches not yet at their zeros or asymptotes");
   }
+  FinishNotes(first_note);
   return out;
 }
 

@@ -172,6 +172,10 @@ std::optional<Law> Tracer::ZoneLaw(const Branch& b, double mag_target, double* l
 
 void Tracer::Advance(Branch& b, double t_target, double mag_target) {
   while (b.active && b.Last().t < t_target) {
+    if (Spend(1, b.Last().gain)) {
+      b.active = false;
+      break;
+    }
     if (static_cast<int>(b.nodes.size()) >= set_.max_points) {
       Note("a branch reached the limit of " + std::to_string(set_.max_points) +
            " points at K = " + io::Format(b.Last().gain) + " and was stopped there");
@@ -269,7 +273,20 @@ void Tracer::Stall(Branch& b, double t_target, double mag_target) {
   b.h = kStallStep;
 }
 
-std::vector<Complex> Tracer::Resolve(double mag) const {
+bool Tracer::Spend(long units, double gain) {
+  diag_->work += units;
+  if (diag_->complete && diag_->work > set_.max_work) {
+    diag_->complete = false;
+    diag_->why_incomplete = "the trace reached its work bound of " + std::to_string(set_.max_work) +
+                            " units (RootLocusOptions::max_work) at K = " + io::Format(gain) +
+                            "; the branches end where they were";
+    Note(diag_->why_incomplete);
+  }
+  return !diag_->complete;
+}
+
+std::vector<Complex> Tracer::Resolve(double mag) {
+  Spend(loop_.n, Gain(mag));
   const Polynomial c = loop_.den + Gain(mag) * loop_.num;
   if (c.Degree() <= 0) return {};
   RootsOptions o;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -23,6 +24,7 @@ inline constexpr int kMaxStalls = 10;
 inline constexpr int kLawAttempts = 4;
 inline constexpr int kResolveEvery = 3;  // full re-solve at every third decade check (and syncs)
 inline constexpr double kStallStep = 1e-3;
+inline constexpr std::size_t kMaxNotes = 40;  // distinct notes of one trace kept
 inline constexpr double kZoneReach = 0.3;  // law zones: within this fraction of the local distance
 
 struct Law {
@@ -124,7 +126,13 @@ class Tracer {
 
  private:
   double Gain(double mag) const { return loop_.sign * mag; }
-  void Note(std::string s) { diag_->notes.push_back(std::move(s)); }
+  /// Notes of the trace, each text once (repeats are counted and FinishNotes appends the count).
+  void Note(std::string s) {
+    if (++note_count_[s] == 1) diag_->notes.push_back(std::move(s));
+  }
+  void FinishNotes(std::size_t first);
+  /// Adds `units` to the work count; true once the work bound is reached (noted once).
+  bool Spend(long units, double gain);
 
   std::optional<Node> Correct(Complex guess, double t, double gain, bool real,
                               double max_move) const;
@@ -136,7 +144,7 @@ class Tracer {
   std::optional<Law> ZoneLaw(const Branch& b, double mag_target, double* leap_mag) const;
   std::optional<double> OnAsymptote(Complex s, double mag) const;
   std::optional<Complex> Locate(const Branch& b, double t, double mag) const;
-  std::vector<Complex> Resolve(double mag) const;
+  std::vector<Complex> Resolve(double mag);
 
   void ComputeConvergenceBounds();
   void BuildEvents(const std::vector<BreakawayPoint>& breakaways, double gain_min);
@@ -162,6 +170,7 @@ class Tracer {
   double escape_gain_ = 0.0;  // signed K* (0: none)
   const Event* pending_ = nullptr;
   int decade_checks_ = 0;
+  std::map<std::string, int> note_count_;
 };
 
 }  // namespace locus::detail::trace

@@ -144,7 +144,11 @@ TEST(RootLocusTrace, BranchesStartAtThePolesAndEndAtZerosOrAsymptotes) {
       zeros += e.kind == BranchEnd::Kind::kZero;
       asymptotes += e.kind == BranchEnd::Kind::kAsymptote;
       EXPECT_NE(e.kind, BranchEnd::Kind::kOpen) << l.name << " branch " << b;
+      EXPECT_NE(e.kind, BranchEnd::Kind::kStopped) << l.name << " branch " << b;
     }
+    EXPECT_TRUE(d.complete) << l.name << ": " << d.why_incomplete;
+    // Far below the work bound: the bound stops pathological traces, not ordinary ones.
+    EXPECT_LT(d.work, tol::kLocusMaxWork / 100) << l.name;
     std::vector<Complex> poles = r.poles;
     ASSERT_EQ(starts.size(), poles.size()) << l.name;
     for (Complex p : poles) {
@@ -271,6 +275,46 @@ TEST(RootLocusTrace, JumpsAreDetectedAndRepaired) {
   EXPECT_EQ(r.diagnostics.discontinuities, 0);
   ExpectOnLocus("tenth-loose", g, r, 1e-9L);
   ExpectSeparated("tenth-loose", g, r);
+}
+
+TEST(RootLocusTrace, WorkBoundStopsTheTraceAndSaysSo) {
+  // A small bound on an ordinary loop: the trace stops early, every branch ends "stopped", and
+  // what was traced is still on the locus.
+  const TransferFunction g = Loops()[7].g;
+  RootLocusOptions o;
+  o.max_work = 200;
+  const RootLocusResult r = RootLocus(g, o);
+  const RootLocusDiagnostics& d = r.diagnostics;
+  EXPECT_TRUE(d.traced);
+  EXPECT_FALSE(d.complete);
+  EXPECT_NE(d.why_incomplete.find("work bound of 200"), std::string::npos) << d.why_incomplete;
+  // The bound is checked before each unit of work; a full re-solve adds deg D at once.
+  EXPECT_LE(d.work, 200 + 2 * static_cast<long>(r.poles.size()));
+  int stopped = 0;
+  for (const BranchEnd& e : r.branch_ends) stopped += e.kind == BranchEnd::Kind::kStopped;
+  EXPECT_GT(stopped, 0);
+  ExpectOnLocus("tenth-bounded", g, r, 1e-9L);
+}
+
+TEST(RootLocusTrace, PathologicalLoopEndsAtTheWorkBound) {
+  // Found by analysis_fuzz (tests/fuzz/regressions/analysis/rlocus-runs-for-minutes): a double
+  // complex pole pair at -1e4 +- 6.7e12j (zeta 1.5e-9) next to poles at 0 and -1e-51; the
+  // automatic range spans 134 decades and the tracer re-traced the four coincident branches
+  // without end. It must now return, say why it is incomplete, and keep no point off the locus.
+  const Polynomial inner = Asc({44444444444444444444444144.0, 2.0 / 1e-4, 1.0});
+  const Polynomial den = (Asc({2.0, 1.0}) + inner * inner * Asc({0.0, 1.0})) * Asc({0.0, 1.0});
+  const TransferFunction g(Asc({1.0}), den);
+  const RootLocusResult r = RootLocus(g);
+  const RootLocusDiagnostics& d = r.diagnostics;
+  EXPECT_TRUE(d.traced);
+  EXPECT_FALSE(d.complete);
+  EXPECT_LE(d.work, tol::kLocusMaxWork + 2 * static_cast<long>(r.poles.size()));
+  EXPECT_LE(d.notes.size(), 60u);  // repeated notes are counted, not repeated
+  for (const auto& branch : r.branches)
+    for (const LocusPoint& p : branch) {
+      EXPECT_TRUE(std::isfinite(p.gain));
+      EXPECT_TRUE(std::isfinite(p.s.real()) && std::isfinite(p.s.imag()));
+    }
 }
 
 }  // namespace

@@ -106,6 +106,9 @@ struct RootLocusOptions {
   /// Pole/zero pairs closer than this cancel (TransferFunction::Minimal).
   double pole_zero_cancel = tol::kPoleZeroCancel;
   int max_points_per_branch = tol::kLocusMaxPointsPerBranch;
+  /// Work bound of the trace (tol::kLocusMaxWork): corrector steps + checkpoints + deg(D) per
+  /// full re-solve. Reaching it stops the trace with diagnostics.complete = false.
+  long max_work = tol::kLocusMaxWork;
   /// Delay loops: at most this many j omega crossings, lowest frequency first.
   int max_delay_crossings = tol::kLocusMaxDelayCrossings;
   bool trace = true;  ///< false: special points only
@@ -155,7 +158,7 @@ struct ClosedLoopPolesAtGain {
 
 /// How a traced branch ends at the last gain.
 struct BranchEnd {
-  enum class Kind { kZero, kAsymptote, kInfinity, kStationary, kOpen };
+  enum class Kind { kZero, kAsymptote, kInfinity, kStationary, kOpen, kStopped };
   Kind kind = Kind::kOpen;
   Complex target;          ///< the zero (kZero) or the cancelled root (kStationary)
   double angle_deg = 0.0;  ///< the asymptote (kAsymptote)
@@ -177,6 +180,12 @@ struct RootLocusDiagnostics {
   int jumps_detected = 0;
   int jumps_repaired = 0;   ///< by re-tracing with tighter tolerances
   int discontinuities = 0;  ///< jumps that could only be repaired by moving the branch
+  long work = 0;            ///< steps + checkpoints + deg(D) per re-solve (see max_work)
+  /// False when the trace stopped at the work bound (RootLocusOptions::max_work): the branches
+  /// end where the trace stopped (BranchEnd::Kind::kStopped) and why_incomplete says at which
+  /// gain.
+  bool complete = true;
+  std::string why_incomplete;
   /// Largest distance between a located branch point and its matched root of the re-solve,
   /// relative to max(|s|, smallest pole/zero modulus), over the checkpoints that passed.
   double max_match_distance = 0.0;

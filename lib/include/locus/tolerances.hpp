@@ -165,6 +165,11 @@ inline constexpr double kLocusDistinct = 1e-8;
 inline constexpr double kLocusEscapeRadius = 1e3;
 /// Safety limit on the points of one branch (the trace notes it when reached).
 inline constexpr int kLocusMaxPointsPerBranch = 20000;
+/// Work bound of one trace: corrector steps (accepted and rejected, all branches) plus located
+/// checkpoints plus deg(D) per full re-solve. A normal locus of order 30 takes a few thousand;
+/// when the bound is reached the trace stops, the branches end open and
+/// RootLocusDiagnostics::complete is false with the reason (no input makes the tracer hang).
+inline constexpr long kLocusMaxWork = 2000000;
 /// Loops with delay: j omega crossings listed, lowest frequency first (a quasi-polynomial has
 /// infinitely many).
 inline constexpr int kLocusMaxDelayCrossings = 20;
