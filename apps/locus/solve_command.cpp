@@ -104,7 +104,9 @@ int RunSolve(const State& s) {
 Runner Setup(CLI::App& sub) {
   auto s = std::make_shared<State>();
   sub.add_option("MODEL", s->model,
-                 "a built-in scenario, a scenario file (.toml) or an expression with parameters")
+                 "a built-in scenario, a scenario file (.toml), an expression with parameters or a "
+                 "sparse model (\"mass-chain:N,...\", parameters n, m, k, c, mu, gain and the "
+                 "pilot's)")
       ->required();
   sub.add_option("--find", s->find, "the parameter to solve for")->required();
   sub.add_option("--such-that", s->such_that,

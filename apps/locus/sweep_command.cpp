@@ -3,7 +3,8 @@
 // [--json] [--plot FILE]`: the measures of locus/study.hpp at every point of a full grid, one row
 // per point in grid order whatever --jobs is; a failing point is a row with its error. All cores
 // by default; a progress bar on stderr when stderr is a terminal. --shard I/N evaluates one of N
-// disjoint slices; `locus merge` joins the slices into the unsharded output.
+// disjoint slices; `locus merge` joins the slices into the unsharded output. Sparse models
+// (mass-chain specs, state_space / mass_chain scenario files) as locus/study.hpp says.
 #include <unistd.h>
 
 #include <cmath>
@@ -151,7 +152,10 @@ Runner Setup(CLI::App& sub) {
   auto s = std::make_shared<State>();
   sub.add_option("MODEL", s->model,
                  "a built-in scenario (hess-row6), a scenario file (.toml) or an expression whose "
-                 "identifiers are the parameters (\"K/(s*(s+1)*(s+2))\")")
+                 "identifiers are the parameters (\"K/(s*(s+1)*(s+2))\"), or a sparse model: "
+                 "\"mass-chain:N,...\" (parameters n, m, k, c, mu, gain and, with pilot=NAME, "
+                 "the pilot's K_e, K2, T1, tau0, ...) or a state_space / mass_chain scenario file "
+                 "(its [parameters] and its pilot's)")
       ->required();
   sub.add_option("--param", s->params,
                  "NAME=START:STOP:COUNT[:log], repeatable: the grid axes (first axis slowest)")

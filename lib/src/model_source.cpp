@@ -89,8 +89,8 @@ ModelSource LoadModel(const std::string& spec, const std::string& input_name,
     ModelSource out = LoadScenarioFile(spec).Build(parameters);
     if (out.sparse) {
       throw InputError({.input = input_name, .text = spec},
-                       "the scenario holds a sparse state-space model: only `locus bode` and "
-                       "`locus margins` accept one");
+                       "the scenario holds a sparse state-space model: only `locus bode`, "
+                       "`locus margins`, `locus sweep` and `locus solve` accept one");
     }
     return out;
   }

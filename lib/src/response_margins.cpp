@@ -41,16 +41,22 @@ struct Sample {
 // together so that a ResponseFunction can use its threads).
 class Grid {
  public:
-  Grid(const ResponseFunction& f, double lo, double hi, int points) : f_(f) {
+  Grid(const ResponseFunction& f, double lo, double hi, int points)
+      : Grid(f, LogSpaced(lo, hi, points)) {}
+  Grid(const ResponseFunction& f, const std::vector<double>& w) : f_(f) {
+    const std::vector<Complex> l = f_.Evaluate(w);
+    for (std::size_t i = 0; i < w.size(); ++i) samples_.push_back({w[i], l[i]});
+    evaluations_ = static_cast<int>(w.size());
+  }
+
+  static std::vector<double> LogSpaced(double lo, double hi, int points) {
     std::vector<double> w(static_cast<std::size_t>(points));
     for (int i = 0; i < points; ++i) {
       w[static_cast<std::size_t>(i)] =
           std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * i / (points - 1));
     }
     w.back() = hi;
-    const std::vector<Complex> l = f_.Evaluate(w);
-    for (std::size_t i = 0; i < w.size(); ++i) samples_.push_back({w[i], l[i]});
-    evaluations_ = points;
+    return w;
   }
 
   template <typename Split>
@@ -133,7 +139,42 @@ GainCrossover MakeGain(double w, double phase_rad, bool converged) {
   return g;
 }
 
+double LightRatio() {
+  return std::pow(10.0, 1.0 / tol::kResponsePointsPerDecade) - 1.0;
+}
+
+bool LightlyDamped(Complex p, double lo, double hi) {
+  const double wd = std::abs(p.imag()), sigma = std::abs(p.real());
+  return wd >= lo && wd <= hi && sigma > 0.0 && sigma < LightRatio() * wd;
+}
+
 }  // namespace
+
+ResonanceSet ResponseFunction::Resonances(double, double) const {
+  ResonanceSet out;
+  out.method = "the loop gives no poles and zeros";
+  return out;
+}
+
+std::vector<double> ResponseSearchGrid(double lo, double hi, const std::vector<Complex>& resonant) {
+  const double decades = std::log10(hi / lo);
+  const int base =
+      std::max(16, static_cast<int>(std::ceil(decades * tol::kResponsePointsPerDecade)) + 1);
+  std::vector<double> w = Grid::LogSpaced(lo, hi, base);
+  const double ratio = LightRatio();
+  for (const Complex& p : resonant) {
+    if (!LightlyDamped(p, lo, hi)) continue;
+    const double wd = std::abs(p.imag());
+    w.push_back(wd);
+    for (double d = tol::kResonanceSpacing * std::abs(p.real()); d <= ratio * wd; d *= 2.0) {
+      if (wd - d > lo) w.push_back(wd - d);
+      if (wd + d < hi) w.push_back(wd + d);
+    }
+  }
+  std::sort(w.begin(), w.end());
+  w.erase(std::unique(w.begin(), w.end()), w.end());
+  return w;
+}
 
 BodeData Bode(const ResponseFunction& loop, const BodeOptions& options) {
   std::string why;
@@ -231,10 +272,32 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
   double lo = std::min(rep.range.lo_rad_s, def.lo_rad_s);
   double hi = std::max(rep.range.hi_rad_s, def.hi_rad_s);
   const bool tail_proven = loop.MagnitudeBoundAbove(hi) < 1.0;
-  const double decades = std::log10(hi / lo);
-  const int base =
-      std::max(16, static_cast<int>(std::ceil(decades * tol::kResponsePointsPerDecade)) + 1);
-  Grid grid(loop, lo, hi, base);
+  // Certification: grid points at and around every lightly damped pole whose peak can matter
+  // and every lightly damped zero (ResponseSearchGrid).
+  const ResonanceSet res = loop.Resonances(lo, hi);
+  std::vector<Complex> resonant;
+  std::vector<double> peaks;
+  int light_poles = 0;
+  for (const Complex& z : res.zeros) {
+    if (LightlyDamped(z, lo, hi)) resonant.push_back(z);
+  }
+  const int light_zeros = static_cast<int>(resonant.size());
+  std::vector<Complex> candidates;
+  for (const Complex& p : res.poles) {
+    if (LightlyDamped(p, lo, hi)) {
+      candidates.push_back(p);
+      peaks.push_back(std::abs(p.imag()));
+    }
+  }
+  light_poles = static_cast<int>(candidates.size());
+  const std::vector<Complex> at_peaks =
+      peaks.empty() ? std::vector<Complex>() : loop.Evaluate(peaks);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const double mag = std::abs(at_peaks[i]);
+    if (!(mag < tol::kResonanceScreenMagnitude)) resonant.push_back(candidates[i]);
+  }
+  const int sampled_poles = static_cast<int>(resonant.size()) - light_zeros;
+  Grid grid(loop, ResponseSearchGrid(lo, hi, resonant));
   const double max_step = tol::kResponseMaxPhaseStepDeg;
   grid.Refine(
       [max_step](const Sample& a, const Sample& b) {
@@ -261,6 +324,11 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
     const Sample& b = s[i + 1];
     if (!Tracked(a, b)) {
       ++untracked;
+      if (!rep.untracked_rad_s.empty() && rep.untracked_rad_s.back().second == a.w) {
+        rep.untracked_rad_s.back().second = b.w;
+      } else {
+        rep.untracked_rad_s.emplace_back(a.w, b.w);
+      }
       continue;
     }
     const double ta = std::log(a.w), tb = std::log(b.w);
@@ -313,11 +381,24 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
     note("the grid reached " + std::to_string(tol::kResponseMaxPoints) +
          " points before every step was resolved: crossovers may be missing");
   }
-  note(
-      "assumption: no resonance peak narrower than the final grid spacing rises to |L| >= 1 "
-      "between grid points (the grid is refined where |L| > " +
-      io::Format(tol::kResponseTrackMagnitude) + " until steps are below " + io::Format(max_step) +
-      " deg and " + io::Format(tol::kBodeMaxMagnitudeStepDb) + " dB)");
+  if (res.certified && !grid.Capped()) {
+    rep.grid_certification =
+        "certified: " + res.method + "; " + std::to_string(light_poles) +
+        " lightly damped pole(s) in the band, " + std::to_string(sampled_poles) +
+        " with |L| >= " + io::Format(tol::kResonanceScreenMagnitude) +
+        " at their peak sampled at spacing " + io::Format(tol::kResonanceSpacing) +
+        " |Re p| around |Im p| (the others peak below that), " + std::to_string(light_zeros) +
+        " lightly damped zero(s) sampled likewise";
+    note("grid " + rep.grid_certification);
+  } else {
+    rep.grid_certification =
+        "not certified: " + (grid.Capped() ? std::string("the grid was capped") : res.method);
+    note("grid " + rep.grid_certification +
+         "; assumption: no resonance peak narrower than the final grid spacing rises to |L| >= 1 "
+         "between grid points (the grid is refined where |L| > " +
+         io::Format(tol::kResponseTrackMagnitude) + " until steps are below " +
+         io::Format(max_step) + " deg and " + io::Format(tol::kBodeMaxMagnitudeStepDb) + " dB)");
+  }
 
   // Headline margins (MATLAB margin's choice).
   for (const auto& p : rep.phase_crossovers) {

@@ -315,8 +315,10 @@ Scenario LoadScenarioFile(const std::string& path) {
 }
 
 ModelSource Scenario::Build(const Parameters& overrides) const {
+  const bool sparse_model = model_kind == "state_space" || model_kind == "mass_chain";
   Parameters values = parameters;
   for (const auto& [k, v] : overrides) {
+    if (sparse_model) break;  // BuildSparseModelSource sorts the overrides
     if (model_kind != "builtin" && !parameters.contains(k)) {
       std::set<std::string> known;
       for (const auto& [name, value] : parameters) known.insert(name);
@@ -333,7 +335,7 @@ ModelSource Scenario::Build(const Parameters& overrides) const {
   } else if (model_kind == "zpk") {
     out.loop = TransferFunction::FromZpk(zeros, poles, gain, delay_s);
   } else if (model_kind == "state_space" || model_kind == "mass_chain") {
-    out = BuildSparseModelSource(sparse, values, file);
+    out = BuildSparseModelSource(sparse, parameters, overrides, file);
   } else {
     out = LoadModel(builtin, where, values);
   }

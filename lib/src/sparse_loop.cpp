@@ -168,12 +168,45 @@ PlantSpectrum SparseSpectrum(const SparseStateSpace& g) {
   return out;
 }
 
+// Poles and zeros of a small plant (dense): generalised eigenvalues of (A, E) and of the
+// Rosenbrock pencil ([A B; C D], [E 0; 0 0]); false when an eigen-solver fails.
+bool DensePolesAndZeros(const SparseStateSpace& g, std::vector<Complex>* poles,
+                        std::vector<Complex>* zeros) {
+  const Eigen::Index n = g.States();
+  Eigen::MatrixXd e = Eigen::MatrixXd::Identity(n, n);
+  if (g.HasDescriptor()) e = Eigen::MatrixXd(g.E());
+  const auto finite = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                         std::vector<Complex>* out) {
+    Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges(a, b, false);
+    if (ges.info() != Eigen::Success) return false;
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      const Complex alpha = ges.alphas()(i);
+      const double beta = ges.betas()(i);
+      if (std::abs(beta) <= 1e-13 * std::max(std::abs(alpha), 1.0)) continue;  // infinite
+      out->push_back(alpha / beta);
+    }
+    return true;
+  };
+  if (!finite(Eigen::MatrixXd(g.A()), e, poles)) return false;
+  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(n + 1, n + 1), f = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  r.topLeftCorner(n, n) = Eigen::MatrixXd(g.A());
+  r.topRightCorner(n, 1) = g.B();
+  r.bottomLeftCorner(1, n) = g.C();
+  r(n, n) = g.D();
+  f.topLeftCorner(n, n) = e;
+  return finite(r, f, zeros);
+}
+
 }  // namespace
 
 struct SparseLoop::Cache {
   std::once_flag once;
   PlantSpectrum spectrum;
   FrequencyRange range;
+  std::once_flag resonance_once;
+  bool plant_known = false;
+  std::string plant_method;
+  std::vector<Complex> plant_poles, plant_zeros;
 };
 
 SparseLoop::SparseLoop(SparseStateSpace plant, TransferFunction factor, SparseLoopOptions options)
@@ -316,6 +349,46 @@ std::string SparseLoop::Description() const {
   }
   if (plant_.Delay() > 0.0) d += ", input delay " + io::Format(plant_.Delay()) + " s";
   return d;
+}
+
+ResonanceSet SparseLoop::Resonances(double lo, double hi) const {
+  std::call_once(cache_->resonance_once, [this] {
+    Cache& c = *cache_;
+    const PoleFacts& pf = plant_.Facts();
+    if (pf.poles_in_band) {
+      c.plant_known = true;
+      c.plant_method = pf.resonance_method;
+    } else if (plant_.States() <= tol::kSparseDenseEigenMaxStates) {
+      c.plant_known = DensePolesAndZeros(plant_, &c.plant_poles, &c.plant_zeros);
+      c.plant_method = c.plant_known ? "dense poles and zeros of the " +
+                                           std::to_string(plant_.States()) + "-state plant"
+                                     : "the dense eigen-solver failed";
+    } else {
+      c.plant_method = "the " + std::to_string(plant_.States()) +
+                       "-state plant has no closed form and is above the dense limit " +
+                       std::to_string(tol::kSparseDenseEigenMaxStates) +
+                       ": its lightly damped poles are not known";
+    }
+  });
+  const Cache& c = *cache_;
+  ResonanceSet out;
+  const auto keep = [lo, hi](const std::vector<Complex>& from, std::vector<Complex>* to) {
+    for (const Complex& p : from) {
+      const double w = std::abs(p.imag());
+      if (w >= lo && w <= hi && p.imag() >= 0.0) to->push_back(p);
+    }
+  };
+  if (plant_.Facts().poles_in_band) {
+    out.poles = plant_.Facts().poles_in_band(lo, hi);
+  } else {
+    keep(c.plant_poles, &out.poles);
+    keep(c.plant_zeros, &out.zeros);
+  }
+  keep(factor_.Poles(), &out.poles);
+  keep(factor_.Zeros(), &out.zeros);
+  out.certified = c.plant_known;
+  out.method = c.plant_method + "; the factor's poles and zeros from its roots";
+  return out;
 }
 
 SparseStateSpace SparseLoop::ClosedLoop(int pade_order) const {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -220,9 +221,10 @@ double ParseValue(const std::string& text, const std::string& key, const std::st
 
 SparseLoop MakeLoop(const SparseStateSpace& plant, const std::string& series,
                     const std::string& pilot, const Parameters& values,
-                    const std::string& input_name, std::vector<std::string>* assumptions) {
+                    const Parameters& pilot_values, const std::string& input_name,
+                    std::vector<std::string>* assumptions) {
   TransferFunction factor = TransferFunction::Gain(1.0);
-  if (!pilot.empty()) factor = factor * PilotFactor(pilot, input_name, assumptions);
+  if (!pilot.empty()) factor = factor * PilotFactor(pilot, input_name, assumptions, pilot_values);
   if (!series.empty()) {
     const TransferFunction s = ParseTransferFunction(series, values, input_name + ", key 'series'");
     factor = factor * s;
@@ -231,7 +233,100 @@ SparseLoop MakeLoop(const SparseStateSpace& plant, const std::string& series,
   return SparseLoop(plant, factor);
 }
 
+const std::vector<std::string>& ChainKeys() {
+  static const std::vector<std::string> kKeys = {"n", "m", "k", "c", "mu", "gain"};
+  return kKeys;
+}
+
+/// The parameter table of a sparse model (see SparseModelParameters).
+std::map<std::string, std::string> ParameterTable(bool chain, const std::string& pilot,
+                                                  const Parameters& file_parameters) {
+  std::map<std::string, std::string> out;
+  for (const auto& [name, value] : file_parameters) out[name] = "series";
+  const auto add = [&](const std::string& name, const std::string& part) {
+    const auto [it, fresh] = out.emplace(name, part);
+    if (!fresh && it->second != part) it->second = it->second + "+" + part;
+  };
+  if (chain) {
+    for (const auto& key : ChainKeys()) add(key, "chain");
+  }
+  if (!pilot.empty()) {
+    for (const auto& name : pilot::StructuralModelParameterNames()) {
+      if (name != "k" || !chain) add(name, "pilot");
+    }
+  }
+  return out;
+}
+
+struct SplitValues {
+  Parameters chain, pilot, series;
+};
+
+/// Sorts `overrides` into the parts of the model they change; InputError for a name that is no
+/// parameter or that two parts use.
+SplitValues SplitOverrides(const Parameters& overrides, bool chain, const std::string& pilot,
+                           const Parameters& file_parameters, const std::string& input_name) {
+  const std::map<std::string, std::string> table = ParameterTable(chain, pilot, file_parameters);
+  SplitValues out;
+  for (const auto& [name, value] : overrides) {
+    const auto it = table.find(name);
+    if (it == table.end()) {
+      std::string known;
+      for (const auto& [k, part] : table) known += (known.empty() ? "" : ", ") + k;
+      throw InputError({.input = input_name, .key = name},
+                       "not a parameter of this sparse model (its parameters: " +
+                           (known.empty() ? std::string("none") : known) + ")");
+    }
+    if (it->second == "chain")
+      out.chain[name] = value;
+    else if (it->second == "pilot")
+      out.pilot[name] = value;
+    else if (it->second == "series")
+      out.series[name] = value;
+    else {
+      throw InputError({.input = input_name, .key = name},
+                       "the name is used by two parts of the model (" + it->second +
+                           "): rename the [parameters] entry");
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+std::map<std::string, std::string> SparseModelParameters(bool mass_chain, const std::string& pilot,
+                                                         const Parameters& file_parameters) {
+  return ParameterTable(mass_chain, pilot, file_parameters);
+}
+
+MassChainOptions ApplyMassChainOverrides(MassChainOptions o, const Parameters& values,
+                                         const std::string& input_name) {
+  for (const auto& [key, v] : values) {
+    if (key == "n") {
+      if (!(v >= 1.0 && v <= 50'000'000.0 && v == std::floor(v))) {
+        throw InputError({.input = input_name, .key = key, .text = io::Format(v)},
+                         "n (the number of masses) must be an integer from 1 to 50000000");
+      }
+      o.masses = static_cast<int>(v);
+    } else if (key == "m") {
+      o.mass_kg = v;
+    } else if (key == "k") {
+      o.stiffness_n_m = v;
+    } else if (key == "c") {
+      o.damping_n_s_m = v;
+    } else if (key == "mu") {
+      o.mass_coupling = v;
+    } else if (key == "gain") {
+      o.gain = v;
+    } else {
+      throw InputError({.input = input_name, .key = key},
+                       "not a mass-chain parameter (n, m, k, c, mu, gain)");
+    }
+  }
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError({.input = input_name}, why);
+  return o;
+}
 
 SparseMatrixD ParseMatrixMarket(const std::string& text, const std::string& name) {
   return MarketParser(text, name).Parse();
@@ -299,7 +394,7 @@ MassChainOptions ParseMassChainSpec(const std::string& text, const std::string& 
 }
 
 TransferFunction PilotFactor(const std::string& name, const std::string& input_name,
-                             std::vector<std::string>* assumptions) {
+                             std::vector<std::string>* assumptions, const Parameters& overrides) {
   const pilot::BuiltinScenario* scenario = pilot::FindBuiltinScenario(name);
   if (scenario == nullptr) {
     std::string names;
@@ -308,7 +403,7 @@ TransferFunction PilotFactor(const std::string& name, const std::string& input_n
     throw InputError({.input = input_name, .key = "pilot", .text = name},
                      "not a built-in scenario (" + names + ")");
   }
-  const pilot::PilotVehicleModel model = scenario->Build({}, input_name);
+  const pilot::PilotVehicleModel model = scenario->Build(overrides, input_name);
   const DelaySum y = model.pilot.OuterLoop(TransferFunction::Gain(1.0));
   TransferFunction out;
   if (y.HasSingleDelay()) {
@@ -320,19 +415,34 @@ TransferFunction PilotFactor(const std::string& name, const std::string& input_n
                            std::to_string(tol::kScenarioRelativeDelayPadeOrder) +
                            "] Pade approximant");
   }
+  std::string changed;
+  for (const auto& [k, v] : overrides) {
+    changed += (changed.empty() ? " except " : ", ") + k + " = " + io::Format(v);
+  }
   assumptions->push_back("pilot Y_de Y_p of built-in scenario " + name +
-                         " at its default parameters (its vehicle left out): " + out.ToString());
+                         " at its default parameters" + changed +
+                         " (its vehicle left out): " + out.ToString());
   return out;
 }
 
 ModelSource BuildSparseModelSource(const ScenarioSparseModel& r, const Parameters& values,
                                    const std::string& file) {
+  return BuildSparseModelSource(r, values, {}, file);
+}
+
+ModelSource BuildSparseModelSource(const ScenarioSparseModel& r, const Parameters& file_parameters,
+                                   const Parameters& overrides, const std::string& file) {
   ModelSource out;
   SparseStateSpace plant;
-  if (!r.mass_chain.empty() || r.a.empty()) {
+  const bool chain = !r.mass_chain.empty() || r.a.empty();
+  const SplitValues split = SplitOverrides(overrides, chain, r.pilot, file_parameters, file);
+  Parameters values = file_parameters;
+  for (const auto& [k, v] : split.series) values[k] = v;
+  if (chain) {
     std::string pilot;
-    const MassChainOptions o =
-        ParseMassChainSpec(r.mass_chain, file + ", key 'model.mass_chain'", &pilot);
+    const MassChainOptions o = ApplyMassChainOverrides(
+        ParseMassChainSpec(r.mass_chain, file + ", key 'model.mass_chain'", &pilot), split.chain,
+        file + ", key 'model.mass_chain'");
     if (!pilot.empty()) {
       throw InputError({.input = file, .key = "model.mass_chain"},
                        "give the pilot as [model] pilot = \"...\"");
@@ -373,7 +483,7 @@ ModelSource BuildSparseModelSource(const ScenarioSparseModel& r, const Parameter
     out.description = std::to_string(n) + "-state sparse model from " + r.a;
   }
   out.sparse = std::make_shared<const SparseLoop>(
-      MakeLoop(plant, r.series, r.pilot, values, file, &out.assumptions));
+      MakeLoop(plant, r.series, r.pilot, values, split.pilot, file, &out.assumptions));
   out.loop = TransferFunction();
   out.kind = "scenario-file";
   out.name = file;
@@ -385,7 +495,9 @@ ModelSource LoadAnyModel(const std::string& spec, const std::string& input_name,
   const std::string prefix = "mass-chain:";
   if (spec.rfind(prefix, 0) == 0) {
     std::string pilot;
-    const MassChainOptions o = ParseMassChainSpec(spec.substr(prefix.size()), input_name, &pilot);
+    MassChainOptions o = ParseMassChainSpec(spec.substr(prefix.size()), input_name, &pilot);
+    const SplitValues split = SplitOverrides(parameters, true, pilot, {}, input_name);
+    o = ApplyMassChainOverrides(o, split.chain, input_name);
     ModelSource out;
     out.kind = "mass-chain";
     out.name = spec;
@@ -394,7 +506,8 @@ ModelSource LoadAnyModel(const std::string& spec, const std::string& input_name,
     const SparseStateSpace chain = MassChain(o);
     out.assumptions.push_back(chain.Facts().source);
     out.sparse = std::make_shared<const SparseLoop>(
-        MakeLoop(chain, "", pilot, parameters, input_name, &out.assumptions));
+        MakeLoop(chain, "", pilot, {}, split.pilot, input_name, &out.assumptions));
+    for (const auto& [k, v] : parameters) out.assumptions.push_back(k + " = " + io::Format(v));
     return out;
   }
   if (spec.size() >= 5 && spec.compare(spec.size() - 5, 5, ".toml") == 0) {

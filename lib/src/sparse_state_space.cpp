@@ -346,6 +346,27 @@ SparseStateSpace MassChain(const MassChainOptions& o) {
     if (!(w > w_max)) return std::numeric_limits<double>::infinity();
     return scale * (velocity ? w : 1.0) / (w * w - w_max * w_max);
   };
+  const MassChainOptions options = o;
+  facts.poles_in_band = [options](double lo, double hi) {
+    std::vector<Complex> poles;
+    const int masses = options.masses;
+    for (int j = options.free_ends ? 0 : 1; j <= (options.free_ends ? masses - 1 : masses); ++j) {
+      const double theta =
+          options.free_ends ? j * std::numbers::pi / masses : j * std::numbers::pi / (masses + 1);
+      const double sn = std::sin(theta / 2.0);
+      const double l = 4.0 * sn * sn;
+      const double mj = options.mass_kg * (1.0 - options.mass_coupling * l);
+      const double cj = options.damping_n_s_m * l, kj = options.stiffness_n_m * l;
+      const double disc = 4.0 * mj * kj - cj * cj;
+      if (!(disc > 0.0)) continue;  // real poles: no resonance
+      const Complex p(-cj / (2.0 * mj), std::sqrt(disc) / (2.0 * mj));
+      if (p.imag() >= lo && p.imag() <= hi) poles.push_back(p);
+    }
+    return poles;
+  };
+  facts.resonance_method =
+      "closed-form poles of the mass chain (its zeros are real: numerator (m mu s^2 - c s - "
+      "k)^(n-1))";
   return SparseStateSpace(Build(2 * n, ta), Build(2 * n, te), b, cvec, 0.0)
       .WithPoleFacts(std::move(facts));
 }

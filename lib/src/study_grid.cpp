@@ -2,12 +2,14 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <set>
 
 #include "locus/error.hpp"
 #include "locus/io.hpp"
 #include "locus/pilot/scenarios.hpp"
 #include "locus/scenario.hpp"
+#include "locus/sparse_model.hpp"
 #include "locus/study.hpp"
 #include "locus/tolerances.hpp"
 
@@ -310,6 +312,12 @@ struct StudyTarget::Impl {
   std::string input_name;
   const pilot::BuiltinScenario* builtin = nullptr;  ///< the built-in (directly or via a file)
   std::optional<Scenario> file;                     ///< a scenario file
+  /// A sparse model (mass-chain spec or a state_space / mass_chain scenario file): its
+  /// parameters (SparseModelParameters), the chain's options as given and the pilot in series.
+  bool sparse = false;
+  std::map<std::string, std::string> sparse_parameters;
+  std::optional<MassChainOptions> chain;
+  const pilot::BuiltinScenario* sparse_pilot = nullptr;
   /// The built-in values with `values` applied (for a file: its [parameters] first).
   Parameters PilotValues(const Parameters& values) const {
     Parameters merged;
@@ -324,12 +332,28 @@ StudyTarget StudyTarget::Load(const std::string& spec, const std::string& input_
   impl->spec = spec;
   impl->input_name = input_name;
   impl->builtin = pilot::FindBuiltinScenario(spec);
-  if (impl->builtin == nullptr && EndsWith(spec, ".toml")) {
+  std::string pilot_name;
+  const std::string chain_prefix = "mass-chain:";
+  if (impl->builtin == nullptr && spec.rfind(chain_prefix, 0) == 0) {
+    impl->sparse = true;
+    impl->chain = ParseMassChainSpec(spec.substr(chain_prefix.size()), input_name, &pilot_name);
+    impl->sparse_parameters = SparseModelParameters(true, pilot_name, {});
+  } else if (impl->builtin == nullptr && EndsWith(spec, ".toml")) {
     impl->file = LoadScenarioFile(spec);
-    if (impl->file->model_kind == "builtin") {
-      impl->builtin = pilot::FindBuiltinScenario(impl->file->builtin);
+    const Scenario& f = *impl->file;
+    if (f.model_kind == "builtin") {
+      impl->builtin = pilot::FindBuiltinScenario(f.builtin);
+    } else if (f.model_kind == "state_space" || f.model_kind == "mass_chain") {
+      impl->sparse = true;
+      pilot_name = f.sparse.pilot;
+      if (f.model_kind == "mass_chain") {
+        impl->chain = ParseMassChainSpec(f.sparse.mass_chain, spec + ", key 'model.mass_chain'");
+      }
+      impl->sparse_parameters =
+          SparseModelParameters(f.model_kind == "mass_chain", pilot_name, f.parameters);
     }
   }
+  if (!pilot_name.empty()) impl->sparse_pilot = pilot::FindBuiltinScenario(pilot_name);
   StudyTarget t;
   t.impl_ = std::move(impl);
   return t;
@@ -343,8 +367,33 @@ bool StudyTarget::IsPilot() const {
   return impl_->builtin != nullptr;
 }
 
+bool StudyTarget::IsSparse() const {
+  return impl_->sparse;
+}
+
 void StudyTarget::CheckParameters(const Parameters& probe) const {
   const Impl& m = *impl_;
+  if (m.sparse) {
+    std::vector<std::string> known;
+    for (const auto& [name, part] : m.sparse_parameters) {
+      if (part.find('+') == std::string::npos) known.push_back(name);
+    }
+    for (const auto& [name, value] : probe) {
+      const auto it = m.sparse_parameters.find(name);
+      if (it == m.sparse_parameters.end()) {
+        throw InputError({.input = m.input_name, .key = name, .text = m.spec},
+                         "not a parameter of this sparse model (its parameters: " +
+                             (known.empty() ? std::string("none") : Join(known)) +
+                             "; see `locus sweep --help`)");
+      }
+      if (it->second.find('+') != std::string::npos) {
+        throw InputError({.input = m.input_name, .key = name, .text = m.spec},
+                         "the name is used by two parts of the model (" + it->second +
+                             "): rename the [parameters] entry");
+      }
+    }
+    return;
+  }
   if (m.builtin != nullptr) {
     for (const auto& [name, value] : probe) {
       if (m.file && m.file->parameters.contains(name)) continue;
@@ -384,6 +433,26 @@ void StudyTarget::CheckParameters(const Parameters& probe) const {
 
 std::optional<double> StudyTarget::NominalValue(const std::string& name) const {
   const Impl& m = *impl_;
+  if (m.sparse) {
+    const auto it = m.sparse_parameters.find(name);
+    if (it == m.sparse_parameters.end()) return std::nullopt;
+    if (it->second == "chain" && m.chain) {
+      const MassChainOptions& o = *m.chain;
+      if (name == "n") return static_cast<double>(o.masses);
+      if (name == "m") return o.mass_kg;
+      if (name == "k") return o.stiffness_n_m;
+      if (name == "c") return o.damping_n_s_m;
+      if (name == "mu") return o.mass_coupling;
+      if (name == "gain") return o.gain;
+    }
+    if (it->second == "pilot" && m.sparse_pilot != nullptr) {
+      for (const auto& p : m.sparse_pilot->parameters) {
+        if (p.name == name) return p.default_value;
+      }
+    }
+    if (it->second == "series" && m.file) return m.file->parameters.at(name);
+    return std::nullopt;
+  }
   if (m.file) {
     if (const auto it = m.file->parameters.find(name); it != m.file->parameters.end()) {
       return it->second;
@@ -398,8 +467,14 @@ std::optional<double> StudyTarget::NominalValue(const std::string& name) const {
 }
 
 std::string StudyTarget::ParameterColumn(const std::string& name) const {
-  if (impl_->builtin != nullptr) {
-    for (const auto& p : impl_->builtin->parameters) {
+  const pilot::BuiltinScenario* b = impl_->builtin;
+  if (impl_->sparse) {
+    const auto it = impl_->sparse_parameters.find(name);
+    b = it != impl_->sparse_parameters.end() && it->second == "pilot" ? impl_->sparse_pilot
+                                                                      : nullptr;
+  }
+  if (b != nullptr) {
+    for (const auto& p : b->parameters) {
       if (p.name == name) return name + UnitSuffix(p.description);
     }
   }
@@ -408,6 +483,7 @@ std::string StudyTarget::ParameterColumn(const std::string& name) const {
 
 ModelSource StudyTarget::Build(const Parameters& values) const {
   if (impl_->file) return impl_->file->Build(values);
+  if (impl_->sparse) return LoadAnyModel(impl_->spec, impl_->input_name, values);
   return LoadModel(impl_->spec, impl_->input_name, values);
 }
 

@@ -10,6 +10,7 @@
 #include "locus/root_locus.hpp"
 #include "locus/study.hpp"
 #include "locus/tolerances.hpp"
+#include "study_sparse.hpp"
 
 namespace locus::study {
 namespace {
@@ -94,6 +95,12 @@ PointResult EvaluatePoint(const StudyTarget& target, const std::vector<std::stri
     model = target.Build(values);
   } catch (const std::exception& e) {
     r.error = e.what();
+    return r;
+  }
+  if (model.sparse) {
+    detail::EvaluateSparseMeasures(
+        model, measures, options, [&cols](const std::string& c, double v) { cols.Set(c, v); },
+        [&r](const std::string& message) { AddError(&r.error, message); });
     return r;
   }
 

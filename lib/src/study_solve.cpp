@@ -56,6 +56,11 @@ SolveResult Solve(const StudyTarget& target, const std::string& parameter,
     probe[parameter] = bracket ? bracket->first : nominal.value_or(1.0);
     target.CheckParameters(probe);
   }
+  if (target.IsSparse() && options.measure.pade_order > 0) {
+    throw InputError({.input = "--delay", .text = target.Spec()},
+                     "a sparse state-space model keeps its delay exact: --delay pade:N does not "
+                     "apply");
+  }
 
   SolveResult r;
   r.parameter = parameter;

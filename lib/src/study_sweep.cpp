@@ -225,6 +225,11 @@ SweepResult RunSweep(const StudyTarget& target, const Grid& grid,
     for (std::size_t a = 0; a < grid.axes.size(); ++a) probe[grid.axes[a].name] = grid.values[a][0];
     target.CheckParameters(probe);
   }
+  if (target.IsSparse() && options.measure.pade_order > 0) {
+    throw InputError({.input = "--delay", .text = target.Spec()},
+                     "a sparse state-space model keeps its delay exact: --delay pade:N does not "
+                     "apply");
+  }
   for (const auto& name : measures) {
     (void)ParseMeasureList(name, target.IsPilot());  // validates
   }

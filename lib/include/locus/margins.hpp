@@ -57,6 +57,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "locus/frequency.hpp"
@@ -139,6 +140,14 @@ struct MarginReport {
   int search_nodes = 0;
   int search_intervals = 0;
   std::vector<std::string> notes;  ///< what a user must know to read the numbers
+  /// Response-based analyses only: the frequency intervals [lo, hi] (rad/s, ascending, adjacent
+  /// grid intervals joined) where the phase is not tracked (|L| <= tol::kResponseTrackMagnitude
+  /// at both ends) and phase crossovers are not listed.
+  std::vector<std::pair<double, double>> untracked_rad_s;
+  /// Response-based analyses only: "certified: ..." (every lightly damped pole and zero in the
+  /// searched band has grid points at and around it, see ResponseSearchGrid) or
+  /// "not certified: <reason>".
+  std::string grid_certification;
 };
 
 /// Margins of the unity negative-feedback loop around `loop`. Throws InputError for invalid

@@ -33,6 +33,16 @@
 
 namespace locus {
 
+/// The lightly damped poles and zeros of a loop in a band, for the margin grid (see
+/// ResponseSearchGrid).
+struct ResonanceSet {
+  bool certified = false;  ///< every pole and zero with Im in the band is listed
+  /// How they were found ("closed-form poles of the mass chain ..."), or why they could not be.
+  std::string method;
+  std::vector<Complex> poles;  ///< Im >= 0 of a pair, lo <= Im <= hi
+  std::vector<Complex> zeros;  ///< likewise
+};
+
 class ResponseFunction {
  public:
   virtual ~ResponseFunction() = default;
@@ -48,7 +58,20 @@ class ResponseFunction {
   /// Open-loop poles: right-half-plane count and j omega axis poles at w != 0.
   virtual PoleFacts OpenLoopPoles() const = 0;
   virtual std::string Description() const = 0;
+  /// The poles and zeros of L with Im in [lo, hi]; by default none are known (not certified).
+  virtual ResonanceSet Resonances(double lo_rad_s, double hi_rad_s) const;
 };
+
+/// The base frequencies of the response-based margin search over [lo, hi] (ascending, distinct):
+/// tol::kResponsePointsPerDecade log-spaced points per decade (at least 16 in all), plus, for
+/// every p in `resonant` (a pole or zero, Im p in [lo, hi]) that is lightly damped,
+/// |Re p| < (10^(1/kResponsePointsPerDecade) - 1) |Im p| (narrower than the log spacing), the
+/// points w_d = |Im p| and w_d +- h 2^i, h = tol::kResonanceSpacing |Re p|, i = 0, 1, ... until
+/// h 2^i exceeds the log spacing at w_d (inside [lo, hi]). The factor 1/|j w - p| has its
+/// maximum at w_d, is sampled there, and changes by at most sqrt(1 + kResonanceSpacing^2)
+/// between the two points nearest w_d: the resonance peak cannot fall between grid points.
+std::vector<double> ResponseSearchGrid(double lo_rad_s, double hi_rad_s,
+                                       const std::vector<Complex>& resonant = {});
 
 struct SparseLoopOptions {
   SparseResponseOptions response;  ///< threads
@@ -88,6 +111,12 @@ class SparseLoop : public ResponseFunction {
   /// eigenvalues decide.
   PoleFacts OpenLoopPoles() const override;
   std::string Description() const override;
+  /// The factor's poles and zeros (exact), with the plant's: PoleFacts::poles_in_band when set
+  /// (the mass chain's closed form), else up to tol::kSparseDenseEigenMaxStates states the dense
+  /// (generalised) eigenvalues and the zeros (finite generalised eigenvalues of the pencil
+  /// ([A B; C D], [E 0; 0 0])); above, not certified (shift-and-invert over the band is not
+  /// done). Computed once per loop (thread-safe).
+  ResonanceSet Resonances(double lo_rad_s, double hi_rad_s) const override;
 
   /// The unity negative-feedback closed loop as a sparse model: the plant in series with the
   /// factor, a delay replaced by its [N/N] Pade approximant (N = pade_order >= 1).

@@ -27,6 +27,7 @@
 // n x n.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,20 +50,46 @@ SparseMatrixD ReadMatrixMarket(const std::string& path);
 /// factors; `file` names the scenario in errors.
 ModelSource BuildSparseModelSource(const ScenarioSparseModel& recipe, const Parameters& values,
                                    const std::string& file);
+/// The same with `overrides` (parameter overrides, a sweep point) sorted into the parts of the
+/// model they change, as SparseModelParameters says: [parameters] names go to the series
+/// expression, chain keys to the mass chain, pilot names to the pilot's scenario. InputError for
+/// a name that is no parameter or that two parts use.
+ModelSource BuildSparseModelSource(const ScenarioSparseModel& recipe,
+                                   const Parameters& file_parameters, const Parameters& overrides,
+                                   const std::string& file);
+
+/// The parameters an override may set on a sparse model (a `locus sweep` axis, `--param` of
+/// `locus margins`), each with the part of the model it changes:
+///   "chain"  (mass_chain true) n (masses, an integer), m, k, c, mu, gain: the keys of the
+///            mass-chain spec, which they replace;
+///   "pilot"  (pilot not empty) the structural-model parameters of that built-in scenario
+///            (pilot::StructuralModelParameterNames: K_e, K_edot, K1, K2, P1, T1, T2, tau0, tau1,
+///            zeta_n, omega_n, and k, the pilot's order, unless the chain's k takes the name):
+///            Y_de Y_p is rebuilt with them; the scenario's vehicle parameters are not
+///            parameters here (the sparse model replaces the vehicle);
+///   "series" a scenario file's [parameters] (used by series = "...").
+/// A name two parts use is listed as "series+chain" (and so on) and cannot be overridden.
+std::map<std::string, std::string> SparseModelParameters(bool mass_chain, const std::string& pilot,
+                                                         const Parameters& file_parameters);
+/// `o` with the "chain" overrides applied (keys as above); InputError for another key, a
+/// non-integer n or options that are not valid.
+MassChainOptions ApplyMassChainOverrides(MassChainOptions o, const Parameters& values,
+                                         const std::string& input_name);
 
 /// The options of "mass-chain:N[,key=value...]" (the text after "mass-chain:"), and the pilot
 /// name if a pilot= key is given. InputError naming the key.
 MassChainOptions ParseMassChainSpec(const std::string& text, const std::string& input_name,
                                     std::string* pilot = nullptr);
 
-/// Y_de Y_p of built-in scenario `name` at its default parameters (the vehicle left out): one
-/// delay exact; two delays (0 < P1 < 1) with the relative one replaced by its [N/N] Pade
-/// approximant, N = tol::kScenarioRelativeDelayPadeOrder (said in *assumptions).
+/// Y_de Y_p of built-in scenario `name` at its default parameters with `overrides` applied (the
+/// vehicle left out): one delay exact; two delays (0 < P1 < 1) with the relative one replaced by
+/// its [N/N] Pade approximant, N = tol::kScenarioRelativeDelayPadeOrder (said in *assumptions).
 TransferFunction PilotFactor(const std::string& name, const std::string& input_name,
-                             std::vector<std::string>* assumptions);
+                             std::vector<std::string>* assumptions,
+                             const Parameters& overrides = {});
 
 /// LoadModel (model_source.hpp) plus the sparse forms above (ModelSource::sparse set, loop left
-/// zero).
+/// zero). For a sparse model `parameters` are overrides as SparseModelParameters says.
 ModelSource LoadAnyModel(const std::string& spec, const std::string& input_name = "MODEL",
                          const Parameters& parameters = {});
 

@@ -48,10 +48,15 @@
 // |k_j - m_j w^2 + j c_j w| >= m_j (w^2 - w_max^2) and sum |phi_j(1) phi_j(n)| <= 1 give
 // |G(jw)| <= |g| w^r / (m (1 - 4 mu) (w^2 - w_max^2)) for w > w_max (r = 1 for velocity output,
 // 0 for position), decreasing in w; w_max is the largest undamped natural frequency.
+// Poles in a band (PoleFacts::poles_in_band): the roots of m_j s^2 + c_j s + k_j above. Zeros:
+// M s^2 + C s + K is tridiagonal with off-diagonal m mu s^2 - c s - k, so the end-to-end
+// transfer function has the numerator (m mu s^2 - c s - k)^(n-1) (times s for velocity output),
+// whose roots are real (discriminant c^2 + 4 m mu k >= 0): no lightly damped zeros.
 #pragma once
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
+#include <complex>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -73,6 +78,11 @@ struct PoleFacts {
   /// Optional: an upper bound of |G(j w')| (delay factor excluded) valid for all w' >= w, +inf
   /// where none holds. The mass chain sets its modal bound (see MassChain).
   std::function<double(double)> magnitude_bound;
+  /// Optional: every pole p of G with lo <= Im p <= hi (Im p >= 0 of a pair), exactly, and in
+  /// `resonance_method` how they are known and what is known of the zeros (the mass chain: its
+  /// closed form; its zeros are real). Used to certify the response-based margin grid.
+  std::function<std::vector<std::complex<double>>(double lo, double hi)> poles_in_band;
+  std::string resonance_method;
 };
 
 class SparseStateSpace {

@@ -7,6 +7,34 @@
 // overrides (Scenario::Build, BuiltinScenario::Build), so every point is exactly the single-point
 // analysis of `locus margins MODEL` with those overrides.
 //
+// Sparse targets. A MODEL that LoadAnyModel (sparse_model.hpp) reads as a sparse state-space
+// model: "mass-chain:N[,key=value...]" or a scenario file whose [model] is state_space or
+// mass_chain. Its parameters are those of SparseModelParameters: the chain keys n (masses,
+// an integer), m, k, c, mu, gain, which replace the spec's values; with pilot = NAME the
+// structural-model parameters of that built-in scenario (K_e, K2, T1, tau0, ...; Y_de Y_p is
+// rebuilt with them, the chain replacing the scenario's vehicle; the pilot's order k gives way
+// to the chain's stiffness k); a scenario file's [parameters], used by its series = "...". Each
+// point is the single-point `locus margins MODEL --param NAME=VALUE ...`. The delay is always
+// exact (--delay pade:N is refused). Measures:
+//   margins and closed_loop_stable: Margins(const ResponseFunction&) (refined grid, Nyquist
+//     with P from the model, see response_function.hpp);
+//   dominant_pole, dominant_damping: up to tol::kSparseDenseEigenMaxStates closed-loop states
+//     the rightmost of all the closed-loop poles (dense eigenvalues of SparseLoop::ClosedLoop,
+//     the delay by its Pade approximant); above, the rightmost of the
+//     tol::kStudySparseDominantCount closed-loop poles nearest j w_c (ClosedLoopPolesNear, w_c
+//     the headline gain crossover): the dominant poles near the crossover, not a proof that no
+//     pole lies further right; a row error when there is no gain crossover or when the Nyquist
+//     count says unstable and none of them is in the right half-plane. With a delay, each is
+//     refined by Newton on 1 + L(s) = 0 with the exact delay (L(s) by a sparse complex LU at s;
+//     tol::kStudyNewtonStepRel, kStudyQuasiPolynomialResidual on |1 + L| / (1 + |L|),
+//     kStudyPadePoleMatch);
+//   jw_crossing: the lowest phase crossover (arg L = -180 deg mod 360) with w > 0 of the
+//     margins search, jw_crossing_gain = 1 / |L| there (the root-locus gain multiplying L);
+//     a row error when the search found none in its range (no proof that none lies above) or
+//     when the phase was not tracked (|L| <= tol::kResponseTrackMagnitude) below the crossing
+//     found, where a lower crossing is not excluded;
+//   inner_real_root: not available (not a pilot scenario).
+//
 // Grid. Each axis is NAME=START:STOP:COUNT[:log]: COUNT >= 1 values from START to STOP (both
 // included; COUNT = 1 is START alone), equally spaced, or geometrically spaced with ":log"
 // (START, STOP > 0): v_i = START + (STOP - START) i/(COUNT-1), v_i = START
@@ -142,6 +170,8 @@ class StudyTarget {
   const std::string& Spec() const;
   /// A structural-model (pilot) scenario: built-in, or a scenario file with builtin = "...".
   bool IsPilot() const;
+  /// A sparse state-space model (see "Sparse targets" in the file comment).
+  bool IsSparse() const;
   /// Throws InputError unless every name of `probe` is a parameter of the target. For an
   /// expression: the expression must build with the probe values, and each name must be used
   /// (leaving it out makes the expression fail to build).

@@ -239,6 +239,9 @@ inline constexpr double kStudySolveResidual = 1e-6;
 /// `solve` without --bracket: the bracket is searched on the geometric grid v 2^(+-k),
 /// k = 1 .. this, around the parameter's nominal value v.
 inline constexpr int kStudySolveBracketDoublings = 8;
+/// Sparse study targets above tol::kSparseDenseEigenMaxStates closed-loop states: dominant_pole
+/// is the rightmost of this many closed-loop poles nearest j w_c (shift-and-invert).
+inline constexpr int kStudySparseDominantCount = 6;
 
 // --- Simulation (sim.hpp) ---------------------------------------------------------------------
 /// Largest accepted dt * max|lambda| (step times the fastest mode of any block). The
@@ -283,6 +286,12 @@ inline constexpr double kResponseBodeFloor = 1e-8;
 inline constexpr int kResponsePointsPerDecade = 40;
 /// Most frequencies one response-based margin query evaluates (each one sparse LU).
 inline constexpr int kResponseMaxPoints = 40000;
+/// Response-based margins: around a lightly damped pole or zero p the grid spacing starts at
+/// this times |Re p| (ResponseSearchGrid) ...
+inline constexpr double kResonanceSpacing = 0.25;
+/// ... for a pole only when |L(j |Im p|)| is at least this (its peak value): a peak that low is
+/// taken as not reaching |L| = 1 (that needs L (s - p) to grow x10 across the resonance).
+inline constexpr double kResonanceScreenMagnitude = 0.1;
 /// Estimated origin order q (slope of ln|L| in ln w at the bottom of the range) must be within
 /// this of an integer, else the Nyquist count is undecided.
 inline constexpr double kResponseOriginSlope = 0.05;

@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# `locus sweep` on sparse models (locus/study.hpp, "Sparse targets"): a pilot/vehicle chain with
+# the chain's k and gain swept gives the same rows for --jobs 1 and 2, and every row equals the
+# single-point `locus margins` of the chain written out as a spec; a sparse scenario file sweeps
+# its [parameters] (a series gain) and a pilot parameter; names that are not parameters and
+# --delay pade:N exit 2; the pole measures give a value or a row error, never an empty cell
+# without a reason.
+# Usage: sparse_sweep.sh path/to/locus
+set -u
+locus="$1"
+py=/usr/bin/python3
+failures=0
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+fail() {
+  echo "FAIL: $*"
+  failures=$((failures + 1))
+}
+
+chain="mass-chain:300,m=0.003333,c=2.43,ends=free,output=velocity,pilot=hess-row6"
+measures="gain_margin,phase_margin_deg,delay_margin_s,crossover_rad_s,closed_loop_stable"
+
+# 1. Deterministic rows for any --jobs.
+for jobs in 1 2; do
+  if ! "$locus" sweep "$chain" --param k=2000:8000:2 --param gain=0.5:2:2 --measure "$measures" \
+    --jobs "$jobs" --out "$tmp/j$jobs.csv" >"$tmp/out" 2>"$tmp/err"; then
+    fail "sweep --jobs $jobs: exit $? ($(cat "$tmp/err"))"
+  fi
+done
+cmp -s "$tmp/j1.csv" "$tmp/j2.csv" || fail "rows differ between --jobs 1 and --jobs 2"
+
+# 2. Each row equals `locus margins` of the same chain with k and gain in the spec.
+if [[ -s "$tmp/j1.csv" ]]; then
+  tail -n +2 "$tmp/j1.csv" | while IFS=, read -r k gain gm pm dm wc stable point error; do
+    spec="mass-chain:300,m=0.003333,k=$k,c=2.43,ends=free,output=velocity,gain=$gain,pilot=hess-row6"
+    if ! "$locus" margins "$spec" --json >"$tmp/m.json" 2>"$tmp/err"; then
+      echo "FAIL: margins $spec: exit $? ($(cat "$tmp/err"))"
+      continue
+    fi
+    "$py" -c "
+import json, sys
+j = json.load(open('$tmp/m.json'))
+row = dict(gm='$gm', pm='$pm', dm='$dm', wc='$wc', stable='$stable', error='$error')
+ok = (row['error'] == '' and float(row['gm']) == j['gain_margin']
+      and float(row['pm']) == j['phase_margin_deg'] and float(row['dm']) == j['delay_margin_s']
+      and float(row['wc']) == j['phase_margin_omega_rad_s']
+      and (row['stable'] == 'true') == j['closed_loop_stable'])
+sys.exit(0 if ok else 1)
+" || echo "FAIL: row k=$k gain=$gain differs from locus margins: $gm $pm $dm $wc $stable '$error'"
+  done >"$tmp/rowfails"
+  if [[ -s "$tmp/rowfails" ]]; then
+    cat "$tmp/rowfails"
+    failures=$((failures + 1))
+  fi
+fi
+
+# 3. A sparse scenario: a series gain from [parameters] and the pilot's tau0 swept.
+cat >"$tmp/chain.toml" <<'TOML'
+[parameters]
+Kc = 1.0
+
+[model]
+mass_chain = "300,m=0.003333,k=5000,c=2.43,ends=free,output=velocity"
+pilot = "hess-row6"
+series = "Kc"
+TOML
+if ! "$locus" sweep "$tmp/chain.toml" --param Kc=1:2:2 --param tau0=0.1:0.2:2 \
+  --measure gain_margin,phase_margin_deg --json >"$tmp/s.json" 2>"$tmp/err"; then
+  fail "sweep sparse scenario: exit $? ($(cat "$tmp/err"))"
+else
+  # Rows (Kc, tau0): (1, .1), (1, .2), (2, .1), (2, .2). Doubling Kc halves the gain margin; a
+  # longer delay lowers the phase margin.
+  "$py" -c "
+import json, sys
+r = json.load(open('$tmp/s.json'))['rows']
+gm = [x['values']['gain_margin'] for x in r]
+pm = [x['values']['phase_margin_deg'] for x in r]
+ok = (all(x['error'] is None for x in r) and [x['parameters']['tau0_s'] for x in r] == [0.1, 0.2, 0.1, 0.2]
+      and abs(gm[2] - gm[0] / 2) < 1e-9 * gm[0] and abs(gm[3] - gm[1] / 2) < 1e-9 * gm[1]
+      and pm[1] < pm[0])
+sys.exit(0 if ok else 1)
+" || fail "sparse scenario sweep rows wrong: $(head -c 1500 "$tmp/s.json")"
+fi
+
+# 4. Not a parameter (the vehicle gain the chain replaces), and the Pade option: exit 2.
+"$locus" sweep "$chain" --param K_v=1:2:2 --measure gain_margin >"$tmp/out" 2>"$tmp/err"
+rc=$?
+if [[ $rc -ne 2 ]] || ! grep -q "K_v" "$tmp/err" || [[ -s "$tmp/out" ]]; then
+  fail "K_v on a sparse chain: exit $rc, stderr $(cat "$tmp/err")"
+fi
+"$locus" sweep "$chain" --param k=2000:3000:2 --delay pade:3 --measure gain_margin \
+  >"$tmp/out" 2>"$tmp/err"
+rc=$?
+[[ $rc -eq 2 ]] || fail "--delay pade:3 on a sparse chain: exit $rc ($(cat "$tmp/err"))"
+
+# 5. Pole measures: a value or a row error that says why.
+if ! "$locus" sweep "$chain" --param k=2000:8000:2 --measure dominant_pole,dominant_damping,jw_crossing \
+  --json >"$tmp/p.json" 2>"$tmp/err"; then
+  fail "pole measures: exit $? ($(cat "$tmp/err"))"
+else
+  "$py" -c "
+import json, sys
+for x in json.load(open('$tmp/p.json'))['rows']:
+    for name, v in x['values'].items():
+        if v is None and not x['error']:
+            sys.exit(1)
+    d = x['values']['dominant_pole_re_1_s']
+    if d is not None and not d < 0:
+        sys.exit(1)
+" || fail "pole measures: an empty cell without an error, or an unstable dominant pole: $(head -c 1500 "$tmp/p.json")"
+fi
+
+if [[ $failures -gt 0 ]]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "sparse sweep CLI: all passed"
