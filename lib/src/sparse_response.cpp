@@ -1,9 +1,12 @@
 // Frequency response of sparse models through KLU: one symbolic analysis, one complex numeric
 // factorization per frequency, threads over frequencies.
+#include <malloc.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -52,8 +55,31 @@ struct SparseFrequencyEvaluator::Impl {
   }
 };
 
+namespace {
+
+// Every frequency's klu_z_factor allocates the LU factors and klu_z_free_numeric frees them.
+// Above glibc's mmap threshold (128 KB at first; about 1,000 states of the chain) each of those
+// is an mmap/munmap pair: the fresh pages fault in and, with worker threads, every munmap
+// flushes the TLB of the other cores (perf: about half of the time in the kernel at 1,000
+// states). Pinning the threshold at glibc's own dynamic maximum (32 MB on 64-bit) keeps the
+// factors on the heap, where the next frequency reuses them; the trim threshold is raised with
+// it so that the heap top is not returned to the system after every frequency. Process-wide,
+// set once, only when SparseFrequencyEvaluator is used.
+constexpr int kMmapThresholdBytes = 32 * 1024 * 1024;
+
+void KeepFactorsOnTheHeap() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes);
+    mallopt(M_TRIM_THRESHOLD, 2 * kMmapThresholdBytes);
+  });
+}
+
+}  // namespace
+
 SparseFrequencyEvaluator::SparseFrequencyEvaluator(const SparseStateSpace& g)
     : impl_(std::make_unique<Impl>()) {
+  KeepFactorsOnTheHeap();
   impl_->model = g;
   if (g.States() == 0) return;
   impl_->pattern = PencilPattern(g);

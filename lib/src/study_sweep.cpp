@@ -1,4 +1,5 @@
 // Parallel sweeps, their CSV and JSON outputs, and the merge of shards (study.hpp).
+#include <Eigen/Core>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -255,6 +256,9 @@ SweepResult RunSweep(const StudyTarget& target, const Grid& grid,
   const std::size_t n = end - first;
   result.rows.resize(n);
 
+  // Eigen's lazily initialised globals (cache sizes for the product blocking) must be set before
+  // threads call it, else points evaluated first can differ in the last bits with --jobs.
+  Eigen::initParallel();
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   const auto work = [&] {

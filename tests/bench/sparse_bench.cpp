@@ -8,6 +8,7 @@
 //
 // Run: build/<preset>/bin/sparse_bench
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -58,9 +59,12 @@ std::vector<Complex> DenseBode(const locus::SparseStateSpace& g, const std::vect
   return ev.Responses(w);
 }
 
-// Peak RSS (MB) of a child running f, minus that of an idle child.
+// Peak RSS (MB) of a child running f, minus that of an idle child. The parent's free heap is
+// returned first (malloc_trim): SparseFrequencyEvaluator raises glibc's trim threshold, and a
+// child reusing the parent's already resident free pages would not show its own peak.
 template <typename F>
 double ChildPeakMb(F&& f) {
+  malloc_trim(0);
   auto run = [](auto&& body) {
     const pid_t pid = fork();
     if (pid == 0) {

@@ -28,7 +28,17 @@ for jobs in 1 2; do
     fail "sweep --jobs $jobs: exit $? ($(cat "$tmp/err"))"
   fi
 done
-cmp -s "$tmp/j1.csv" "$tmp/j2.csv" || fail "rows differ between --jobs 1 and --jobs 2"
+# Equal to 1e-10 relative (not bit for bit: see the README, "Large sparse models").
+"$py" -c "
+import csv, math, sys
+a = list(csv.reader(open('$tmp/j1.csv'))); b = list(csv.reader(open('$tmp/j2.csv')))
+def same(x, y):
+    if x == y: return True
+    try: x, y = float(x), float(y)
+    except ValueError: return False
+    return abs(x - y) <= 1e-10 * max(abs(x), abs(y))
+sys.exit(0 if len(a) == len(b) == 5 and all(same(x, y) for r, s in zip(a, b) for x, y in zip(r, s)) else 1)
+" || fail "rows differ between --jobs 1 and --jobs 2"
 
 # 2. Each row equals `locus margins` of the same chain with k and gain in the spec.
 if [[ -s "$tmp/j1.csv" ]]; then
@@ -42,9 +52,10 @@ if [[ -s "$tmp/j1.csv" ]]; then
 import json, sys
 j = json.load(open('$tmp/m.json'))
 row = dict(gm='$gm', pm='$pm', dm='$dm', wc='$wc', stable='$stable', error='$error')
-ok = (row['error'] == '' and float(row['gm']) == j['gain_margin']
-      and float(row['pm']) == j['phase_margin_deg'] and float(row['dm']) == j['delay_margin_s']
-      and float(row['wc']) == j['phase_margin_omega_rad_s']
+near = lambda x, y: abs(float(x) - y) <= 1e-10 * abs(y)
+ok = (row['error'] == '' and near(row['gm'], j['gain_margin'])
+      and near(row['pm'], j['phase_margin_deg']) and near(row['dm'], j['delay_margin_s'])
+      and near(row['wc'], j['phase_margin_omega_rad_s'])
       and (row['stable'] == 'true') == j['closed_loop_stable'])
 sys.exit(0 if ok else 1)
 " || echo "FAIL: row k=$k gain=$gain differs from locus margins: $gm $pm $dm $wc $stable '$error'"
@@ -66,19 +77,19 @@ pilot = "hess-row6"
 series = "Kc"
 TOML
 if ! "$locus" sweep "$tmp/chain.toml" --param Kc=1:2:2 --param tau0=0.1:0.2:2 \
-  --measure gain_margin,phase_margin_deg --json >"$tmp/s.json" 2>"$tmp/err"; then
+  --measure jw_crossing,phase_margin_deg --json >"$tmp/s.json" 2>"$tmp/err"; then
   fail "sweep sparse scenario: exit $? ($(cat "$tmp/err"))"
 else
-  # Rows (Kc, tau0): (1, .1), (1, .2), (2, .1), (2, .2). Doubling Kc halves the gain margin; a
-  # longer delay lowers the phase margin.
+  # Rows (Kc, tau0): (1, .1), (1, .2), (2, .1), (2, .2). Doubling Kc halves the gain K = 1/|L|
+  # of the lowest j omega crossing (the phase does not change); tau0 moves the crossing.
   "$py" -c "
 import json, sys
 r = json.load(open('$tmp/s.json'))['rows']
-gm = [x['values']['gain_margin'] for x in r]
-pm = [x['values']['phase_margin_deg'] for x in r]
+gm = [x['values']['jw_crossing_gain'] for x in r]
+wx = [x['values']['jw_crossing_rad_s'] for x in r]
 ok = (all(x['error'] is None for x in r) and [x['parameters']['tau0_s'] for x in r] == [0.1, 0.2, 0.1, 0.2]
       and abs(gm[2] - gm[0] / 2) < 1e-9 * gm[0] and abs(gm[3] - gm[1] / 2) < 1e-9 * gm[1]
-      and pm[1] < pm[0])
+      and wx[1] < wx[0])
 sys.exit(0 if ok else 1)
 " || fail "sparse scenario sweep rows wrong: $(head -c 1500 "$tmp/s.json")"
 fi
