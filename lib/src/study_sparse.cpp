@@ -63,34 +63,46 @@ LoopValue EvaluateLoop(const SparseLoop& loop, Complex s) {
   return {fv * gfull, fd * gfull + fv * gfull_d};
 }
 
-/// Newton on 1 + L(s) = 0 with the exact delay from the Pade estimate s0.
+/// Newton on 1 + L(s) = 0 with the exact delay from the Pade estimate s0. Stops when the step is
+/// below tol::kStudyNewtonStepRel |s|, or after tol::kStudyNewtonMaxIterations steps at the
+/// iterate with the smallest residual (a sparse LU evaluates L to a few ulps times its
+/// condition, so the step may never get that small); either way the relative residual
+/// |1 + L| / (1 + |L|) must be at most tol::kStudyQuasiPolynomialResidual.
 Complex RefineOnLoop(const SparseLoop& loop, Complex s0) {
   Complex s = s0;
+  Complex best = s0;
+  double best_residual = std::numeric_limits<double>::infinity();
   for (int it = 0; it < tol::kStudyNewtonMaxIterations; ++it) {
     const LoopValue v = EvaluateLoop(loop, s);
+    const double residual = std::abs(1.0 + v.l) / (1.0 + std::abs(v.l));
+    if (residual < best_residual) {
+      best_residual = residual;
+      best = s;
+    }
     if (v.dl == Complex(0.0, 0.0)) break;
     const Complex step = (1.0 + v.l) / v.dl;
     s -= step;
     if (std::abs(step) <= tol::kStudyNewtonStepRel * std::max(std::abs(s), 1.0)) {
       const LoopValue w = EvaluateLoop(loop, s);
-      const double residual = std::abs(1.0 + w.l) / (1.0 + std::abs(w.l));
-      if (residual > tol::kStudyQuasiPolynomialResidual) {
-        throw NumericalError(
-            "dominant_pole: Newton on 1 + L(s) with the exact delay stopped at "
-            "s = " +
-            io::Format(s) + " with relative residual " + io::Format(residual, 3));
+      const double r = std::abs(1.0 + w.l) / (1.0 + std::abs(w.l));
+      if (r < best_residual) {
+        best_residual = r;
+        best = s;
       }
-      if (std::abs(s - s0) > tol::kStudyPadePoleMatch * std::max(std::abs(s0), 1e-300)) {
-        throw NumericalError("dominant_pole: Newton from the Pade estimate " + io::Format(s0) +
-                             " converged to another root, " + io::Format(s));
-      }
-      return {s.real(), std::abs(s.imag())};
+      break;
     }
   }
-  throw NumericalError(
-      "dominant_pole: Newton on 1 + L(s) with the exact delay did not converge "
-      "from " +
-      io::Format(s0));
+  if (!(best_residual <= tol::kStudyQuasiPolynomialResidual)) {
+    throw NumericalError("dominant_pole: Newton on 1 + L(s) with the exact delay from " +
+                         io::Format(s0) + " reached relative residual " +
+                         io::Format(best_residual, 3) + " at best (at s = " + io::Format(best) +
+                         ")");
+  }
+  if (std::abs(best - s0) > tol::kStudyPadePoleMatch * std::max(std::abs(s0), 1e-300)) {
+    throw NumericalError("dominant_pole: Newton from the Pade estimate " + io::Format(s0) +
+                         " converged to another root, " + io::Format(best));
+  }
+  return {best.real(), std::abs(best.imag())};
 }
 
 Complex Rightmost(const std::vector<Complex>& poles) {
