@@ -1,4 +1,5 @@
 // Parallel sweeps, their CSV and JSON outputs, and the merge of shards (study.hpp).
+#include <Eigen/Core>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -225,6 +226,11 @@ SweepResult RunSweep(const StudyTarget& target, const Grid& grid,
     for (std::size_t a = 0; a < grid.axes.size(); ++a) probe[grid.axes[a].name] = grid.values[a][0];
     target.CheckParameters(probe);
   }
+  if (target.IsSparse() && options.measure.pade_order > 0) {
+    throw InputError({.input = "--delay", .text = target.Spec()},
+                     "a sparse state-space model keeps its delay exact: --delay pade:N does not "
+                     "apply");
+  }
   for (const auto& name : measures) {
     (void)ParseMeasureList(name, target.IsPilot());  // validates
   }
@@ -250,6 +256,9 @@ SweepResult RunSweep(const StudyTarget& target, const Grid& grid,
   const std::size_t n = end - first;
   result.rows.resize(n);
 
+  // Eigen's lazily initialised globals (cache sizes for the product blocking) must be set before
+  // threads call it, else points evaluated first can differ in the last bits with --jobs.
+  Eigen::initParallel();
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   const auto work = [&] {
