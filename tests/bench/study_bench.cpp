@@ -6,6 +6,7 @@
 //   build/dev/bin/study_bench                    (or --benchmark_format=json)
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -37,10 +38,18 @@ void BM_Row6Sweep10k(benchmark::State& state) {
   const Grid grid =
       MakeGrid({ParseParameterAxis("T1=5:0.2:100"), ParseParameterAxis("K_v=0.5:2:100")});
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // A warm-up sweep first (page faults, lazy initialisation), then the two configurations
+  // alternately, three times each; the best of each is reported, so that neither is favoured by
+  // running first or by a passing load on a shared machine.
+  PointsPerSecond(target,
+                  MakeGrid({ParseParameterAxis("T1=5:0.2:20"), ParseParameterAxis("K_v=0.5:2:20")}),
+                  cores);
   double one = 0.0, all = 0.0;
   for (auto _ : state) {
-    one = PointsPerSecond(target, grid, 1);
-    all = PointsPerSecond(target, grid, cores);
+    for (int rep = 0; rep < 3; ++rep) {
+      one = std::max(one, PointsPerSecond(target, grid, 1));
+      all = std::max(all, PointsPerSecond(target, grid, cores));
+    }
   }
   state.counters["points"] = static_cast<double>(grid.Size());
   state.counters["cores"] = cores;
