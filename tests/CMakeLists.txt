@@ -25,10 +25,11 @@ if(TARGET locus_cli)
 endif()
 
 # Fuzzing smoke test (the ci preset): builds tests/fuzz with clang in build/<preset>-fuzz and runs
-# every fuzzer on its regression inputs and for a short while on its seed corpus.
+# every fuzzer on its regression inputs and for a short while on its seed corpus: 20 s each of
+# the expression parser, the scenario loader and the Matrix Market reader (60 s in all).
 if(LOCUS_FUZZ_SMOKE)
   add_test(NAME fuzz.smoke
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 20 ${CMAKE_BINARY_DIR}-fuzz
-                   expression scenario)
+                   expression scenario mtx)
   set_tests_properties(fuzz.smoke PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)
 endif()

@@ -20,8 +20,12 @@ inline double ParseNumber(const std::string& text, const std::string& option,
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(begin, &end);
-  if (text.empty() || end != begin + text.size() || errno == ERANGE) {
+  if (text.empty() || end != begin + text.size()) {
     throw InputError({.input = option, .text = whole}, "'" + text + "' is not a number");
+  }
+  if (errno == ERANGE) {
+    throw InputError({.input = option, .text = whole},
+                     "'" + text + "' is outside the normal range of double precision");
   }
   return v;
 }

@@ -14,6 +14,7 @@
 #include "command.hpp"
 #include "locus/io.hpp"
 #include "sim_cli.hpp"
+#include "staged_outputs.hpp"
 
 namespace locus::cli {
 namespace {
@@ -99,6 +100,8 @@ int Run(const SimCliState& state) {
                     p.remnant_share});
   }
 
+  // All or nothing: the CSV and the plot are staged and moved into place together.
+  StagedOutputs outputs;
   if (!state.csv.empty()) {
     std::ostringstream csv;
     csv << "omega_rad_s,pilot_measured_db,pilot_model_db,pilot_measured_deg,pilot_model_deg,"
@@ -110,7 +113,7 @@ int Run(const SimCliState& state) {
           << io::Format(x.l_db) << "," << io::Format(x.l_db_model) << "," << io::Format(x.l_deg)
           << "," << io::Format(x.l_deg_model) << "," << io::Format(x.share) << "\n";
     }
-    io::WriteFileAtomic(state.csv, csv.str());
+    outputs.WriteText(state.csv, csv.str());
   }
 #if LOCUS_HAVE_PLOTS
   if (state.plot.Requested()) {
@@ -135,9 +138,10 @@ int Run(const SimCliState& state) {
       l_meas.phase_deg.push_back(x.l_deg);
     }
     b.extra_curves = {yp_meas, l_model, l_meas};
-    EmitPlot(state.plot, b);
+    outputs.Plot(state.plot, b);
   }
 #endif
+  outputs.Commit();
 
   std::cout << "scenario   " << description << "\n"
             << "vehicle    " << model.vehicle_description << "\n";

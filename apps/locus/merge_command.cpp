@@ -1,6 +1,7 @@
 // `locus merge SHARD... [--out FILE]`: joins the outputs of `locus sweep --shard I/N` (all CSV or
 // all JSON, in any order) into the bytes the unsharded sweep writes. Overlapping, missing or
 // foreign shards exit 2 naming the file.
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -25,6 +26,10 @@ struct State {
 int RunMerge(const State& s) {
   std::vector<std::string> contents;
   for (const auto& path : s.shards) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+      throw InputError({.input = path}, "is a folder, not a shard file");
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError({.input = path}, "cannot open the shard file");
     std::ostringstream text;

@@ -45,6 +45,12 @@ ModelInput LoadModelInput(const std::string& spec, const Parameters& parameters)
   if (EndsWith(spec, ".toml")) {
     in.scenario = LoadScenarioFile(spec);
     in.model = in.scenario->Build(parameters);
+    if (in.model.sparse) {
+      // Its transfer function is left zero: analysing that would print G = 0 as if right.
+      throw InputError({.input = spec, .line = in.scenario->model_line, .key = "model"},
+                       "the scenario holds a sparse state-space model (" + in.scenario->model_kind +
+                           "): only `locus bode` and `locus margins` accept one");
+    }
   } else {
     in.model = LoadModel(spec, "MODEL", parameters);
   }

@@ -132,6 +132,7 @@ sim::SimulationOptions MakeSimOptions(const SimCliState& s) {
     if (why.rfind("duration", 0) == 0 || why.find("window") != std::string::npos) {
       option = "--time";
     }
+    if (why.find("too many steps") != std::string::npos) option = "--time";
     if (why.rfind("warmup", 0) == 0) option = "--warmup";
     if (why.rfind("switch", 0) == 0) option = "--dwell";
     if (why.rfind("remnant", 0) == 0) option = "--remnant-rms";
@@ -157,7 +158,9 @@ sim::Forcing MakeForcing(const SimCliState& s, const sim::SimulationOptions& o) 
   if (s.shelf_rad_s) design.shelf_rad_s = *s.shelf_rad_s;
   std::string why;
   if (!design.IsValid(&why)) {
-    throw InputError({.input = s.components && *s.components < 1 ? "--components" : "--band"}, why);
+    const char* option = why.rfind("shelf", 0) == 0 ? "--shelf" : "--band";
+    if (s.components && *s.components < 1) option = "--components";
+    throw InputError({.input = option}, why);
   }
   sim::Forcing f;
   // The window exactly as Simulate forms it: (round(T/dt) - round(W/dt)) steps.

@@ -13,6 +13,7 @@
 #include "command.hpp"
 #include "locus/io.hpp"
 #include "sim_cli.hpp"
+#include "staged_outputs.hpp"
 
 namespace locus::cli {
 namespace {
@@ -57,10 +58,13 @@ int Run(const SimCliState& state) {
   const sim::SimulationResult r = sim::Simulate(model, forcing, options);
   FinishProgress(state);
 
-  if (!state.csv.empty()) io::WriteFileAtomic(state.csv, sim::HistoryCsv(r));
+  // All or nothing: the CSV and the plot are staged and moved into place together.
+  StagedOutputs outputs;
+  if (!state.csv.empty()) outputs.WriteText(state.csv, sim::HistoryCsv(r));
 #if LOCUS_HAVE_PLOTS
-  if (state.plot.Requested()) EmitPlot(state.plot, MakeTimePlot(r, description));
+  if (state.plot.Requested()) outputs.Plot(state.plot, MakeTimePlot(r, description));
 #endif
+  outputs.Commit();
   const auto& h = r.history;
   const std::size_t from =
       std::min(h.time_s.size(), static_cast<std::size_t>(std::max(0, r.warmup_steps)));

@@ -54,6 +54,10 @@ int RunSolve(const State& s) {
   const double value = ParseNumber(s.such_that.substr(eq + 1), "--such-that", s.such_that);
   std::optional<std::pair<double, double>> bracket;
   if (!s.bracket.empty()) bracket = ParseBracket(s.bracket);
+  if (!std::isfinite(s.rel_tol) || s.rel_tol >= 1e-2) {
+    throw InputError({.input = "--rel-tol", .text = io::Format(s.rel_tol)},
+                     "the relative tolerance must be finite and below 1e-2 (<= 0: the default)");
+  }
   study::SolveOptions options;
   options.measure.pade_order = ParseDelayModel(s.delay);
   options.relative_tolerance = s.rel_tol;

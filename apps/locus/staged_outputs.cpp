@@ -57,6 +57,20 @@ void StagedOutputs::Plot(const PlotRequest& request, const plots::Figure& figure
     std::cerr << "locus: note: gnuplot said:\n" << report.gnuplot_warnings << "\n";
   }
 }
+
+void StagedOutputs::LinePlot(const std::string& path, const plots::LinePlot& plot) {
+  const std::string tmp = TemporaryFor(path);
+  plots::RenderReport report;
+  try {
+    report = plots::RenderLinePlot(plot, tmp);
+  } catch (const InputError& e) {
+    throw InputError({.input = path}, e.message());
+  }
+  staged_.emplace_back(tmp, path);
+  if (!report.gnuplot_warnings.empty()) {
+    std::cerr << "locus: note: gnuplot said:\n" << report.gnuplot_warnings << "\n";
+  }
+}
 #endif
 
 void StagedOutputs::Commit() {

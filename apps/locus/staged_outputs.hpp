@@ -13,6 +13,9 @@
 #include <vector>
 
 #include "plot_option.hpp"
+#if LOCUS_HAVE_PLOTS
+#include "locus/plots/line_plot.hpp"
+#endif
 
 namespace locus::cli {
 
@@ -29,6 +32,8 @@ class StagedOutputs {
   /// Stages the plot of `figure` for request.path (nothing when it is empty) and remembers
   /// whether a window was asked for (opened by Commit). Throws like locus::plots::Render.
   void Plot(const PlotRequest& request, const plots::Figure& figure);
+  /// Stages the line plot `plot` for `path` (locus::plots::RenderLinePlot).
+  void LinePlot(const std::string& path, const plots::LinePlot& plot);
 #endif
   /// Moves every staged file into place, then opens the windows asked for with --show. Throws
   /// InputError when a rename fails (the files already moved stay; the others are removed).

@@ -19,6 +19,7 @@
 #include "locus/io.hpp"
 #include "locus/study.hpp"
 #include "plot_option.hpp"
+#include "staged_outputs.hpp"
 #include "study_options.hpp"
 #if LOCUS_HAVE_PLOTS
 #include "locus/plots/line_plot.hpp"
@@ -125,19 +126,14 @@ int RunSweep(const State& s) {
   bar.reset();
   const std::string text =
       format == "json" ? study::SweepToJson(result) : study::SweepToCsv(result);
+  // All or nothing: the output file and the plot are staged and moved into place together.
+  StagedOutputs outputs;
 #if LOCUS_HAVE_PLOTS
-  if (!s.plot.path.empty()) {
-    const plots::RenderReport report = plots::RenderLinePlot(SweepFigure(result), s.plot.path);
-    if (!report.gnuplot_warnings.empty()) {
-      std::cerr << "locus: note: gnuplot: " << report.gnuplot_warnings << "\n";
-    }
-  }
+  if (!s.plot.path.empty()) outputs.LinePlot(s.plot.path, SweepFigure(result));
 #endif
-  if (s.out.empty()) {
-    std::cout << text;
-  } else {
-    io::WriteFileAtomic(s.out, text);
-  }
+  if (!s.out.empty()) outputs.WriteText(s.out, text);
+  outputs.Commit();
+  if (s.out.empty()) std::cout << text;
   std::size_t failed = 0;
   for (const auto& row : result.rows) failed += row.error.empty() ? 0 : 1;
   if (failed > 0) {

@@ -1,5 +1,7 @@
 #include "locus/model_source.hpp"
 
+#include <cctype>
+
 #include "locus/error.hpp"
 #include "locus/io.hpp"
 #include "locus/pade.hpp"
@@ -94,8 +96,27 @@ ModelSource LoadModel(const std::string& spec, const std::string& input_name,
     }
     return out;
   }
+  if (spec.rfind("mass-chain:", 0) == 0) {
+    throw InputError({.input = input_name, .position = 0, .text = spec},
+                     "a mass-chain model is a sparse state-space model: only `locus bode` and "
+                     "`locus margins` accept one");
+  }
   ModelSource out;
-  out.loop = ParseTransferFunction(spec, parameters, input_name);
+  try {
+    out.loop = ParseTransferFunction(spec, parameters, input_name);
+  } catch (const InputError& e) {
+    // "hess-row99": a mistyped scenario name reads as the expression hess - row99; say both.
+    const bool name_like =
+        spec.find('-') != std::string::npos && std::isalpha(static_cast<unsigned char>(spec[0])) &&
+        spec.find_first_not_of(
+            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_") ==
+            std::string::npos;
+    if (!name_like) throw;
+    throw InputError(e.where(),
+                     "not a built-in scenario (`locus scenarios` lists them), and as an "
+                     "expression: " +
+                         e.message());
+  }
   out.kind = "expression";
   out.name = spec;
   out.description = "transfer function " + spec;

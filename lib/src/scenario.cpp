@@ -12,6 +12,7 @@
 #include "locus/error.hpp"
 #include "locus/io.hpp"
 #include "locus/sparse_model.hpp"
+#include "locus/tolerances.hpp"
 
 namespace locus {
 
@@ -224,9 +225,15 @@ void ParseAnalysis(const Context& ctx, const toml::table& t, ScenarioAnalysis& a
     if (!ok && a.delay.rfind("pade:", 0) == 0) {
       const std::string digits = a.delay.substr(5);
       ok = !digits.empty() && digits.size() <= 2 &&
-           digits.find_first_not_of("0123456789") == std::string::npos && std::stoi(digits) >= 1;
+           digits.find_first_not_of("0123456789") == std::string::npos && std::stoi(digits) >= 1 &&
+           std::stoi(digits) <= tol::kPadeMaxOrder;
     }
-    if (!ok) ctx.Fail(*n, "analysis.delay", "expected \"exact\" or \"pade:N\" with N >= 1");
+    if (!ok) {
+      ctx.Fail(
+          *n, "analysis.delay",
+          "expected \"exact\" or \"pade:N\" with 1 <= N <= " + std::to_string(tol::kPadeMaxOrder) +
+              " (higher orders cannot be computed to the certified accuracy)");
+    }
   }
   if (const auto* n = t.get("range_rad_s"))
     a.range_rad_s = Range(ctx, *n, "analysis.range_rad_s", true);

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -86,8 +87,8 @@ class MarketParser {
            format == "coordinate" ? "expected the size line 'rows columns entries'"
                                   : "expected the size line 'rows columns'");
     }
-    const long rows = Index(size[0], 0, 1L << 30, "rows");
-    const long cols = Index(size[1], 0, 1L << 30, "columns");
+    const long rows = Index(size[0], 0, tol::kMatrixMarketMaxDimension, "rows");
+    const long cols = Index(size[1], 0, tol::kMatrixMarketMaxDimension, "columns");
     if (sym != 0 && rows != cols) {
       Fail(line_, 1, line, "a symmetric or skew-symmetric matrix must be square");
     }
@@ -238,10 +239,15 @@ SparseMatrixD ParseMatrixMarket(const std::string& text, const std::string& name
 }
 
 SparseMatrixD ReadMatrixMarket(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError({.input = path}, "is a folder, not a Matrix Market file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({.input = path}, "cannot open the Matrix Market file");
   std::ostringstream text;
   text << in.rdbuf();
+  if (in.bad()) throw InputError({.input = path}, "cannot read the Matrix Market file");
   return ParseMatrixMarket(text.str(), path);
 }
 
@@ -343,6 +349,7 @@ ModelSource BuildSparseModelSource(const ScenarioSparseModel& r, const Parameter
   } else {
     const SparseMatrixD a = ReadMatrixMarket(r.a);
     const long n = a.rows();
+    if (n == 0) throw InputError({.input = r.a, .line = 2}, "A has no states (0 rows)");
     RequireShape(a, n, n, r.a, "A");
     const SparseMatrixD b = ReadMatrixMarket(r.b);
     RequireShape(b, n, 1, r.b, "B");

@@ -1,4 +1,5 @@
 // Grids, shards, the measure list and the study target (study.hpp).
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -363,6 +364,38 @@ void StudyTarget::CheckParameters(const Parameters& probe) const {
       }
     }
     return;
+  }
+  // The names the expression uses (identifiers other than s and exp): a name that is not among
+  // them is reported as such, not as the expression's own names being unknown without it.
+  std::set<std::string> used;
+  for (std::size_t i = 0; i < m.spec.size();) {
+    const auto c = static_cast<unsigned char>(m.spec[i]);
+    if (std::isalpha(c) || c == '_') {
+      std::size_t j = i;
+      while (j < m.spec.size() &&
+             (std::isalnum(static_cast<unsigned char>(m.spec[j])) || m.spec[j] == '_')) {
+        ++j;
+      }
+      const std::string word = m.spec.substr(i, j - i);
+      if (word != "s" && word != "exp") used.insert(word);
+      i = j;
+    } else if (std::isdigit(c) || c == '.') {
+      // A number, with its exponent or hex digits (1e-3, 0x1.8p1): not a name.
+      while (i < m.spec.size() &&
+             (std::isalnum(static_cast<unsigned char>(m.spec[i])) || m.spec[i] == '.')) {
+        ++i;
+      }
+    } else {
+      ++i;
+    }
+  }
+  for (const auto& [name, value] : probe) {
+    if (!used.contains(name)) {
+      throw InputError({.input = m.input_name, .key = name, .text = m.spec},
+                       "'" + name + "' is not a parameter of the expression (its names: " +
+                           (used.empty() ? std::string("none") : Join({used.begin(), used.end()})) +
+                           ")");
+    }
   }
   (void)LoadModel(m.spec, m.input_name, probe);
   for (const auto& [name, value] : probe) {

@@ -6,7 +6,7 @@
 #   tests/fuzz/run.sh [SECONDS] [BUILD_DIR] [TARGET...]   defaults: 20 s each, build/fuzz, all
 #
 # With TARGETs named, only those are fuzzed; every target still replays its regressions. CI
-# (the fuzz.smoke test) fuzzes expression and scenario only: analysis_fuzz still finds inputs
+# (the fuzz.smoke test) fuzzes expression, scenario and mtx: analysis_fuzz still finds inputs
 # on which RootLocus runs for minutes (tests/fuzz/known/), so a short CI run of it would fail
 # at random until the tracer is bounded in time.
 #

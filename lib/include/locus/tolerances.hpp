@@ -252,6 +252,10 @@ inline constexpr double kSimDivergenceFactor = 1e6;
 /// StateSpace::ToTransferFunction is refused above this many states: the characteristic-
 /// polynomial route loses about one digit per few states in the low coefficients.
 inline constexpr int kStateSpaceToTransferMaxStates = 40;
+/// Matrix Market files (ParseMatrixMarket): the largest number of rows or columns accepted, the
+/// state count of the largest mass chain (2 x 5e7 masses). Eigen stores one index per column, so
+/// the size line alone costs 4 bytes per column before any entry is read.
+inline constexpr long kMatrixMarketMaxDimension = 100'000'000;
 /// SparseStateSpace::ToDense is refused above this many states (n^2 doubles).
 inline constexpr int kSparseToDenseMaxStates = 4000;
 /// Response functions of sparse models: the open-loop right-half-plane pole count is computed
