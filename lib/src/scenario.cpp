@@ -307,8 +307,18 @@ Scenario ParseScenario(const std::string& text, const std::string& name,
       sc.plots.push_back(plot);
     }
   }
-  // Build once now so that a model that does not parse is reported at load time.
-  (void)sc.Build();
+  // Build once now so that a model that does not parse is reported at load time. A mass chain
+  // is checked without being built: its cost grows with N (a 1e6-mass chain takes seconds), and
+  // every analysis builds it anyway (found by scenario_fuzz: mass_chain = "880892").
+  if (sc.model_kind == "mass_chain") {
+    std::string pilot;
+    (void)ParseMassChainSpec(sc.sparse.mass_chain, sc.file + ", key 'model.mass_chain'", &pilot);
+    if (!sc.sparse.series.empty()) {
+      (void)ParseTransferFunction(sc.sparse.series, sc.parameters, sc.file + ", key 'series'");
+    }
+  } else {
+    (void)sc.Build();
+  }
   return sc;
 }
 
