@@ -12,6 +12,7 @@
 #include "locus/error.hpp"
 #include "locus/io.hpp"
 #include "locus/sparse_model.hpp"
+#include "locus/tolerances.hpp"
 
 namespace locus {
 
@@ -224,9 +225,15 @@ void ParseAnalysis(const Context& ctx, const toml::table& t, ScenarioAnalysis& a
     if (!ok && a.delay.rfind("pade:", 0) == 0) {
       const std::string digits = a.delay.substr(5);
       ok = !digits.empty() && digits.size() <= 2 &&
-           digits.find_first_not_of("0123456789") == std::string::npos && std::stoi(digits) >= 1;
+           digits.find_first_not_of("0123456789") == std::string::npos && std::stoi(digits) >= 1 &&
+           std::stoi(digits) <= tol::kPadeMaxOrder;
     }
-    if (!ok) ctx.Fail(*n, "analysis.delay", "expected \"exact\" or \"pade:N\" with N >= 1");
+    if (!ok) {
+      ctx.Fail(
+          *n, "analysis.delay",
+          "expected \"exact\" or \"pade:N\" with 1 <= N <= " + std::to_string(tol::kPadeMaxOrder) +
+              " (higher orders cannot be computed to the certified accuracy)");
+    }
   }
   if (const auto* n = t.get("range_rad_s"))
     a.range_rad_s = Range(ctx, *n, "analysis.range_rad_s", true);
@@ -300,8 +307,18 @@ Scenario ParseScenario(const std::string& text, const std::string& name,
       sc.plots.push_back(plot);
     }
   }
-  // Build once now so that a model that does not parse is reported at load time.
-  (void)sc.Build();
+  // Build once now so that a model that does not parse is reported at load time. A mass chain
+  // is checked without being built: its cost grows with N (a 1e6-mass chain takes seconds), and
+  // every analysis builds it anyway (found by scenario_fuzz: mass_chain = "880892").
+  if (sc.model_kind == "mass_chain") {
+    std::string pilot;
+    (void)ParseMassChainSpec(sc.sparse.mass_chain, sc.file + ", key 'model.mass_chain'", &pilot);
+    if (!sc.sparse.series.empty()) {
+      (void)ParseTransferFunction(sc.sparse.series, sc.parameters, sc.file + ", key 'series'");
+    }
+  } else {
+    (void)sc.Build();
+  }
   return sc;
 }
 
