@@ -369,6 +369,7 @@ void Tracer::Separate(double t_from, double t_to) {
     Branch& b = branches_[i];
     int splits = 0;
     for (std::size_t k = first_index(b); k + 1 < b.nodes.size() && b.nodes[k + 1].t <= t_to;) {
+      if (Spend(1, b.nodes[k].gain)) return;
       const Node n0 = b.nodes[k], n1 = b.nodes[k + 1];
       const double ell = Modulus(n1.s - n0.s);
       if (n0.special || n1.special || n1.jump || ell == 0.0 || splits >= kMaxSplits) {

@@ -6,9 +6,14 @@
 //   build/dev/bin/study_bench                    (or --benchmark_format=json)
 #include <benchmark/benchmark.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "locus/study.hpp"
 
@@ -44,12 +49,34 @@ void BM_Row6Sweep10k(benchmark::State& state) {
   PointsPerSecond(target,
                   MakeGrid({ParseParameterAxis("T1=5:0.2:20"), ParseParameterAxis("K_v=0.5:2:20")}),
                   cores);
+  // The one-core rate is measured pinned to each CPU in turn and the fastest is kept: on a
+  // virtual machine the CPUs need not be equally fast (on this project's 2-vCPU machine one ran
+  // the sweep 1.6x slower than the other), and an unpinned run lands on either.
+  cpu_set_t initial;
+  CPU_ZERO(&initial);
+  pthread_getaffinity_np(pthread_self(), sizeof(initial), &initial);
   double one = 0.0, all = 0.0;
+  std::vector<double> per_cpu(static_cast<std::size_t>(cores), 0.0);
   for (auto _ : state) {
     for (int rep = 0; rep < 3; ++rep) {
-      one = std::max(one, PointsPerSecond(target, grid, 1));
+      for (int cpu = 0; cpu < cores; ++cpu) {
+        if (!CPU_ISSET(cpu, &initial)) continue;
+        cpu_set_t only;
+        CPU_ZERO(&only);
+        CPU_SET(cpu, &only);
+        pthread_setaffinity_np(pthread_self(), sizeof(only), &only);
+        const double rate = PointsPerSecond(target, grid, 1);
+        per_cpu[static_cast<std::size_t>(cpu)] =
+            std::max(per_cpu[static_cast<std::size_t>(cpu)], rate);
+        one = std::max(one, rate);
+      }
+      pthread_setaffinity_np(pthread_self(), sizeof(initial), &initial);
       all = std::max(all, PointsPerSecond(target, grid, cores));
     }
+  }
+  for (int cpu = 0; cpu < cores; ++cpu) {
+    state.counters["points_per_s_cpu" + std::to_string(cpu)] =
+        per_cpu[static_cast<std::size_t>(cpu)];
   }
   state.counters["points"] = static_cast<double>(grid.Size());
   state.counters["cores"] = cores;

@@ -6,9 +6,10 @@
 #   tests/fuzz/run.sh [SECONDS] [BUILD_DIR] [TARGET...]   defaults: 20 s each, build/fuzz, all
 #
 # With TARGETs named, only those are fuzzed; every target still replays its regressions. CI
-# (the fuzz.smoke test) fuzzes expression, scenario and mtx: analysis_fuzz still finds inputs
-# on which RootLocus runs for minutes (tests/fuzz/known/), so a short CI run of it would fail
-# at random until the tracer is bounded in time.
+# (the fuzz.smoke test) fuzzes expression, scenario and mtx, and only replays analysis_fuzz's
+# regressions: RootLocus is bounded in work (tol::kLocusMaxWork), but a trace that runs into the
+# bound takes about a second in an optimised build and several under the sanitizers, near the
+# 10 s time-out, so a short CI run of analysis_fuzz could fail at random on a slow machine.
 #
 # The corpus in the tree is never modified: fuzzing works on a copy. A finding (crash,
 # sanitizer report, time-out > 10 s, a broken invariant) stops with a non-zero exit code and

@@ -165,9 +165,10 @@ inline constexpr double kLocusDistinct = 1e-8;
 inline constexpr double kLocusEscapeRadius = 1e3;
 /// Safety limit on the points of one branch (the trace notes it when reached).
 inline constexpr int kLocusMaxPointsPerBranch = 20000;
-/// Work bound of one trace: corrector steps (accepted and rejected, all branches) plus located
-/// checkpoints plus deg(D) per full re-solve. A normal locus of order 30 takes a few thousand;
-/// when the bound is reached the trace stops, the branches end open and
+/// Work bound of one trace: corrector steps (accepted and rejected, all branches), located
+/// checkpoints, segments checked for separation, and deg(D) per full re-solve. A normal locus
+/// of order 30 takes a few thousand; when the bound is reached the trace stops, the branches
+/// end "stopped" (BranchEnd::Kind::kStopped) and
 /// RootLocusDiagnostics::complete is false with the reason (no input makes the tracer hang).
 inline constexpr long kLocusMaxWork = 2000000;
 /// Loops with delay: j omega crossings listed, lowest frequency first (a quasi-polynomial has
@@ -178,6 +179,12 @@ inline constexpr int kLocusMaxDelayCrossings = 20;
 inline constexpr double kLocusPhaseStep = 0.25;
 
 // --- The paper study (pilot/paper_study.hpp) --------------------------------------------------
+/// Range accepted for the Fig. 7 vehicle gain K_v (`locus paper --fig7-gain`): the paper gives no
+/// K_v; every analysis of the study was checked to run from 1e-6 to 1e6, and far outside it the
+/// crossover-model fits leave double precision (1e200 gives a NaN crossover, 1e-300 a root locus
+/// spanning 600 decades of gain).
+inline constexpr double kPaperFig7GainMin = 1e-6;
+inline constexpr double kPaperFig7GainMax = 1e6;
 /// Fig. 12: the traced outer locus uses the smallest Pade order whose first j omega crossing
 /// matches the exact-delay crossing to this relative error, in frequency and in gain.
 inline constexpr double kPaperPadeCrossingRel = 1e-6;
