@@ -49,8 +49,8 @@ bool PaperStudyOptions::IsValid(std::string* why) const {
   };
   if (!(fig7_vehicle_gain >= tol::kPaperFig7GainMin &&
         fig7_vehicle_gain <= tol::kPaperFig7GainMax)) {
-    return fail("fig7_vehicle_gain (K_v) must be in [" + io::Format(tol::kPaperFig7GainMin) +
-                ", " + io::Format(tol::kPaperFig7GainMax) + "] (tol::kPaperFig7Gain*)");
+    return fail("fig7_vehicle_gain (K_v) must be in [" + io::Format(tol::kPaperFig7GainMin) + ", " +
+                io::Format(tol::kPaperFig7GainMax) + "] (tol::kPaperFig7Gain*)");
   }
   if (!(std::isfinite(fig11_gain_max) && fig11_gain_max > 0.0)) {
     return fail("fig11_gain_max (K2) must be finite and > 0");
