@@ -113,6 +113,31 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, double omega_top) {
     if (!roots.converged) {
       out.reason += std::string(out.reason.empty() ? "" : "; ") + "roots: " + roots.message;
     }
+    // Inaccurate roots decide nothing when the side of the j omega axis of one of them is within
+    // its own error: the count of right half-plane poles is then not known.
+    if (!roots.converged || !roots.accurate) {
+      int uncertain = 0;
+      for (const Root& r : roots.roots) {
+        const double err = roots.converged ? r.forward_error_estimate : 1.0;
+        if (!(err * std::max(std::abs(r.value), 1.0) < std::abs(r.value.real()))) ++uncertain;
+      }
+      if (uncertain > 0) {
+        out.reason += std::string(out.reason.empty() ? "" : "; ") + std::to_string(uncertain) +
+                      " closed-loop pole(s) are not known accurately enough to place them on a "
+                      "side of the j omega axis" +
+                      (roots.converged ? "" : " (the root finder did not converge)");
+        if (!roots.message.empty() && roots.converged) out.reason += ": " + roots.message;
+        for (const Complex& p : out.poles) {
+          const double scale = tol::kClosedLoopAxisPole * std::max(std::abs(p), 1.0);
+          if (std::abs(p.real()) <= scale) {
+            ++out.on_axis;
+          } else if (p.real() > 0.0) {
+            ++out.rhp;
+          }
+        }
+        return out;  // stable stays empty: undecided
+      }
+    }
   }
   for (const Complex& p : out.poles) {
     const double scale = tol::kClosedLoopAxisPole * std::max(std::abs(p), 1.0);

@@ -199,4 +199,22 @@ TEST(StressFrequency, CrossoversOnBothSidesOfAnUndampedPole) {
   EXPECT_NEAR(r.phase_margin_deg, 0.0, 1e-6);
 }
 
+TEST(StressFrequency, InaccurateClosedLoopPolesDecideNothing) {
+  // ((s+1)/(s+2))^150: |L(jw)| < 1 at every frequency and L is stable, so the closed loop is
+  // stable (small-gain theorem). Expanded, the coefficients reach 1e45 and the 150 roots of
+  // D + N are garbage (the root finder does not converge; before this check the report said
+  // "42 poles in the right half-plane", unstable). The verdict must not be "unstable".
+  Polynomial n = Polynomial::Constant(1.0), d = Polynomial::Constant(1.0);
+  for (int k = 0; k < 150; ++k) {
+    n *= Polynomial::FromAscending({1.0, 1.0});
+    d *= Polynomial::FromAscending({2.0, 1.0});
+  }
+  const locus::MarginReport r = locus::Margins(TransferFunction(n, d));
+  EXPECT_TRUE(r.gain_crossovers.empty());
+  EXPECT_FALSE(r.closed_loop_poles.stable.has_value()) << r.closed_loop_poles.reason;
+  EXPECT_NE(r.closed_loop_poles.reason.find("not known accurately"), std::string::npos)
+      << r.closed_loop_poles.reason;
+  EXPECT_NE(r.closed_loop_stable, std::optional<bool>(false));
+}
+
 }  // namespace
