@@ -105,6 +105,7 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, double omega_top) {
     return out;
   }
   out.computed = true;
+  std::string uncertain_why;
   if (cl.Degree() >= 1) {
     RootsOptions options;
     options.leading_trim = 0.0;
@@ -122,20 +123,11 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, double omega_top) {
         if (!(err * std::max(std::abs(r.value), 1.0) < std::abs(r.value.real()))) ++uncertain;
       }
       if (uncertain > 0) {
-        out.reason += std::string(out.reason.empty() ? "" : "; ") + std::to_string(uncertain) +
-                      " closed-loop pole(s) are not known accurately enough to place them on a "
-                      "side of the j omega axis" +
-                      (roots.converged ? "" : " (the root finder did not converge)");
-        if (!roots.message.empty() && roots.converged) out.reason += ": " + roots.message;
-        for (const Complex& p : out.poles) {
-          const double scale = tol::kClosedLoopAxisPole * std::max(std::abs(p), 1.0);
-          if (std::abs(p.real()) <= scale) {
-            ++out.on_axis;
-          } else if (p.real() > 0.0) {
-            ++out.rhp;
-          }
-        }
-        return out;  // stable stays empty: undecided
+        uncertain_why = std::to_string(uncertain) +
+                        " closed-loop pole(s) are not known accurately enough to place them on a "
+                        "side of the j omega axis" +
+                        (roots.converged ? ": " + roots.message
+                                         : std::string(" (the root finder did not converge)"));
       }
     }
   }
@@ -146,6 +138,10 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, double omega_top) {
     } else if (p.real() > 0.0) {
       ++out.rhp;
     }
+  }
+  if (!uncertain_why.empty()) {
+    out.reason += std::string(out.reason.empty() ? "" : "; ") + uncertain_why;
+    return out;  // stable stays empty: undecided
   }
   out.stable = out.rhp == 0 && out.on_axis == 0;
   return out;
