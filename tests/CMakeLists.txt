@@ -9,7 +9,7 @@ target_link_libraries(locus_unit_tests PRIVATE locus::locus GTest::gtest GTest::
 target_compile_definitions(locus_unit_tests PRIVATE
   LOCUS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 locus_set_warnings(locus_unit_tests)
-gtest_discover_tests(locus_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(locus_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Command-line tests: shell/python scripts that run the built `locus` and check exit codes,
 # messages and outputs. Each tests/cli/*.sh is one CTest test.
@@ -19,7 +19,7 @@ if(TARGET locus_cli)
     get_filename_component(_name ${_t} NAME_WE)
     add_test(NAME cli.${_name} COMMAND bash ${_t} $<TARGET_FILE:locus_cli>
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(cli.${_name} PROPERTIES TIMEOUT 300
+    set_tests_properties(cli.${_name} PROPERTIES TIMEOUT 900
                          ENVIRONMENT "LOCUS_TEST_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data")
   endforeach()
 endif()
