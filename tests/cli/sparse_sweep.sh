@@ -4,7 +4,8 @@
 # single-point `locus margins` of the chain written out as a spec; a sparse scenario file sweeps
 # its [parameters] (a series gain) and a pilot parameter; names that are not parameters and
 # --delay pade:N exit 2; the pole measures give a value or a row error, never an empty cell
-# without a reason.
+# without a reason. The chain has 60 masses (120 states, total mass 1 kg), small enough for the
+# ASan + UBSan CI build: at 300 masses the script ran past 300 s there (37 s optimised).
 # Usage: sparse_sweep.sh path/to/locus
 set -u
 locus="$1"
@@ -18,7 +19,7 @@ fail() {
   failures=$((failures + 1))
 }
 
-chain="mass-chain:300,m=0.003333,c=2.43,ends=free,output=velocity,pilot=hess-row6"
+chain="mass-chain:60,m=0.016667,c=2.43,ends=free,output=velocity,pilot=hess-row6"
 measures="gain_margin,phase_margin_deg,delay_margin_s,crossover_rad_s,closed_loop_stable"
 
 # 1. Deterministic rows for any --jobs.
@@ -43,7 +44,7 @@ sys.exit(0 if len(a) == len(b) == 5 and all(same(x, y) for r, s in zip(a, b) for
 # 2. Each row equals `locus margins` of the same chain with k and gain in the spec.
 if [[ -s "$tmp/j1.csv" ]]; then
   tail -n +2 "$tmp/j1.csv" | while IFS=, read -r k gain gm pm dm wc stable point error; do
-    spec="mass-chain:300,m=0.003333,k=$k,c=2.43,ends=free,output=velocity,gain=$gain,pilot=hess-row6"
+    spec="mass-chain:60,m=0.016667,k=$k,c=2.43,ends=free,output=velocity,gain=$gain,pilot=hess-row6"
     if ! "$locus" margins "$spec" --json >"$tmp/m.json" 2>"$tmp/err"; then
       echo "FAIL: margins $spec: exit $? ($(cat "$tmp/err"))"
       continue
@@ -72,7 +73,7 @@ cat >"$tmp/chain.toml" <<'TOML'
 Kc = 1.0
 
 [model]
-mass_chain = "300,m=0.003333,k=5000,c=2.43,ends=free,output=velocity"
+mass_chain = "60,m=0.016667,k=5000,c=2.43,ends=free,output=velocity"
 pilot = "hess-row6"
 series = "Kc"
 TOML
