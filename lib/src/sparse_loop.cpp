@@ -53,21 +53,30 @@ struct PlantSpectrum {
   std::string how;
 };
 
+// Finite generalised eigenvalues alpha/beta of the pencil (a, b), appended to *out; the ones
+// with |beta| <= kInfiniteEigenvalueBeta max(|alpha|, 1) are infinite and skipped. False when the
+// eigen-solver fails.
+constexpr double kInfiniteEigenvalueBeta = 1e-13;
+bool FiniteGeneralizedEigenvalues(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                                  std::vector<Complex>* out) {
+  Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges(a, b, false);
+  if (ges.info() != Eigen::Success) return false;
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    const Complex alpha = ges.alphas()(i);
+    const double beta = ges.betas()(i);
+    if (std::abs(beta) <= kInfiniteEigenvalueBeta * std::max(std::abs(alpha), 1.0)) continue;
+    out->push_back(alpha / beta);
+  }
+  return true;
+}
+
 // Dense eigenvalues (small plants): the whole spectrum.
 PlantSpectrum DenseSpectrum(const SparseStateSpace& g) {
   PlantSpectrum out;
   const Eigen::MatrixXd a(g.A());
   std::vector<Complex> values;
   if (g.HasDescriptor()) {
-    const Eigen::MatrixXd e(g.E());
-    Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges(a, e, false);
-    if (ges.info() != Eigen::Success) return out;
-    for (Eigen::Index i = 0; i < a.rows(); ++i) {
-      const Complex alpha = ges.alphas()(i);
-      const double beta = ges.betas()(i);
-      if (std::abs(beta) <= 1e-13 * std::max(std::abs(alpha), 1.0)) continue;  // infinite
-      values.push_back(alpha / beta);
-    }
+    if (!FiniteGeneralizedEigenvalues(a, Eigen::MatrixXd(g.E()), &values)) return out;
   } else {
     Eigen::EigenSolver<Eigen::MatrixXd> es(a, false);
     if (es.info() != Eigen::Success) return out;
@@ -175,26 +184,14 @@ bool DensePolesAndZeros(const SparseStateSpace& g, std::vector<Complex>* poles,
   const Eigen::Index n = g.States();
   Eigen::MatrixXd e = Eigen::MatrixXd::Identity(n, n);
   if (g.HasDescriptor()) e = Eigen::MatrixXd(g.E());
-  const auto finite = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
-                         std::vector<Complex>* out) {
-    Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges(a, b, false);
-    if (ges.info() != Eigen::Success) return false;
-    for (Eigen::Index i = 0; i < a.rows(); ++i) {
-      const Complex alpha = ges.alphas()(i);
-      const double beta = ges.betas()(i);
-      if (std::abs(beta) <= 1e-13 * std::max(std::abs(alpha), 1.0)) continue;  // infinite
-      out->push_back(alpha / beta);
-    }
-    return true;
-  };
-  if (!finite(Eigen::MatrixXd(g.A()), e, poles)) return false;
+  if (!FiniteGeneralizedEigenvalues(Eigen::MatrixXd(g.A()), e, poles)) return false;
   Eigen::MatrixXd r = Eigen::MatrixXd::Zero(n + 1, n + 1), f = Eigen::MatrixXd::Zero(n + 1, n + 1);
   r.topLeftCorner(n, n) = Eigen::MatrixXd(g.A());
   r.topRightCorner(n, 1) = g.B();
   r.bottomLeftCorner(1, n) = g.C();
   r(n, n) = g.D();
   f.topLeftCorner(n, n) = e;
-  return finite(r, f, zeros);
+  return FiniteGeneralizedEigenvalues(r, f, zeros);
 }
 
 }  // namespace
