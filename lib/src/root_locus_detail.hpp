@@ -108,6 +108,29 @@ CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain);
 /// O(n^3)). Returns column[row].
 std::vector<int> Assign(const std::vector<std::vector<double>>& cost);
 
+// --- certified roots (root_locus_roots.cpp) -----------------------------------------------------
+/// Whether the discs |z - centre_i| <= radius_i are pairwise disjoint (with a rounding margin).
+bool DiscsDisjoint(const std::vector<Complex>& centre, const std::vector<double>& radius);
+/// Radii n |W_i| (upper bounds, rounding included) of the inclusion discs of the roots of p
+/// around the n points z (see root_locus_roots.cpp), when those discs are pairwise disjoint: each
+/// then holds exactly one root of p. Empty when deg p != z.size(), points coincide or discs meet.
+std::optional<std::vector<double>> InclusionRadii(const Polynomial& p,
+                                                  const std::vector<Complex>& z);
+/// All roots of p by Aberth-Ehrlich iteration, each certified by a disjoint inclusion disc
+/// (forward_error_estimate: its radius over |root|), real roots exactly real and complex ones in
+/// exact conjugate pairs (decided by the discs). Empty when any step of that fails (clusters,
+/// multiple roots, no convergence in 60 sweeps).
+std::optional<RootsResult> CertifiedRoots(const Polynomial& p);
+/// The roots of B = N D' - N' D (delay-free, deg N < deg D) by Aberth-Ehrlich iteration on the
+/// factored form B = N D (D'/D - N'/N), each certified by a disjoint inclusion disc of B (as
+/// the product of the factors); empty when that fails or below degree 12 (where Polynomial::Roots
+/// on the expanded B is cheap). `b` is the expanded B (start points).
+std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop,
+                                                            const Polynomial& b);
+/// CertifiedRoots from degree 12 on, else (and when it fails: multiple roots, clusters)
+/// Polynomial::Roots without leading trim.
+RootsResult LocusRoots(const Polynomial& p);
+
 // --- special points (root_locus_special.cpp) ---------------------------------------------------
 struct GainRange {
   double min = 0.0;  ///< magnitudes

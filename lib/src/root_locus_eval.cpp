@@ -36,9 +36,7 @@ Factored MakeFactored(const Polynomial& p, std::vector<std::string>* notes, cons
   f.lead = p.Leading();
   f.degree = std::max(0, p.Degree());
   if (p.Degree() <= 0) return f;
-  RootsOptions options;
-  options.leading_trim = 0.0;  // the factored form must keep the degree
-  const RootsResult roots = p.Roots(options);
+  const RootsResult roots = LocusRoots(p);  // no leading trim: the factors keep the degree
   if (!roots.converged && notes) {
     notes->push_back(std::string("the roots of the ") + what +
                      " did not all meet the backward-error test: " + roots.message);

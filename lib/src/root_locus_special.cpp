@@ -139,8 +139,14 @@ std::vector<BreakawayCandidate> FindBreakawayCandidates(const LoopData& loop) {
   if (b.Degree() <= 0) return out;
   // Roots of N D' - N' D, with the members of a multiple root that the eigenvalues left apart
   // merged back (their multiplicities add).
+  std::vector<Root> roots;
+  if (const std::optional<std::vector<Complex>> z = CertifiedBreakawayRoots(loop, b)) {
+    for (Complex r : *z) roots.push_back({r, 1, 0.0, false});
+  } else {
+    roots = b.Roots(NoTrim()).roots;
+  }
   std::vector<Root> merged;
-  for (const Root& r : b.Roots(NoTrim()).roots) {
+  for (const Root& r : roots) {
     bool joined = false;
     for (Root& m : merged) {
       if (std::abs(m.value - r.value) <= tol::kRootCluster * loop.LocalScale(m.value) &&
@@ -266,7 +272,7 @@ std::vector<DampingPoint> RationalRayCrossings(const LoopData& loop, double psi,
     q = Polynomial::FromAscending(odd);
     if (q.Degree() <= 0) return out;
   }
-  const RootsResult roots = q.Roots(NoTrim());
+  const RootsResult roots = LocusRoots(q);
   const double zeta = jw_axis ? 0.0 : -std::cos(psi);
   for (const Root& root : roots.roots) {
     const Complex r = root.value;

@@ -117,11 +117,17 @@ void Tracer::Start(double first_sync_mag) {
       Note("the pole " + io::Format(p) + " is also a zero of G; its branches stay there");
       continue;
     }
-    double mag0 = std::pow(radius * d, mu) / std::abs(c);
-    mag0 = std::min(mag0, 0.5 * first_sync_mag);
-    if (std::isfinite(conv_lo_)) mag0 = std::min(mag0, 0.25 * conv_lo_);
-    const double gain0 = Gain(mag0), t0 = std::log(mag0);
     const bool real_input = p.imag() == 0.0 && c.imag() == 0.0;
+    // A simple real pole whose branch leaves along the real axis (-K c real of the sign that
+    // keeps s real: always, for mu = 1 and real c) starts on a straight segment, whose chord
+    // error is zero: its first point may be as far out as the start law reaches (leave_reach,
+    // below the convergence bound), instead of the chord-limited start radius.
+    const bool straight = real_input && mu == 1;
+    const double reach = straight ? 0.1 * d : radius * d;
+    double mag0 = std::pow(reach, mu) / std::abs(c);
+    mag0 = std::min(mag0, 0.5 * first_sync_mag);
+    if (std::isfinite(conv_lo_)) mag0 = std::min(mag0, (straight ? 0.5 : 0.25) * conv_lo_);
+    const double gain0 = Gain(mag0), t0 = std::log(mag0);
     for (Complex rt : MuthRoots(-gain0 * c, mu, real_input)) {
       const bool real = real_input && rt.imag() == 0.0;
       std::optional<Node> n = Correct(p + rt, t0, gain0, real, 0.5 * std::abs(rt));
@@ -152,6 +158,52 @@ void Tracer::Start(double first_sync_mag) {
   }
 }
 
+std::optional<double> Tracer::Certify(double mag, const std::vector<Complex>& at) const {
+  // Weierstrass corrections W_i = C(z_i) / (lead(C) prod_{j != i} (z_i - z_j)) of C = D + K N
+  // at the located points, C(z_i) in the factored form with its rounding bound; the discs
+  // |s - z_i| <= n |W_i|, when pairwise disjoint, hold one root each (root_locus_roots.cpp).
+  const int n = loop_.n;
+  if (n < 1 || static_cast<int>(at.size()) != n) return std::nullopt;
+  const double eps = tol::kEps;
+  const double gain = Gain(mag);
+  const bool proper = loop_.m == n;
+  const double lead = proper ? loop_.fden.lead + gain * loop_.fnum.lead : loop_.fden.lead;
+  const double lead_err =
+      proper ? 2.0 * eps * (std::abs(loop_.fden.lead) + std::abs(gain * loop_.fnum.lead)) : 0.0;
+  if (!(std::abs(lead) > 2.0 * lead_err) || !std::isfinite(lead)) return std::nullopt;
+  const double slack = (1.0 + 8.0 * n * eps) / (1.0 - lead_err / std::abs(lead));
+  std::vector<double> radius(at.size());
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const Complex z = at[i];
+    const ScaledComplex dv = loop_.fden.Value(z);
+    ScaledComplex kv = loop_.fnum.Value(z);
+    kv.mantissa *= gain;
+    int e = dv.exponent;
+    if (kv.mantissa != 0.0) e = dv.mantissa != 0.0 ? std::max(e, kv.exponent) : kv.exponent;
+    const Complex d = dv.mantissa * std::ldexp(1.0, dv.exponent - e);
+    const Complex k =
+        kv.mantissa == 0.0 ? Complex(0.0) : kv.mantissa * std::ldexp(1.0, kv.exponent - e);
+    ScaledComplex num;
+    num.mantissa = Modulus(d + k) + 4.0 * (n + 2) * eps * (Modulus(d) + Modulus(k));
+    num.exponent = e;
+    ScaledComplex prod;
+    prod.mantissa = lead;
+    for (std::size_t j = 0; j < at.size(); ++j) {
+      if (j == i) continue;
+      if (at[j] == z) return std::nullopt;
+      prod.Multiply(z - at[j]);
+    }
+    if (prod.mantissa == 0.0) return std::nullopt;
+    radius[i] = n * Modulus(num.Ratio(prod)) * slack;
+    if (!std::isfinite(radius[i])) return std::nullopt;
+  }
+  if (!DiscsDisjoint(at, radius)) return std::nullopt;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < at.size(); ++i)
+    worst = std::max(worst, radius[i] / loop_.LocalScale(at[i]));
+  return worst;
+}
+
 std::vector<std::size_t> Tracer::Check(double mag, bool resolve) {
   const double t = std::log(mag);
   std::vector<std::size_t> who;
@@ -165,6 +217,14 @@ std::vector<std::size_t> Tracer::Check(double mag, bool resolve) {
     }
   }
   ++diag_->checkpoints;
+  // The inclusion certificate: each located point in its own disc that provably holds exactly
+  // one root of D + K N, so the branches sit on n distinct roots; the radii bound the distance
+  // to those roots. Otherwise the distinctness test and the full re-solve below decide.
+  if (const std::optional<double> bound = Certify(mag, at)) {
+    ++diag_->certified;
+    diag_->max_match_distance = std::max(diag_->max_match_distance, *bound);
+    return {};
+  }
   std::vector<char> dup(who.size(), 0);
   for (std::size_t i = 0; i < at.size(); ++i) {
     for (std::size_t j = i + 1; j < at.size(); ++j) {

@@ -289,9 +289,7 @@ std::vector<Complex> Tracer::Resolve(double mag) {
   Spend(loop_.n, Gain(mag));
   const Polynomial c = loop_.den + Gain(mag) * loop_.num;
   if (c.Degree() <= 0) return {};
-  RootsOptions o;
-  o.leading_trim = 0.0;
-  return c.Roots(o).All();
+  return LocusRoots(c).All();
 }
 
 std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag) const {

@@ -149,6 +149,9 @@ class Tracer {
   void ComputeConvergenceBounds();
   void BuildEvents(const std::vector<BreakawayPoint>& breakaways, double gain_min);
   void Start(double first_sync_mag);
+  /// The inclusion certificate of a checkpoint: the largest disc radius relative to the local
+  /// scale when the n located points `at` lie in pairwise disjoint inclusion discs of D + K N.
+  std::optional<double> Certify(double mag, const std::vector<Complex>& at) const;
   std::vector<std::size_t> Check(double mag, bool resolve);
   void VerifySegment(double t_from, double mag_to, double t_separate_from);
   void Separate(double t_from, double t_to);

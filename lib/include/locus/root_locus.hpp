@@ -176,7 +176,10 @@ struct RootLocusDiagnostics {
   int steps_accepted = 0;
   int steps_rejected = 0;
   int checkpoints = 0;  ///< gains at which every branch was located and checked distinct
-  int resolves = 0;     ///< checkpoints with a full re-solve of D + K N matched to the branches
+  /// Checkpoints proved by inclusion discs: the n located points lie in n pairwise disjoint
+  /// discs that each hold exactly one root of D + K N (no full re-solve needed).
+  int certified = 0;
+  int resolves = 0;  ///< checkpoints with a full re-solve of D + K N matched to the branches
   int jumps_detected = 0;
   int jumps_repaired = 0;   ///< by re-tracing with tighter tolerances
   int discontinuities = 0;  ///< jumps that could only be repaired by moving the branch
