@@ -221,19 +221,19 @@ bool IsMultipleRoot(const LoopData& loop, Complex s) {
   for (const Factor& f : loop.fden.factors) {
     const Complex term = static_cast<double>(f.multiplicity) / (s - f.root);
     gap += term;
-    scale += std::abs(term);
+    scale += Modulus(term);
   }
   for (const Factor& f : loop.fnum.factors) {
     const Complex term = static_cast<double>(f.multiplicity) / (s - f.root);
     gap -= term;
-    scale += std::abs(term);
+    scale += Modulus(term);
   }
   return std::isfinite(scale) && std::abs(gap) <= tol::kLocusMultipleRoot * scale;
 }
 
 double CharValue::Residual() const {
-  const double denom = std::abs(d) + std::abs(kn);
-  return denom > 0.0 ? std::abs(f) / denom : 0.0;
+  const double denom = Modulus(d) + Modulus(kn);
+  return denom > 0.0 ? Modulus(f) / denom : 0.0;
 }
 
 CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain) {

@@ -272,7 +272,10 @@ std::vector<DampingPoint> RationalRayCrossings(const LoopData& loop, double psi,
     q = Polynomial::FromAscending(odd);
     if (q.Degree() <= 0) return out;
   }
-  const RootsResult roots = LocusRoots(q);
+  // Companion eigenvalues: Q is often ill-conditioned (crossings crowded near lightly damped
+  // poles), where inclusion discs cannot separate its complex roots; only the real positive
+  // ones are kept, polished below.
+  const RootsResult roots = q.Roots(NoTrim());
   const double zeta = jw_axis ? 0.0 : -std::cos(psi);
   for (const Root& root : roots.roots) {
     const Complex r = root.value;

@@ -43,7 +43,7 @@ void Tracer::BuildEvents(const std::vector<BreakawayPoint>& breakaways, double g
     for (std::size_t k = i; k < j; ++k) sum += std::abs(breakaways[k].gain);
     e.gain = Gain(sum / static_cast<double>(j - i));
     e.delta = 0.1 * std::abs(e.gain);
-    const std::vector<Complex> roots = Resolve(std::abs(e.gain));
+    const std::vector<Complex> roots = Resolve(std::abs(e.gain), true);
     const Polynomial c = loop_.den + e.gain * loop_.num;
     for (std::size_t k = i; k < j; ++k) {
       const BreakawayPoint& bp = breakaways[k];
@@ -117,17 +117,11 @@ void Tracer::Start(double first_sync_mag) {
       Note("the pole " + io::Format(p) + " is also a zero of G; its branches stay there");
       continue;
     }
-    const bool real_input = p.imag() == 0.0 && c.imag() == 0.0;
-    // A simple real pole whose branch leaves along the real axis (-K c real of the sign that
-    // keeps s real: always, for mu = 1 and real c) starts on a straight segment, whose chord
-    // error is zero: its first point may be as far out as the start law reaches (leave_reach,
-    // below the convergence bound), instead of the chord-limited start radius.
-    const bool straight = real_input && mu == 1;
-    const double reach = straight ? 0.1 * d : radius * d;
-    double mag0 = std::pow(reach, mu) / std::abs(c);
+    double mag0 = std::pow(radius * d, mu) / std::abs(c);
     mag0 = std::min(mag0, 0.5 * first_sync_mag);
-    if (std::isfinite(conv_lo_)) mag0 = std::min(mag0, (straight ? 0.5 : 0.25) * conv_lo_);
+    if (std::isfinite(conv_lo_)) mag0 = std::min(mag0, 0.25 * conv_lo_);
     const double gain0 = Gain(mag0), t0 = std::log(mag0);
+    const bool real_input = p.imag() == 0.0 && c.imag() == 0.0;
     for (Complex rt : MuthRoots(-gain0 * c, mu, real_input)) {
       const bool real = real_input && rt.imag() == 0.0;
       std::optional<Node> n = Correct(p + rt, t0, gain0, real, 0.5 * std::abs(rt));

@@ -37,20 +37,37 @@ Node Tracer::MakeNode(Complex s, double t, double gain, bool real, const CharVal
 
 std::optional<Node> Tracer::Correct(Complex guess, double t, double gain, bool real,
                                     double max_move) const {
+  // Halley's iteration first (one evaluation fewer per point); where it fails (next to a
+  // multiple root, where f''/f' is large), Newton's as before.
+  if (std::optional<Node> n = CorrectWith(true, guess, t, gain, real, max_move)) return n;
+  return CorrectWith(false, guess, t, gain, real, max_move);
+}
+
+std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, double gain,
+                                        bool real, double max_move) const {
   Complex s = real ? Complex(guess.real(), 0.0) : guess;
   const Complex start = s;
   for (int it = 0; it < kNewtonIterations; ++it) {
     const CharValue cv = EvaluateCharacteristic(loop_, s, gain);
     if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
-    Complex delta = cv.f / cv.f1;
+    // Halley's step (f'' is at hand): delta = (f/f') / (1 - (f/f') f''/(2 f')), cubically
+    // convergent; Newton's step where the correction term is not small.
+    const Complex newton = cv.f / cv.f1;
+    const Complex half_curv = 0.5 * cv.f2 / cv.f1;
+    const Complex corr = newton * half_curv;
+    const bool cubic = halley && Modulus(corr) <= 0.25;
+    Complex delta = cubic ? newton / (1.0 - corr) : newton;
     if (real) delta = delta.real();
     if (!std::isfinite(delta.real()) || !std::isfinite(delta.imag())) return std::nullopt;
     s -= delta;
     if (Modulus(s - start) > max_move) return std::nullopt;
-    // Newton's error after this step is about |f''/(2 f')| |delta|^2: stop once that is below
-    // the rounding of s.
+    // The error after this step: Newton's about |f''/(2 f')| |delta|^2, Halley's about
+    // |f''/(2 f')|^2 |delta|^3 (the third-derivative term is of the same order; a factor 10 of
+    // margin). Stop once that is below the rounding of s.
     const double d = Modulus(delta), scale = loop_.LocalScale(s);
-    if (d <= 1e-15 * scale || 0.5 * Modulus(cv.f2 / cv.f1) * d * d <= 1e-16 * scale) break;
+    const double c = Modulus(half_curv);
+    if (d <= 1e-15 * scale) break;
+    if (cubic ? c * c * d * d * d <= 1e-17 * scale : c * d * d <= 1e-16 * scale) break;
   }
   const CharValue cv = EvaluateCharacteristic(loop_, s, gain);
   if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
@@ -285,14 +302,33 @@ bool Tracer::Spend(long units, double gain) {
   return !diag_->complete;
 }
 
-std::vector<Complex> Tracer::Resolve(double mag) {
+std::vector<Complex> Tracer::Resolve(double mag, bool multiple) {
   Spend(loop_.n, Gain(mag));
   const Polynomial c = loop_.den + Gain(mag) * loop_.num;
   if (c.Degree() <= 0) return {};
+  if (multiple) {
+    // At a breakaway gain: a multiple root, which no inclusion disc isolates.
+    RootsOptions o;
+    o.leading_trim = 0.0;
+    return c.Roots(o).All();
+  }
   return LocusRoots(c).All();
 }
 
 std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag) const {
+  const std::optional<Interpolant> ip = Interpolate(b, t, mag);
+  if (!ip) return std::nullopt;
+  if (ip->exact) return ip->s;
+  const Node& n0 = *ip->n0;
+  const Node& n1 = *ip->n1;
+  const double move = Modulus(n1.s - n0.s) + 1e-12 * loop_.LocalScale(n0.s);
+  const std::optional<Node> n = Correct(ip->s, t, Gain(mag), n0.real && n1.real, move);
+  if (!n) return std::nullopt;
+  return n->s;
+}
+
+std::optional<Tracer::Interpolant> Tracer::Interpolate(const Branch& b, double t,
+                                                       double mag) const {
   const auto& nodes = b.nodes;
   std::size_t i = nodes.size();
   for (std::size_t k = nodes.size(); k-- > 0;) {
@@ -302,7 +338,7 @@ std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag) con
     }
   }
   if (i == nodes.size()) return std::nullopt;
-  if (nodes[i].t == t) return nodes[i].s;
+  if (nodes[i].t == t) return Interpolant{nodes[i].s, true, &nodes[i], &nodes[i]};
   if (i + 1 >= nodes.size()) return std::nullopt;
   const Node& n0 = nodes[i];
   const Node& n1 = nodes[i + 1];
@@ -316,10 +352,7 @@ std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag) con
     guess = (2 * tau3 - 3 * tau2 + 1) * n0.s + (tau3 - 2 * tau2 + tau) * h * n0.v +
             (-2 * tau3 + 3 * tau2) * n1.s + (tau3 - tau2) * h * n1.v;
   }
-  const double move = Modulus(n1.s - n0.s) + 1e-12 * loop_.LocalScale(n0.s);
-  const std::optional<Node> n = Correct(guess, t, Gain(mag), n0.real && n1.real, move);
-  if (!n) return std::nullopt;
-  return n->s;
+  return Interpolant{guess, false, &n0, &n1};
 }
 
 void Tracer::Separate(double t_from, double t_to) {
@@ -329,10 +362,11 @@ void Tracer::Separate(double t_from, double t_to) {
   constexpr int kMaxSplits = 40;
   struct Box {
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-    double Distance(Complex s) const {
+    // Whether s is farther than d from the box (squared distances: no hypot in this loop).
+    bool Farther(Complex s, double d) const {
       const double dx = std::max({x0 - s.real(), 0.0, s.real() - x1});
       const double dy = std::max({y0 - s.imag(), 0.0, s.imag() - y1});
-      return std::hypot(dx, dy);
+      return dx * dx + dy * dy > d * d;
     }
   };
   auto first_index = [&](const Branch& b) {
@@ -392,7 +426,17 @@ void Tracer::Separate(double t_from, double t_to) {
           dmin = std::min(dmin, Modulus(s - n0.s));
           continue;
         }
-        if (boxes[j].Distance(n0.s) > ell || !covers(other, n0.t)) continue;
+        if (boxes[j].Farther(n0.s, ell) || !covers(other, n0.t)) continue;
+        // The interpolated position (within the chord tolerance of the branch, margin 4x) is
+        // enough where it is clearly far; the corrected one where the test could go either way.
+        if (const std::optional<Interpolant> ip = Interpolate(other, n0.t, std::abs(n0.gain))) {
+          const double margin = 4.0 * set_.chord * loop_.LocalScale(ip->s);
+          const double far = Modulus(ip->s - n0.s) - margin;
+          if (ip->exact || far * kSeparation >= 1.25 * ell) {
+            dmin = std::min(dmin, ip->exact ? Modulus(ip->s - n0.s) : far);
+            continue;
+          }
+        }
         if (const std::optional<Complex> s = Locate(other, n0.t, std::abs(n0.gain)))
           dmin = std::min(dmin, Modulus(*s - n0.s));
       }

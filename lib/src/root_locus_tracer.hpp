@@ -136,6 +136,8 @@ class Tracer {
 
   std::optional<Node> Correct(Complex guess, double t, double gain, bool real,
                               double max_move) const;
+  std::optional<Node> CorrectWith(bool halley, Complex guess, double t, double gain, bool real,
+                                  double max_move) const;
   Node MakeNode(Complex s, double t, double gain, bool real, const CharValue& cv) const;
   bool Accept(const Node& n0, const Node& n1, Complex guess, double h, bool law, int tighten,
               double* factor) const;
@@ -143,8 +145,19 @@ class Tracer {
   void Stall(Branch& b, double t_target, double mag_target);
   std::optional<Law> ZoneLaw(const Branch& b, double mag_target, double* leap_mag) const;
   std::optional<double> OnAsymptote(Complex s, double mag) const;
+  /// Where branch b is at t: a node's point (exact) or the Hermite/law interpolant between the
+  /// two nodes around t (not corrected).
+  struct Interpolant {
+    Complex s;
+    bool exact = false;
+    const Node* n0 = nullptr;
+    const Node* n1 = nullptr;
+  };
+  std::optional<Interpolant> Interpolate(const Branch& b, double t, double mag) const;
+  /// The corrected point of branch b at t (the interpolant polished by Newton at that gain).
   std::optional<Complex> Locate(const Branch& b, double t, double mag) const;
-  std::vector<Complex> Resolve(double mag);
+  /// All roots of D + K N at |K| = mag (multiple: a multiple root is expected there).
+  std::vector<Complex> Resolve(double mag, bool multiple = false);
 
   void ComputeConvergenceBounds();
   void BuildEvents(const std::vector<BreakawayPoint>& breakaways, double gain_min);
