@@ -51,6 +51,17 @@ struct Factored {
   /// sum m / (s - r) and sum m / (s - r)^2: p'/p and (p'/p)^2 - p''/p.
   void LogDerivatives(Complex s, Complex* first, Complex* second) const;
   std::vector<Complex> All() const;
+  /// Value and LogDerivatives in one pass, a conjugate pair (r, conj r) of equal multiplicity as
+  /// one factor: (s - r)(s - conj r) = (a^2 - b c) + j a (b + c) with a = Re(s - r),
+  /// b = Im s - Im r, c = Im s + Im r (as accurate as the product of the two differences), and
+  /// 1/(s - r) + 1/(s - conj r) = (2 a + j (b + c)) / that, the squares' sum from the same.
+  /// Uses the pairing of Pair() (all factors single until it is called).
+  void Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex* second) const;
+  /// Groups the factors into conjugate pairs and single (real or unpaired) roots.
+  void Pair();
+  std::vector<Factor> singles;  ///< set by Pair()
+  std::vector<Factor> pairs;    ///< the upper root of each pair, set by Pair()
+  bool paired = false;
 };
 
 /// Everything about the (reduced) loop G = N/D exp(-sT) the parts of the unit share.

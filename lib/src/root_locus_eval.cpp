@@ -114,6 +114,90 @@ void Factored::LogDerivatives(Complex s, Complex* first, Complex* second) const 
   *second = Complex(br, bi);
 }
 
+void Factored::Pair() {
+  singles.clear();
+  pairs.clear();
+  std::vector<char> used(factors.size(), 0);
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    if (used[i]) continue;
+    used[i] = 1;
+    const Factor& f = factors[i];
+    if (f.root.imag() != 0.0) {
+      std::size_t j = i + 1;
+      while (j < factors.size() && (used[j] || factors[j].root != std::conj(f.root) ||
+                                    factors[j].multiplicity != f.multiplicity))
+        ++j;
+      if (j < factors.size()) {
+        used[j] = 1;
+        pairs.push_back({f.root.imag() > 0.0 ? f.root : std::conj(f.root), f.multiplicity});
+        continue;
+      }
+    }
+    singles.push_back(f);
+  }
+  paired = true;
+}
+
+void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex* second) const {
+  if (!paired) {
+    *value = Value(s);
+    LogDerivatives(s, first, second);
+    return;
+  }
+  double re = lead, im = 0.0;
+  int exponent = 0;
+  double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
+  auto renormalize = [&] {
+    const double mag = std::max(std::abs(re), std::abs(im));
+    if ((mag > kRenormHigh || mag < kRenormLow) && mag > 0.0 && std::isfinite(mag)) {
+      int e = 0;
+      std::frexp(mag, &e);
+      re = std::ldexp(re, -e);
+      im = std::ldexp(im, -e);
+      exponent += e;
+    }
+  };
+  for (const Factor& f : singles) {
+    const double dr = s.real() - f.root.real(), di = s.imag() - f.root.imag();
+    for (int k = 0; k < f.multiplicity; ++k) {
+      const double r = re * dr - im * di;
+      im = re * di + im * dr;
+      re = r;
+    }
+    renormalize();
+    const double inv = 1.0 / (dr * dr + di * di);
+    const double cr = dr * inv, ci = -di * inv;
+    const double m = static_cast<double>(f.multiplicity);
+    ar += m * cr;
+    ai += m * ci;
+    br += m * (cr * cr - ci * ci);
+    bi += m * (2.0 * cr * ci);
+  }
+  for (const Factor& f : pairs) {
+    const double a = s.real() - f.root.real();
+    const double b = s.imag() - f.root.imag(), c = s.imag() + f.root.imag();
+    const double qr = a * a - b * c, qi = a * (b + c);  // (s - r)(s - conj r)
+    for (int k = 0; k < f.multiplicity; ++k) {
+      const double r = re * qr - im * qi;
+      im = re * qi + im * qr;
+      re = r;
+    }
+    renormalize();
+    const double inv = 1.0 / (qr * qr + qi * qi);
+    const double pr = qr * inv, pi = -qi * inv;     // P = 1/q
+    const double lr = 2.0 * a * pr - (b + c) * pi;  // L = (2a + j(b + c)) P
+    const double li = 2.0 * a * pi + (b + c) * pr;
+    const double m = static_cast<double>(f.multiplicity);
+    ar += m * lr;
+    ai += m * li;
+    br += m * (lr * lr - li * li - 2.0 * pr);  // L^2 - 2 P
+    bi += m * (2.0 * lr * li - 2.0 * pi);
+  }
+  *value = {Complex(re, im), exponent};
+  *first = Complex(ar, ai);
+  *second = Complex(br, bi);
+}
+
 std::vector<Complex> Factored::All() const {
   std::vector<Complex> out;
   for (const Factor& f : factors)
@@ -191,6 +275,8 @@ LoopData PrepareLoop(const TransferFunction& g, bool negative, double cancel_tol
     loop.den = Polynomial::FromRoots(loop.fden.All(), loop.den.Leading());
   }
   if (cancelled) *cancelled = removed;
+  loop.fden.Pair();
+  loop.fnum.Pair();
   loop.n = loop.den.Degree();
   loop.m = loop.num.Degree();
   double big = 0.0;
@@ -238,16 +324,16 @@ double CharValue::Residual() const {
 
 CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain) {
   CharValue out;
-  const ScaledComplex dv = loop.fden.Value(s);
-  ScaledComplex kv = loop.fnum.Value(s);
+  ScaledComplex dv, kv;
+  Complex ld1, ld2, ln1 = 0.0, ln2 = 0.0;
+  loop.fden.Evaluate(s, &dv, &ld1, &ld2);
+  loop.fnum.Evaluate(s, &kv, &ln1, &ln2);
   kv.mantissa *= gain;
   int e = dv.exponent;
   if (kv.mantissa != 0.0) e = dv.mantissa != 0.0 ? std::max(e, kv.exponent) : kv.exponent;
   out.d = Ldexp(dv.mantissa, dv.exponent - e);
   out.kn = kv.mantissa == 0.0 ? Complex(0.0) : Ldexp(kv.mantissa, kv.exponent - e);
-  Complex ld1, ld2, ln1 = 0.0, ln2 = 0.0;
-  loop.fden.LogDerivatives(s, &ld1, &ld2);
-  if (out.kn != 0.0) loop.fnum.LogDerivatives(s, &ln1, &ln2);
+  if (out.kn == 0.0) ln1 = ln2 = 0.0;
   out.f = out.d + out.kn;
   out.f1 = out.d * ld1 + out.kn * ln1;
   out.f2 = out.d * (ld1 * ld1 - ld2) + out.kn * (ln1 * ln1 - ln2);
