@@ -8,8 +8,8 @@
 //
 // Branches. Each branch is traced by predictor-corrector continuation in t = ln|K|:
 //   ds/dK = -N(s) / (D'(s) + K N'(s)),   d2s/dK2 = -((D'' + K N'') s_K^2 + 2 N' s_K) / (D' + K N'),
-// a second-order Taylor predictor in t and a Newton corrector on D + K N at fixed K. D and N are
-// evaluated in factored form, lead * prod (s - r_i)^m_i with the roots of Polynomial::Roots, with
+// a second-order Taylor predictor in t and a Halley/Newton corrector on D + K N at fixed K. D and
+// N are evaluated in factored form, lead * prod (s - r_i)^m_i with their computed roots, with
 // a running binary exponent (no overflow at K = 1e12 and degree 30) and full relative accuracy
 // next to multiple poles, where the expanded coefficients lose all digits. Steps are accepted on
 // the geometric chord error (curvature * chord^2 / 8 and the Hermite mid-point deviation, relative
@@ -26,13 +26,27 @@
 // the branch that leaves to infinity ends at |s| = R_esc and a new branch comes back from infinity.
 //
 // Proof of continuity. At every decade of |K| and at every breakaway gain, each branch is located
-// at that gain (Hermite interpolation, Newton); the located points must be pairwise distinct
-// roots, which accounts for all n roots. At the breakaway gains, the range ends, every third
-// decade and wherever two branches coincide they are also matched (Hungarian, on distance) to a
-// full re-solve of D + K N (Polynomial::Roots). A branch found on another branch's root is traced
-// again over the last interval with 4x tighter tolerances (up to three times) and, failing that,
-// moved to the unclaimed root with the discontinuity reported. RootLocusDiagnostics counts all of
-// it.
+// at that gain (Hermite interpolation, Newton). The n located points z_i are then certified by
+// inclusion discs: with the Weierstrass corrections W_i = C(z_i) / (lead(C) prod_{j != i} (z_i -
+// z_j)) of C = D + K N, the roots of C are the eigenvalues of diag(z) - W 1^T (Lagrange
+// interpolation), so by Gerschgorin's theorem the discs |s - z_i| <= n |W_i| (rounding of the
+// factored evaluation included) hold all roots, and when they are pairwise disjoint each holds
+// exactly one (Braess-Hadeler). Disjoint discs prove, as strongly as a full re-solve matched to
+// the branches would, that the n branches sit on n distinct roots: no branch jumped onto
+// another's. The largest disc radius bounds every located point's distance to its root
+// (max_match_distance). Where the discs meet (next to a multiple root) the checkpoint falls back
+// to the distinctness test and a full re-solve of D + K N (Polynomial::Roots) matched to the
+// branches (Hungarian, on distance); diagnostics.certified and .resolves count both kinds. A
+// branch found on another branch's root is traced again over the last interval with 4x tighter
+// tolerances (up to three times) and, failing that, moved to the unclaimed root with the
+// discontinuity reported. RootLocusDiagnostics counts all of it.
+//
+// Roots. D and N (degree >= 12), and N D' - N' D (computed from the factors of D and N as
+// N D (D'/D - N'/N), degree >= 12, delay-free, deg N < deg D) are solved by Aberth-Ehrlich
+// iteration and accepted only with pairwise disjoint inclusion discs (real roots exactly real,
+// conjugate pairs exact, both decided by the discs); otherwise, and below degree 12, by
+// Polynomial::Roots. The corrector is Halley's iteration (f'' is at hand), Newton's where Halley's
+// fails.
 //
 // Special points (exact, each with its gain):
 //  * breakaway and break-in points: roots of N D' - N' D with K = -D/N real (|Im K| <=
@@ -189,8 +203,10 @@ struct RootLocusDiagnostics {
   /// gain.
   bool complete = true;
   std::string why_incomplete;
-  /// Largest distance between a located branch point and its matched root of the re-solve,
-  /// relative to max(|s|, smallest pole/zero modulus), over the checkpoints that passed.
+  /// Largest distance between a located branch point and its root, relative to max(|s|,
+  /// smallest pole/zero modulus), over the checkpoints that passed: the inclusion disc's radius
+  /// (an upper bound) at certified checkpoints, the distance to the matched root of the re-solve
+  /// at the others.
   double max_match_distance = 0.0;
   double max_residual = 0.0;       ///< largest |D + K N| / (|D| + |K N|) over the traced points
   std::vector<Complex> cancelled;  ///< pole/zero pairs removed (stationary closed-loop poles)
