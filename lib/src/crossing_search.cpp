@@ -162,8 +162,13 @@ class Search {
     double dlog_magnitude_dt = 0.0;
     double dphase_dt = 0.0;
   };
-  Point EvaluateAt(double w, bool phase, bool dgain, bool dphase) const;
-  void Refine(Kind kind, int a, int b, double level, double ga, double gb);
+  // phase_lo..phase_hi, when narrower than pi, brackets the unwrapped phase at w (a monotone
+  // bracket's end values): its branch then follows from the principal value alone.
+  Point EvaluateAt(double w, bool phase, bool dgain, bool dphase, double phase_lo = 0.0,
+                   double phase_hi = kTwoPi) const;
+  // monotone: f is proven monotone on [a, b] (then its values between the bracket's ends lie
+  // between theirs).
+  void Refine(Kind kind, int a, int b, double level, double ga, double gb, bool monotone);
   std::vector<int> GainChainAt(double b, int side, const AxisMode& mode,
                                const std::vector<double>& breakpoints);
 
@@ -175,10 +180,17 @@ class Search {
 };
 
 // ln|L|, the unwrapped phase and their derivatives in t = ln w at w, as far as asked for.
-Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase) const {
+Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, double phase_lo,
+                                 double phase_hi) const {
   Point p;
   const Complex le = ev_.Loop().LogEvaluate(Complex(0.0, w));
   p.log_magnitude = le.real();
+  if (phase && phase_hi - phase_lo < kPi) {
+    // |phase - mid| <= pi/2: the representative of the principal value nearest mid is it.
+    const double mid = 0.5 * (phase_lo + phase_hi);
+    p.phase_rad = mid + std::remainder(le.imag() - mid, kTwoPi);
+    phase = false;
+  }
   double root_phase = 0.0;
   double dg = f_.OriginOrder() / w;
   double dp = -f_.delay_s;
@@ -200,17 +212,20 @@ Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase) 
 // from the per-root terms; a step that leaves the bracket is replaced by bisection, and the
 // bracket shrinks with every evaluation, so the iteration cannot fail to converge. Stops when
 // the step is below tol::kCrossoverRelTol (relative in w).
-void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb) {
+void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb, bool monotone) {
   const bool gain = kind == Kind::kGain;
   double ta = std::log(nodes_.W(a));
   double tb = std::log(nodes_.W(b));
   double fa = ga;
   double t = ta - ga * (tb - ta) / (gb - ga);  // secant start
   if (!(t > ta && t < tb)) t = 0.5 * (ta + tb);
+  double fb = gb;
+  auto bracket_lo = [&] { return monotone ? level + std::min(fa, fb) : 0.0; };
+  auto bracket_hi = [&] { return monotone ? level + std::max(fa, fb) : kTwoPi; };
   Point p;
   bool converged = false;
   for (int it = 0; it < 100; ++it) {
-    p = EvaluateAt(std::exp(t), !gain, gain, !gain);
+    p = EvaluateAt(std::exp(t), !gain, gain, !gain, bracket_lo(), bracket_hi());
     const double g = (gain ? p.log_magnitude : p.phase_rad) - level;
     const double dg = gain ? p.dlog_magnitude_dt : p.dphase_dt;
     if (g == 0.0) {
@@ -222,6 +237,7 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb)
       fa = g;
     } else {
       tb = t;
+      fb = g;
     }
     double next = dg != 0.0 ? t - g / dg : 0.5 * (ta + tb);
     if (!(next > ta && next < tb)) next = 0.5 * (ta + tb);
@@ -237,7 +253,8 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb)
   c.level = level;
   c.direction = gb > ga ? 1 : -1;
   c.converged = converged;
-  p = EvaluateAt(c.omega_rad_s, true, false, false);
+  p = EvaluateAt(c.omega_rad_s, true, false, false, gain ? 0.0 : bracket_lo(),
+                 gain ? kTwoPi : bracket_hi());
   c.log_magnitude = p.log_magnitude;
   c.phase_rad = p.phase_rad;
   (gain ? out_.gain : out_.phase).push_back(c);
@@ -304,7 +321,7 @@ void Search::Process(Kind kind, const std::vector<int>& chain) {
       const double ga = fa - level;
       const double gb = fb - level;
       if ((ga < 0.0 && gb >= 0.0) || (ga > 0.0 && gb <= 0.0)) {
-        Refine(kind, a, b, level, ga, gb);
+        Refine(kind, a, b, level, ga, gb, monotone);
       } else if (!monotone && std::min(std::abs(ga), std::abs(gb)) <= tol::kTangentCrossing) {
         Crossing c;
         c.omega_rad_s = std::abs(ga) <= std::abs(gb) ? wa : wb;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "locus/error.hpp"
 
@@ -73,6 +74,8 @@ Polynomial Polynomial::FromRoots(std::span<const Complex> roots, double leading)
                      "must be finite");
   }
   std::vector<bool> used(roots.size(), false);
+  auto factors = std::make_shared<std::vector<Polynomial>>();
+  factors->reserve(roots.size());
   Polynomial p = Constant(leading);
   for (std::size_t i = 0; i < roots.size(); ++i) {
     if (used[i]) continue;
@@ -82,7 +85,9 @@ Polynomial Polynomial::FromRoots(std::span<const Complex> roots, double leading)
     }
     used[i] = true;
     if (r.imag() == 0.0) {
-      p = p * Polynomial(std::vector<double>{-r.real(), 1.0});
+      factors->push_back(Polynomial(std::vector<double>{-r.real(), 1.0}));
+      p.factors_.reset();
+      p = p * factors->back();
       continue;
     }
     // Find the conjugate partner.
@@ -106,8 +111,13 @@ Polynomial Polynomial::FromRoots(std::span<const Complex> roots, double leading)
     used[best] = true;
     const double re = 0.5 * (r.real() + roots[best].real());
     const double im = 0.5 * (std::abs(r.imag()) + std::abs(roots[best].imag()));
-    p = p * Polynomial(std::vector<double>{re * re + im * im, -2.0 * re, 1.0});
+    factors->push_back(Polynomial(std::vector<double>{re * re + im * im, -2.0 * re, 1.0}));
+    p.factors_.reset();
+    p = p * factors->back();
   }
+  // The factors, attached once (operator* would copy the growing list at every step).
+  p.factors_.reset();
+  if (factors->size() >= 2 && !p.IsZero()) p.factors_ = std::move(factors);
   return p;
 }
 
@@ -143,14 +153,35 @@ Polynomial operator*(const Polynomial& p, const Polynomial& q) {
   for (std::size_t i = 0; i < p.a_.size(); ++i) {
     for (std::size_t j = 0; j < q.a_.size(); ++j) c[i + j] += p.a_[i] * q.a_[j];
   }
-  return Polynomial(std::move(c));
+  Polynomial r(std::move(c));
+  if (p.Degree() >= 1 && q.Degree() >= 1) {
+    auto factors = std::make_shared<std::vector<Polynomial>>();
+    factors->reserve(static_cast<std::size_t>(p.FactorCount() + q.FactorCount() + 2));
+    Polynomial::AppendFactors(p, factors.get());
+    Polynomial::AppendFactors(q, factors.get());
+    r.factors_ = std::move(factors);
+  } else {
+    // A constant times a polynomial: the roots, and so the factors, are the other operand's.
+    r.factors_ = p.Degree() >= 1 ? p.factors_ : q.factors_;
+  }
+  return r;
+}
+
+void Polynomial::AppendFactors(const Polynomial& x, std::vector<Polynomial>* out) {
+  if (x.factors_) {
+    out->insert(out->end(), x.factors_->begin(), x.factors_->end());
+  } else if (x.Degree() >= 1) {
+    out->push_back(x);
+  }
 }
 
 Polynomial operator*(double c, const Polynomial& p) {
   if (!std::isfinite(c)) throw InputError({.input = "scalar factor"}, "must be finite");
   std::vector<double> a = p.a_;
   for (double& x : a) x *= c;
-  return Polynomial(std::move(a));
+  Polynomial r(std::move(a));
+  if (c != 0.0) r.factors_ = p.factors_;
+  return r;
 }
 
 Polynomial Polynomial::Pow(int k) const {

@@ -136,6 +136,102 @@ std::vector<Complex> CompanionEigenvalues(const Polynomial& p, double* alpha_out
   return z;
 }
 
+// The two roots of a quadratic (no zero root) in closed form, with the larger root from the
+// cancellation-free formula and the smaller from the product of the roots. False when the
+// scaled coefficients overflow (the companion solver handles those).
+bool QuadraticRoots(const Polynomial& p, std::vector<Complex>* z) {
+  const double h = 0.5 * p[1] / p[2];
+  const double c = p[0] / p[2];
+  const double disc = h * h - c;
+  if (!std::isfinite(h) || !std::isfinite(c) || !std::isfinite(disc) || c == 0.0) return false;
+  if (disc >= 0.0) {
+    const double q = -(h + std::copysign(std::sqrt(disc), h));
+    if (q == 0.0) return false;
+    z->assign({Complex(q, 0.0), Complex(c / q, 0.0)});
+  } else {
+    const double im = std::sqrt(-disc);
+    z->assign({Complex(-h, im), Complex(-h, -im)});
+  }
+  return true;
+}
+
+// Roots of a polynomial of degree 1 or 2 without a zero root, when they are simple, well
+// separated and plainly within range: the closed form, one Newton step, and the same acceptance
+// figures as the general path, without its allocations. False leaves the case to the general
+// path (near-double roots, wide ratios that trimming would handle, failed acceptance).
+bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult* out) {
+  const int n = static_cast<int>(a.size()) - 1;
+  if (n < 1 || n > 2 || a[0] == 0.0) return false;
+  for (double c : a) {
+    if (!(std::abs(c) >= 1e-100 && std::abs(c) <= 1e100)) return false;
+  }
+  Complex z[2];
+  if (n == 1) {
+    z[0] = -a[0] / a[1];
+  } else {
+    const double h = 0.5 * a[1] / a[2];
+    const double c = a[0] / a[2];
+    const double disc = h * h - c;
+    if (disc >= 0.0) {
+      const double q = -(h + std::copysign(std::sqrt(disc), h));
+      z[0] = q;
+      z[1] = c / q;
+      if (z[1].real() > z[0].real()) std::swap(z[0], z[1]);
+    } else {
+      const double im = std::sqrt(-disc);
+      z[0] = Complex(-h, im);
+      z[1] = Complex(-h, -im);
+    }
+    const double big = std::max(std::abs(z[0]), std::abs(z[1]));
+    const double small = std::min(std::abs(z[0]), std::abs(z[1]));
+    if (!(std::abs(z[0] - z[1]) > o.cluster * big) || !(big <= 1e6 * small)) return false;
+  }
+  const double eps = std::numeric_limits<double>::epsilon();
+  const bool pair = n == 2 && z[0].imag() != 0.0;
+  out->roots.clear();
+  for (int i = 0; i < n; ++i) {
+    if (pair && i == 1) {
+      Root r = out->roots.front();
+      r.value = std::conj(r.value);
+      out->roots.push_back(r);
+      break;
+    }
+    Complex r = z[i];
+    auto eval = [&](Complex x, Complex* d) {
+      Complex v = a[static_cast<std::size_t>(n)];
+      Complex dv = 0.0;
+      for (int k = n - 1; k >= 0; --k) {
+        dv = dv * x + v;
+        v = v * x + a[static_cast<std::size_t>(k)];
+      }
+      *d = dv;
+      return v;
+    };
+    Complex d;
+    Complex v = eval(r, &d);
+    if (d != 0.0) {
+      const Complex next = pair ? r - v / d : Complex(r.real() - (v / d).real(), 0.0);
+      Complex dn;
+      const Complex vn = eval(next, &dn);
+      if (std::abs(vn) < std::abs(v)) {
+        r = next;
+        v = vn;
+        d = dn;
+      }
+    }
+    const double ar = std::abs(r);
+    double abs_sum = 0.0;
+    for (int k = n; k >= 0; --k) abs_sum = abs_sum * ar + std::abs(a[static_cast<std::size_t>(k)]);
+    const double be = abs_sum > 0.0 ? std::abs(v) / abs_sum : 0.0;
+    const double fe = eps * abs_sum / (ar * std::abs(d));
+    if (!(be <= o.backward_error) || !(fe <= tol::kRootForwardErrorWarn)) return false;
+    out->roots.push_back({r, 1, be, false, fe});
+    out->worst_forward_error_estimate = std::max(out->worst_forward_error_estimate, fe);
+  }
+  out->degree = n;
+  return true;
+}
+
 // Union-find clustering of eigenvalues closer than `cluster` relative to the larger modulus.
 std::vector<std::vector<std::size_t>> Clusters(const std::vector<Complex>& z, double cluster) {
   std::vector<std::size_t> parent(z.size());
@@ -220,11 +316,70 @@ std::vector<Complex> RootsResult::All() const {
   return out;
 }
 
+RootsResult Polynomial::RootsFromFactors(const RootsOptions& options, bool* ok) const {
+  RootsResult result;
+  *ok = false;
+  int degree = 0;
+  for (const Polynomial& f : *factors_) {
+    RootsResult part = f.Roots(options);
+    if (part.trimmed_leading > 0) return result;
+    degree += part.degree;
+    result.zero_roots += part.zero_roots;
+    result.converged = result.converged && part.converged;
+    result.accurate = result.accurate && part.accurate;
+    result.worst_forward_error_estimate =
+        std::max(result.worst_forward_error_estimate, part.worst_forward_error_estimate);
+    if (!part.message.empty() && result.message.find(part.message) == std::string::npos) {
+      if (!result.message.empty()) result.message += "; ";
+      result.message += part.message;
+    }
+    for (const Root& r : part.roots) {
+      if (r.value == Complex(0.0, 0.0)) continue;  // counted in zero_roots
+      Root* same = nullptr;
+      for (Root& q : result.roots) {
+        const double scale = std::max(std::abs(q.value), std::abs(r.value));
+        if (std::abs(q.value - r.value) <= tol::kFactorRootMerge * scale) {
+          same = &q;
+          break;
+        }
+      }
+      if (same) {
+        same->multiplicity += r.multiplicity;
+        same->backward_error = std::max(same->backward_error, r.backward_error);
+        same->forward_error_estimate =
+            std::max(same->forward_error_estimate, r.forward_error_estimate);
+        same->clustered = same->clustered || r.clustered;
+      } else {
+        result.roots.push_back(r);
+      }
+    }
+  }
+  // The expansion underflowed or lost a term: root the coefficients instead.
+  if (degree != Degree() || result.zero_roots != LowestPower()) return result;
+  if (result.zero_roots > 0) result.roots.push_back({0.0, result.zero_roots, 0.0, false});
+  result.degree = degree;
+  std::sort(result.roots.begin(), result.roots.end(), [](const Root& x, const Root& y) {
+    if (x.value.real() != y.value.real()) return x.value.real() > y.value.real();
+    return x.value.imag() > y.value.imag();
+  });
+  *ok = true;
+  return result;
+}
+
 RootsResult Polynomial::Roots(const RootsOptions& options) const {
   std::string why;
   if (!options.IsValid(&why)) throw InputError({.input = "RootsOptions"}, why);
   if (IsZero())
     throw InputError({.input = "polynomial"}, "the zero polynomial has no roots to find");
+  if (!factors_ && Degree() <= 2) {
+    RootsResult small;
+    if (SmallRoots(a_, options, &small)) return small;
+  }
+  if (factors_) {
+    bool ok = false;
+    RootsResult from_factors = RootsFromFactors(options, &ok);
+    if (ok) return from_factors;
+  }
   RootsResult result;
   // 1. Exact zeros, then negligible leading terms.
   result.zero_roots = LowestPower();
@@ -247,6 +402,8 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
     std::vector<Complex> z;
     if (n == 1) {
       z.push_back(-p[0] / p[1]);
+    } else if (n == 2 && QuadraticRoots(p, &z)) {
+      // closed form; clustering and polishing below as for eigenvalues
     } else {
       double alpha = 1.0;
       z = CompanionEigenvalues(p, &alpha);

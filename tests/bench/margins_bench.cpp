@@ -2,6 +2,9 @@
 //
 //   BM_Margins/<order>/<delay>    locus::Margins (roots, certified crossing search, Newton
 //                                 refinement, Nyquist count, closed-loop-pole second opinion)
+//   BM_MarginsCoefficients/...    BM_Margins on the same loop given only by its expanded
+//                                 coefficients (as tf([...], [...]) would): Roots() must root
+//                                 them, where the product form lets it root each factor
 //   BM_MarginsNoPoles/...         the same without the closed-loop-pole second opinion
 //                                 (MarginOptions::closed_loop_poles = false): what Octave's
 //                                 margin computes (it gives no stability verdict at all)
@@ -123,6 +126,19 @@ void BM_Margins(benchmark::State& state) {
   Check(state, Locus(r), DenseGrid(g, r.range.lo_rad_s, r.range.hi_rad_s, kGridPoints));
 }
 
+void BM_MarginsCoefficients(benchmark::State& state) {
+  const TransferFunction f = Loop(static_cast<int>(state.range(0)), state.range(1) != 0);
+  const TransferFunction g(Polynomial::FromAscending(f.Num().Ascending()),
+                           Polynomial::FromAscending(f.Den().Ascending()), f.Delay());
+  if (g.Den().FactorCount() != 0) state.SkipWithError("the expanded loop still has factors");
+  locus::MarginReport r;
+  for (auto _ : state) {
+    r = locus::Margins(g);
+    benchmark::DoNotOptimize(r.gain_margin);
+  }
+  Check(state, Locus(r), DenseGrid(g, r.range.lo_rad_s, r.range.hi_rad_s, kGridPoints));
+}
+
 void BM_MarginsNoPoles(benchmark::State& state) {
   const TransferFunction g = Loop(static_cast<int>(state.range(0)), state.range(1) != 0);
   locus::MarginOptions options;
@@ -154,6 +170,7 @@ void Args(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_Margins)->Apply(Args);
+BENCHMARK(BM_MarginsCoefficients)->Apply(Args);
 BENCHMARK(BM_MarginsNoPoles)->Apply(Args);
 BENCHMARK(BM_DenseGrid)->Apply(Args)->Iterations(5);
 
@@ -174,19 +191,21 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\nCPU time per query (us)\n%-20s %10s %16s %14s %8s\n", "loop", "locus",
-                "locus_no_poles", "dense_grid", "ratio");
+    std::printf("\nCPU time per query (us)\n%-20s %10s %13s %16s %14s %8s\n", "loop", "locus",
+                "locus_coeffs", "locus_no_poles", "dense_grid", "ratio");
     for (const std::string& args : order_) {
       const auto full = seconds_["BM_Margins"].find(args);
       if (full == seconds_["BM_Margins"].end()) continue;
       const double t = full->second;
       const auto it = seconds_["BM_DenseGrid"].find(args);
       const auto np = seconds_["BM_MarginsNoPoles"].find(args);
-      if (it == seconds_["BM_DenseGrid"].end() || np == seconds_["BM_MarginsNoPoles"].end()) {
+      const auto co = seconds_["BM_MarginsCoefficients"].find(args);
+      if (it == seconds_["BM_DenseGrid"].end() || np == seconds_["BM_MarginsNoPoles"].end() ||
+          co == seconds_["BM_MarginsCoefficients"].end()) {
         continue;
       }
-      std::printf("%-20s %10.1f %16.1f %14.1f %8.1f\n", args.c_str() + 1, t, np->second, it->second,
-                  it->second / t);
+      std::printf("%-20s %10.1f %13.1f %16.1f %14.1f %8.1f\n", args.c_str() + 1, t, co->second,
+                  np->second, it->second, it->second / t);
     }
     std::printf("ratio = dense grid / locus (both checked against each other)\n");
   }

@@ -76,15 +76,17 @@ for r in runs:
     kind, key = r["name"].split("/", 1)
     us = r["cpu_time"] if r["time_unit"] == "us" else r["cpu_time"] / 1000.0
     locus[(kind, key)] = us
-print(f"{'loop':18} {'octave_us':>10} {'locus_us':>9} {'ratio':>6} {'no_poles_us':>12} {'ratio':>6}"
-      "   octave margin: gm pm wg wp")
+print(f"{'loop':18} {'octave_us':>10} {'locus_us':>9} {'ratio':>6} {'coeffs_us':>10} {'ratio':>6}"
+      f" {'no_poles_us':>12} {'ratio':>6}   octave margin: gm pm wg wp")
 for key, (o_us, vals) in octave.items():
     full = locus.get(("BM_Margins", key))
     lite = locus.get(("BM_MarginsNoPoles", key))
-    if full is None or lite is None:
+    coef = locus.get(("BM_MarginsCoefficients", key))
+    if full is None or lite is None or coef is None:
         continue
-    print(f"{key:18} {o_us:10.1f} {full:9.1f} {o_us / full:6.1f} {lite:12.1f} {o_us / lite:6.1f}"
-          f"   {' '.join(vals)}")
+    print(f"{key:18} {o_us:10.1f} {full:9.1f} {o_us / full:6.1f} {coef:10.1f} {o_us / coef:6.1f}"
+          f" {lite:12.1f} {o_us / lite:6.1f}   {' '.join(vals)}")
 print("CPU time per query. locus: exact delay (0.05 s), Nyquist count; locus_us adds the "
-      "closed-loop-pole second opinion. octave: margin() with a [4/4] Pade delay.")
+      "closed-loop-pole second opinion; coeffs_us is locus_us on the loop given by its expanded "
+      "coefficients (no factors to root one by one). octave: margin() with a [4/4] Pade delay.")
 EOF

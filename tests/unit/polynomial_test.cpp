@@ -13,6 +13,12 @@
 namespace locus {
 namespace {
 
+// The expanded coefficients of p without its factors: what the coefficient root finder sees
+// (FromRoots keeps its factors, and Roots() would root those instead).
+Polynomial Expanded(const Polynomial& p) {
+  return Polynomial::FromAscending(p.Ascending());
+}
+
 // Distance from z to the nearest of `known`, relative to |known|.
 double NearestRelative(Complex z, const std::vector<Complex>& known) {
   double best = INFINITY;
@@ -142,7 +148,7 @@ TEST(Polynomial, SimpleRandomRootsDegreesUpTo40) {
       known.push_back(std::conj(z));
     }
     if (static_cast<int>(known.size()) < degree) known.emplace_back(-mod(rng), 0.0);
-    const Polynomial p = Polynomial::FromRoots(known, 1.5);
+    const Polynomial p = Expanded(Polynomial::FromRoots(known, 1.5));
     const RootsResult r = p.Roots();
     ASSERT_TRUE(r.converged) << "degree " << degree << ": " << r.message;
     const std::vector<Complex> all = r.All();
@@ -218,7 +224,7 @@ TEST(Polynomial, MultipleRootBesideASimpleNeighbour) {
 TEST(Polynomial, ClusteredRootsAreSeparateWhenDistinct) {
   // Roots 1 and 1 + 1e-6 (and -3): distinct, each recovered to ~ eps / 1e-6.
   const std::vector<Complex> known{1.0, 1.0 + 1e-6, -3.0};
-  const RootsResult r = Polynomial::FromRoots(known).Roots();
+  const RootsResult r = Expanded(Polynomial::FromRoots(known)).Roots();
   ASSERT_TRUE(r.converged) << r.message;
   const auto all = r.All();
   ASSERT_EQ(all.size(), 3u);
@@ -231,7 +237,7 @@ TEST(Polynomial, ClusteredRootsAreSeparateWhenDistinct) {
 TEST(Polynomial, RootsSpreadOverTenDecades) {
   std::vector<Complex> known;
   for (int e = -5; e <= 5; ++e) known.emplace_back(-std::pow(10.0, e), 0.0);
-  const RootsResult r = Polynomial::FromRoots(known).Roots();
+  const RootsResult r = Expanded(Polynomial::FromRoots(known)).Roots();
   ASSERT_TRUE(r.converged) << r.message;
   const auto all = r.All();
   ASSERT_EQ(all.size(), known.size());
@@ -265,6 +271,43 @@ TEST(Polynomial, WideButLegitimateCoefficientsAreNotTrimmed) {
   ASSERT_EQ(r.roots.size(), 1u);
   EXPECT_EQ(r.roots[0].multiplicity, 2);
   EXPECT_NEAR(r.roots[0].value.real() / -1e8, 1.0, 1e-12);
+}
+
+TEST(Polynomial, QuadraticAndLinearRootsInClosedForm) {
+  // Dyadic roots, so the coefficients are exact and the roots are known exactly.
+  struct Case {
+    double r1, r2;  // real roots, or re +- j im when complex is true
+    bool complex;
+  };
+  const Case cases[] = {{-3.0, -0.125, false},        {-1024.0, -0.0009765625, false},
+                        {2.5, -0.75, false},          {-0.5, 4.0, true},
+                        {-0.001953125, 8.0, true},    {1.5, 0.25, true},
+                        {-1.0, -1.0 - 0x1p-20, false}};  // the last one is a close pair
+  for (const Case& c : cases) {
+    const Polynomial p =
+        c.complex ? Polynomial::FromAscending({c.r1 * c.r1 + c.r2 * c.r2, -2.0 * c.r1, 1.0})
+                  : Polynomial::FromAscending({c.r1 * c.r2, -(c.r1 + c.r2), 1.0});
+    const RootsResult r = p.Roots();
+    ASSERT_TRUE(r.converged) << r.message;
+    const std::vector<Complex> want = c.complex ? std::vector<Complex>{{c.r1, c.r2}, {c.r1, -c.r2}}
+                                                : std::vector<Complex>{{c.r1, 0.0}, {c.r2, 0.0}};
+    const std::vector<Complex> got = r.All();
+    ASSERT_EQ(got.size(), 2u);
+    // A close pair 2^-20 apart is known only to about sqrt(eps) / 2^-20 relative.
+    const double tol = c.r1 == -1.0 ? 1e-9 : 4e-16;
+    for (const Complex& z : want) EXPECT_LE(NearestRelative(z, got), tol) << z;
+    if (c.complex) {
+      EXPECT_EQ(r.roots[0].value, std::conj(r.roots[1].value));
+    }
+  }
+  const RootsResult lin = Polynomial::FromAscending({3.0, -0.25}).Roots();
+  ASSERT_EQ(lin.roots.size(), 1u);
+  EXPECT_EQ(lin.roots[0].value, Complex(12.0, 0.0));
+  // A double root is reported with its multiplicity, not as two roots.
+  const RootsResult dbl = Polynomial::FromAscending({0.25, 1.0, 1.0}).Roots();
+  ASSERT_EQ(dbl.roots.size(), 1u);
+  EXPECT_EQ(dbl.roots[0].multiplicity, 2);
+  EXPECT_NEAR(dbl.roots[0].value.real(), -0.5, 1e-15);
 }
 
 }  // namespace

@@ -21,6 +21,12 @@ using locus::Complex;
 using locus::Polynomial;
 using locus::TransferFunction;
 
+// The expanded coefficients of p without its factors: what the coefficient root finder sees
+// (FromRoots keeps its factors, and Roots() would root those instead).
+Polynomial Expanded(const Polynomial& p) {
+  return Polynomial::FromAscending(p.Ascending());
+}
+
 // Largest relative distance from each expected root to the nearest computed one.
 double WorstRelativeError(const std::vector<Complex>& expected, const std::vector<Complex>& got) {
   double worst = 0.0;
@@ -36,7 +42,7 @@ TEST(StressRoots, SixteenDecadesOfRealRoots) {
   // Roots -1e-8 .. -1e8: the coefficients span 1 .. 1e16 and back.
   std::vector<Complex> roots;
   for (int e = -8; e <= 8; e += 2) roots.emplace_back(-std::pow(10.0, e), 0.0);
-  const Polynomial p = Polynomial::FromRoots(roots);
+  const Polynomial p = Expanded(Polynomial::FromRoots(roots));
   const locus::RootsResult r = p.Roots();
   ASSERT_EQ(r.All().size(), roots.size());
   EXPECT_TRUE(r.converged) << r.message;
@@ -50,7 +56,7 @@ TEST(StressRoots, SixteenDecadesOfComplexPairs) {
     roots.emplace_back(-0.3 * w, 0.95 * w);
     roots.emplace_back(-0.3 * w, -0.95 * w);
   }
-  const locus::RootsResult r = Polynomial::FromRoots(roots).Roots();
+  const locus::RootsResult r = Expanded(Polynomial::FromRoots(roots)).Roots();
   EXPECT_TRUE(r.converged) << r.message;
   EXPECT_LT(WorstRelativeError(roots, r.All()), 1e-11);
 }
@@ -65,7 +71,7 @@ TEST(StressRoots, OrderSixtyCrowdedSectorIsRightOrFlagged) {
     roots.push_back(std::polar(radius, angle));
     roots.push_back(std::conj(roots.back()));
   }
-  const Polynomial p = Polynomial::FromRoots(roots);
+  const Polynomial p = Expanded(Polynomial::FromRoots(roots));
   ASSERT_EQ(p.Degree(), 60);
   const locus::RootsResult r = p.Roots();
   EXPECT_TRUE(r.converged) << r.message;
@@ -105,7 +111,10 @@ TEST(StressRoots, WilkinsonIsFlaggedIllConditioned) {
   // double precision coefficients.
   std::vector<Complex> roots;
   for (int k = 1; k <= 20; ++k) roots.emplace_back(-k, 0.0);
-  const locus::RootsResult r = Polynomial::FromRoots(roots).Roots();
+  // The expanded coefficients only: FromRoots keeps its factors, which Roots() would use.
+  const Polynomial expanded = Expanded(Polynomial::FromRoots(roots));
+  ASSERT_EQ(expanded.FactorCount(), 0);
+  const locus::RootsResult r = expanded.Roots();
   EXPECT_FALSE(r.accurate) << r.message;
   EXPECT_GT(r.worst_forward_error_estimate, 1e-6);
   EXPECT_GT(r.worst_forward_error_estimate, 0.1 * WorstRelativeError(roots, r.All()));
@@ -115,7 +124,8 @@ TEST(StressRoots, PolesOneBillionthApart) {
   // -1 and -1 - 1e-9 (with -3): double precision separates them only to about sqrt(eps); the
   // result either reports a double root at -1 or two roots within 1e-7 of the true ones.
   const std::vector<Complex> roots = {{-1.0, 0.0}, {-1.0 - 1e-9, 0.0}, {-3.0, 0.0}};
-  const locus::RootsResult r = Polynomial::FromRoots(roots).Roots();
+  const locus::RootsResult r =
+      Polynomial::FromAscending(Polynomial::FromRoots(roots).Ascending()).Roots();
   const std::vector<Complex> all = r.All();
   ASSERT_EQ(all.size(), 3u);
   EXPECT_LT(WorstRelativeError(roots, all), 1e-7);
@@ -124,6 +134,32 @@ TEST(StressRoots, PolesOneBillionthApart) {
     if (root.multiplicity == 2 || root.clustered) double_root = true;
   }
   EXPECT_TRUE(double_root) << "the pair 1e-9 apart must be reported as a cluster or double root";
+}
+
+TEST(StressRoots, FactoredProductsKeepTheirRoots) {
+  // The same two polynomials as above, formed as products: Roots() roots each factor, so the
+  // Wilkinson roots are exact integers and the pair 1e-9 apart stays two simple roots.
+  std::vector<Complex> wilkinson;
+  for (int k = 1; k <= 20; ++k) wilkinson.emplace_back(-k, 0.0);
+  const Polynomial w = Polynomial::FromRoots(wilkinson);
+  EXPECT_EQ(w.FactorCount(), 20);
+  const locus::RootsResult rw = w.Roots();
+  EXPECT_TRUE(rw.accurate) << rw.message;
+  EXPECT_EQ(WorstRelativeError(wilkinson, rw.All()), 0.0);
+  const std::vector<Complex> pair = {{-1.0, 0.0}, {-1.0 - 1e-9, 0.0}, {-3.0, 0.0}};
+  const locus::RootsResult rp = Polynomial::FromRoots(pair).Roots();
+  ASSERT_EQ(rp.roots.size(), 3u);
+  EXPECT_LT(WorstRelativeError(pair, rp.All()), 1e-15);
+  // (s+1)^2 written out, times (s+1), times its own square: one root -1 of multiplicity 5.
+  const Polynomial lin = Polynomial::FromAscending({1.0, 1.0});
+  const Polynomial p = Polynomial::FromAscending({1.0, 2.0, 1.0}) * lin * lin.Pow(2);
+  const locus::RootsResult rm = p.Roots();
+  ASSERT_EQ(rm.roots.size(), 1u) << rm.message;
+  EXPECT_EQ(rm.roots[0].multiplicity, 5);
+  EXPECT_EQ(rm.roots[0].value, Complex(-1.0, 0.0));
+  // Scaling keeps the factors; a sum has none.
+  EXPECT_EQ((-2.5 * p).FactorCount(), p.FactorCount());
+  EXPECT_EQ((p + lin).FactorCount(), 0);
 }
 
 TEST(StressFrequency, BodeFromOneMicroToOneMegaRadPerSecond) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <complex>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -132,7 +133,21 @@ class Polynomial {
   /// multiple roots with their multiplicity (the centre refined as a simple root of p^(m-1)).
   /// Exact zero roots are taken out first. Throws InputError on the zero polynomial.
   /// Accuracy: simple roots to about cond * eps; an m-fold root to about eps after refinement.
+  ///
+  /// A polynomial formed as a product (operator*, Pow, FromRoots; kept by scaling and
+  /// negation) remembers its factors, and Roots() roots each factor instead of the expanded
+  /// coefficients: the roots of the product the user wrote, each as accurate as its factor
+  /// (the expanded coefficients of a high-degree product are rounded and can be far more
+  /// ill-conditioned), and cheaper (degree-2 factors in closed form). Equal roots of different
+  /// factors merge into one root whose multiplicity is the sum (they are equal when they differ
+  /// by no more than tol::kFactorRootMerge relative). A root's backward and forward error
+  /// then refer to the factor it came from. When a factor needs leading-coefficient trimming,
+  /// or the factors' degrees or zero roots do not add up to the product's (underflow in the
+  /// expansion), Roots() roots the expanded coefficients instead.
   RootsResult Roots(const RootsOptions& options = {}) const;
+  /// The number of factors Roots() uses: 0 when the polynomial carries no factorisation (it is
+  /// rooted as one), else at least 2 (factors of degree >= 1; constants are not kept).
+  int FactorCount() const { return factors_ ? static_cast<int>(factors_->size()) : 0; }
 
   /// "s^3 + 2 s^2 - 0.5" (descending, %.10g).
   std::string ToString(const std::string& var = "s") const;
@@ -140,7 +155,13 @@ class Polynomial {
  private:
   explicit Polynomial(std::vector<double> a);
   void Normalize();  // drop exact leading zeros
+  /// Appends x's factors (x itself when it has none and degree >= 1) to out.
+  static void AppendFactors(const Polynomial& x, std::vector<Polynomial>* out);
+  RootsResult RootsFromFactors(const RootsOptions& options, bool* ok) const;
   std::vector<double> a_;
+  /// Factors of degree >= 1 (none of them factored further) whose product is this polynomial up
+  /// to a nonzero constant and the rounding of the expansion; null when none are known.
+  std::shared_ptr<const std::vector<Polynomial>> factors_;
 };
 
 struct Polynomial::DivMod {

@@ -35,6 +35,10 @@ inline constexpr double kMultipleRootFactor = 16.0;
 inline constexpr int kRootPolishIterations = 8;
 /// A root whose imaginary part is below this relative to its modulus is real.
 inline constexpr double kRealRoot = 1e-10;
+/// Roots of different factors of a product (Polynomial::Roots on a product) closer than this,
+/// relative to the larger modulus, are one root whose multiplicity is the sum: the same factor
+/// written twice, or (s+1)^2 written as s^2+2s+1 next to (s+1), gives roots equal to rounding.
+inline constexpr double kFactorRootMerge = 64.0 * kEps;  // 1.4e-14
 
 // --- Transfer functions ---------------------------------------------------------------------
 /// A pole and a zero closer than this (relative to the larger modulus, absolute below 1) cancel
