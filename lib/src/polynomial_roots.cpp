@@ -1,12 +1,17 @@
-// Polynomial::Roots: balanced companion eigenvalues, Newton polishing, backward-error acceptance,
-// and multiple-root detection by cluster analysis.
+// Polynomial::Roots: starting approximations (Aberth-Ehrlich, or balanced companion eigenvalues),
+// Newton polishing, backward-error acceptance, and multiple-root detection by cluster analysis.
 //
 // Method.
+//  0. A product that carries its factors is rooted factor by factor (RootsFromFactors), and a
+//     polynomial of degree 1 or 2 with simple, well-separated roots in closed form (SmallRoots).
 //  1. Exact zero roots (trailing zero coefficients) are taken out; negligible leading
 //     coefficients are trimmed (Polynomial::Trimmed) and counted.
 //  2. The rest, of degree n, is scaled s = alpha x with alpha = |a0/an|^(1/n) (a power of two
-//     near it, so the scaling is exact), made monic, and its companion matrix is balanced
-//     (Parlett-Reinsch, radix 2) before Eigen's real Schur eigenvalue solver.
+//     near it, so the scaling is exact) and made monic. For n >= tol::kAberthMinDegree the
+//     Aberth-Ehrlich iteration gives the starting values (polynomial_aberth.hpp); otherwise, or
+//     when it does not settle, the companion matrix is balanced (Parlett-Reinsch, radix 2) and
+//     its eigenvalues come from Eigen's real Schur solver. A degree-2 rest uses the closed form.
+//     Steps 3 to 5 treat both kinds of starting values alike ("eigenvalues" below).
 //  3. Each eigenvalue is polished by Newton's method on p itself (scaled evaluation, a step is
 //     kept only while |p| decreases).
 //  4. Eigenvalues within RootsOptions::cluster of each other (relative) form clusters. A cluster
@@ -27,6 +32,7 @@
 #include "locus/error.hpp"
 #include "locus/io.hpp"
 #include "locus/polynomial.hpp"
+#include "polynomial_aberth.hpp"
 
 namespace locus {
 
@@ -123,12 +129,17 @@ std::vector<Complex> CompanionEigenvalues(const Polynomial& p, double* alpha_out
     q[static_cast<std::size_t>(k)] =
         a[static_cast<std::size_t>(k)] / a.back() * std::ldexp(1.0, (exponent - 1) * (k - n));
   }
+  std::vector<Complex> z;
+  if (n >= tol::kAberthMinDegree && detail::AberthRoots(q, &z)) {
+    for (Complex& v : z) v *= alpha;
+    return z;
+  }
+  z.clear();
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, n);
   for (int i = 1; i < n; ++i) c(i, i - 1) = 1.0;
   for (int i = 0; i < n; ++i) c(i, n - 1) = -q[static_cast<std::size_t>(i)];
   Balance(c);
   Eigen::EigenSolver<Eigen::MatrixXd> solver(c, /*computeEigenvectors=*/false);
-  std::vector<Complex> z;
   if (solver.info() != Eigen::Success) return z;
   const auto& ev = solver.eigenvalues();
   z.reserve(static_cast<std::size_t>(n));

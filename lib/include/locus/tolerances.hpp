@@ -35,6 +35,17 @@ inline constexpr double kMultipleRootFactor = 16.0;
 inline constexpr int kRootPolishIterations = 8;
 /// A root whose imaginary part is below this relative to its modulus is real.
 inline constexpr double kRealRoot = 1e-10;
+/// Polynomials of at least this degree get their starting root approximations from the
+/// Aberth-Ehrlich iteration (O(n^2) per sweep) instead of the companion matrix's QR (O(n^3));
+/// the companion matrix remains the fallback when the iteration does not settle.
+inline constexpr int kAberthMinDegree = 6;
+/// An Aberth approximation stops moving when its backward error is at most this times n eps.
+inline constexpr double kAberthStopFactor = 4.0;
+/// Sweeps before the Aberth iteration gives up (the companion matrix takes over).
+inline constexpr int kAberthMaxSweeps = 60;
+/// An upper and a lower Aberth approximation are one conjugate pair when they are mirror images
+/// within this, relative to the modulus; otherwise the companion matrix takes over.
+inline constexpr double kAberthPairing = 1e-6;
 /// Roots of different factors of a product (Polynomial::Roots on a product) closer than this,
 /// relative to the larger modulus, are one root whose multiplicity is the sum: the same factor
 /// written twice, or (s+1)^2 written as s^2+2s+1 next to (s+1), gives roots equal to rounding.

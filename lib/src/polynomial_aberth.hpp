@@ -1,0 +1,29 @@
+// Simultaneous root approximations by the Aberth-Ehrlich iteration (detail of Polynomial::Roots).
+//
+// Method (Bini 1996, as in MPSolve, in double precision):
+//  - starting points on circles whose radii come from the Newton polygon of log|q_k| (the upper
+//    convex hull), so roots spread over many decades start near their own modulus;
+//  - Gauss-Seidel Aberth corrections z_i -= N / (1 - N sum_{j != i} 1/(z_i - z_j)), N = q/q',
+//    with q and q' by Horner in z for |z| <= 1 and in 1/z above (no overflow at high degree);
+//  - an approximation stops moving once its backward error |q(z)| / sum|q_k||z|^k is at most
+//    tol::kAberthStop (a few eps times the degree);
+//  - the result is made conjugate-symmetric (q has real coefficients): values within
+//    tol::kAberthRealSnap of the real axis become real, the rest are paired with their nearest
+//    mirror image and replaced by an exact conjugate pair.
+// Cost O(n^2) per sweep against O(n^3) for the companion matrix's QR iteration. The values are
+// starting points for the polishing, clustering and acceptance of Polynomial::Roots, exactly as
+// the companion eigenvalues are; false (no convergence within tol::kAberthMaxSweeps sweeps, or
+// no conjugate pairing) sends the caller back to the companion matrix.
+#pragma once
+
+#include <complex>
+#include <span>
+#include <vector>
+
+namespace locus::detail {
+
+/// Roots of the monic q(x) = x^n + q[n-1] x^(n-1) + ... + q[0] (q holds q_0 .. q_{n-1}, ascending;
+/// q_0 != 0), n = q.size() >= 1. Returns false when the iteration does not settle.
+bool AberthRoots(std::span<const double> q, std::vector<std::complex<double>>* roots);
+
+}  // namespace locus::detail

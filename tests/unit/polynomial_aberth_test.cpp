@@ -1,0 +1,117 @@
+// The Aberth-Ehrlich starting approximations of Polynomial::Roots (lib/src/polynomial_aberth),
+// against polynomials built from known roots.
+#include "../../lib/src/polynomial_aberth.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "locus/polynomial.hpp"
+
+namespace {
+
+using Complex = std::complex<double>;
+
+// q_0 .. q_{n-1} of the monic polynomial with these roots (expanded in long double).
+std::vector<double> MonicFromRoots(const std::vector<Complex>& roots) {
+  std::vector<std::complex<long double>> c{1.0L};
+  for (const Complex& r : roots) {
+    std::vector<std::complex<long double>> next(c.size() + 1, 0.0L);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      next[k + 1] += c[k];
+      next[k] -= c[k] * std::complex<long double>(r.real(), r.imag());
+    }
+    c = next;
+  }
+  std::vector<double> q;
+  for (std::size_t k = 0; k + 1 < c.size(); ++k) q.push_back(static_cast<double>(c[k].real()));
+  return q;
+}
+
+double WorstRelative(const std::vector<Complex>& want, const std::vector<Complex>& got) {
+  double worst = 0.0;
+  for (const Complex& w : want) {
+    double best = INFINITY;
+    for (const Complex& g : got) best = std::min(best, std::abs(g - w) / std::abs(w));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+bool ConjugateSymmetric(const std::vector<Complex>& z) {
+  for (const Complex& v : z) {
+    bool found = false;
+    for (const Complex& u : z) found = found || u == std::conj(v);
+    if (!found) return false;
+  }
+  return true;
+}
+
+TEST(Aberth, RandomConjugatePairsOfDegreeTwentyToForty) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> mod(0.5, 2.0);
+  std::uniform_real_distribution<double> ang(0.1, std::numbers::pi - 0.1);
+  for (int degree : {20, 30, 40}) {
+    std::vector<Complex> roots;
+    while (static_cast<int>(roots.size()) < degree) {
+      const Complex z = std::polar(mod(rng), ang(rng));
+      roots.push_back(z);
+      roots.push_back(std::conj(z));
+    }
+    std::vector<Complex> got;
+    ASSERT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), &got)) << degree;
+    ASSERT_EQ(got.size(), roots.size());
+    EXPECT_TRUE(ConjugateSymmetric(got));
+    EXPECT_LT(WorstRelative(roots, got), 1e-6) << degree;
+  }
+}
+
+TEST(Aberth, RealRootsOverEightDecadesComeOutReal) {
+  // -10^-4 .. -10^4 (scaled as Roots() scales them: geometric mean 1).
+  std::vector<Complex> roots;
+  for (int e = -4; e <= 4; ++e) roots.emplace_back(-std::pow(10.0, e), 0.0);
+  std::vector<Complex> got;
+  ASSERT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), &got));
+  ASSERT_EQ(got.size(), roots.size());
+  for (const Complex& z : got) EXPECT_EQ(z.imag(), 0.0) << z;
+  EXPECT_LT(WorstRelative(roots, got), 1e-10);
+}
+
+TEST(Aberth, LightlyDampedModesOverTwoDecades) {
+  // The closed loop of margins_bench's order-30 loop has this kind of spectrum: modes 2..200 rad/s
+  // with zeta 0.3, here scaled by 1/20.
+  std::vector<Complex> roots;
+  for (int i = 0; i < 15; ++i) {
+    const double w = 0.1 * std::pow(100.0, i / 14.0);
+    roots.emplace_back(-0.3 * w, w * std::sqrt(1.0 - 0.09));
+    roots.emplace_back(-0.3 * w, -w * std::sqrt(1.0 - 0.09));
+  }
+  std::vector<Complex> got;
+  ASSERT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), &got));
+  EXPECT_TRUE(ConjugateSymmetric(got));
+  EXPECT_LT(WorstRelative(roots, got), 1e-8);
+}
+
+TEST(Aberth, RootsUsesItAndAgreesWithTheKnownRoots) {
+  // Degree 12 from expanded coefficients (no factors): the result must be the known roots to the
+  // accuracy Roots() promises, whichever starting approximations it used.
+  std::vector<Complex> roots;
+  for (int k = 1; k <= 6; ++k) {
+    roots.emplace_back(-0.5 * k, 1.5 * k);
+    roots.emplace_back(-0.5 * k, -1.5 * k);
+  }
+  const locus::Polynomial p =
+      locus::Polynomial::FromAscending(locus::Polynomial::FromRoots(roots).Ascending());
+  ASSERT_EQ(p.FactorCount(), 0);
+  const locus::RootsResult r = p.Roots();
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_LT(WorstRelative(roots, r.All()), 1e-12);
+  std::vector<Complex> got;
+  EXPECT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), &got));
+}
+
+}  // namespace
