@@ -58,7 +58,11 @@ double BackwardError(const Polynomial& p, Complex s) {
     return denom > 0.0 ? std::abs(p.Evaluate(s)) / denom : 0.0;
   }
   const ScaledValue v = p.EvaluateScaled(s);
-  const double denom = p.Reversed().AbsSum(1.0 / r);
+  // sum |a_k| r^(k-n): the reversed polynomial's AbsSum at 1/r, by Horner from a_0.
+  const std::vector<double>& a = p.Ascending();
+  const double y = 1.0 / r;
+  double denom = std::abs(a.front());
+  for (std::size_t k = 1; k < a.size(); ++k) denom = denom * y + std::abs(a[k]);
   return denom > 0.0 ? std::abs(v.mantissa) / denom : 0.0;
 }
 
