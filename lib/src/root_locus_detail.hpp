@@ -138,8 +138,8 @@ std::optional<RootsResult> CertifiedRoots(const Polynomial& p);
 /// on the expanded B is cheap). `b` is the expanded B (start points).
 std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop,
                                                             const Polynomial& b);
-/// CertifiedRoots from degree 12 on, else (and when it fails: multiple roots, clusters)
-/// Polynomial::Roots without leading trim.
+/// CertifiedRoots from degree 12 on for a polynomial without a known factorisation, else (and
+/// when it fails: multiple roots, clusters) Polynomial::Roots without leading trim.
 RootsResult LocusRoots(const Polynomial& p);
 
 // --- special points (root_locus_special.cpp) ---------------------------------------------------

@@ -424,7 +424,9 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
 }
 
 RootsResult LocusRoots(const Polynomial& p) {
-  if (p.Degree() >= kCertifiedMinDegree) {
+  // A polynomial that carries its factors is rooted factor by factor by Polynomial::Roots
+  // (closed forms for degrees 1 and 2): cheaper and more accurate than any expanded method.
+  if (p.Degree() >= kCertifiedMinDegree && p.FactorCount() == 0) {
     if (std::optional<RootsResult> r = CertifiedRoots(p)) return *std::move(r);
   }
   RootsOptions o;
