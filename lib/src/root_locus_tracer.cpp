@@ -104,12 +104,9 @@ bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, boo
   const double r_turn = turn / turn_tol;
   const double r_pc = pc / (pc_tol * ell + 1e-13 * scale);
   const double f =
-      std::min({0.9 * std::pow(std::max(r_chord, 1e-12), -0.5), 0.8 / std::max(r_turn, 1e-12),
-                0.9 * std::pow(std::max(r_pc, 1e-12), -0.5)});
-  // The turning angle grows faster than linearly along the small loops of lightly damped
-  // pole/zero pairs: a safety factor 0.8 on it and growth at most 2x per step keep rejected
-  // steps (wasted correctors) rare.
-  *factor = std::clamp(f, 0.2, 2.0);
+      0.9 * std::min({std::pow(std::max(r_chord, 1e-12), -0.5), 1.0 / std::max(r_turn, 1e-12),
+                      std::pow(std::max(r_pc, 1e-12), -0.5)});
+  *factor = std::clamp(f, 0.2, 2.5);
   return r_chord <= 1.0 && r_turn <= 1.0 && r_pc <= 1.0;
 }
 
