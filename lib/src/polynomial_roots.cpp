@@ -151,21 +151,23 @@ std::vector<Complex> CompanionEigenvalues(const Polynomial& p, double* alpha_out
   return z;
 }
 
-// The two roots of a quadratic (no zero root) in closed form, with the larger root from the
+// The two roots of a0 + a1 s + a2 s^2 (a0 != 0) in closed form, with the larger root from the
 // cancellation-free formula and the smaller from the product of the roots. False when the
 // scaled coefficients overflow (the companion solver handles those).
-bool QuadraticRoots(const Polynomial& p, std::vector<Complex>* z) {
-  const double h = 0.5 * p[1] / p[2];
-  const double c = p[0] / p[2];
+bool QuadraticRoots(double a0, double a1, double a2, Complex z[2]) {
+  const double h = 0.5 * a1 / a2;
+  const double c = a0 / a2;
   const double disc = h * h - c;
   if (!std::isfinite(h) || !std::isfinite(c) || !std::isfinite(disc) || c == 0.0) return false;
   if (disc >= 0.0) {
     const double q = -(h + std::copysign(std::sqrt(disc), h));
     if (q == 0.0) return false;
-    z->assign({Complex(q, 0.0), Complex(c / q, 0.0)});
+    z[0] = Complex(q, 0.0);
+    z[1] = Complex(c / q, 0.0);
   } else {
     const double im = std::sqrt(-disc);
-    z->assign({Complex(-h, im), Complex(-h, -im)});
+    z[0] = Complex(-h, im);
+    z[1] = Complex(-h, -im);
   }
   return true;
 }
@@ -184,19 +186,8 @@ bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult
   if (n == 1) {
     z[0] = -a[0] / a[1];
   } else {
-    const double h = 0.5 * a[1] / a[2];
-    const double c = a[0] / a[2];
-    const double disc = h * h - c;
-    if (disc >= 0.0) {
-      const double q = -(h + std::copysign(std::sqrt(disc), h));
-      z[0] = q;
-      z[1] = c / q;
-      if (z[1].real() > z[0].real()) std::swap(z[0], z[1]);
-    } else {
-      const double im = std::sqrt(-disc);
-      z[0] = Complex(-h, im);
-      z[1] = Complex(-h, -im);
-    }
+    if (!QuadraticRoots(a[0], a[1], a[2], z)) return false;
+    if (z[1].real() > z[0].real()) std::swap(z[0], z[1]);
     const double big = std::max(std::abs(z[0]), std::abs(z[1]));
     const double small = std::min(std::abs(z[0]), std::abs(z[1]));
     if (!(std::abs(z[0] - z[1]) > o.cluster * big) || !(big <= 1e6 * small)) return false;
@@ -417,8 +408,8 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
     std::vector<Complex> z;
     if (n == 1) {
       z.push_back(-p[0] / p[1]);
-    } else if (n == 2 && QuadraticRoots(p, &z)) {
-      // closed form; clustering and polishing below as for eigenvalues
+    } else if (Complex q[2]; n == 2 && QuadraticRoots(p[0], p[1], p[2], q)) {
+      z.assign(q, q + 2);  // closed form; clustering and polishing below as for eigenvalues
     } else {
       double alpha = 1.0;
       z = CompanionEigenvalues(p, &alpha);

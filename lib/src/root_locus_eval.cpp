@@ -16,15 +16,23 @@ namespace {
 constexpr double kRenormHigh = 0x1p200;
 constexpr double kRenormLow = 0x1p-200;
 
-void Renormalize(ScaledComplex* z) {
-  const double mag = std::max(std::abs(z->mantissa.real()), std::abs(z->mantissa.imag()));
-  if (mag == 0.0 || !std::isfinite(mag)) return;
-  if (mag > kRenormHigh || mag < kRenormLow) {
+// Keeps re + j im within [2^-200, 2^200] by moving a power of two into *exponent.
+void Renormalize(double* re, double* im, int* exponent) {
+  const double mag = std::max(std::abs(*re), std::abs(*im));
+  if ((mag > kRenormHigh || mag < kRenormLow) && mag > 0.0 && std::isfinite(mag)) {
     int e = 0;
     std::frexp(mag, &e);
-    z->mantissa = Complex(std::ldexp(z->mantissa.real(), -e), std::ldexp(z->mantissa.imag(), -e));
-    z->exponent += e;
+    *re = std::ldexp(*re, -e);
+    *im = std::ldexp(*im, -e);
+    *exponent += e;
   }
+}
+
+void Renormalize(ScaledComplex* z) {
+  double re = z->mantissa.real();
+  double im = z->mantissa.imag();
+  Renormalize(&re, &im, &z->exponent);
+  z->mantissa = Complex(re, im);
 }
 
 Complex Ldexp(Complex z, int e) {
@@ -86,14 +94,7 @@ ScaledComplex Factored::ValueWithout(Complex s, std::size_t skip) const {
       im = re * di + im * dr;
       re = r;
     }
-    const double mag = std::max(std::abs(re), std::abs(im));
-    if ((mag > kRenormHigh || mag < kRenormLow) && mag > 0.0 && std::isfinite(mag)) {
-      int e = 0;
-      std::frexp(mag, &e);
-      re = std::ldexp(re, -e);
-      im = std::ldexp(im, -e);
-      exponent += e;
-    }
+    Renormalize(&re, &im, &exponent);
   }
   return {Complex(re, im), exponent};
 }
@@ -147,16 +148,6 @@ void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex
   double re = lead, im = 0.0;
   int exponent = 0;
   double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
-  auto renormalize = [&] {
-    const double mag = std::max(std::abs(re), std::abs(im));
-    if ((mag > kRenormHigh || mag < kRenormLow) && mag > 0.0 && std::isfinite(mag)) {
-      int e = 0;
-      std::frexp(mag, &e);
-      re = std::ldexp(re, -e);
-      im = std::ldexp(im, -e);
-      exponent += e;
-    }
-  };
   for (const Factor& f : singles) {
     const double dr = s.real() - f.root.real(), di = s.imag() - f.root.imag();
     for (int k = 0; k < f.multiplicity; ++k) {
@@ -164,7 +155,7 @@ void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex
       im = re * di + im * dr;
       re = r;
     }
-    renormalize();
+    Renormalize(&re, &im, &exponent);
     const double inv = 1.0 / (dr * dr + di * di);
     const double cr = dr * inv, ci = -di * inv;
     const double m = static_cast<double>(f.multiplicity);
@@ -182,7 +173,7 @@ void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex
       im = re * qi + im * qr;
       re = r;
     }
-    renormalize();
+    Renormalize(&re, &im, &exponent);
     const double inv = 1.0 / (qr * qr + qi * qi);
     const double pr = qr * inv, pi = -qi * inv;     // P = 1/q
     const double lr = 2.0 * a * pr - (b + c) * pi;  // L = (2a + j(b + c)) P
