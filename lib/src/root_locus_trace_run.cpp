@@ -2,6 +2,7 @@
 // checkpoints that prove the branches continuous, repairs, and the automatic end of the range.
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <numbers>
 
@@ -23,6 +24,37 @@ std::string BranchList(const std::vector<std::size_t>& idx) {
   std::string out;
   for (std::size_t i : idx) out += (out.empty() ? "" : ", ") + std::to_string(i);
   return out;
+}
+
+// Radius around a special point s0 (a pole where branches start, a breakaway point) within which
+// the straight segments from s0 to its mu branches stay within half the chord tolerance.
+// Locally C(s0 + u) + delta N(s0 + u) = alpha u^mu + gamma u^(mu+1) + beta delta + eta u delta
+// + ... (at a pole alpha = D_1(s0) with D = (s - s0)^mu D_1, gamma = D_1'(s0); at a breakaway
+// point alpha = C^(mu)/mu!, gamma = C^(mu+1)/(mu+1)!; beta = N(s0), eta = N'(s0)), so along a
+// branch u = a1 t + a2 t^2 + ..., t = |delta|^(1/mu), with a1^mu = -sign(delta) beta/alpha and
+// a2 = -a1^2 q / mu, q = gamma/alpha - eta/beta. The segment from s0 to the point at radius
+// r = |a1| t misses that curve by about |Im(a2 conj(a1))| t^2 / (4 |a1|) = r^2 |Im(e q)| /
+// (4 mu), e = a1/|a1|: zero for a branch along which q keeps the direction (a real branch of a
+// real loop). Directions: the mu-th roots of -x for each x in `coeff_signed` (beta/alpha times
+// the signs of delta taken). The expansion holds only well inside the distance d to the other
+// roots: the radius is at most kZoneReach d / 3 (the law zone of the branches) and at least
+// `floor`.
+double SegmentRadius(Complex q, int mu, std::initializer_list<Complex> coeff_signed, double d,
+                     double floor, double chord, double scale) {
+  double kappa = 0.0;
+  for (Complex x : coeff_signed) {
+    if (x == 0.0 || !std::isfinite(std::abs(x))) continue;
+    const double phi = std::arg(-x) / mu;
+    for (int k = 0; k < mu; ++k) {
+      const double th = phi + 2.0 * std::numbers::pi * k / mu;
+      const Complex e(std::cos(th), std::sin(th));
+      kappa = std::max(kappa, std::abs((e * q).imag()) / mu);
+    }
+  }
+  double r = kZoneReach * d / 3.0;
+  if (std::isfinite(kappa) && kappa > 0.0) r = std::min(r, std::sqrt(2.0 * chord * scale / kappa));
+  if (!std::isfinite(r)) r = floor;
+  return std::max(r, floor);
 }
 
 }  // namespace
@@ -60,7 +92,13 @@ void Tracer::BuildEvents(const std::vector<BreakawayPoint>& breakaways, double g
       std::sort(dist.begin(), dist.end());
       const auto mu = static_cast<std::size_t>(bp.multiplicity);
       const double d = dist.size() > mu ? dist[mu] : loop_.scale;
-      const double r = radius * d;
+      // The branches through s_b: u = s - s_b with u^mu = -(K - K_b) coeff to first order.
+      const Complex gamma =
+          c.Derivative(bp.multiplicity + 1).Evaluate(bp.s) / Factorial(bp.multiplicity + 1);
+      const Complex q = gamma / (cmu / Factorial(bp.multiplicity)) -
+                        loop_.num.Derivative().Evaluate(bp.s) / loop_.num.Evaluate(bp.s);
+      const double r = SegmentRadius(q, bp.multiplicity, {coeff, -coeff}, d, radius * d, set_.chord,
+                                     loop_.LocalScale(bp.s));
       e.delta = std::min(e.delta, std::pow(r, bp.multiplicity) / std::abs(coeff));
       e.points.push_back({bp.s, bp.multiplicity, coeff, kZoneReach * d});
     }
@@ -117,7 +155,15 @@ void Tracer::Start(double first_sync_mag) {
       Note("the pole " + io::Format(p) + " is also a zero of G; its branches stay there");
       continue;
     }
-    double mag0 = std::pow(radius * d, mu) / std::abs(c);
+    // q = D_1'/D_1 - N'/N at p, from the factors (see SegmentRadius).
+    Complex q = 0.0;
+    for (std::size_t j = 0; j < poles.size(); ++j)
+      if (j != i) q += static_cast<double>(poles[j].multiplicity) / (p - poles[j].root);
+    for (const Factor& z : loop_.fnum.factors)
+      q -= static_cast<double>(z.multiplicity) / (p - z.root);
+    const double reach =
+        SegmentRadius(q, mu, {loop_.sign * c}, d, radius * d, set_.chord, loop_.LocalScale(p));
+    double mag0 = std::pow(reach, mu) / std::abs(c);
     mag0 = std::min(mag0, 0.5 * first_sync_mag);
     if (std::isfinite(conv_lo_)) mag0 = std::min(mag0, 0.25 * conv_lo_);
     const double gain0 = Gain(mag0), t0 = std::log(mag0);

@@ -19,15 +19,18 @@
 // reference ends and s_b (a swap of branches), relative to max(|s|, smallest non-zero pole/zero
 // modulus). Counters: points (all branches), max_chord (largest chord error), and on the
 // baseline points_ratio = baseline points / tracer points for the same largest chord error (the
-// first gain count on a x1.2 grid that reaches it).
+// first gain count on a x1.2 grid that reaches it, then bisected down to the count after the
+// last one that failed; log-spaced from the tracer's first positive gain, see Compare).
 #include <benchmark/benchmark.h>
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <map>
+#include <string>
 
 #include "locus/root_locus.hpp"
 #include "locus/transfer_function.hpp"
@@ -314,32 +317,65 @@ const Comparison& Compare(int order) {
   c.tracer_points = r.diagnostics.points;
   c.tracer_chord = MaxChordError(g, r.branches);
   c.k_max = r.diagnostics.gain_max;
-  c.k_first = c.k_max;
+  for (const auto& b : r.breakaway) c.breakaway.push_back(b.gain);
+  // The baseline's gain count for a first positive gain k_first: the first count on a x1.2 grid
+  // whose largest chord error reaches the tracer's (the baseline's error is not monotone in the
+  // count: where the samples fall decides whether two branches swap, so the first success is
+  // taken, in the baseline's favour), then bisection between the last count that failed and that
+  // one (a count below the grid point may reach it too). 0 when the cap is reached.
+  constexpr int kMaxGains = 16384;
+  auto count_for = [&](double k_first) {
+    auto ok = [&](int count) {
+      return MaxChordError(g, Baseline(g, BaselineGains(count, k_first, c.k_max, c.breakaway))) <=
+             c.tracer_chord;
+    };
+    int lo = 0, hi = 16;
+    while (hi < kMaxGains && !ok(hi)) {
+      lo = hi;
+      hi = static_cast<int>(std::ceil(1.2 * hi));
+    }
+    if (hi >= kMaxGains && !ok(kMaxGains)) return 0;
+    hi = std::min(hi, kMaxGains);
+    while (hi - lo > 1) {
+      const int mid = lo + (hi - lo) / 2;
+      (ok(mid) ? hi : lo) = mid;
+    }
+    return hi;
+  };
+  // The first positive gain of the log-spaced grid is the tracer's (both cover the same gain
+  // range). The count depends on it: with LOCUS_BENCH_FIRST_GAIN_SEARCH=1 in the environment the
+  // baseline takes the best of the tracer's first gain and k_max 10^-j (j = 1, 2, ... down to the
+  // tracer's first gain) instead, in its favour (slow: minutes at order 10, more at order 30).
+  double k_tracer = c.k_max;
   for (const auto& b : r.branches)
     for (const LocusPoint& p : b)
-      if (p.gain > 0) c.k_first = std::min(c.k_first, p.gain);
-  for (const auto& b : r.breakaway) c.breakaway.push_back(b.gain);
-  // The first gain count on a x1.2 grid whose largest chord error reaches the tracer's (the
-  // baseline's error is not monotone in the count: where the samples fall decides whether two
-  // branches swap, so the first success is taken, in the baseline's favour).
-  constexpr int kMaxGains = 16384;
-  auto error_at = [&](int count) {
-    return MaxChordError(g, Baseline(g, BaselineGains(count, c.k_first, c.k_max, c.breakaway)));
-  };
-  int hi = 16;
-  while (hi < kMaxGains && error_at(hi) > c.tracer_chord)
-    hi = static_cast<int>(std::ceil(1.2 * hi));
-  c.reached = hi < kMaxGains || error_at(kMaxGains) <= c.tracer_chord;
-  hi = std::min(hi, kMaxGains);
+      if (p.gain > 0) k_tracer = std::min(k_tracer, p.gain);
+  std::vector<double> candidates = {k_tracer};
+  const char* search = std::getenv("LOCUS_BENCH_FIRST_GAIN_SEARCH");
+  if (search != nullptr && std::string(search) == "1")
+    for (double k = c.k_max / 10.0; k > k_tracer; k /= 10.0) candidates.push_back(k);
+  int hi = 0;
+  for (double k : candidates) {
+    const int n = count_for(k);
+    if (n > 0 && (hi == 0 || n < hi)) {
+      hi = n;
+      c.k_first = k;
+    }
+  }
+  c.reached = hi > 0;
+  if (!c.reached) {
+    hi = kMaxGains;
+    c.k_first = k_tracer;
+  }
   const Branches base = Baseline(g, BaselineGains(hi, c.k_first, c.k_max, c.breakaway));
   c.baseline_gains = hi;
   c.baseline_points = Points(base);
   c.baseline_chord = MaxChordError(g, base);
   std::fprintf(stderr,
-               "order %d: tracer %d points, max chord error %.3g; baseline %d gains (%d points), "
-               "max chord error %.3g%s; ratio %.1f\n",
-               order, c.tracer_points, c.tracer_chord, c.baseline_gains, c.baseline_points,
-               c.baseline_chord, c.reached ? "" : " (cap reached)",
+               "order %d: tracer %d points, max chord error %.3g; baseline %d gains from K = %.3g "
+               "(%d points), max chord error %.3g%s; ratio %.1f\n",
+               order, c.tracer_points, c.tracer_chord, c.baseline_gains, c.k_first,
+               c.baseline_points, c.baseline_chord, c.reached ? "" : " (cap reached)",
                static_cast<double>(c.baseline_points) / c.tracer_points);
   return cache.emplace(order, c).first->second;
 }

@@ -103,7 +103,9 @@ TEST(PaperStudyFig11, RealBranchRunsFromMinusFiveTowardTheOrigin) {
   // Every traced point of the branch is the real root of the cubic at its own gain:
   // (s^2 + 14.14 s + 100)(s + 5) + 100 K2 s = s^3 + 19.14 s^2 + (170.7 + 100 K2) s + 500.
   const auto& branch = f.locus.branches.at(static_cast<std::size_t>(f.real_branch));
-  ASSERT_GT(branch.size(), 5u);
+  // A straight branch: the chord error places no points on it, the gain resolution (at most a
+  // decade of K per step) does: 0, the start, the steps up to 10.
+  ASSERT_GE(branch.size(), 4u);
   double previous = -5.0;
   for (const auto& pt : branch) {
     if (pt.gain == 0.0) continue;

@@ -85,8 +85,12 @@ TEST(RootLocusSpecial, DepartureAnglesByHand) {
   for (const auto& b : a.branches) {
     if (b.front().s != Complex(-1.0, 1.0) && std::abs(b.front().s - Complex(-1.0, 1.0)) > 1e-12)
       continue;
+    // The first chord turns off the departure direction by about r kappa = sqrt(2 chord |p|
+    // kappa) (the start radius r, see tolerances.hpp; kappa = |Im(e q)| = 0.354 here, with e the
+    // departure direction and q = 1/(p - 0) + 1/(p - conj p) = -0.5 - j): 1.8 degrees. Within 3
+    // it is the departure of this branch and no other.
     const Complex step = b[1].s - b[0].s;
-    EXPECT_NEAR(std::arg(step) * 180.0 / kPi, -45.0, 0.1);
+    EXPECT_NEAR(std::arg(step) * 180.0 / kPi, -45.0, 3.0);
     checked = true;
   }
   EXPECT_TRUE(checked);

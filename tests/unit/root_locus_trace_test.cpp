@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "locus/root_locus.hpp"
+#include "locus/tolerances.hpp"
 
 namespace locus {
 namespace {
@@ -122,6 +124,93 @@ TEST(RootLocusTrace, EveryPointIsOnTheLocus) {
 
 TEST(RootLocusTrace, ConsecutivePointsAreCloserThanAnyOtherBranch) {
   for (const Named& l : Loops()) ExpectSeparated(l.name, l.g, RootLocus(l.g));
+}
+
+// The chord error of every segment, measured independently of the tracer: the branch between
+// two consecutive points is followed by Newton in long double on the expanded D + K N over 256
+// equal gain steps, from the end that is not a multiple root (a pole of multiplicity > 1, a
+// breakaway point), and its largest distance from the straight segment, relative to max(|s|,
+// smallest non-zero pole/zero modulus), is the chord error. Covers the first points (placed by
+// the branches' curvature at the poles) and the windows around breakaway points.
+TEST(RootLocusTrace, EverySegmentKeepsTheChordTolerance) {
+  for (const Named& loop : Loops()) {
+    const RootLocusResult r = RootLocus(loop.g);
+    const Polynomial& d = loop.g.Den();
+    const Polynomial& n = loop.g.Num();
+    double floor = std::numeric_limits<double>::infinity();
+    for (Complex z : loop.g.Poles())
+      if (std::abs(z) > 0) floor = std::min(floor, std::abs(z));
+    for (Complex z : loop.g.Zeros())
+      if (std::abs(z) > 0) floor = std::min(floor, std::abs(z));
+    if (!std::isfinite(floor)) floor = 1.0;
+    // Multiple roots of D + K N among the points: the poles of multiplicity > 1 (at K = 0) and
+    // the breakaway points.
+    const std::vector<Complex> poles = loop.g.Poles();
+    auto multiple = [&](const LocusPoint& p) {
+      if (p.gain == 0.0) {
+        return std::count_if(poles.begin(), poles.end(), [&](Complex z) {
+                 return std::abs(z - p.s) <= 1e-9 * std::max(std::abs(z), 1.0);
+               }) > 1;
+      }
+      return std::any_of(r.breakaway.begin(), r.breakaway.end(), [&](const BreakawayPoint& bp) {
+        return bp.gain == p.gain && bp.s == p.s;
+      });
+    };
+    double worst = 0.0;
+    int segments = 0;
+    for (const auto& branch : r.branches) {
+      for (std::size_t i = 0; i + 1 < branch.size(); ++i) {
+        LocusPoint a = branch[i], b = branch[i + 1];
+        if (!std::isfinite(std::abs(b.s)) || a.gain == b.gain) continue;
+        if (multiple(a)) std::swap(a, b);
+        LComplex s(a.s.real(), a.s.imag());
+        const Complex ab = b.s - a.s;
+        for (int j = 1; j <= 256; ++j) {
+          const long double k = a.gain + (static_cast<long double>(b.gain) - a.gain) * j / 256.0L;
+          for (int it = 0; it < 60; ++it) {
+            const Eval ed = Horner(d, s), en = Horner(n, s);
+            const LComplex f = ed.value + k * en.value, fp = ed.derivative + k * en.derivative;
+            if (fp == LComplex(0)) break;
+            const LComplex step = f / fp;
+            s -= step;
+            if (std::abs(step) <= 1e-15L * std::max(std::abs(s), 1.0L)) break;
+          }
+          const Complex c(static_cast<double>(s.real()), static_cast<double>(s.imag()));
+          const double u = std::clamp((c - a.s).real() * ab.real() / std::norm(ab) +
+                                          (c - a.s).imag() * ab.imag() / std::norm(ab),
+                                      0.0, 1.0);
+          worst = std::max(worst, std::abs(c - (a.s + u * ab)) / std::max(std::abs(c), floor));
+        }
+        // The followed root must arrive at the other end of the segment (no branch swap).
+        const Complex end(static_cast<double>(s.real()), static_cast<double>(s.imag()));
+        EXPECT_LT(std::abs(end - b.s), 1e-3 * std::max(std::abs(b.s), floor))
+            << loop.name << ": segment K = " << a.gain << " .. " << b.gain;
+        ++segments;
+      }
+    }
+    EXPECT_GT(segments, 0) << loop.name;
+    // The tracer accepts a step on its estimate of the chord error (curvature chord^2 / 8 and
+    // the Hermite mid-point deviation), exact to second order in the step: 10 % slack. The
+    // largest measured here is 1.039e-3, on "spread" (as before the curvature-based starts).
+    EXPECT_LE(worst, 1.1 * tol::kLocusChord) << loop.name;
+  }
+}
+
+// Along a straight real branch the chord error places no points: the first point of the branch
+// from the pole -2 of 1/(s (s+1)(s+2)) is out where the start expansion and the breakaway window
+// at K = 0.385 leave room (0.045 from the pole), not at sqrt(chord) / 10 of the distance to the
+// next pole (0.0032) as a start that bends at once would need.
+TEST(RootLocusTrace, StraightRealStartsReachOut) {
+  const RootLocusResult r = RootLocus(TransferFunction(Asc({1.0}), Asc({0.0, 2.0, 3.0, 1.0})));
+  bool checked = false;
+  for (const auto& branch : r.branches) {
+    if (branch.front().s != Complex(-2.0, 0.0)) continue;
+    ASSERT_GE(branch.size(), 2u);
+    EXPECT_EQ(branch[1].s.imag(), 0.0);
+    EXPECT_GT(std::abs(branch[1].s + 2.0), 0.02);
+    checked = true;
+  }
+  EXPECT_TRUE(checked);
 }
 
 TEST(RootLocusTrace, BranchesStartAtThePolesAndEndAtZerosOrAsymptotes) {

@@ -21,7 +21,11 @@
 //   s = s_b + (-(K - K_b) c_b)^(1/mu),   c_b = mu! N(s_b) / C_Kb^(mu)(s_b),
 // never by Newton through the singular Jacobian: every branch stops exactly at K_b - dK, the mu
 // incoming branches (those nearest s_b) get the exact point (K_b, s_b), and leave from the mu
-// Newton-polished roots at K_b + dK, assigned by least turning (Hungarian assignment). When
+// Newton-polished roots at K_b + dK, assigned by least turning (Hungarian assignment). The first
+// point of a branch and the window K_b +- dK sit where the straight segment from the special
+// point misses the branch by half the chord tolerance, computed from the branch's curvature
+// there (second term of the local expansion; tol::kLocusStartRadius): far out along a straight
+// real branch, close in where the branch bends at once. When
 // deg N = deg D and lead(D) + K lead(N) vanishes inside the range (finite escape, K* = -d_n/n_n),
 // the branch that leaves to infinity ends at |s| = R_esc and a new branch comes back from infinity.
 //

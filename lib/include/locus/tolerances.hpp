@@ -167,10 +167,12 @@ inline constexpr double kLocusRealGain = 1e-8;
 /// |D'/D - N'/N + T| <= this times (|D'/D| + |N'/N| + T) there (rejects the inaccurate roots that
 /// clusters of that polynomial leave next to multiple poles and zeros).
 inline constexpr double kLocusMultipleRoot = 1e-6;
-/// Branches start at distance kLocusStartRadius * sqrt(chord tolerance) * d from their pole (d:
-/// distance to the nearest other pole or zero) and cross a breakaway point s_b between the
-/// radii of the same size around it, so that the two straight segments through the special
-/// point stay within the chord tolerance.
+/// Branches start at a pole, and cross a breakaway point s_b, at the radius where the straight
+/// segment from the special point misses the branch by half the chord tolerance (from the
+/// branch's curvature there: sqrt(2 chord LocalScale / kappa), see SegmentRadius in
+/// root_locus_trace_run.cpp), at most 0.1 d (d: distance to the nearest other pole, zero or
+/// root, where the local expansion stops holding) and at least kLocusStartRadius *
+/// sqrt(chord tolerance) * d.
 inline constexpr double kLocusStartRadius = 0.1;
 /// Two traced points at one gain closer than this (relative to the local scale) are on the same
 /// root: a branch jumped.
