@@ -35,6 +35,16 @@ void Renormalize(ScaledComplex* z) {
   z->mantissa = Complex(re, im);
 }
 
+// (re + j im) *= (qr + j qi)^m in real arithmetic (no __muldc3), then renormalised.
+void MultiplyPower(double* re, double* im, int* exponent, double qr, double qi, int m) {
+  for (int k = 0; k < m; ++k) {
+    const double r = *re * qr - *im * qi;
+    *im = *re * qi + *im * qr;
+    *re = r;
+  }
+  Renormalize(re, im, exponent);
+}
+
 Complex Ldexp(Complex z, int e) {
   return {std::ldexp(z.real(), e), std::ldexp(z.imag(), e)};
 }
@@ -82,19 +92,13 @@ ScaledComplex Factored::Value(Complex s) const {
 }
 
 ScaledComplex Factored::ValueWithout(Complex s, std::size_t skip) const {
-  // Real arithmetic (no __muldc3), renormalised by a power of two when the value leaves
-  // [2^-200, 2^200].
+  // Renormalised by a power of two when the value leaves [2^-200, 2^200].
   double re = lead, im = 0.0;
   int exponent = 0;
   for (std::size_t i = 0; i < factors.size(); ++i) {
     if (i == skip) continue;
     const double dr = s.real() - factors[i].root.real(), di = s.imag() - factors[i].root.imag();
-    for (int k = 0; k < factors[i].multiplicity; ++k) {
-      const double r = re * dr - im * di;
-      im = re * di + im * dr;
-      re = r;
-    }
-    Renormalize(&re, &im, &exponent);
+    MultiplyPower(&re, &im, &exponent, dr, di, factors[i].multiplicity);
   }
   return {Complex(re, im), exponent};
 }
@@ -150,12 +154,7 @@ void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex
   double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
   for (const Factor& f : singles) {
     const double dr = s.real() - f.root.real(), di = s.imag() - f.root.imag();
-    for (int k = 0; k < f.multiplicity; ++k) {
-      const double r = re * dr - im * di;
-      im = re * di + im * dr;
-      re = r;
-    }
-    Renormalize(&re, &im, &exponent);
+    MultiplyPower(&re, &im, &exponent, dr, di, f.multiplicity);
     const double inv = 1.0 / (dr * dr + di * di);
     const double cr = dr * inv, ci = -di * inv;
     const double m = static_cast<double>(f.multiplicity);
@@ -168,12 +167,7 @@ void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex
     const double a = s.real() - f.root.real();
     const double b = s.imag() - f.root.imag(), c = s.imag() + f.root.imag();
     const double qr = a * a - b * c, qi = a * (b + c);  // (s - r)(s - conj r)
-    for (int k = 0; k < f.multiplicity; ++k) {
-      const double r = re * qr - im * qi;
-      im = re * qi + im * qr;
-      re = r;
-    }
-    Renormalize(&re, &im, &exponent);
+    MultiplyPower(&re, &im, &exponent, qr, qi, f.multiplicity);
     const double inv = 1.0 / (qr * qr + qi * qi);
     const double pr = qr * inv, pi = -qi * inv;     // P = 1/q
     const double lr = 2.0 * a * pr - (b + c) * pi;  // L = (2a + j(b + c)) P
