@@ -176,9 +176,7 @@ TEST(RootLocusTrace, EverySegmentKeepsTheChordTolerance) {
             if (std::abs(step) <= 1e-15L * std::max(std::abs(s), 1.0L)) break;
           }
           const Complex c(static_cast<double>(s.real()), static_cast<double>(s.imag()));
-          const double u = std::clamp((c - a.s).real() * ab.real() / std::norm(ab) +
-                                          (c - a.s).imag() * ab.imag() / std::norm(ab),
-                                      0.0, 1.0);
+          const double u = std::clamp(((c - a.s) * std::conj(ab)).real() / std::norm(ab), 0.0, 1.0);
           worst = std::max(worst, std::abs(c - (a.s + u * ab)) / std::max(std::abs(c), floor));
         }
         // The followed root must arrive at the other end of the segment (no branch swap).
