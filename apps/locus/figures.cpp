@@ -56,11 +56,17 @@ plots::NicholsPlot NicholsFigure(const BodeData& d, std::string title) {
 plots::RootLocusPlot RootLocusFigure(const RootLocusResult& r, std::string title,
                                      const LocusFigureExtras& extras) {
   plots::RootLocusPlot p;
-  for (const auto& branch : r.branches) {
+  for (std::size_t i = 0; i < r.branches.size(); ++i) {
     plots::RootLocusBranch b;
-    for (const auto& pt : branch) {
+    for (const auto& pt : r.branches[i]) {
       b.s.push_back(pt.s);
       b.gain.push_back(std::abs(pt.gain));
+    }
+    if (i < r.gain_marks.size()) {
+      for (const auto& pt : r.gain_marks[i]) {
+        b.mark_s.push_back(pt.s);
+        b.mark_gain.push_back(std::abs(pt.gain));
+      }
     }
     if (b.s.size() >= 2) p.branches.push_back(std::move(b));
   }

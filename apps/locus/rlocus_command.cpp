@@ -1,6 +1,6 @@
 // `locus rlocus MODEL [--pade N] [--gains KMIN:KMAX] [--negative] [--at-gain K]
 //  [--at-point RE,IM] [--json] [--csv FILE] [-p NAME=VALUE]... [--plot FILE] [--show]
-//  [--zeta Z,...] [--wn W,...] [--no-gain-ticks]`: the root locus of 1 + K G = 0.
+//  [--zeta Z,...] [--wn W,...] [--no-gain-ticks] [--all-points]`: the root locus of 1 + K G = 0.
 //
 // The model's loop L is taken at its nominal gain: G = L / nominal_gain, K is the model's gain
 // variable (K for an expression, the visual gain of a scenario), and the closed-loop poles at the
@@ -12,9 +12,12 @@
 // JSON: {"poles", "zeros", "asymptotes": {"centroid", "angles_deg"}, "breakaway": [{"s", "gain",
 // "multiplicity"}], "departure": [{"pole", "angle_deg"}], "arrival": [{"zero", "angle_deg"}],
 // "jw_crossings": [{"omega_rad_s", "gain"}], "branches": [[{"gain", "re", "im"}, ...], ...],
-// "at_gain": {"gain", "poles"}} plus the model, gain variable, range, ends of the branches,
+// "gain_marks": [[{"gain", "re", "im"}, ...], ...] (each branch at K = 10^n), "at_gain":
+// {"gain", "poles"}} plus the model, gain variable, range, ends of the branches,
 // exact delay crossings, --at-point and the diagnostics. Complex numbers are {"re", "im"}.
-// CSV (--csv): one row per traced point, branch,gain,re,im (re in 1/s, im in rad/s).
+// CSV (--csv): one row per traced point, branch,gain,re,im (re in 1/s, im in rad/s). A straight
+// stretch along the real axis is given by its ends and special points (its other traced points
+// are collinear); --all-points keeps every point the tracer accepted.
 //
 // --plot FILE / --show draw the locus: branches coloured by branch, open-loop poles x and zeros
 // o, asymptotes, breakaway points, j omega crossings labelled with their gains, the closed-loop
@@ -62,6 +65,7 @@ struct State {
   std::string zeta;
   std::string wn;
   bool no_gain_ticks = false;
+  bool all_points = false;
   PlotRequest plot;
 };
 
@@ -158,6 +162,19 @@ struct Report {
   int pade = 0;
 };
 
+nlohmann::json PointsJson(const std::vector<std::vector<LocusPoint>>& branches) {
+  auto out = nlohmann::json::array();
+  for (const auto& b : branches) {
+    auto pts = nlohmann::json::array();
+    for (const LocusPoint& p : b)
+      pts.push_back({{"gain", io::Number(p.gain)},
+                     {"re", io::Number(p.s.real())},
+                     {"im", io::Number(p.s.imag())}});
+    out.push_back(std::move(pts));
+  }
+  return out;
+}
+
 nlohmann::json ToJson(const Report& rep) {
   const RootLocusResult& r = *rep.r;
   nlohmann::json j;
@@ -192,15 +209,8 @@ nlohmann::json ToJson(const Report& rep) {
     j["arrival"].push_back({{"zero", io::ToJson(a.zero)}, {"angle_deg", io::Number(a.angle_deg)}});
   j["jw_crossings"] = CrossingsJson(r.jw_crossings);
   if (rep.exact) j["exact_delay_jw_crossings"] = CrossingsJson(*rep.exact);
-  j["branches"] = nlohmann::json::array();
-  for (const auto& b : r.branches) {
-    auto pts = nlohmann::json::array();
-    for (const LocusPoint& p : b)
-      pts.push_back({{"gain", io::Number(p.gain)},
-                     {"re", io::Number(p.s.real())},
-                     {"im", io::Number(p.s.imag())}});
-    j["branches"].push_back(std::move(pts));
-  }
+  j["branches"] = PointsJson(r.branches);
+  j["gain_marks"] = PointsJson(r.gain_marks);
   j["branch_ends"] = nlohmann::json::array();
   for (const BranchEnd& e : r.branch_ends) {
     nlohmann::json end = {{"kind", EndKind(e.kind)}};
@@ -225,9 +235,11 @@ nlohmann::json ToJson(const Report& rep) {
                       {"why_incomplete", d.why_incomplete},
                       {"work", d.work},
                       {"points", d.points},
+                      {"collinear_dropped", d.collinear_dropped},
                       {"steps_accepted", d.steps_accepted},
                       {"steps_rejected", d.steps_rejected},
                       {"checkpoints", d.checkpoints},
+                      {"certified", d.certified},
                       {"resolves", d.resolves},
                       {"jumps_detected", d.jumps_detected},
                       {"jumps_repaired", d.jumps_repaired},
@@ -319,8 +331,11 @@ void PrintTable(const Report& rep) {
   if (!d.traced) {
     std::cout << "branches      not traced: " << d.why_not_traced << "\n";
   } else {
-    std::cout << "branches      " << r.branches.size() << " traced, " << d.points << " points, "
-              << d.checkpoints << " checkpoints (" << d.resolves << " with a full re-solve), "
+    std::cout << "branches      " << r.branches.size() << " traced, " << d.points << " points";
+    if (d.collinear_dropped > 0)
+      std::cout << " (" << d.collinear_dropped << " collinear real-axis points left out)";
+    std::cout << ", " << d.checkpoints << " checkpoints (" << d.certified << " certified, "
+              << d.resolves << " with a full re-solve), "
               << (d.jumps_detected == 0 ? std::string("no jump")
                                         : std::to_string(d.jumps_detected) + " jump(s) repaired")
               << "\n";
@@ -381,6 +396,7 @@ int Run(const State& st) {
   choices.Report();
   const TransferFunction g = model.loop.Scaled(1.0 / model.nominal_gain);
   options.negative = st.negative;
+  options.keep_all_points = st.all_points;
   options.at_gain = at_gain ? *at_gain : model.nominal_gain;
   Report rep;
   rep.model = &model;
@@ -455,6 +471,9 @@ Runner Setup(CLI::App& sub) {
                  "W1,W2,...: constant natural-frequency circles on the plot, rad/s, e.g. 1,2");
   sub.add_flag("--no-gain-ticks", state->no_gain_ticks,
                "leave out the gain marks at K = 10^n along the branches");
+  sub.add_flag("--all-points", state->all_points,
+               "keep every traced point (default: a straight stretch along the real axis is given "
+               "by its ends and special points)");
   return [state] { return Run(*state); };
 }
 

@@ -216,7 +216,7 @@ RootLocusResult RootLocus(const TransferFunction& g, const RootLocusOptions& opt
   settings.gain_min = o.gain_min;
   settings.gain_max = o.gain_max;
   settings.auto_gain_max = diag.gain_max;
-  if (o.at_gain) settings.mark_gain = std::abs(*o.at_gain);
+  settings.keep_all_points = o.keep_all_points;
   for (const detail::BreakawayCandidate& c : candidates) {
     const double a = std::abs(c.gain);
     if (c.at_pole_or_zero || !c.multiple_root || !std::isfinite(a) || a == 0.0) continue;
@@ -233,10 +233,12 @@ RootLocusResult RootLocus(const TransferFunction& g, const RootLocusOptions& opt
   diag.gain_max = out.gain_max;
   r.branches = std::move(out.branches);
   r.branch_ends = std::move(out.ends);
+  r.gain_marks = std::move(out.gain_marks);
   for (Complex c : diag.cancelled) {
     const double k0 = o.negative ? -o.gain_min : o.gain_min;
     const double k1 = o.negative ? -diag.gain_max : diag.gain_max;
     r.branches.push_back({{k0, c}, {k1, c}});
+    r.gain_marks.emplace_back();  // stationary: at c for every gain
     BranchEnd end;
     end.kind = BranchEnd::Kind::kStationary;
     end.target = c;

@@ -176,7 +176,7 @@ struct TraceSettings {
   double gain_min = 0.0;  ///< magnitudes
   double gain_max = 0.0;  ///< > 0 fixed; <= 0 automatic (estimate in auto_gain_max)
   double auto_gain_max = 0.0;
-  std::optional<double> mark_gain;  ///< magnitude of at_gain
+  bool keep_all_points = false;  ///< RootLocusOptions::keep_all_points
   /// The local expansions at K = 0 and K = infinity converge up to the nearest finite branch
   /// point of s(K): the smallest and largest |K| of the candidates (complex gains included) and
   /// of K* (deg N = deg D).
@@ -185,6 +185,7 @@ struct TraceSettings {
 };
 struct TraceOutput {
   std::vector<std::vector<LocusPoint>> branches;
+  std::vector<std::vector<LocusPoint>> gain_marks;  ///< per branch, at |K| = 10^n
   std::vector<BranchEnd> ends;
   double gain_max = 0.0;
 };

@@ -244,17 +244,25 @@ std::optional<double> Tracer::Certify(double mag, const std::vector<Complex>& at
   return worst;
 }
 
-std::vector<std::size_t> Tracer::Check(double mag, bool resolve) {
+std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(double mag) const {
   const double t = std::log(mag);
-  std::vector<std::size_t> who;
-  std::vector<Complex> at;
+  std::vector<std::pair<std::size_t, Complex>> out;
   for (std::size_t i = 0; i < branches_.size(); ++i) {
     const Branch& b = branches_[i];
     if (b.nodes.empty() || b.Last().t < t) continue;
-    if (const std::optional<Complex> s = Locate(b, t, mag)) {
-      who.push_back(i);
-      at.push_back(*s);
-    }
+    if (const std::optional<Complex> s = Locate(b, t, mag)) out.emplace_back(i, *s);
+  }
+  return out;
+}
+
+std::vector<std::size_t> Tracer::Check(double mag, bool resolve, int decade) {
+  const std::vector<std::pair<std::size_t, Complex>> located = LocateAll(mag);
+  if (decade != kNoDecade) marks_[decade] = located;
+  std::vector<std::size_t> who;
+  std::vector<Complex> at;
+  for (const auto& [i, s] : located) {
+    who.push_back(i);
+    at.push_back(s);
   }
   ++diag_->checkpoints;
   // The inclusion certificate: each located point in its own disc that provably holds exactly
@@ -359,18 +367,26 @@ void Tracer::HardRepair(const std::vector<std::size_t>& dups, double t_prev, dou
 void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from) {
   const double t_to = std::log(mag_to);
   std::vector<double> cps;
+  std::vector<int> decades;
   const double ln10 = std::numbers::ln10;
   for (double j = std::floor(t_from / ln10) + 1.0; j * ln10 < t_to; j += 1.0) {
     const double mag = std::pow(10.0, j);
-    if (std::log(mag) > t_from && std::log(mag) < t_to) cps.push_back(mag);
+    if (std::log(mag) > t_from && std::log(mag) < t_to) {
+      cps.push_back(mag);
+      decades.push_back(static_cast<int>(j));
+    }
   }
   cps.push_back(mag_to);
+  const double j_to = std::round(std::log10(mag_to));
+  decades.push_back(std::abs(j_to) < 400.0 && std::pow(10.0, j_to) == mag_to
+                        ? static_cast<int>(j_to)
+                        : kNoDecade);
   std::vector<int> rounds(cps.size(), 0);
   for (std::size_t c = 0; c < cps.size();) {
     if (Spend(1, Gain(cps[c]))) break;
     const bool sync = c + 1 == cps.size();
     const bool resolve = sync || (++decade_checks_ % kResolveEvery == 0);
-    const std::vector<std::size_t> dups = Check(cps[c], resolve);
+    const std::vector<std::size_t> dups = Check(cps[c], resolve, decades[c]);
     if (dups.empty()) {
       if (rounds[c] > 0) {
         ++diag_->jumps_repaired;
@@ -400,6 +416,8 @@ void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from)
       continue;
     }
     HardRepair(dups, t_prev, cps[c], t_to, mag_to);
+    // The repaired branches moved: their marks are located again.
+    if (decades[c] != kNoDecade) marks_[decades[c]] = LocateAll(cps[c]);
     rounds[c] = 0;
     ++c;
   }
@@ -510,38 +528,6 @@ void Tracer::ProcessEvent(const Event& e) {
   }
 }
 
-BranchEnd Tracer::Classify(const Branch& b) const {
-  if (b.end.kind == BranchEnd::Kind::kInfinity) return b.end;
-  BranchEnd end;
-  const Node& n = b.Last();
-  for (const Factor& z : loop_.fnum.factors) {
-    if (std::abs(n.s - z.root) <= set_.end * loop_.scale) {
-      end.kind = BranchEnd::Kind::kZero;
-      end.target = z.root;
-      return end;
-    }
-  }
-  if (const std::optional<double> angle = OnAsymptote(n.s, std::abs(n.gain))) {
-    end.kind = BranchEnd::Kind::kAsymptote;
-    end.angle_deg = *angle;
-  }
-  return end;
-}
-
-void Tracer::FinishNotes(std::size_t first) {
-  std::vector<std::string>& notes = diag_->notes;
-  for (std::size_t i = first; i < notes.size(); ++i) {
-    const auto it = note_count_.find(notes[i]);
-    if (it != note_count_.end() && it->second > 1)
-      notes[i] += " (" + std::to_string(it->second) + " times)";
-  }
-  if (notes.size() > first + kMaxNotes) {
-    const std::size_t more = notes.size() - first - kMaxNotes;
-    notes.resize(first + kMaxNotes);
-    notes.push_back(std::to_string(more) + " further notes of the trace are not shown");
-  }
-}
-
 TraceOutput Tracer::Run(const std::vector<BreakawayPoint>& breakaways) {
   const std::size_t first_note = diag_->notes.size();
   ComputeConvergenceBounds();
@@ -594,26 +580,7 @@ TraceOutput Tracer::Run(const std::vector<BreakawayPoint>& breakaways) {
     std::sort(syncs.begin() + static_cast<long>(k) + 1, syncs.end(),
               [](const Sync& a, const Sync& b) { return a.mag < b.mag; });
   }
-  TraceOutput out;
-  out.gain_max = gmax;
-  for (Branch& b : branches_) {
-    std::vector<LocusPoint> pts;
-    for (const Node& n : b.nodes) {
-      if (n.special && !std::isfinite(n.t)) {
-        if (set_.gain_min <= 0.0) pts.push_back({0.0, n.s});
-        continue;
-      }
-      if (std::abs(n.gain) < set_.gain_min * (1.0 - 1e-12)) continue;
-      pts.push_back({n.gain, n.s});
-      if (!n.special) diag_->max_residual = std::max(diag_->max_residual, n.residual);
-    }
-    diag_->points += static_cast<int>(pts.size());
-    out.branches.push_back(std::move(pts));
-    BranchEnd end = Classify(b);
-    if (!diag_->complete && end.kind == BranchEnd::Kind::kOpen)
-      end.kind = BranchEnd::Kind::kStopped;
-    out.ends.push_back(end);
-  }
+  TraceOutput out = Output(gmax);
   if (extensions >= kMaxExtensions) {
     Note("the automatic gain range stopped at K = " + io::Format(Gain(gmax)) +
          " with branches not yet at their zeros or asymptotes");

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "root_locus_detail.hpp"
@@ -24,6 +25,8 @@ inline constexpr int kMaxStalls = 10;
 inline constexpr int kLawAttempts = 4;
 inline constexpr int kResolveEvery = 3;  // full re-solve at every third decade check (and syncs)
 inline constexpr double kStallStep = 1e-3;
+/// Check() at a gain that is not a power of ten.
+inline constexpr int kNoDecade = std::numeric_limits<int>::min();
 inline constexpr std::size_t kMaxNotes = 40;  // distinct notes of one trace kept
 inline constexpr double kZoneReach = 0.3;  // law zones: within this fraction of the local distance
 
@@ -165,7 +168,17 @@ class Tracer {
   /// The inclusion certificate of a checkpoint: the largest disc radius relative to the local
   /// scale when the n located points `at` lie in pairwise disjoint inclusion discs of D + K N.
   std::optional<double> Certify(double mag, const std::vector<Complex>& at) const;
-  std::vector<std::size_t> Check(double mag, bool resolve);
+  /// Locates every branch at |K| = mag and checks them distinct; returns the branches found on
+  /// another's root. decade != kNoDecade: mag = 10^decade, the located points are kept as
+  /// that gain's marks (TraceOutput::gain_marks).
+  std::vector<std::size_t> Check(double mag, bool resolve, int decade);
+  /// Every branch that reaches |K| = mag, located there: (branch index, point).
+  std::vector<std::pair<std::size_t, Complex>> LocateAll(double mag) const;
+  /// The output points of branch b: every node, or (keep_all_points false) without the interior
+  /// nodes of straight real-axis stretches.
+  std::vector<LocusPoint> OutputPoints(const Branch& b);
+  /// Points, gain marks and ends of every branch (root_locus_trace_output.cpp).
+  TraceOutput Output(double gmax);
   void VerifySegment(double t_from, double mag_to, double t_separate_from);
   void Separate(double t_from, double t_to);
   void HardRepair(const std::vector<std::size_t>& dups, double t_prev, double mag_cp, double t_to,
@@ -186,6 +199,8 @@ class Tracer {
   double escape_gain_ = 0.0;  // signed K* (0: none)
   const Event* pending_ = nullptr;
   int decade_checks_ = 0;
+  // Located points at |K| = 10^decade, by decade: (branch, s), the last check's.
+  std::map<int, std::vector<std::pair<std::size_t, Complex>>> marks_;
   std::map<std::string, int> note_count_;
 };
 

@@ -160,6 +160,13 @@ bool RootLocusPlot::IsValid(std::string* why) const {
                              std::to_string(i) + ")");
       }
     }
+    if (!SameSize(br.mark_s.size(), br.mark_gain.size(), (name + " mark_s").c_str(),
+                  "its mark_gain", why)) {
+      return false;
+    }
+    for (double g : br.mark_gain) {
+      if (!(g > 0.0) || !std::isfinite(g)) return Fail(why, name + ": mark gains must be > 0");
+    }
   }
   for (const auto& z : open_loop_poles) {
     if (!Finite(z)) return Fail(why, "open-loop poles must be finite");

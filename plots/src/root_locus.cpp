@@ -70,7 +70,12 @@ View DefaultView(const RootLocusPlot& p, double aspect) {
 
 /// s on the branch at gain k (interpolated between samples, linearly in log K where both
 /// gains are positive), or nullopt when k is outside the branch's gains.
+// The branch at gain k: its mark when one is at k (exact), else interpolated in log K between
+// the points around k; *tangent is the direction of the segment around k.
 std::optional<C> AtGain(const RootLocusBranch& br, double k, C* tangent) {
+  std::optional<C> mark;
+  for (std::size_t i = 0; i < br.mark_gain.size() && i < br.mark_s.size(); ++i)
+    if (std::abs(br.mark_gain[i] - k) <= 1e-12 * k && Finite(br.mark_s[i])) mark = br.mark_s[i];
   for (std::size_t i = 1; i < br.gain.size(); ++i) {
     const double g0 = br.gain[i - 1], g1 = br.gain[i];
     if (!(g0 <= k && k <= g1) || !(g1 > g0)) continue;
@@ -78,7 +83,7 @@ std::optional<C> AtGain(const RootLocusBranch& br, double k, C* tangent) {
     const C a = br.s[i - 1], b = br.s[i];
     if (!Finite(a) || !Finite(b)) return std::nullopt;
     *tangent = b - a;
-    return a + t * (b - a);
+    return mark ? *mark : a + t * (b - a);
   }
   return std::nullopt;
 }
@@ -277,9 +282,11 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
     std::vector<C> ticked;
     for (const auto& br : p.branches) {
       double g_min = 0.0, g_max = 0.0;
-      for (const double g : br.gain) {
-        if (g > 0.0 && (g_min == 0.0 || g < g_min)) g_min = g;
-        g_max = std::max(g_max, g);
+      for (const auto* gains : {&br.gain, &br.mark_gain}) {
+        for (const double g : *gains) {
+          if (g > 0.0 && (g_min == 0.0 || g < g_min)) g_min = g;
+          g_max = std::max(g_max, g);
+        }
       }
       if (!(g_min > 0.0)) continue;
       for (int e = static_cast<int>(std::ceil(std::log10(g_min) - 1e-12));

@@ -123,6 +123,33 @@ TEST(Figures, RootLocusOfThreePolesLabelsTheCrossingGain) {
                     "Closed-loop poles, K = 1", "Open-loop poles"});
 }
 
+// A straight real branch given by its two ends (the tracer leaves out the collinear points in
+// between): the gain ticks come from the branch's marks, not from interpolating between the ends.
+// The branch from -2 of 1/(s (s+1)(s+2)) is at s = -3.30890732 at K = 10 (real root of
+// s^3 + 3 s^2 + 2 s + 10); log-K interpolation from K = 0 would put it at -2.02.
+TEST(Figures, RootLocusGainTicksFromTheMarks) {
+  RootLocusPlot locus;
+  RootLocusBranch br;
+  br.s = {C(-2.0, 0.0), C(-22.559818860439663, 0.0)};
+  br.gain = {0.0, 1e4};
+  br.mark_gain = {10.0};
+  br.mark_s = {C(-3.3089073197650927, 0.0)};
+  locus.branches.push_back(br);
+  locus.open_loop_poles = {C(-2.0, 0.0)};
+  locus.real_range_1_s = AxisRange{-6.0, 1.0};
+  locus.imag_range_rad_s = AxisRange{-2.0, 2.0};
+  const std::string script = GnuplotScript(locus, ImageFormat::kSvg, {});
+  const std::size_t at = script.find("$gain_ticks << e\n");
+  ASSERT_NE(at, std::string::npos);
+  const std::string block = script.substr(at, script.find("\ne\n", at) - at);
+  EXPECT_NE(block.find("-3.30890731976509"), std::string::npos) << block;
+  // An invalid mark (no position for its gain) is refused.
+  locus.branches[0].mark_s.clear();
+  std::string why;
+  EXPECT_FALSE(locus.IsValid(&why));
+  EXPECT_NE(why.find("mark"), std::string::npos) << why;
+}
+
 TEST(Figures, RootLocusWithComplexPolesAndAZero) {
   // K (s + 2) / (s^2 + 2 s + 2): s^2 + (2 + K) s + 2 + 2K = 0, so
   // s = (-(2 + K) +- sqrt(K^2 - 4K - 4)) / 2: from -1 +- j along the circle |s + 2| = sqrt 2

@@ -8,6 +8,7 @@
 #include <cfloat>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 
 #include "locus/root_locus.hpp"
@@ -122,16 +123,46 @@ TEST(RootLocusTrace, EveryPointIsOnTheLocus) {
   }
 }
 
+// The tracer's own steps (keep_all_points): the default output leaves out the interior points of
+// straight real-axis stretches, whose segments are checked by the chord test below.
+RootLocusOptions AllPoints() {
+  RootLocusOptions o;
+  o.keep_all_points = true;
+  return o;
+}
+
 TEST(RootLocusTrace, ConsecutivePointsAreCloserThanAnyOtherBranch) {
-  for (const Named& l : Loops()) ExpectSeparated(l.name, l.g, RootLocus(l.g));
+  for (const Named& l : Loops()) ExpectSeparated(l.name, l.g, RootLocus(l.g, AllPoints()));
+}
+
+// A segment with both ends on the real axis (often a whole straight stretch, from a pole or a
+// breakaway point to the next special point) is the branch itself when every point s of it is on
+// the locus at a gain between the ends' gains, in order: K(s) = -D(s)/N(s) (long double, from
+// the coefficients) strictly monotone from K_a to K_b along the segment, at 256 interior points.
+void ExpectRealStretch(const char* name, const Polynomial& d, const Polynomial& n, LocusPoint a,
+                       LocusPoint b) {
+  long double prev = a.gain;
+  const long double dir = b.gain > a.gain ? 1.0L : -1.0L;
+  for (int j = 1; j < 256; ++j) {
+    const long double x =
+        a.s.real() + (static_cast<long double>(b.s.real()) - a.s.real()) * j / 256.0L;
+    const LComplex sx(x, 0.0L);
+    const long double k = -(Horner(d, sx).value / Horner(n, sx).value).real();
+    EXPECT_GT(dir * (k - prev), 0.0L) << name << ": real segment K = " << a.gain << " .. " << b.gain
+                                      << " at s = " << static_cast<double>(x);
+    prev = k;
+  }
+  EXPECT_GT(dir * (static_cast<long double>(b.gain) - prev), 0.0L)
+      << name << ": real segment K = " << a.gain << " .. " << b.gain;
 }
 
 // The chord error of every segment, measured independently of the tracer: the branch between
 // two consecutive points is followed by Newton in long double on the expanded D + K N over 256
 // equal gain steps, from the end that is not a multiple root (a pole of multiplicity > 1, a
-// breakaway point), and its largest distance from the straight segment, relative to max(|s|,
-// smallest non-zero pole/zero modulus), is the chord error. Covers the first points (placed by
-// the branches' curvature at the poles) and the windows around breakaway points.
+// breakaway point; real segments by ExpectRealStretch), and its largest distance from the straight
+// segment, relative to max(|s|, smallest non-zero pole/zero modulus), is the chord error. Covers
+// the first points (placed by the branches' curvature at the poles) and the windows around
+// breakaway points.
 TEST(RootLocusTrace, EverySegmentKeepsTheChordTolerance) {
   for (const Named& loop : Loops()) {
     const RootLocusResult r = RootLocus(loop.g);
@@ -162,6 +193,11 @@ TEST(RootLocusTrace, EverySegmentKeepsTheChordTolerance) {
       for (std::size_t i = 0; i + 1 < branch.size(); ++i) {
         LocusPoint a = branch[i], b = branch[i + 1];
         if (!std::isfinite(std::abs(b.s)) || a.gain == b.gain) continue;
+        if (a.s.imag() == 0.0 && b.s.imag() == 0.0) {
+          ExpectRealStretch(loop.name, d, n, a, b);
+          ++segments;
+          continue;
+        }
         if (multiple(a)) std::swap(a, b);
         LComplex s(a.s.real(), a.s.imag());
         const Complex ab = b.s - a.s;
@@ -199,7 +235,8 @@ TEST(RootLocusTrace, EverySegmentKeepsTheChordTolerance) {
 // at K = 0.385 leave room (0.045 from the pole), not at sqrt(chord) / 10 of the distance to the
 // next pole (0.0032) as a start that bends at once would need.
 TEST(RootLocusTrace, StraightRealStartsReachOut) {
-  const RootLocusResult r = RootLocus(TransferFunction(Asc({1.0}), Asc({0.0, 2.0, 3.0, 1.0})));
+  const RootLocusResult r =
+      RootLocus(TransferFunction(Asc({1.0}), Asc({0.0, 2.0, 3.0, 1.0})), AllPoints());
   bool checked = false;
   for (const auto& branch : r.branches) {
     if (branch.front().s != Complex(-2.0, 0.0)) continue;
@@ -209,6 +246,120 @@ TEST(RootLocusTrace, StraightRealStartsReachOut) {
     checked = true;
   }
   EXPECT_TRUE(checked);
+}
+
+// The default output is the tracer's points without the interior points of straight real-axis
+// stretches: a subsequence of keep_all_points' points, every left-out point real and strictly
+// between its kept neighbours (both real), the breakaway points kept. The branch from -2 of
+// 1/(s (s+1)(s+2)) runs straight to -infinity: its pole and its last point.
+TEST(RootLocusTrace, CollinearRealPointsAreLeftOut) {
+  int dropped_total = 0;
+  for (const Named& l : Loops()) {
+    const RootLocusResult r = RootLocus(l.g), all = RootLocus(l.g, AllPoints());
+    ASSERT_EQ(r.branches.size(), all.branches.size()) << l.name;
+    EXPECT_EQ(all.diagnostics.collinear_dropped, 0) << l.name;
+    int dropped = 0;
+    for (std::size_t b = 0; b < r.branches.size(); ++b) {
+      const auto &kept = r.branches[b], &full = all.branches[b];
+      ASSERT_GE(kept.size(), 2u) << l.name;
+      EXPECT_EQ(kept.front().s, full.front().s) << l.name;
+      EXPECT_EQ(kept.back().s, full.back().s) << l.name;
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < full.size(); ++i) {
+        if (k < kept.size() && full[i].gain == kept[k].gain && full[i].s == kept[k].s) {
+          ++k;
+          continue;
+        }
+        ++dropped;
+        ASSERT_GT(k, 0u) << l.name;
+        ASSERT_LT(k, kept.size()) << l.name << " branch " << b << ": a point was reordered";
+        EXPECT_EQ(full[i].s.imag(), 0.0) << l.name;
+        EXPECT_EQ(kept[k - 1].s.imag(), 0.0) << l.name;
+        EXPECT_EQ(kept[k].s.imag(), 0.0) << l.name;
+        const double lo = std::min(kept[k - 1].s.real(), kept[k].s.real());
+        const double hi = std::max(kept[k - 1].s.real(), kept[k].s.real());
+        EXPECT_GT(full[i].s.real(), lo) << l.name;
+        EXPECT_LT(full[i].s.real(), hi) << l.name;
+      }
+      EXPECT_EQ(k, kept.size()) << l.name << " branch " << b;
+    }
+    EXPECT_EQ(dropped, r.diagnostics.collinear_dropped) << l.name;
+    EXPECT_EQ(r.diagnostics.points + dropped, all.diagnostics.points) << l.name;
+    for (const BreakawayPoint& bp : r.breakaway) {
+      int on = 0;
+      for (const auto& branch : r.branches)
+        for (const LocusPoint& p : branch) on += p.gain == bp.gain && p.s == bp.s;
+      EXPECT_EQ(on, bp.multiplicity) << l.name << " breakaway " << bp.s;
+    }
+    dropped_total += dropped;
+  }
+  EXPECT_GT(dropped_total, 0);
+  const RootLocusResult third = RootLocus(Loops()[0].g);
+  for (const auto& branch : third.branches) {
+    if (branch.front().s != Complex(-2.0, 0.0)) continue;
+    ASSERT_EQ(branch.size(), 2u);
+    EXPECT_EQ(branch.back().gain, third.diagnostics.gain_max);
+    EXPECT_LT(branch.back().s.real(), -2.0);
+  }
+}
+
+// The gain marks: at each |K| = 10^n inside the traced range, the marks of all branches are the
+// n closed-loop poles at that gain (Polynomial::Roots of the expanded D + K N, matched one to one),
+// and each mark lies on its own branch's polyline next to that gain (within the chord tolerance
+// of the segment around it).
+TEST(RootLocusTrace, GainMarksAreTheClosedLoopPolesOnTheirBranches) {
+  for (const Named& l : Loops()) {
+    for (const bool negative : {false, true}) {
+      RootLocusOptions o;
+      o.negative = negative;
+      const RootLocusResult r = RootLocus(l.g, o);
+      ASSERT_EQ(r.gain_marks.size(), r.branches.size()) << l.name;
+      std::map<double, std::vector<Complex>> by_gain;
+      for (std::size_t b = 0; b < r.branches.size(); ++b) {
+        const auto& pts = r.branches[b];
+        for (std::size_t m = 0; m < r.gain_marks[b].size(); ++m) {
+          const LocusPoint& mk = r.gain_marks[b][m];
+          const double mag = std::abs(mk.gain);
+          EXPECT_EQ(mk.gain < 0.0, negative) << l.name;
+          EXPECT_NEAR(std::log10(mag), std::round(std::log10(mag)), 1e-12) << l.name;
+          if (m > 0) {
+            EXPECT_GT(mag, std::abs(r.gain_marks[b][m - 1].gain)) << l.name;
+          }
+          EXPECT_LE(mag, r.diagnostics.gain_max * (1 + 1e-12)) << l.name;
+          by_gain[mk.gain].push_back(mk.s);
+          // On the branch: the segment of this branch around the mark's gain.
+          bool found = false;
+          for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+            if (!(std::abs(pts[i].gain) <= mag && mag <= std::abs(pts[i + 1].gain))) continue;
+            const Complex a = pts[i].s, ab = pts[i + 1].s - pts[i].s;
+            const double u =
+                ab == Complex(0.0)
+                    ? 0.0
+                    : std::clamp(((mk.s - a) * std::conj(ab)).real() / std::norm(ab), 0.0, 1.0);
+            const double scale = std::max(std::abs(mk.s), r.diagnostics.scale * 1e-3);
+            EXPECT_LE(std::abs(mk.s - (a + u * ab)), 2.0 * tol::kLocusChord * scale)
+                << l.name << " branch " << b << " K = " << mk.gain;
+            found = true;
+            break;
+          }
+          EXPECT_TRUE(found) << l.name << " branch " << b << " K = " << mk.gain;
+        }
+      }
+      EXPECT_FALSE(by_gain.empty()) << l.name;
+      for (auto& [gain, marks] : by_gain) {
+        std::vector<Complex> poles = ClosedLoopPoles(l.g, gain).poles;
+        ASSERT_EQ(marks.size(), poles.size()) << l.name << " K = " << gain;
+        for (Complex z : marks) {
+          auto it = std::min_element(poles.begin(), poles.end(), [&](Complex x, Complex y) {
+            return std::abs(x - z) < std::abs(y - z);
+          });
+          EXPECT_LE(std::abs(*it - z), 1e-8 * std::max(std::abs(z), 1.0))
+              << l.name << " K = " << gain << " mark " << z;
+          poles.erase(it);
+        }
+      }
+    }
+  }
 }
 
 TEST(RootLocusTrace, BranchesStartAtThePolesAndEndAtZerosOrAsymptotes) {
@@ -336,7 +487,7 @@ TEST(RootLocusTrace, TwelveDecadesOfGain) {
 
 TEST(RootLocusTrace, NegativeLocus) {
   for (const Named& l : Loops()) {
-    RootLocusOptions o;
+    RootLocusOptions o = AllPoints();
     o.negative = true;
     const RootLocusResult r = RootLocus(l.g, o);
     for (const auto& b : r.branches)
@@ -352,7 +503,7 @@ TEST(RootLocusTrace, JumpsAreDetectedAndRepaired) {
   // step) the tenth-order loop's trace lands two branches on one root near K = 25.6; the
   // checkpoints must see it and the re-trace with tighter steps must repair it.
   const TransferFunction g = Loops()[7].g;
-  RootLocusOptions o;
+  RootLocusOptions o = AllPoints();
   o.chord_tolerance = 0.05;
   o.max_turn_deg = 80.0;
   o.predictor_tolerance = 100.0;

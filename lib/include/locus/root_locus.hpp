@@ -130,6 +130,11 @@ struct RootLocusOptions {
   /// Delay loops: at most this many j omega crossings, lowest frequency first.
   int max_delay_crossings = tol::kLocusMaxDelayCrossings;
   bool trace = true;  ///< false: special points only
+  /// false (default): a straight stretch of a branch along the real axis is given by its ends
+  /// and special points only (its interior traced points are collinear: dropping them changes
+  /// no chord); true: every point the tracer accepted. Gains along the branch at K = 10^n are
+  /// in RootLocusResult::gain_marks either way.
+  bool keep_all_points = false;
   /// <= 0 fields take their defaults; returns false with *why for anything out of range.
   bool IsValid(std::string* why) const;
 };
@@ -191,6 +196,8 @@ struct RootLocusDiagnostics {
   bool gain_max_automatic = false;
   double scale = 1.0;  ///< R: radius of the pole/zero constellation (>= tiny)
   int points = 0;
+  /// Interior points of straight real-axis stretches left out (keep_all_points = false).
+  int collinear_dropped = 0;
   int steps_accepted = 0;
   int steps_rejected = 0;
   int checkpoints = 0;  ///< gains at which every branch was located and checked distinct
@@ -229,6 +236,11 @@ struct RootLocusResult {
   std::vector<JwCrossing> jw_crossings;
   std::vector<std::vector<LocusPoint>> branches;  ///< ordered by |K|, each continuous
   std::vector<BranchEnd> branch_ends;             ///< one per branch
+  /// Per branch, its point at each |K| = 10^n inside the traced range (ascending |K|): the
+  /// checkpoints, located on the branch and polished by Newton on D + K N at that gain (not an
+  /// interpolation between the points of `branches`); empty for a stationary branch (the
+  /// cancelled root at every gain). Gain ticks on a plot come from here.
+  std::vector<std::vector<LocusPoint>> gain_marks;
   std::optional<ClosedLoopPolesAtGain> at_gain;
   RootLocusDiagnostics diagnostics;
 };

@@ -129,6 +129,10 @@ struct NicholsPlot {
 struct RootLocusBranch {
   std::vector<std::complex<double>> s;
   std::vector<double> gain;  ///< same length as s, >= 0, non-decreasing
+  /// The branch's points at K = 10^n (RootLocusResult::gain_marks), where the gain ticks go;
+  /// a tick at a gain not listed here is interpolated between the points above (log K).
+  std::vector<double> mark_gain;
+  std::vector<std::complex<double>> mark_s;  ///< same length as mark_gain
 };
 
 /// The asymptotes of the branches that go to infinity: rays from the centroid sigma_a on the
