@@ -11,3 +11,12 @@ target_link_libraries(locus
   PRIVATE SuiteSparse::klu SuiteSparse::umfpack tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_definitions(locus PRIVATE LOCUS_VERSION="${PROJECT_VERSION}")
 locus_set_warnings(locus)
+
+# The root-locus units' complex arithmetic: division with Smith's range reduction but without the
+# C99 Annex G recovery of infinite and NaN results (no __divdc3/__muldc3 calls in the tracer's
+# inner loops); every result they use is checked finite.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  file(GLOB _locus_root_locus_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/root_locus*.cpp)
+  set_source_files_properties(${_locus_root_locus_sources} PROPERTIES COMPILE_OPTIONS
+                              -fcx-fortran-rules)
+endif()

@@ -150,7 +150,7 @@ std::string BranchEnd::Describe() const {
     case Kind::kStationary:
       return "stationary at the cancelled pair " + io::Format(target);
     case Kind::kStopped:
-      return "stopped (the trace reached its work bound)";
+      return "stopped before its end (diagnostics.why_incomplete says why)";
     case Kind::kOpen:
       break;
   }

@@ -2,6 +2,7 @@
 // part shares, the assignment solver, the special points and the continuation tracer.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -18,6 +19,7 @@ namespace locus::detail {
 inline double Modulus(Complex z) {
   const double n = z.real() * z.real() + z.imag() * z.imag();
   if (n > 1e-290 && n < 1e290) return std::sqrt(n);
+  if (z.real() == 0.0 && z.imag() == 0.0) return 0.0;  // a converged step: no hypot call
   return std::abs(z);
 }
 
@@ -25,7 +27,18 @@ inline double Modulus(Complex z) {
 struct ScaledComplex {
   Complex mantissa = 1.0;
   int exponent = 0;
-  void Multiply(Complex z);
+  /// mantissa *= z in real arithmetic, renormalised when |mantissa| leaves [2^-200, 2^200]
+  /// (inline: the common path is two comparisons).
+  void Multiply(Complex z) {
+    const double r = mantissa.real() * z.real() - mantissa.imag() * z.imag();
+    const double i = mantissa.real() * z.imag() + mantissa.imag() * z.real();
+    mantissa = Complex(r, i);
+    const double mag = std::max(std::abs(r), std::abs(i));
+    if (mag > 0x1p200 || mag < 0x1p-200) [[unlikely]]
+      Rescale();
+  }
+  /// Moves the binary exponent of the mantissa into exponent (zero and non-finite unchanged).
+  void Rescale();
   void Divide(Complex z);
   /// The value as a double complex (0 or inf when out of range).
   Complex Value() const;
@@ -111,9 +124,14 @@ struct CharValue {
   Complex f2;   ///< (D'' + K N'') / S
   Complex kn1;  ///< K N' / S
   bool finite = true;
+  int exponent = 0;         ///< S = 2^exponent
   double Residual() const;  ///< |f| / (|d| + |kn|)
 };
 CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain);
+/// `near` with d, kn and f replaced by their values at s (same scale S; D and N only, no
+/// derivative sums): the residual at s with the derivatives of a nearby evaluation.
+CharValue EvaluateCharacteristicValue(const LoopData& loop, Complex s, double gain,
+                                      const CharValue& near);
 
 /// Minimum-cost perfect assignment of rows to columns of a square cost matrix (Hungarian method,
 /// O(n^3)). Returns column[row].

@@ -16,16 +16,22 @@ namespace {
 constexpr double kRenormHigh = 0x1p200;
 constexpr double kRenormLow = 0x1p-200;
 
-// Keeps re + j im within [2^-200, 2^200] by moving a power of two into *exponent.
-void Renormalize(double* re, double* im, int* exponent) {
+// Moves the binary exponent of max(|re|, |im|) into *exponent (the slow path, out of line).
+[[gnu::noinline]] void Rescale(double* re, double* im, int* exponent, double mag) {
+  if (!(mag > 0.0) || !std::isfinite(mag)) return;
+  int e = 0;
+  std::frexp(mag, &e);
+  *re = std::ldexp(*re, -e);
+  *im = std::ldexp(*im, -e);
+  *exponent += e;
+}
+
+// Keeps re + j im within [2^-200, 2^200] by moving a power of two into *exponent (inline: two
+// comparisons per factor on the common path).
+inline void Renormalize(double* re, double* im, int* exponent) {
   const double mag = std::max(std::abs(*re), std::abs(*im));
-  if ((mag > kRenormHigh || mag < kRenormLow) && mag > 0.0 && std::isfinite(mag)) {
-    int e = 0;
-    std::frexp(mag, &e);
-    *re = std::ldexp(*re, -e);
-    *im = std::ldexp(*im, -e);
-    *exponent += e;
-  }
+  if (mag > kRenormHigh || mag < kRenormLow) [[unlikely]]
+    Rescale(re, im, exponent, mag);
 }
 
 void Renormalize(ScaledComplex* z) {
@@ -65,8 +71,7 @@ Factored MakeFactored(const Polynomial& p, std::vector<std::string>* notes, cons
 
 }  // namespace
 
-void ScaledComplex::Multiply(Complex z) {
-  mantissa *= z;
+void ScaledComplex::Rescale() {
   Renormalize(this);
 }
 
@@ -88,7 +93,19 @@ double ScaledComplex::Log2Abs() const {
 }
 
 ScaledComplex Factored::Value(Complex s) const {
-  return ValueWithout(s, factors.size());
+  if (!paired) return ValueWithout(s, factors.size());
+  double re = lead, im = 0.0;
+  int exponent = 0;
+  for (const Factor& f : singles) {
+    MultiplyPower(&re, &im, &exponent, s.real() - f.root.real(), s.imag() - f.root.imag(),
+                  f.multiplicity);
+  }
+  for (const Factor& f : pairs) {  // (s - r)(s - conj r), as in Evaluate
+    const double a = s.real() - f.root.real();
+    const double b = s.imag() - f.root.imag(), c = s.imag() + f.root.imag();
+    MultiplyPower(&re, &im, &exponent, a * a - b * c, a * (b + c), f.multiplicity);
+  }
+  return {Complex(re, im), exponent};
 }
 
 ScaledComplex Factored::ValueWithout(Complex s, std::size_t skip) const {
@@ -323,9 +340,23 @@ CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain) {
   out.f1 = out.d * ld1 + out.kn * ln1;
   out.f2 = out.d * (ld1 * ld1 - ld2) + out.kn * (ln1 * ln1 - ln2);
   out.kn1 = out.kn * ln1;
+  out.exponent = e;
   for (Complex z : {out.f, out.f1, out.f2, out.kn1}) {
     if (!std::isfinite(z.real()) || !std::isfinite(z.imag())) out.finite = false;
   }
+  return out;
+}
+
+CharValue EvaluateCharacteristicValue(const LoopData& loop, Complex s, double gain,
+                                      const CharValue& near) {
+  CharValue out = near;
+  const ScaledComplex dv = loop.fden.Value(s);
+  ScaledComplex kv = loop.fnum.Value(s);
+  kv.mantissa *= gain;
+  out.d = Ldexp(dv.mantissa, dv.exponent - near.exponent);
+  out.kn = kv.mantissa == 0.0 ? Complex(0.0) : Ldexp(kv.mantissa, kv.exponent - near.exponent);
+  out.f = out.d + out.kn;
+  if (!std::isfinite(out.f.real()) || !std::isfinite(out.f.imag())) out.finite = false;
   return out;
 }
 

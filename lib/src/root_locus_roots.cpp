@@ -338,6 +338,52 @@ std::optional<RootsResult> CertifiedRoots(const Polynomial& poly) {
   return result;
 }
 
+// Starting values for the roots of B = N D' - N' D (degree n + m - 1): they lie among the poles
+// and zeros (a root of L = D'/D - N'/N is where the pulls of the poles and zeros balance; a
+// pole or zero of multiplicity mu is a root of B of multiplicity mu - 1), so mu starts next to
+// each pole and zero of multiplicity mu, a tenth of the way toward the nearest other pole or
+// zero (on a small circle when mu > 1), less the one farthest from the constellation's centre
+// (n + m starts for n + m - 1 roots). On the order-30 benchmark loop the iteration takes about
+// half the sweeps it needs from the Newton-polygon circles (StartPoints). Empty when that does
+// not give deg distinct points (StartPoints then).
+std::vector<Complex> BreakawayStarts(const LoopData& loop, int deg) {
+  std::vector<Complex> sites;
+  for (const Factored* f : {&loop.fden, &loop.fnum})
+    for (const Factor& r : f->factors) sites.push_back(r.root);
+  std::vector<Complex> z;
+  Complex centre = 0.0;
+  for (Complex s : sites) centre += s;
+  if (sites.empty()) return z;
+  centre /= static_cast<double>(sites.size());
+  for (const Factored* f : {&loop.fden, &loop.fnum}) {
+    for (const Factor& r : f->factors) {
+      double nearest = std::numeric_limits<double>::infinity();
+      Complex toward = r.root + 1.0;
+      for (Complex s : sites) {
+        const double d = std::abs(s - r.root);
+        if (d > 0.0 && d < nearest) {
+          nearest = d;
+          toward = s;
+        }
+      }
+      const Complex off = 0.1 * (toward - r.root) * Complex(1.0, 0.05);
+      for (int k = 0; k < r.multiplicity; ++k)
+        z.push_back(r.root + off * std::polar(1.0, 2.0 * std::numbers::pi * k / r.multiplicity));
+    }
+  }
+  while (static_cast<int>(z.size()) > deg) {
+    auto far = std::max_element(z.begin(), z.end(), [&](Complex x, Complex y) {
+      return std::abs(x - centre) < std::abs(y - centre);
+    });
+    z.erase(far);
+  }
+  for (std::size_t i = 0; i < z.size(); ++i)
+    for (std::size_t j = i + 1; j < z.size(); ++j)
+      if (z[i] == z[j]) return {};
+  if (static_cast<int>(z.size()) != deg) return {};
+  return z;
+}
+
 std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop,
                                                             const Polynomial& b) {
   // B = N D' - N' D = N D L with L = D'/D - N'/N = sum m/(s - p) - sum m/(s - z), evaluated from
@@ -349,12 +395,16 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
   if (deg < kCertifiedMinDegree) return std::nullopt;
   const double lead = q * loop.fnum.lead * loop.fden.lead;
   // One pass over the factors: L, L', (N D)'/(N D) and an upper bound of sum m/|s - r| (the
-  // scale of the rounding error of L), |1/(s - r)| <= |Re| + |Im| of 1/(s - r).
+  // scale of the rounding error of L), |1/(s - r)| <= |Re| + |Im| of 1/(s - r). A conjugate
+  // pair (Factored::Pair) is one term: with q = (s - r)(s - conj r) = (a^2 - b c) + j a (b + c)
+  // (a = Re(s - r), b = Im s - Im r, c = Im s + Im r) and P = 1/q, the two reciprocals sum to
+  // (2 a + j (b + c)) P and their squares to that squared minus 2 P; their moduli add up to
+  // (|s - r| + |s - conj r|) |P| <= (2 |a| + |b| + |c|) (|Re P| + |Im P|).
   auto terms = [&](Complex z, Complex* l, Complex* l1, double* abs_sum, Complex* log_b1) {
     double lr = 0.0, li = 0.0, sr = 0.0, si = 0.0, qr = 0.0, qi = 0.0, bound = 0.0;
     for (const Factored* f : {&loop.fden, &loop.fnum}) {
       const double sign = f == &loop.fden ? 1.0 : -1.0;
-      for (const Factor& r : f->factors) {
+      for (const Factor& r : f->paired ? f->singles : f->factors) {
         const double dr = z.real() - r.root.real(), di = z.imag() - r.root.imag();
         const double inv = 1.0 / (dr * dr + di * di);
         const double cr = dr * inv, ci = -di * inv;
@@ -366,6 +416,24 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
         qr += sign * m * (cr * cr - ci * ci);
         qi += sign * m * (2.0 * cr * ci);
         bound += m * (std::abs(cr) + std::abs(ci));
+      }
+      if (!f->paired) continue;
+      for (const Factor& r : f->pairs) {
+        const double a = z.real() - r.root.real();
+        const double bi = z.imag() - r.root.imag(), ci = z.imag() + r.root.imag();
+        const double gr = a * a - bi * ci, gi = a * (bi + ci);
+        const double inv = 1.0 / (gr * gr + gi * gi);
+        const double pr = gr * inv, pi = -gi * inv;
+        const double er = 2.0 * a * pr - (bi + ci) * pi, ei = 2.0 * a * pi + (bi + ci) * pr;
+        const double m = r.multiplicity;
+        lr += sign * m * er;
+        li += sign * m * ei;
+        sr += m * er;
+        si += m * ei;
+        qr += sign * m * (er * er - ei * ei - 2.0 * pr);
+        qi += sign * m * (2.0 * er * ei - 2.0 * pi);
+        bound +=
+            m * (2.0 * std::abs(a) + std::abs(bi) + std::abs(ci)) * (std::abs(pr) + std::abs(pi));
       }
     }
     *l = Complex(lr, li);
@@ -418,7 +486,8 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
     return abs_sum > 0.0 && std::isfinite(abs_sum) ? Modulus(l) / abs_sum : 0.0;
   };
   prob.backward = [&](double x) { return prob.backward_complex(x); };
-  std::vector<Complex> z = StartPoints(b.Ascending());
+  std::vector<Complex> z = BreakawayStarts(loop, deg);
+  if (static_cast<int>(z.size()) != deg) z = StartPoints(b.Ascending());
   if (!SolveCertified(prob, &z)) return std::nullopt;
   return z;
 }

@@ -2,6 +2,7 @@
 // out), the gain marks at |K| = 10^n, the end of each branch, and the notes.
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "root_locus_tracer.hpp"
 
@@ -75,6 +76,7 @@ std::vector<LocusPoint> Tracer::OutputPoints(const Branch& b) {
 TraceOutput Tracer::Output(double gmax) {
   TraceOutput out;
   out.gain_max = gmax;
+  int abandoned = 0;
   for (std::size_t i = 0; i < branches_.size(); ++i) {
     Branch& b = branches_[i];
     std::vector<LocusPoint> pts = OutputPoints(b);
@@ -89,9 +91,16 @@ TraceOutput Tracer::Output(double gmax) {
     }
     out.gain_marks.push_back(std::move(marks));
     BranchEnd end = Classify(b);
-    if (!diag_->complete && end.kind == BranchEnd::Kind::kOpen)
+    if ((!diag_->complete || b.abandoned) && end.kind == BranchEnd::Kind::kOpen)
       end.kind = BranchEnd::Kind::kStopped;
+    if (b.abandoned && end.kind == BranchEnd::Kind::kStopped) ++abandoned;
     out.ends.push_back(end);
+  }
+  if (abandoned > 0 && diag_->complete) {
+    diag_->complete = false;
+    diag_->why_incomplete = "the tracer gave up on " + std::to_string(abandoned) +
+                            " branch(es) after " + std::to_string(kMaxStalls) +
+                            " stalls each (the notes say where)";
   }
   return out;
 }

@@ -47,9 +47,11 @@ std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, do
                                         bool real, double max_move) const {
   Complex s = real ? Complex(guess.real(), 0.0) : guess;
   const Complex start = s;
+  CharValue last;
   for (int it = 0; it < kNewtonIterations; ++it) {
     const CharValue cv = EvaluateCharacteristic(loop_, s, gain);
     if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
+    last = cv;
     // Halley's step (f'' is at hand): delta = (f/f') / (1 - (f/f') f''/(2 f')), cubically
     // convergent; Newton's step where the correction term is not small.
     const Complex newton = cv.f / cv.f1;
@@ -69,7 +71,10 @@ std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, do
     if (d <= 1e-15 * scale) break;
     if (cubic ? c * c * d * d * d <= 1e-17 * scale : c * d * d <= 1e-16 * scale) break;
   }
-  const CharValue cv = EvaluateCharacteristic(loop_, s, gain);
+  // The residual at the final s, from the values of D and N there; the tangent and curvature
+  // from the derivatives at the last iterate (one step away, a relative error of the order of
+  // |f''/f'| times that step: far below anything the step control resolves).
+  const CharValue cv = EvaluateCharacteristicValue(loop_, s, gain, last);
   if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
   // Accepted on the residual, or when s is a root to within its own rounding (next to a zero at
   // a large gain |s - z| is tiny and the double grid of s limits the residual).
@@ -263,6 +268,7 @@ void Tracer::Stall(Branch& b, double t_target, double mag_target) {
     Note("the tracer gave up on a branch at K = " + io::Format(n0.gain) +
          ", s = " + io::Format(n0.s) + " after " + std::to_string(kMaxStalls) + " stalls");
     b.active = false;
+    b.abandoned = true;
     return;
   }
   Note("the tracer stalled at K = " + io::Format(n0.gain) + ", s = " + io::Format(n0.s) +

@@ -58,6 +58,7 @@ struct Branch {
   bool active = true;
   int tighten = 0;
   int stalls = 0;
+  bool abandoned = false;  // given up after kMaxStalls stalls: ends kStopped
   std::size_t law_failed_at = std::numeric_limits<std::size_t>::max();
   int pole = -1;  // start pole (index into fden.factors); -1: came back from infinity
   // The local law the branch leaves its start pole or last breakaway point with, valid while

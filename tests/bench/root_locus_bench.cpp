@@ -17,10 +17,12 @@
 // double, adaptive sub-steps no longer than 1% of the local scale); the error is the largest
 // distance of the reference curve from the segment, or the distance between where the
 // reference ends and s_b (a swap of branches), relative to max(|s|, smallest non-zero pole/zero
-// modulus). Counters: points (all branches), max_chord (largest chord error), and on the
+// modulus); a segment along the real axis between two real points is exact when the gain along
+// it is monotone (ExactRealSegment). Counters: points (all branches), max_chord (largest chord error), and on the
 // baseline points_ratio = baseline points / tracer points for the same largest chord error (the
 // first gain count on a x1.2 grid that reaches it, then bisected down to the count after the
-// last one that failed; log-spaced from the tracer's first positive gain, see Compare).
+// last one that failed; log-spaced from the tracer's first positive gain, see Compare). The
+// tracer's points are its default output (straight real-axis stretches by their ends).
 #include <benchmark/benchmark.h>
 #include <Eigen/Eigenvalues>
 
@@ -183,6 +185,31 @@ bool MultipleRootAt(const TransferFunction& g, double k, Complex s) {
   return std::abs(cp) <= 1e-6 * scale;
 }
 
+// A segment with both ends on the real axis is the branch itself (chord error 0) when every point
+// x of it is on the locus at a gain between the ends', in order: K(x) = -D(x)/N(x) (long double,
+// from the coefficients) strictly monotone from K_p to K_q at 256 interior points. This is how a
+// straight real-axis stretch between two special points (two breakaway points, say, where the
+// reference below cannot start) is measured; anything else goes to the reference.
+bool ExactRealSegment(const TransferFunction& g, const LocusPoint& p, const LocusPoint& q) {
+  if (p.s.imag() != 0.0 || q.s.imag() != 0.0 || p.gain == q.gain) return false;
+  auto horner = [](const Polynomial& poly, long double x) {
+    long double v = 0.0L;
+    const auto& a = poly.Ascending();
+    for (std::size_t k = a.size(); k-- > 0;) v = v * x + static_cast<long double>(a[k]);
+    return v;
+  };
+  const long double dir = q.gain > p.gain ? 1.0L : -1.0L;
+  long double prev = p.gain;
+  for (int j = 1; j < 256; ++j) {
+    const long double x =
+        p.s.real() + (static_cast<long double>(q.s.real()) - p.s.real()) * j / 256.0L;
+    const long double k = -horner(g.Den(), x) / horner(g.Num(), x);
+    if (!(dir * (k - prev) > 0.0L)) return false;
+    prev = k;
+  }
+  return dir * (static_cast<long double>(q.gain) - prev) > 0.0L;
+}
+
 double MaxChordError(const TransferFunction& g, const Branches& branches) {
   const Reference ref(g);
   double worst = 0.0;
@@ -190,6 +217,7 @@ double MaxChordError(const TransferFunction& g, const Branches& branches) {
     for (std::size_t i = 0; i + 1 < b.size(); ++i) {
       const LocusPoint& p = b[i];
       const LocusPoint& q = b[i + 1];
+      if (ExactRealSegment(g, p, q)) continue;
       const bool backward = MultipleRootAt(g, p.gain, p.s);
       const double e = backward ? ChordError(ref, q.gain, q.s, p.gain, p.s)
                                 : ChordError(ref, p.gain, p.s, q.gain, q.s);
@@ -342,12 +370,16 @@ const Comparison& Compare(int order) {
     }
     return hi;
   };
-  // The first positive gain of the log-spaced grid is the tracer's (both cover the same gain
-  // range). The count depends on it: with LOCUS_BENCH_FIRST_GAIN_SEARCH=1 in the environment the
+  // The first positive gain of the log-spaced grid is the tracer's first step (both cover the
+  // same gain range), taken from the trace with every point kept (keep_all_points: the default
+  // output leaves out the collinear points of straight real-axis stretches, the first steps among
+  // them, which would move the baseline's grid). The count depends on it: with LOCUS_BENCH_FIRST_GAIN_SEARCH=1 in the environment the
   // baseline takes the best of the tracer's first gain and k_max 10^-j (j = 1, 2, ... down to the
   // tracer's first gain) instead, in its favour (slow: minutes at order 10, more at order 30).
+  locus::RootLocusOptions all_points;
+  all_points.keep_all_points = true;
   double k_tracer = c.k_max;
-  for (const auto& b : r.branches)
+  for (const auto& b : locus::RootLocus(g, all_points).branches)
     for (const LocusPoint& p : b)
       if (p.gain > 0) k_tracer = std::min(k_tracer, p.gain);
   std::vector<double> candidates = {k_tracer};

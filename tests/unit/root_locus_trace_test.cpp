@@ -538,7 +538,8 @@ TEST(RootLocusTrace, PathologicalLoopEndsAtTheWorkBound) {
   // Found by analysis_fuzz (tests/fuzz/regressions/analysis/rlocus-runs-for-minutes): a double
   // complex pole pair at -1e4 +- 6.7e12j (zeta 1.5e-9) next to poles at 0 and -1e-51; the
   // automatic range spans 134 decades and the tracer re-traced the four coincident branches
-  // without end. It must now return, say why it is incomplete, and keep no point off the locus.
+  // without end. It must now return, say why it is incomplete (the work bound, or the branches
+  // it gave up on, which end "stopped"), and keep no point off the locus.
   const Polynomial inner = Asc({44444444444444444444444144.0, 2.0 / 1e-4, 1.0});
   const Polynomial den = (Asc({2.0, 1.0}) + inner * inner * Asc({0.0, 1.0})) * Asc({0.0, 1.0});
   const TransferFunction g(Asc({1.0}), den);
@@ -546,6 +547,10 @@ TEST(RootLocusTrace, PathologicalLoopEndsAtTheWorkBound) {
   const RootLocusDiagnostics& d = r.diagnostics;
   EXPECT_TRUE(d.traced);
   EXPECT_FALSE(d.complete);
+  EXPECT_FALSE(d.why_incomplete.empty());
+  int stopped = 0;
+  for (const BranchEnd& e : r.branch_ends) stopped += e.kind == BranchEnd::Kind::kStopped;
+  EXPECT_GT(stopped, 0);
   EXPECT_LE(d.work, tol::kLocusMaxWork + 2 * static_cast<long>(r.poles.size()));
   EXPECT_LE(d.notes.size(), 60u);  // repeated notes are counted, not repeated
   for (const auto& branch : r.branches)

@@ -209,9 +209,9 @@ struct RootLocusDiagnostics {
   int jumps_repaired = 0;   ///< by re-tracing with tighter tolerances
   int discontinuities = 0;  ///< jumps that could only be repaired by moving the branch
   long work = 0;            ///< steps + checkpoints + deg(D) per re-solve (see max_work)
-  /// False when the trace stopped at the work bound (RootLocusOptions::max_work): the branches
-  /// end where the trace stopped (BranchEnd::Kind::kStopped) and why_incomplete says at which
-  /// gain.
+  /// False when the trace stopped at the work bound (RootLocusOptions::max_work), or gave up on a
+  /// branch it could not continue (repeated stalls): those branches end where they stopped
+  /// (BranchEnd::Kind::kStopped) and why_incomplete says at which gain, or why.
   bool complete = true;
   std::string why_incomplete;
   /// Largest distance between a located branch point and its root, relative to max(|s|,
