@@ -18,11 +18,11 @@
 // distance of the reference curve from the segment, or the distance between where the
 // reference ends and s_b (a swap of branches), relative to max(|s|, smallest non-zero pole/zero
 // modulus); a segment along the real axis between two real points is exact when the gain along
-// it is monotone (ExactRealSegment). Counters: points (all branches), max_chord (largest chord error), and on the
-// baseline points_ratio = baseline points / tracer points for the same largest chord error (the
-// first gain count on a x1.2 grid that reaches it, then bisected down to the count after the
-// last one that failed; log-spaced from the tracer's first positive gain, see Compare). The
-// tracer's points are its default output (straight real-axis stretches by their ends).
+// it is monotone (ExactRealSegment). Counters: points (all branches), max_chord (largest chord
+// error), and on the baseline points_ratio = baseline points / tracer points for the same largest
+// chord error (the first gain count on a x1.2 grid that reaches it, then bisected down to the count
+// after the last one that failed; log-spaced from the tracer's first positive gain, see Compare).
+// The tracer's points are its default output (straight real-axis stretches by their ends).
 #include <benchmark/benchmark.h>
 #include <Eigen/Eigenvalues>
 
@@ -373,9 +373,10 @@ const Comparison& Compare(int order) {
   // The first positive gain of the log-spaced grid is the tracer's first step (both cover the
   // same gain range), taken from the trace with every point kept (keep_all_points: the default
   // output leaves out the collinear points of straight real-axis stretches, the first steps among
-  // them, which would move the baseline's grid). The count depends on it: with LOCUS_BENCH_FIRST_GAIN_SEARCH=1 in the environment the
-  // baseline takes the best of the tracer's first gain and k_max 10^-j (j = 1, 2, ... down to the
-  // tracer's first gain) instead, in its favour (slow: minutes at order 10, more at order 30).
+  // them, which would move the baseline's grid). The count depends on it: with
+  // LOCUS_BENCH_FIRST_GAIN_SEARCH=1 in the environment the baseline takes the best of the tracer's
+  // first gain and k_max 10^-j (j = 1, 2, ... down to the tracer's first gain) instead, in its
+  // favour (slow: minutes at order 10, more at order 30).
   locus::RootLocusOptions all_points;
   all_points.keep_all_points = true;
   double k_tracer = c.k_max;
