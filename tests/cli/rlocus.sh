@@ -59,6 +59,32 @@ assert d["diagnostics"]["traced"] and d["diagnostics"]["jumps_detected"] == 0
 assert d["gain_name"] == "K" and d["nominal_gain"] == 1.0
 ' "$third"
 
+# Straight real-axis stretches by their ends (--all-points keeps the tracer's every step), and
+# the gain marks at K = 10^n: at K = 1 they are the closed-loop poles of --at-gain 1.
+if "$locus" rlocus "$third" --json >"$tmp/default.json" 2>"$tmp/err" &&
+  "$locus" rlocus "$third" --json --all-points >"$tmp/all.json" 2>>"$tmp/err"; then
+  python3 - "$tmp/default.json" "$tmp/all.json" <<'PY' || fail "--all-points / gain_marks check failed"
+import json, sys
+d = json.load(open(sys.argv[1]))
+a = json.load(open(sys.argv[2]))
+real = [br for br in d["branches"] if br[0]["re"] == -2.0 and br[0]["im"] == 0.0]
+assert len(real) == 1 and len(real[0]) == 2, real
+full = [br for br in a["branches"] if br[0]["re"] == -2.0][0]
+assert len(full) > 2 and all(p["im"] == 0.0 for p in full), full
+dropped = d["diagnostics"]["collinear_dropped"]
+assert dropped > 0 and a["diagnostics"]["collinear_dropped"] == 0
+assert d["diagnostics"]["points"] + dropped == a["diagnostics"]["points"]
+assert d["diagnostics"]["certified"] == d["diagnostics"]["checkpoints"]
+marks = [m for br in d["gain_marks"] for m in br if m["gain"] == 1.0]
+assert len(d["gain_marks"]) == 3 and len(marks) == 3, d["gain_marks"]
+poles = d["at_gain"]["poles"]
+for m in marks:
+    assert min(abs(complex(m["re"], m["im"]) - complex(p["re"], p["im"])) for p in poles) < 1e-9, m
+PY
+else
+  fail "--all-points run: exit $?: $(cat "$tmp/err")"
+fi
+
 # CSV: one row per traced point, the same points as the JSON.
 if "$locus" rlocus "$third" --json --csv "$tmp/points.csv" >"$tmp/out.json" 2>"$tmp/err"; then
   python3 - "$tmp/out.json" "$tmp/points.csv" <<'PY' || fail "csv does not match the JSON"
