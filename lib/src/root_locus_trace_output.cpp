@@ -55,12 +55,11 @@ std::vector<LocusPoint> Tracer::OutputPoints(const Branch& b) {
     in.push_back(&n);
     if (!n.special) diag_->max_residual = std::max(diag_->max_residual, n.residual);
   }
-  auto real = [](const Node* n) { return n->real || n->s.imag() == 0.0; };
   std::vector<LocusPoint> pts;
   for (std::size_t k = 0; k < in.size(); ++k) {
     const Node& n = *in[k];
     if (!set_.keep_all_points && k > 0 && k + 1 < in.size() && !n.special && !n.jump &&
-        real(in[k]) && real(in[k + 1]) && pts.back().s.imag() == 0.0) {
+        n.s.imag() == 0.0 && in[k + 1]->s.imag() == 0.0 && pts.back().s.imag() == 0.0) {
       const double lo = std::min(pts.back().s.real(), in[k + 1]->s.real());
       const double hi = std::max(pts.back().s.real(), in[k + 1]->s.real());
       if (n.s.real() > lo && n.s.real() < hi) {
@@ -76,20 +75,18 @@ std::vector<LocusPoint> Tracer::OutputPoints(const Branch& b) {
 TraceOutput Tracer::Output(double gmax) {
   TraceOutput out;
   out.gain_max = gmax;
+  // The marks by branch, in ascending |K| (marks_ is ordered by decade).
+  out.gain_marks.resize(branches_.size());
+  for (const auto& [decade, located] : marks_) {
+    const double mag = std::pow(10.0, decade);
+    if (mag < set_.gain_min * (1.0 - 1e-12) || mag > gmax * (1.0 + 1e-12)) continue;
+    for (const auto& [j, s] : located) out.gain_marks[j].push_back({Gain(mag), s});
+  }
   int abandoned = 0;
-  for (std::size_t i = 0; i < branches_.size(); ++i) {
-    Branch& b = branches_[i];
+  for (const Branch& b : branches_) {
     std::vector<LocusPoint> pts = OutputPoints(b);
     diag_->points += static_cast<int>(pts.size());
     out.branches.push_back(std::move(pts));
-    std::vector<LocusPoint> marks;
-    for (const auto& [decade, located] : marks_) {
-      const double mag = std::pow(10.0, decade);
-      if (mag < set_.gain_min * (1.0 - 1e-12) || mag > gmax * (1.0 + 1e-12)) continue;
-      for (const auto& [j, s] : located)
-        if (j == i) marks.push_back({Gain(mag), s});
-    }
-    out.gain_marks.push_back(std::move(marks));
     BranchEnd end = Classify(b);
     if ((!diag_->complete || b.abandoned) && end.kind == BranchEnd::Kind::kOpen)
       end.kind = BranchEnd::Kind::kStopped;

@@ -117,6 +117,13 @@ struct Reference {
            std::abs(f / fp) <= 1e-9L * std::max(std::abs(s), static_cast<long double>(floor));
   }
   double Scale(Complex s) const { return std::max(std::abs(s), floor); }
+  // K = -D(x)/N(x) at a real x: the gain that puts a closed-loop pole there.
+  long double RealGain(long double x) const {
+    long double dv = 0.0L, nv = 0.0L;
+    for (std::size_t i = d.size(); i-- > 0;) dv = dv * x + d[i];
+    for (std::size_t i = n.size(); i-- > 0;) nv = nv * x + n[i];
+    return -dv / nv;
+  }
 };
 
 double SegmentDistance(Complex p, Complex a, Complex b) {
@@ -190,20 +197,14 @@ bool MultipleRootAt(const TransferFunction& g, double k, Complex s) {
 // from the coefficients) strictly monotone from K_p to K_q at 256 interior points. This is how a
 // straight real-axis stretch between two special points (two breakaway points, say, where the
 // reference below cannot start) is measured; anything else goes to the reference.
-bool ExactRealSegment(const TransferFunction& g, const LocusPoint& p, const LocusPoint& q) {
+bool ExactRealSegment(const Reference& ref, const LocusPoint& p, const LocusPoint& q) {
   if (p.s.imag() != 0.0 || q.s.imag() != 0.0 || p.gain == q.gain) return false;
-  auto horner = [](const Polynomial& poly, long double x) {
-    long double v = 0.0L;
-    const auto& a = poly.Ascending();
-    for (std::size_t k = a.size(); k-- > 0;) v = v * x + static_cast<long double>(a[k]);
-    return v;
-  };
   const long double dir = q.gain > p.gain ? 1.0L : -1.0L;
   long double prev = p.gain;
   for (int j = 1; j < 256; ++j) {
     const long double x =
         p.s.real() + (static_cast<long double>(q.s.real()) - p.s.real()) * j / 256.0L;
-    const long double k = -horner(g.Den(), x) / horner(g.Num(), x);
+    const long double k = ref.RealGain(x);
     if (!(dir * (k - prev) > 0.0L)) return false;
     prev = k;
   }
@@ -217,7 +218,7 @@ double MaxChordError(const TransferFunction& g, const Branches& branches) {
     for (std::size_t i = 0; i + 1 < b.size(); ++i) {
       const LocusPoint& p = b[i];
       const LocusPoint& q = b[i + 1];
-      if (ExactRealSegment(g, p, q)) continue;
+      if (ExactRealSegment(ref, p, q)) continue;
       const bool backward = MultipleRootAt(g, p.gain, p.s);
       const double e = backward ? ChordError(ref, q.gain, q.s, p.gain, p.s)
                                 : ChordError(ref, p.gain, p.s, q.gain, q.s);
