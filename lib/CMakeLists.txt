@@ -12,6 +12,32 @@ target_link_libraries(locus
 target_compile_definitions(locus PRIVATE LOCUS_VERSION="${PROJECT_VERSION}")
 locus_set_warnings(locus)
 
+# The crossing search's envelope sums are `omp simd` reductions (no OpenMP run time: only the
+# loop's vectorisation, in any summation order).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/crossing_search.cpp PROPERTIES
+                              COMPILE_OPTIONS -fopenmp-simd)
+endif()
+
+# glibc's libmvec: the crossing search's per-term logarithms and arctangents two at a time
+# (lib/src/vector_math.hpp); without it they are computed one at a time.
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_LIBRARIES mvec)
+check_cxx_source_compiles([=[
+#include <emmintrin.h>
+extern "C" __m128d _ZGVbN2v_log(__m128d);
+extern "C" __m128d _ZGVbN2v_atan(__m128d);
+int main() {
+  const __m128d v = _ZGVbN2v_atan(_ZGVbN2v_log(_mm_set1_pd(2.0)));
+  return _mm_cvtsd_f64(v) > 0.0 ? 0 : 1;
+}
+]=] LOCUS_HAVE_LIBMVEC)
+unset(CMAKE_REQUIRED_LIBRARIES)
+if(LOCUS_HAVE_LIBMVEC)
+  target_compile_definitions(locus PRIVATE LOCUS_HAVE_LIBMVEC)
+  target_link_libraries(locus PRIVATE mvec)
+endif()
+
 # The root-locus units' complex arithmetic: division with Smith's range reduction but without the
 # C99 Annex G recovery of infinite and NaN results (no __divdc3/__muldc3 calls in the tracer's
 # inner loops); every result they use is checked finite.

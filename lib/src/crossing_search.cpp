@@ -7,6 +7,7 @@
 #include "locus/io.hpp"
 #include "locus/tolerances.hpp"
 #include "loop_factors.hpp"
+#include "vector_math.hpp"
 
 namespace locus::detail {
 
@@ -49,18 +50,22 @@ class NodeStore {
     double* dph = Dph(id);
     double root_lm = std::log(std::abs(f_.gain)) + f_.OriginOrder() * std::log(w);
     double root_ph = (f_.gain < 0.0 ? kPi : 0.0) + 0.5 * kPi * f_.OriginOrder() - w * f_.delay_s;
+    EvaluateTerms(f_, w, side, lm, ph, dlm, dph);
+    // Stored with the term's sign, and 0 in the magnitude rows for a mirrored term (it cancels
+    // in |L|): Bounds then sums plain arrays.
     for (int i = 0; i < n_; ++i) {
       const RootTerm& t = f_.terms[static_cast<std::size_t>(i)];
-      lm[i] = TermLogMag(t, w);
-      ph[i] = TermPhase(t, w, side);
-      dlm[i] = TermDLogMag(t, w);
-      dph[i] = TermDPhase(t, w);
       root_lm += t.sign * lm[i];
       root_ph += t.sign * ph[i];
+      const double gain_sign = t.magnitude_mirrored ? 0.0 : t.sign;
+      lm[i] *= gain_sign;
+      dlm[i] *= gain_sign;
+      ph[i] *= t.sign;
+      dph[i] *= t.sign;
     }
     if (side == 0) {
       const Complex le = ev_.Loop().LogEvaluate(Complex(0.0, w));
-      const double corr = std::remainder(le.imag() - root_ph, kTwoPi);
+      const double corr = Remainder2Pi(le.imag() - root_ph);
       max_correction_ = std::max(max_correction_, std::abs(corr));
       logmag_.push_back(le.real());
       phase_.push_back(root_ph + corr);
@@ -87,21 +92,24 @@ class NodeStore {
     const double* vb = kind == Kind::kGain ? Lm(b) : Ph(b);
     const double* da = kind == Kind::kGain ? Dlm(a) : Dph(a);
     const double* db = kind == Kind::kGain ? Dlm(b) : Dph(b);
+    double up = 0.0;
+    double down = 0.0;
+    double dmin = 0.0;
+    double dmax = 0.0;
+    // The per-term sums in any order (a few ulp apart): two at a time.
+#pragma omp simd reduction(+ : up, down, dmin, dmax)
     for (int i = 0; i < n_; ++i) {
-      const RootTerm& t = f_.terms[static_cast<std::size_t>(i)];
-      if (skip(i)) continue;
-      if (kind == Kind::kGain && t.magnitude_mirrored) continue;
-      const double d = t.sign * (vb[i] - va[i]);
-      if (d > 0.0) {
-        e.up += d;
-      } else {
-        e.down -= d;
-      }
-      const double x = t.sign * da[i];
-      const double y = t.sign * db[i];
-      e.dmin += std::min(x, y);
-      e.dmax += std::max(x, y);
+      const bool keep = !skip(i);  // a skipped term may be infinite at b: selected, not scaled
+      const double d = keep ? vb[i] - va[i] : 0.0;  // signed rows: see Add
+      up += std::max(d, 0.0);
+      down += std::max(-d, 0.0);
+      dmin += keep ? std::min(da[i], db[i]) : 0.0;
+      dmax += keep ? std::max(da[i], db[i]) : 0.0;
     }
+    e.up = up;
+    e.down = down;
+    e.dmin = dmin;
+    e.dmax = dmax;
     const double wa = W(a);
     const double wb = W(b);
     if (kind == Kind::kGain) {
@@ -123,18 +131,38 @@ class NodeStore {
     return Bounds(kind, a, b, [](int) { return false; });
   }
 
-  const RootTerm& Term(int i) const { return f_.terms[static_cast<std::size_t>(i)]; }
-  int TermCount() const { return n_; }
+  const RootTerm& Term(int i) const {
+    return f_.terms[static_cast<std::size_t>(i)];
+  }
+  int TermCount() const {
+    return n_;
+  }
 
  private:
-  double* Lm(int i) { return data_.data() + static_cast<std::size_t>(i) * 4 * n_; }
-  double* Ph(int i) { return Lm(i) + n_; }
-  double* Dlm(int i) { return Lm(i) + 2 * n_; }
-  double* Dph(int i) { return Lm(i) + 3 * n_; }
-  const double* Lm(int i) const { return data_.data() + static_cast<std::size_t>(i) * 4 * n_; }
-  const double* Ph(int i) const { return Lm(i) + n_; }
-  const double* Dlm(int i) const { return Lm(i) + 2 * n_; }
-  const double* Dph(int i) const { return Lm(i) + 3 * n_; }
+  double* Lm(int i) {
+    return data_.data() + static_cast<std::size_t>(i) * 4 * n_;
+  }
+  double* Ph(int i) {
+    return Lm(i) + n_;
+  }
+  double* Dlm(int i) {
+    return Lm(i) + 2 * n_;
+  }
+  double* Dph(int i) {
+    return Lm(i) + 3 * n_;
+  }
+  const double* Lm(int i) const {
+    return data_.data() + static_cast<std::size_t>(i) * 4 * n_;
+  }
+  const double* Ph(int i) const {
+    return Lm(i) + n_;
+  }
+  const double* Dlm(int i) const {
+    return Lm(i) + 2 * n_;
+  }
+  const double* Dph(int i) const {
+    return Lm(i) + 3 * n_;
+  }
 
   const FrequencyEvaluator& ev_;
   const LoopFactors& f_;
@@ -188,7 +216,7 @@ Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, 
   if (phase && phase_hi - phase_lo < kPi) {
     // |phase - mid| <= pi/2: the representative of the principal value nearest mid is it.
     const double mid = 0.5 * (phase_lo + phase_hi);
-    p.phase_rad = mid + std::remainder(le.imag() - mid, kTwoPi);
+    p.phase_rad = mid + Remainder2Pi(le.imag() - mid);
     phase = false;
   }
   double root_phase = 0.0;
@@ -202,7 +230,7 @@ Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, 
     if (dgain && !t.magnitude_mirrored) dg += t.sign * TermDLogMag(t, w);
     if (dphase) dp += t.sign * TermDPhase(t, w);
   }
-  if (phase) p.phase_rad = root_phase + std::remainder(le.imag() - root_phase, kTwoPi);
+  if (phase) p.phase_rad = root_phase + Remainder2Pi(le.imag() - root_phase);
   p.dlog_magnitude_dt = w * dg;
   p.dphase_dt = w * dp;
   return p;
@@ -239,7 +267,16 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
       tb = t;
       fb = g;
     }
-    double next = dg != 0.0 ? t - g / dg : 0.5 * (ta + tb);
+    const double newton = dg != 0.0 ? g / dg : kPi;  // kPi: no Newton step
+    if (std::abs(newton) <= tol::kCrossoverRelTol) {
+      // Newton's step is below the tolerance: done, even when t - newton rounds onto or past a
+      // bracket end (an end that is the crossing to rounding: bisecting towards it from the
+      // other side would take some 40 halvings).
+      t = std::clamp(t - newton, ta, tb);
+      converged = true;
+      break;
+    }
+    double next = t - newton;
     if (!(next > ta && next < tb)) next = 0.5 * (ta + tb);
     const double step = std::abs(next - t);
     t = next;

@@ -86,8 +86,10 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
   const double max_r = nat.empty() ? 0.0 : nat.back();
   if (lo_rad_s > 0.0) {
     out.range = {lo_rad_s, hi_rad_s, "given", false};
+    out.low_start_rad_s = lo_rad_s;
     out.low = AnalyseLowTail(f, lo_rad_s);
-    out.high = AnalyseHighTail(f, f.delay_s > 0.0 ? std::max(2.0 * max_r, lo_rad_s) : hi_rad_s);
+    out.high_start_rad_s = f.delay_s > 0.0 ? std::max(2.0 * max_r, lo_rad_s) : hi_rad_s;
+    out.high = AnalyseHighTail(f, out.high_start_rad_s);
     return out;
   }
   FrequencyRange& r = out.range;
@@ -127,6 +129,7 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
     r.rule = "1/" + dec + " to " + dec + " x " + why;
   }
   std::vector<std::string> widened;
+  out.low_start_rad_s = r.lo_rad_s;
   out.low = AnalyseLowTail(f, r.lo_rad_s);
   const LowTail& low = out.low;
   if (low.gain_certified && low.gain_eps_rad_s < r.lo_rad_s) {
@@ -138,7 +141,8 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
     widened.push_back("down to " + io::Format(r.lo_rad_s) + " rad/s (phase bound)");
   }
   if (!low.gain_certified || !low.phase_certified) r.certified = false;
-  out.high = AnalyseHighTail(f, f.delay_s > 0.0 ? std::max(2.0 * max_r, r.lo_rad_s) : r.hi_rad_s);
+  out.high_start_rad_s = f.delay_s > 0.0 ? std::max(2.0 * max_r, r.lo_rad_s) : r.hi_rad_s;
+  out.high = AnalyseHighTail(f, out.high_start_rad_s);
   const HighTail& high = out.high;
   if (f.delay_s > 0.0) {
     const double turns = (2.0 * tol::kDelayTurnsShown + 1.0) * kPi / f.delay_s;

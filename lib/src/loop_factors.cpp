@@ -4,9 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
 
 #include "locus/error.hpp"
 #include "locus/tolerances.hpp"
+#include "vector_math.hpp"
 
 namespace locus::detail {
 
@@ -228,6 +230,38 @@ double TermDPhase(const RootTerm& t, double w) {
   if (t.re == 0.0) return 0.0;
   const double x = w - t.im;
   return -t.re / (t.re * t.re + x * x);
+}
+
+void EvaluateTerms(const LoopFactors& f, double w, int side, double* lm, double* ph, double* dlm,
+                   double* dph) {
+  const std::size_t n = f.terms.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const RootTerm& t = f.terms[i];
+    const double x = w - t.im;
+    const double d = t.re * t.re + x * x;
+    lm[i] = d;                                       // ln below
+    ph[i] = t.re != 0.0 ? x / std::abs(t.re) : 0.0;  // atan below
+    if (d >= std::numeric_limits<double>::min()) {   // 1/d finite: one division
+      const double inv_d = 1.0 / d;
+      dlm[i] = x * inv_d;
+      dph[i] = -t.re * inv_d;
+    } else {
+      dlm[i] = TermDLogMag(t, w);
+      dph[i] = TermDPhase(t, w);
+    }
+  }
+  LogInPlace(std::span<double>(lm, n));
+  AtanInPlace(std::span<double>(ph, n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const RootTerm& t = f.terms[i];
+    lm[i] *= 0.5;
+    if (!std::isfinite(lm[i])) lm[i] = TermLogMag(t, w);  // d over- or underflowed, or is 0
+    if (t.re > 0.0) {
+      ph[i] = t.branch - ph[i];
+    } else if (t.re == 0.0) {
+      ph[i] = TermPhase(t, w, side);
+    }
+  }
 }
 
 double RootLogMagnitude(const LoopFactors& f, double w) {

@@ -89,6 +89,12 @@ double TermDLogMag(const RootTerm& t, double w);
 double TermPhase(const RootTerm& t, double w, int side);
 double TermDPhase(const RootTerm& t, double w);
 
+/// The four per-term functions above for every term of f at w, into lm, ph, dlm, dph (each
+/// f.terms.size() long), with the logarithms and arctangents two at a time (vector_math.hpp:
+/// within a few ulp of the one-at-a-time functions).
+void EvaluateTerms(const LoopFactors& f, double w, int side, double* lm, double* ph, double* dlm,
+                   double* dph);
+
 /// Root-sum ln|L(jw)| (may be +-inf at axis roots) and continuous arg L(jw).
 double RootLogMagnitude(const LoopFactors& f, double w);
 double RootPhase(const LoopFactors& f, double w, int side = 0);
@@ -127,6 +133,8 @@ struct RangeAnalysis {
   FrequencyRange range;
   LowTail low;
   HighTail high;
+  double low_start_rad_s = 0.0;   ///< the eps_start `low` was found from
+  double high_start_rad_s = 0.0;  ///< the w_start `high` was found from
 };
 RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_s);
 

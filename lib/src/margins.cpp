@@ -79,7 +79,10 @@ int SecondOpinionPadeOrder(double delay_s, double omega_top, double* band) {
   return std::min(order, tol::kStabilityPadeMaxOrder);
 }
 
-ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, double omega_top) {
+// open_loop_poles: the roots of loop.Den(), the starting points for the closed-loop poles (with
+// the Pade denominator's poles when the delay is replaced).
+ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex> open_loop_poles,
+                              double omega_top) {
   ClosedLoopPoleCheck out;
   Polynomial cl;
   if (loop.HasDelay()) {
@@ -90,6 +93,7 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, double omega_top) {
     cl = loop.Den() * unit.den.Scaled(loop.Delay()) + loop.Num() * unit.num.Scaled(loop.Delay());
     out.model = "pade:" + std::to_string(order);
     out.pade_band_rad_s = band;
+    for (const Complex& p : unit.poles) open_loop_poles.push_back(p / loop.Delay());
     if (band < omega_top) {
       out.reason = "the Pade-" + std::to_string(order) + " substitute is accurate only up to " +
                    io::Format(band) + " rad/s, below the gain crossover " + io::Format(omega_top) +
@@ -109,6 +113,7 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, double omega_top) {
   if (cl.Degree() >= 1) {
     RootsOptions options;
     options.leading_trim = 0.0;
+    options.starting_points = std::move(open_loop_poles);
     const RootsResult roots = cl.Roots(options);
     out.poles = roots.All();
     if (!roots.converged) {
@@ -208,9 +213,14 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   // The search covers the reported range and, for the Nyquist count, every frequency where a
   // crossing of (-inf, -1) is possible.
   const double max_r = f.terms.empty() ? 0.0 : f.NaturalFrequencies().back();
-  const detail::LowTail low = detail::AnalyseLowTail(f, rep.range.lo_rad_s);
-  const detail::HighTail high = detail::AnalyseHighTail(
-      f, f.delay_s > 0.0 ? std::max(2.0 * max_r, rep.range.lo_rad_s) : rep.range.hi_rad_s);
+  // The tails at the reported range's ends: those AnalyseRange found, unless it widened the range.
+  const double high_start =
+      f.delay_s > 0.0 ? std::max(2.0 * max_r, rep.range.lo_rad_s) : rep.range.hi_rad_s;
+  const detail::LowTail low = ranged.low_start_rad_s == rep.range.lo_rad_s
+                                  ? ranged.low
+                                  : detail::AnalyseLowTail(f, rep.range.lo_rad_s);
+  const detail::HighTail high =
+      ranged.high_start_rad_s == high_start ? ranged.high : detail::AnalyseHighTail(f, high_start);
   const double below = detail::RayFreeBelow(low);
   const double above = detail::RayFreeAbove(f, high);
   detail::SearchRequest req;
@@ -396,7 +406,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
       omega_top = std::max(omega_top, high.gain_w_rad_s);
     }
     try {
-      rep.closed_loop_poles = PoleCheck(loop, 1.2 * omega_top);
+      rep.closed_loop_poles = PoleCheck(loop, ev.Poles(), 1.2 * omega_top);
     } catch (const std::exception& e) {
       rep.closed_loop_poles.computed = false;
       rep.closed_loop_poles.reason = e.what();

@@ -250,8 +250,11 @@ Complex Polynomial::Evaluate(Complex s) const {
 }
 
 ScaledValue Polynomial::EvaluateScaled(Complex s) const {
-  if (std::abs(s) <= 1.0 || a_.empty()) return {Evaluate(s), 0};
-  const Complex t = 1.0 / s;
+  // |s| <= 1 compared in squares, and 1/s = conj(s) / |s|^2 unless |s|^2 overflows: neither
+  // hypot nor the library's complex division in a routine called for every frequency.
+  const double s2 = std::norm(s);
+  if (s2 <= 1.0 || a_.empty()) return {Evaluate(s), 0};
+  const Complex t = std::isfinite(s2) ? std::conj(s) / s2 : 1.0 / s;
   Complex v = 0.0;
   for (double c : a_) v = v * t + c;  // sum_j a_{n-j} t^j, Horner from a_0 up
   return {v, Degree()};

@@ -1,5 +1,6 @@
 #include "polynomial_aberth.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -65,51 +66,6 @@ std::vector<Complex> StartingPoints(std::span<const double> q) {
   return z;
 }
 
-struct Newton {
-  Complex ratio;           // q(z) / q'(z)
-  double backward2 = 0.0;  // (|q(z)| / sum |q_k| |z|^k)^2
-  bool ok = false;
-};
-
-Newton NewtonRatio(std::span<const double> q, Complex z) {
-  const int n = static_cast<int>(q.size());
-  Newton out;
-  const double az = std::abs(z);
-  if (az <= 1.0) {
-    Complex v = 1.0;
-    Complex d = 0.0;
-    double abs_sum = 1.0;
-    for (int k = n - 1; k >= 0; --k) {
-      d = d * z + v;
-      v = v * z + q[static_cast<std::size_t>(k)];
-      abs_sum = abs_sum * az + std::abs(q[static_cast<std::size_t>(k)]);
-    }
-    out.backward2 = Abs2(v) / (abs_sum * abs_sum);
-    if (d == 0.0) return out;
-    out.ratio = Div(v, d);
-  } else {
-    // r(y) = y^n q(1/y) = q_0 y^n + ... + q_{n-1} y + 1, y = 1/z:
-    // q(z) / q'(z) = z r(y) / (n r(y) - y r'(y)).
-    const Complex y = Div(1.0, z);
-    const double ay = 1.0 / az;
-    Complex rv = q[0];
-    Complex rd = 0.0;
-    double abs_sum = std::abs(q[0]);
-    for (int k = 1; k <= n; ++k) {
-      const double qk = k == n ? 1.0 : q[static_cast<std::size_t>(k)];
-      rd = rd * y + rv;
-      rv = rv * y + qk;
-      abs_sum = abs_sum * ay + std::abs(qk);
-    }
-    out.backward2 = Abs2(rv) / (abs_sum * abs_sum);
-    const Complex den = static_cast<double>(n) * rv - y * rd;
-    if (den == 0.0) return out;
-    out.ratio = Div(z * rv, den);
-  }
-  out.ok = std::isfinite(out.ratio.real()) && std::isfinite(out.ratio.imag());
-  return out;
-}
-
 // Real values snapped, the others paired with their mirror images into exact conjugates.
 bool MakeConjugateSymmetric(std::vector<Complex>* z) {
   std::vector<Complex> upper;
@@ -125,18 +81,19 @@ bool MakeConjugateSymmetric(std::vector<Complex>* z) {
   }
   if (upper.size() != lower.size()) return false;
   std::vector<bool> used(lower.size(), false);
+  constexpr double kPairing2 = tol::kAberthPairing * tol::kAberthPairing;
   for (const Complex& u : upper) {
     std::size_t best = lower.size();
-    double best_d = INFINITY;
+    double best_d2 = INFINITY;  // distances compared in squares: no hypot in the O(n^2) loop
     for (std::size_t j = 0; j < lower.size(); ++j) {
       if (used[j]) continue;
-      const double d = std::abs(u - std::conj(lower[j]));
-      if (d < best_d) {
-        best_d = d;
+      const double d2 = Abs2(u - std::conj(lower[j]));
+      if (d2 < best_d2) {
+        best_d2 = d2;
         best = j;
       }
     }
-    if (best == lower.size() || !(best_d <= tol::kAberthPairing * std::abs(u))) return false;
+    if (best == lower.size() || !(best_d2 <= kPairing2 * Abs2(u))) return false;
     used[best] = true;
     const Complex m = 0.5 * (u + std::conj(lower[best]));
     out.push_back(m);
@@ -146,23 +103,45 @@ bool MakeConjugateSymmetric(std::vector<Complex>* z) {
   return true;
 }
 
-}  // namespace
+// Given approximations made usable as starting points: a real one is moved off the real axis
+// (alternately up and down, so that two of them can become a conjugate pair), and one that
+// coincides with an earlier one is moved aside (the corrections divide by z_i - z_j).
+std::vector<Complex> ConditionedStarts(std::span<const Complex> given) {
+  constexpr double kOffset = 1e-3;  // relative to max(|z|, kFloor)
+  constexpr double kFloor = 1e-3;   // the scaled roots' moduli have geometric mean 1
+  constexpr double kSame = 1e-8;
+  std::vector<Complex> z(given.begin(), given.end());
+  double up = 1.0;
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    const double scale = kOffset * std::max(std::abs(z[i]), kFloor);
+    if (z[i].imag() == 0.0) {
+      z[i] += Complex(0.0, up * scale);
+      up = -up;
+    }
+    for (int turn = 1; turn <= 16; ++turn) {
+      const double near2 = kSame * kSame * std::max(Abs2(z[i]), kFloor * kFloor);
+      const bool clash = std::any_of(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(i),
+                                     [&](Complex v) { return Abs2(z[i] - v) <= near2; });
+      if (!clash) break;
+      z[i] += std::polar(scale, 0.7 + 1.3 * turn);
+    }
+  }
+  return z;
+}
 
-bool AberthRoots(std::span<const double> q, std::vector<Complex>* roots) {
+bool Iterate(std::span<const double> q, std::vector<Complex> z, std::vector<Complex>* roots) {
   const int n = static_cast<int>(q.size());
   if (n < 1 || q[0] == 0.0) return false;
-  std::vector<Complex> z = StartingPoints(q);
   if (static_cast<int>(z.size()) != n) return false;
   std::vector<bool> done(z.size(), false);
   const double stop = tol::kAberthStopFactor * n * std::numeric_limits<double>::epsilon();
-  const double stop2 = stop * stop;
   int remaining = n;
   for (int sweep = 0; sweep < tol::kAberthMaxSweeps && remaining > 0; ++sweep) {
     for (int i = 0; i < n; ++i) {
       if (done[static_cast<std::size_t>(i)]) continue;
       const Complex zi = z[static_cast<std::size_t>(i)];
-      const Newton nr = NewtonRatio(q, zi);
-      if (nr.backward2 <= stop2) {
+      const Newton nr = NewtonRatio(q, 1.0, zi);
+      if (nr.backward <= stop) {
         done[static_cast<std::size_t>(i)] = true;
         --remaining;
         continue;
@@ -172,8 +151,8 @@ bool AberthRoots(std::span<const double> q, std::vector<Complex>* roots) {
       for (int j = 0; j < n; ++j) {
         if (j == i) continue;
         const Complex d = zi - z[static_cast<std::size_t>(j)];
-        const double d2 = Abs2(d);
-        sum += Complex(d.real() / d2, -d.imag() / d2);
+        const double inv = 1.0 / Abs2(d);
+        sum += Complex(d.real() * inv, -d.imag() * inv);
       }
       const Complex denom = 1.0 - nr.ratio * sum;
       const Complex step = denom != 0.0 ? Div(nr.ratio, denom) : nr.ratio;
@@ -186,6 +165,76 @@ bool AberthRoots(std::span<const double> q, std::vector<Complex>* roots) {
   if (!MakeConjugateSymmetric(&z)) return false;
   *roots = std::move(z);
   return true;
+}
+
+}  // namespace
+
+// The Horner recurrences in real arithmetic (std::complex's multiplication checks every product
+// for NaN and would call __muldc3; values here are finite until the final test).
+Newton NewtonRatio(std::span<const double> q, double lead, Complex z) {
+  const int n = static_cast<int>(q.size());
+  Newton out;
+  const double az2 = Abs2(z);
+  // Horner for v = p(x), d = p'(x) at x, from the coefficient c(0) (the first used) on.
+  auto horner = [&](double xr, double xi, double ax, auto c, double* vr, double* vi, double* dr,
+                    double* di, double* abs_sum) {
+    double a = c(0);
+    double br = a, bi = 0.0, er = 0.0, ei = 0.0;
+    double s = std::abs(a);
+    for (int k = 1; k <= n; ++k) {
+      const double ck = c(k);
+      const double ter = er * xr - ei * xi + br;  // d = d x + v
+      const double tei = er * xi + ei * xr + bi;
+      const double tbr = br * xr - bi * xi + ck;  // v = v x + c
+      const double tbi = br * xi + bi * xr;
+      er = ter;
+      ei = tei;
+      br = tbr;
+      bi = tbi;
+      s = s * ax + std::abs(ck);
+    }
+    *vr = br;
+    *vi = bi;
+    *dr = er;
+    *di = ei;
+    *abs_sum = s;
+  };
+  double vr = 0.0, vi = 0.0, dr = 0.0, di = 0.0, abs_sum = 0.0;
+  if (az2 <= 1.0) {
+    // p(z) from the leading coefficient down: c(k) = q[n-k] (c(0) = lead).
+    horner(
+        z.real(), z.imag(), std::sqrt(az2),
+        [&](int k) { return k == 0 ? lead : q[static_cast<std::size_t>(n - k)]; }, &vr, &vi, &dr,
+        &di, &abs_sum);
+    out.backward = abs_sum > 0.0 ? std::sqrt(vr * vr + vi * vi) / abs_sum : 0.0;
+    if (dr == 0.0 && di == 0.0) return out;
+    out.ratio = Div({vr, vi}, {dr, di});
+  } else {
+    // r(y) = y^n p(1/y) = q_0 y^n + ... + q_{n-1} y + lead, y = 1/z, from q_0 up:
+    // p(z) / p'(z) = z r(y) / (n r(y) - y r'(y)).
+    const Complex y = std::conj(z) / az2;
+    horner(
+        y.real(), y.imag(), 1.0 / std::sqrt(az2),
+        [&](int k) { return k == n ? lead : q[static_cast<std::size_t>(k)]; }, &vr, &vi, &dr, &di,
+        &abs_sum);
+    out.backward = abs_sum > 0.0 ? std::sqrt(vr * vr + vi * vi) / abs_sum : 0.0;
+    const Complex rv(vr, vi);
+    const Complex den = static_cast<double>(n) * rv -
+                        Complex(y.real() * dr - y.imag() * di, y.real() * di + y.imag() * dr);
+    if (den == 0.0) return out;
+    out.ratio = Div(Complex(z.real() * vr - z.imag() * vi, z.real() * vi + z.imag() * vr), den);
+  }
+  out.ok = std::isfinite(out.ratio.real()) && std::isfinite(out.ratio.imag());
+  return out;
+}
+
+bool AberthRoots(std::span<const double> q, std::vector<Complex>* roots) {
+  return Iterate(q, StartingPoints(q), roots);
+}
+
+bool AberthRoots(std::span<const double> q, std::span<const Complex> starts,
+                 std::vector<Complex>* roots) {
+  return starts.size() == q.size() && Iterate(q, ConditionedStarts(starts), roots);
 }
 
 }  // namespace locus::detail

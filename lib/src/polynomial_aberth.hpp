@@ -22,8 +22,23 @@
 
 namespace locus::detail {
 
+/// One Horner pass at z for p(x) = lead x^n + q[n-1] x^(n-1) + ... + q[0] (q ascending, n =
+/// q.size() >= 1): the Newton ratio p(z)/p'(z) and the backward error |p(z)| / sum|p_k||z|^k,
+/// in the variable z for |z| <= 1 and in 1/z above (no overflow at high degree).
+struct Newton {
+  std::complex<double> ratio;
+  double backward = 0.0;
+  bool ok = false;  ///< ratio finite (false also when p'(z) = 0)
+};
+Newton NewtonRatio(std::span<const double> q, double lead, std::complex<double> z);
+
 /// Roots of the monic q(x) = x^n + q[n-1] x^(n-1) + ... + q[0] (q holds q_0 .. q_{n-1}, ascending;
 /// q_0 != 0), n = q.size() >= 1. Returns false when the iteration does not settle.
 bool AberthRoots(std::span<const double> q, std::vector<std::complex<double>>* roots);
+/// The same iteration from given approximations (one per root, in the scaled variable x), for
+/// instance the open-loop poles when q is a closed-loop polynomial. Real ones are moved off the
+/// real axis and coincident ones apart by 1e-3 relative first. False when starts.size() != n.
+bool AberthRoots(std::span<const double> q, std::span<const std::complex<double>> starts,
+                 std::vector<std::complex<double>>* roots);
 
 }  // namespace locus::detail

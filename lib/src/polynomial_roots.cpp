@@ -8,7 +8,9 @@
 //     coefficients are trimmed (Polynomial::Trimmed) and counted.
 //  2. The rest, of degree n, is scaled s = alpha x with alpha = |a0/an|^(1/n) (a power of two
 //     near it, so the scaling is exact) and made monic. For n >= tol::kAberthMinDegree the
-//     Aberth-Ehrlich iteration gives the starting values (polynomial_aberth.hpp); otherwise, or
+//     Aberth-Ehrlich iteration gives the starting values (polynomial_aberth.hpp), from
+//     RootsOptions::starting_points when there is one per root (then already for n >= 3), else
+//     from circles of the Newton polygon's radii; otherwise, or
 //     when it does not settle, the companion matrix is balanced (Parlett-Reinsch, radix 2) and
 //     its eigenvalues come from Eigen's real Schur solver. A degree-2 rest uses the closed form.
 //     Steps 3 to 5 treat both kinds of starting values alike ("eigenvalues" below).
@@ -38,49 +40,37 @@ namespace locus {
 
 namespace {
 
-// p(s) / p'(s) by scaled Horner on both (no overflow for large |s|).
-Complex NewtonStep(const Polynomial& p, const Polynomial& dp, Complex s) {
-  const ScaledValue v = p.EvaluateScaled(s);
-  const ScaledValue d = dp.EvaluateScaled(s);
-  if (d.mantissa == 0.0) return 0.0;
-  Complex ratio = v.mantissa / d.mantissa;
-  const int extra = v.power - d.power;  // 0 or 1 when |s| > 1
-  if (extra != 0) ratio *= std::pow(s, extra);
-  return ratio;
-}
-
-// |p(s)| / sum |a_k| |s|^k, computed in scaled form.
-double BackwardError(const Polynomial& p, Complex s) {
-  if (p.Degree() <= 0) return 0.0;
-  const double r = std::abs(s);
-  if (r <= 1.0) {
-    const double denom = p.AbsSum(r);
-    return denom > 0.0 ? std::abs(p.Evaluate(s)) / denom : 0.0;
-  }
-  const ScaledValue v = p.EvaluateScaled(s);
-  // sum |a_k| r^(k-n): the reversed polynomial's AbsSum at 1/r, by Horner from a_0.
+// The Newton ratio p(s)/p'(s) and the backward error |p(s)| / sum |a_k| |s|^k in one scaled
+// Horner pass (in 1/s for |s| > 1: no overflow at high degree).
+detail::Newton Horner(const Polynomial& p, Complex s) {
   const std::vector<double>& a = p.Ascending();
-  const double y = 1.0 / r;
-  double denom = std::abs(a.front());
-  for (std::size_t k = 1; k < a.size(); ++k) denom = denom * y + std::abs(a[k]);
-  return denom > 0.0 ? std::abs(v.mantissa) / denom : 0.0;
+  return detail::NewtonRatio(std::span<const double>(a.data(), a.size() - 1), a.back(), s);
 }
 
-Complex Polish(const Polynomial& p, const Polynomial& dp, Complex s, int iterations, bool real) {
-  double err = BackwardError(p, s);
-  for (int it = 0; it < iterations && err > 0.0; ++it) {
-    Complex step = NewtonStep(p, dp, s);
-    if (real) step = step.real();
-    const Complex next = s - step;
+double BackwardError(const Polynomial& p, Complex s) {
+  return p.Degree() <= 0 ? 0.0 : Horner(p, s).backward;
+}
+
+// Newton's method from s, a step kept only while the backward error decreases; *backward gets
+// the backward error at the value returned.
+Complex Polish(const Polynomial& p, Complex s, int iterations, bool real, double* backward) {
+  if (p.Degree() <= 0) {
+    *backward = 0.0;
+    return s;
+  }
+  detail::Newton here = Horner(p, s);
+  for (int it = 0; it < iterations && here.backward > 0.0 && here.ok; ++it) {
+    const Complex next = s - (real ? Complex(here.ratio.real(), 0.0) : here.ratio);
     if (!std::isfinite(next.real()) || !std::isfinite(next.imag())) break;
-    const double next_err = BackwardError(p, next);
-    if (!(next_err < err)) {
-      if (next_err == err) s = next;
+    const detail::Newton there = Horner(p, next);
+    if (!(there.backward < here.backward)) {
+      if (there.backward == here.backward) s = next;
       break;
     }
     s = next;
-    err = next_err;
+    here = there;
   }
+  *backward = here.backward;
   return s;
 }
 
@@ -118,7 +108,9 @@ void Balance(Eigen::MatrixXd& a) {
   }
 }
 
-std::vector<Complex> CompanionEigenvalues(const Polynomial& p, double* alpha_out) {
+// starts: approximations of p's roots (used when there are Degree() of them).
+std::vector<Complex> CompanionEigenvalues(const Polynomial& p, const std::vector<Complex>& starts,
+                                          double* alpha_out) {
   const int n = p.Degree();
   const auto& a = p.Ascending();
   // Scale s = alpha x, alpha a power of two near |a0/an|^(1/n).
@@ -134,6 +126,16 @@ std::vector<Complex> CompanionEigenvalues(const Polynomial& p, double* alpha_out
         a[static_cast<std::size_t>(k)] / a.back() * std::ldexp(1.0, (exponent - 1) * (k - n));
   }
   std::vector<Complex> z;
+  // Given starting points serve from degree 3 (below, the closed form): near their roots already,
+  // the iteration needs a few sweeps where the companion matrix's QR costs far more.
+  if (n >= 3 && static_cast<int>(starts.size()) == n) {
+    std::vector<Complex> x(starts);
+    for (Complex& v : x) v /= alpha;
+    if (detail::AberthRoots(q, x, &z)) {
+      for (Complex& v : z) v *= alpha;
+      return z;
+    }
+  }
   if (n >= tol::kAberthMinDegree && detail::AberthRoots(q, &z)) {
     for (Complex& v : z) v *= alpha;
     return z;
@@ -148,6 +150,19 @@ std::vector<Complex> CompanionEigenvalues(const Polynomial& p, double* alpha_out
   const auto& ev = solver.eigenvalues();
   z.reserve(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < ev.size(); ++i) z.push_back(alpha * ev(i));
+  return z;
+}
+
+// RootsOptions::starting_points for the part left after the exact zeros and the trimming: the
+// zero_roots smallest and trimmed_leading largest in modulus are dropped. Empty unless there is
+// one per root of the whole polynomial.
+std::vector<Complex> StartsFor(const std::vector<Complex>& given, const RootsResult& r) {
+  if (static_cast<int>(given.size()) != r.degree + r.trimmed_leading) return {};
+  std::vector<Complex> z(given);
+  std::sort(z.begin(), z.end(),
+            [](const Complex& x, const Complex& y) { return std::norm(x) < std::norm(y); });
+  z.erase(z.end() - r.trimmed_leading, z.end());
+  z.erase(z.begin(), z.begin() + r.zero_roots);
   return z;
 }
 
@@ -246,10 +261,15 @@ std::vector<std::vector<std::size_t>> Clusters(const std::vector<Complex>& z, do
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
+  // |z_i - z_j| <= cluster max(|z_i|, |z_j|), compared in squares (no hypot in the O(n^2) loop).
+  std::vector<double> abs2(z.size());
+  for (std::size_t i = 0; i < z.size(); ++i) abs2[i] = std::norm(z[i]);
+  const double cluster2 = cluster * cluster;
   for (std::size_t i = 0; i < z.size(); ++i) {
     for (std::size_t j = i + 1; j < z.size(); ++j) {
-      const double scale = std::max(std::abs(z[i]), std::abs(z[j]));
-      if (std::abs(z[i] - z[j]) <= cluster * scale) parent[find(i)] = find(j);
+      if (std::norm(z[i] - z[j]) <= cluster2 * std::max(abs2[i], abs2[j])) {
+        parent[find(i)] = find(j);
+      }
     }
   }
   std::vector<std::vector<std::size_t>> groups;
@@ -283,9 +303,9 @@ bool ConjugateClosed(const std::vector<Complex>& z, const std::vector<std::size_
 bool RefineMultiple(const Polynomial& p, int m, const RootsOptions& o, bool real, Complex* centre,
                     double* backward) {
   const Polynomial q = p.Derivative(m - 1);
-  const Polynomial dq = q.Derivative();
   const Complex c0 = *centre;
-  const Complex c = Polish(q, dq, c0, 3 * o.polish_iterations, real);
+  double backward_q = 0.0;
+  const Complex c = Polish(q, c0, 3 * o.polish_iterations, real, &backward_q);
   if (std::abs(c - c0) > o.cluster * std::max(std::abs(c0), 1e-300)) return false;
   const double n = std::max(1, p.Degree());
   for (int j = 0; j + 1 < m; ++j) {
@@ -294,7 +314,7 @@ bool RefineMultiple(const Polynomial& p, int m, const RootsOptions& o, bool real
     if (BackwardError(pj, c) > bound) return false;
   }
   *centre = c;
-  *backward = BackwardError(q, c);
+  *backward = backward_q;
   return true;
 }
 
@@ -312,6 +332,10 @@ bool RootsOptions::IsValid(std::string* why) const {
   if (!(multiple_root_factor >= 1.0)) return fail("multiple_root_factor must be >= 1");
   if (polish_iterations < 0 || polish_iterations > 100)
     return fail("polish_iterations must be in [0, 100]");
+  for (const Complex& z : starting_points) {
+    if (!std::isfinite(z.real()) || !std::isfinite(z.imag()))
+      return fail("starting_points must be finite");
+  }
   return true;
 }
 
@@ -326,8 +350,11 @@ RootsResult Polynomial::RootsFromFactors(const RootsOptions& options, bool* ok) 
   RootsResult result;
   *ok = false;
   int degree = 0;
+  constexpr double kMerge2 = tol::kFactorRootMerge * tol::kFactorRootMerge;
+  RootsOptions per_factor = options;
+  per_factor.starting_points.clear();  // they are the whole product's
   for (const Polynomial& f : *factors_) {
-    RootsResult part = f.Roots(options);
+    RootsResult part = f.Roots(per_factor);
     if (part.trimmed_leading > 0) return result;
     degree += part.degree;
     result.zero_roots += part.zero_roots;
@@ -343,8 +370,8 @@ RootsResult Polynomial::RootsFromFactors(const RootsOptions& options, bool* ok) 
       if (r.value == Complex(0.0, 0.0)) continue;  // counted in zero_roots
       Root* same = nullptr;
       for (Root& q : result.roots) {
-        const double scale = std::max(std::abs(q.value), std::abs(r.value));
-        if (std::abs(q.value - r.value) <= tol::kFactorRootMerge * scale) {
+        const double scale2 = std::max(std::norm(q.value), std::norm(r.value));
+        if (std::norm(q.value - r.value) <= kMerge2 * scale2) {
           same = &q;
           break;
         }
@@ -403,8 +430,8 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
   if (result.zero_roots > 0) result.roots.push_back({0.0, result.zero_roots, 0.0, false});
 
   const int n = p.Degree();
+  const Polynomial dp = p.Derivative();
   if (n >= 1) {
-    const Polynomial dp = p.Derivative();
     std::vector<Complex> z;
     if (n == 1) {
       z.push_back(-p[0] / p[1]);
@@ -412,7 +439,7 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
       z.assign(q, q + 2);  // closed form; clustering and polishing below as for eigenvalues
     } else {
       double alpha = 1.0;
-      z = CompanionEigenvalues(p, &alpha);
+      z = CompanionEigenvalues(p, StartsFor(options.starting_points, result), &alpha);
       if (z.size() != static_cast<std::size_t>(n)) {
         throw NumericalError("companion eigenvalue solver did not converge for degree " +
                              std::to_string(n));
@@ -455,13 +482,14 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
       for (std::size_t i : rest) {
         const bool real = z[i].imag() == 0.0 || (real_cluster && m == 1);
         if (!real && z[i].imag() < 0.0) continue;
-        Complex r =
-            Polish(p, dp, real ? Complex(z[i].real(), 0.0) : z[i], options.polish_iterations, real);
+        double be = 0.0;
+        Complex r = Polish(p, real ? Complex(z[i].real(), 0.0) : z[i], options.polish_iterations,
+                           real, &be);
         if (!real && std::abs(r.imag()) <= tol::kRealRoot * std::abs(r) && m >= 2) {
           // A pair that polished onto the real axis stays a conjugate pair of the same value.
           r = Complex(r.real(), std::abs(r.imag()));
+          be = BackwardError(p, r);
         }
-        const double be = BackwardError(p, r);
         result.roots.push_back({r, 1, be, m >= 2});
         if (!real) result.roots.push_back({std::conj(r), 1, be, m >= 2});
       }
@@ -484,7 +512,7 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
     for (Root& r : result.roots) {
       const double ar = std::abs(r.value);
       const int m = r.multiplicity;
-      Complex dm = p.Derivative(m).Evaluate(r.value);
+      Complex dm = m == 1 ? dp.Evaluate(r.value) : p.Derivative(m).Evaluate(r.value);
       double factorial = 1.0;
       for (int i = 2; i <= m; ++i) factorial *= i;
       dm /= factorial;

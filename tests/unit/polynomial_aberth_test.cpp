@@ -8,6 +8,7 @@
 #include <complex>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "locus/polynomial.hpp"
@@ -112,6 +113,76 @@ TEST(Aberth, RootsUsesItAndAgreesWithTheKnownRoots) {
   EXPECT_LT(WorstRelative(roots, r.All()), 1e-12);
   std::vector<Complex> got;
   EXPECT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), &got));
+}
+
+TEST(Aberth, FromGivenStartsNearTheRoots) {
+  // The spectrum of LightlyDampedModesOverTwoDecades, started 1e-3 (relative) away from it, as
+  // the open-loop poles start the closed-loop iteration in Margins.
+  std::vector<Complex> roots;
+  std::vector<Complex> starts;
+  for (int i = 0; i < 15; ++i) {
+    const double w = 0.1 * std::pow(100.0, i / 14.0);
+    const Complex r(-0.3 * w, w * std::sqrt(1.0 - 0.09));
+    roots.push_back(r);
+    roots.push_back(std::conj(r));
+    starts.push_back(r * Complex(1.0 + 1e-3, 1e-3));
+    starts.push_back(std::conj(starts.back()));
+  }
+  std::vector<Complex> got;
+  ASSERT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), starts, &got));
+  EXPECT_TRUE(ConjugateSymmetric(got));
+  EXPECT_LT(WorstRelative(roots, got), 1e-8);
+  // One start per root, or the caller's fallback runs.
+  starts.pop_back();
+  EXPECT_FALSE(locus::detail::AberthRoots(MonicFromRoots(roots), starts, &got));
+}
+
+TEST(Aberth, CoincidentRealStartsSplitIntoAConjugatePair) {
+  // The closed loop of 8/(s+1)^3: (s+1)^3 + 8 = 0 has roots -3 and +-j sqrt(3), and the open-loop
+  // poles give three identical real starts: they must be moved apart and off the real axis.
+  const std::vector<Complex> roots = {{-3.0, 0.0}, {0.0, std::sqrt(3.0)}, {0.0, -std::sqrt(3.0)}};
+  const std::vector<Complex> starts(3, Complex(-1.0, 0.0));
+  std::vector<Complex> got;
+  ASSERT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), starts, &got));
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_TRUE(ConjugateSymmetric(got));
+  for (const Complex& w : roots) {
+    double best = INFINITY;
+    for (const Complex& g : got) best = std::min(best, std::abs(g - w));
+    EXPECT_LT(best, 1e-12) << w;
+  }
+}
+
+TEST(Aberth, StartingPointsChangeThePathNotTheRoots) {
+  // Polynomial::Roots with RootsOptions::starting_points (the open-loop poles of a closed loop)
+  // against Roots without them: the same roots to their forward-error estimates.
+  locus::Polynomial den = locus::Polynomial::S();
+  for (int i = 0; i < 14; ++i) {
+    const double w = 2.0 * std::pow(100.0, i / 13.0);
+    den *= locus::Polynomial::FromAscending({w * w, 0.6 * w, 1.0});
+  }
+  const locus::Polynomial cl = den + locus::Polynomial::Constant(0.9 * den[1]);
+  locus::RootsOptions plain;
+  plain.leading_trim = 0.0;
+  locus::RootsOptions started = plain;
+  started.starting_points = den.Roots().All();
+  ASSERT_EQ(static_cast<int>(started.starting_points.size()), cl.Degree());
+  const locus::RootsResult a = cl.Roots(plain);
+  const locus::RootsResult b = cl.Roots(started);
+  ASSERT_TRUE(a.converged && b.converged) << a.message << " / " << b.message;
+  ASSERT_EQ(a.roots.size(), b.roots.size());
+  for (std::size_t i = 0; i < a.roots.size(); ++i) {
+    const double tol = 4.0 * std::max(a.roots[i].forward_error_estimate, 1e-15);
+    EXPECT_LE(std::abs(a.roots[i].value - b.roots[i].value), tol * std::abs(a.roots[i].value))
+        << a.roots[i].value << " vs " << b.roots[i].value;
+  }
+  // A wrong count is ignored (the usual starts), a non-finite value rejected by name.
+  started.starting_points.pop_back();
+  EXPECT_EQ(cl.Roots(started).roots.size(), a.roots.size());
+  started.starting_points.push_back(Complex(NAN, 0.0));
+  std::string why;
+  EXPECT_FALSE(started.IsValid(&why));
+  EXPECT_NE(why.find("starting_points"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -49,6 +49,11 @@ struct RootsOptions {
   double cluster = tol::kRootCluster;
   double multiple_root_factor = tol::kMultipleRootFactor;
   int polish_iterations = tol::kRootPolishIterations;
+  /// Approximations to start the Aberth iteration from, one per root (Degree() of them), for
+  /// instance a closed-loop polynomial's open-loop poles. They shorten the iteration, nothing
+  /// else: the values found are polished and tested as always, and when there are not Degree()
+  /// finite ones, or the iteration from them does not settle, the usual starting points are used.
+  std::vector<Complex> starting_points;
   bool IsValid(std::string* why) const;
 };
 

@@ -88,8 +88,10 @@ inline constexpr double kImaginaryAxisRoot = 1e-10;
 /// Crossover frequencies are refined (safeguarded Newton in ln(omega)) until the step or the
 /// bracket is below this (relative accuracy in omega, before the evaluation error of L itself).
 inline constexpr double kCrossoverRelTol = 1e-12;
-/// Base log-spaced points per decade of the crossing search grid (breakpoints are added).
-inline constexpr int kSearchPointsPerDecade = 3;
+/// Base log-spaced points per decade of the crossing search grid (breakpoints are added). The
+/// bisection refines wherever the bounds do not decide, so a coarse base costs no certainty; on
+/// the margins_bench loops 1 per decade needs 14, 21, 55 nodes where 3 needed 26, 33, 64.
+inline constexpr int kSearchPointsPerDecade = 1;
 /// Linear step of the search grid for a delay T, as a fraction of pi/T (the delay alone turns
 /// the phase by at most this fraction of 180 deg between grid points).
 inline constexpr double kSearchDelayStepFraction = 1.0;

@@ -1,0 +1,40 @@
+// Elementary functions for the frequency-response inner loops (detail of the library): logarithms
+// and arctangents of many doubles at once, and the reduction of a phase to (-pi, pi].
+//
+// With glibc's libmvec (x86-64, glibc >= 2.35; CMake defines LOCUS_HAVE_LIBMVEC when it links),
+// two values at a time by its SSE2 variants _ZGVbN2v_log and _ZGVbN2v_atan (the x86-64 vector
+// function ABI; glibc documents at most 4 ulp error for them). Otherwise one at a time by
+// std::log and std::atan. Callers must not need more than a few ulp: the certified crossing
+// search, whose bounds carry tol::kEnvelopeSlack (1e-11) against rounding, uses them for its
+// per-term values.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+#include <span>
+
+namespace locus::detail {
+
+/// x[i] = ln x[i] (in place; special values as std::log).
+void LogInPlace(std::span<double> x);
+/// x[i] = atan x[i] (in place; special values as std::atan).
+void AtanInPlace(std::span<double> x);
+/// x reduced by the nearest multiple of 2 pi, to within a few ulp of pi (result in [-pi, pi]),
+/// by Cody-Waite reduction with 2 pi in three parts (the first two with 30-bit mantissas, so k
+/// times them is exact for |k| < 2^23). It reduces by 2 pi itself, where std::remainder(x, 2 pi)
+/// reduces by the double nearest 2 pi (2.4e-16 short: k turns lose k times that). For |x| >=
+/// 1e6 and non-finite x it is std::remainder. About ten instructions against glibc's hundred.
+inline double Remainder2Pi(double x) {
+  constexpr double kC1 = 6.283185303211212;  // 2 pi = kC1 + kC2 + kC3 + O(1e-34)
+  constexpr double kC2 = 3.9683743166540886e-09;
+  constexpr double kC3 = 2.068073192717642e-18;
+  if (!(std::abs(x) < 1e6)) return std::remainder(x, 2.0 * std::numbers::pi);
+  // Round to nearest (even) by adding and removing 1.5 * 2^52: no call to nearbyint.
+  constexpr double kShifter = 6755399441055744.0;
+  const double k = (x * (0.5 * std::numbers::inv_pi) + kShifter) - kShifter;
+  return ((x - k * kC1) - k * kC2) - k * kC3;
+}
+/// True when the two-at-a-time libmvec variants are in use (for the benchmark's report).
+bool VectorMathFromLibmvec();
+
+}  // namespace locus::detail
