@@ -19,7 +19,10 @@
 // the level. Brackets are refined in t = ln w by Newton's method safeguarded by bisection (the
 // bracket shrinks at every step; the derivative comes from the per-root terms, the values from
 // the coefficient-based response, FrequencyEvaluator::LogMagnitude / PhaseRad) until the step
-// is below tol::kCrossoverRelTol.
+// is below tol::kCrossoverRelTol; a Newton step below it ends the iteration even when it would
+// land on a bracket end (the end is then the crossing to rounding). The per-term logarithms and
+// arctangents at a node are computed two at a time (vector_math.hpp, within 4 ulp); the bounds
+// carry tol::kEnvelopeSlack against such rounding.
 //
 // Near a j omega axis pole (zero) |L| -> inf (0): the gain search stops at b (1 -+ eta) once the
 // bound f(b(1 - eta)) - down(others) > 0 (< 0 for a zero) proves there is no crossing closer to

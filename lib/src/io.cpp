@@ -1,5 +1,6 @@
 #include "locus/io.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -53,8 +54,13 @@ nlohmann::json Number(double x) {
 std::string Format(double x, int digits) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  // std::to_chars with a precision is specified to print as printf's %.*g does (C locale), at a
+  // fifth of snprintf's cost.
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  const std::to_chars_result r =
+      std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, digits);
+  if (r.ec == std::errc()) return std::string(buf, r.ptr);
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);  // more digits than the buffer holds
   return buf;
 }
 

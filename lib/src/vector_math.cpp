@@ -13,15 +13,21 @@ namespace locus::detail {
 
 namespace {
 
-template <class Vector, class Scalar>
-void Apply(std::span<double> x, Vector vector, Scalar scalar) {
+#if defined(LOCUS_HAVE_LIBMVEC)
+using Pair = __m128d (*)(__m128d);  // two values at a time
+const Pair kLogPair = _ZGVbN2v_log;
+const Pair kAtanPair = _ZGVbN2v_atan;
+#else
+using Pair = std::nullptr_t;
+constexpr Pair kLogPair = nullptr;
+constexpr Pair kAtanPair = nullptr;
+#endif
+
+template <class Scalar>
+void Apply(std::span<double> x, [[maybe_unused]] Pair pair, Scalar scalar) {
   std::size_t i = 0;
 #if defined(LOCUS_HAVE_LIBMVEC)
-  for (; i + 2 <= x.size(); i += 2) {
-    _mm_storeu_pd(x.data() + i, vector(_mm_loadu_pd(x.data() + i)));
-  }
-#else
-  (void)vector;
+  for (; i + 2 <= x.size(); i += 2) _mm_storeu_pd(x.data() + i, pair(_mm_loadu_pd(x.data() + i)));
 #endif
   for (; i < x.size(); ++i) x[i] = scalar(x[i]);
 }
@@ -29,19 +35,11 @@ void Apply(std::span<double> x, Vector vector, Scalar scalar) {
 }  // namespace
 
 void LogInPlace(std::span<double> x) {
-#if defined(LOCUS_HAVE_LIBMVEC)
-  Apply(x, _ZGVbN2v_log, [](double v) { return std::log(v); });
-#else
-  Apply(x, nullptr, [](double v) { return std::log(v); });
-#endif
+  Apply(x, kLogPair, [](double v) { return std::log(v); });
 }
 
 void AtanInPlace(std::span<double> x) {
-#if defined(LOCUS_HAVE_LIBMVEC)
-  Apply(x, _ZGVbN2v_atan, [](double v) { return std::atan(v); });
-#else
-  Apply(x, nullptr, [](double v) { return std::atan(v); });
-#endif
+  Apply(x, kAtanPair, [](double v) { return std::atan(v); });
 }
 
 bool VectorMathFromLibmvec() {
