@@ -25,6 +25,31 @@ struct Envelope {
   double dmax = 0.0;
 };
 
+// The per-term part of an Envelope from the signed rows of two nodes (values va, vb, derivatives
+// da, db; see NodeStore::Add), terms with skip(i) left out. Summed in any order (a few ulp apart):
+// two at a time.
+template <class Skip>
+void SumTerms(int n, const double* va, const double* vb, const double* da, const double* db,
+              Skip skip, Envelope* e) {
+  double up = 0.0;
+  double down = 0.0;
+  double dmin = 0.0;
+  double dmax = 0.0;
+#pragma omp simd reduction(+ : up, down, dmin, dmax)
+  for (int i = 0; i < n; ++i) {
+    const bool keep = !skip(i);  // a skipped term may be infinite at b: selected, not scaled
+    const double d = keep ? vb[i] - va[i] : 0.0;
+    up += std::max(d, 0.0);
+    down += std::max(-d, 0.0);
+    dmin += keep ? std::min(da[i], db[i]) : 0.0;
+    dmax += keep ? std::max(da[i], db[i]) : 0.0;
+  }
+  e->up += up;
+  e->down += down;
+  e->dmin += dmin;
+  e->dmax += dmax;
+}
+
 // Frequencies with the per-term values the bounds are made of.
 class NodeStore {
  public:
@@ -92,24 +117,7 @@ class NodeStore {
     const double* vb = kind == Kind::kGain ? Lm(b) : Ph(b);
     const double* da = kind == Kind::kGain ? Dlm(a) : Dph(a);
     const double* db = kind == Kind::kGain ? Dlm(b) : Dph(b);
-    double up = 0.0;
-    double down = 0.0;
-    double dmin = 0.0;
-    double dmax = 0.0;
-    // The per-term sums in any order (a few ulp apart): two at a time.
-#pragma omp simd reduction(+ : up, down, dmin, dmax)
-    for (int i = 0; i < n_; ++i) {
-      const bool keep = !skip(i);  // a skipped term may be infinite at b: selected, not scaled
-      const double d = keep ? vb[i] - va[i] : 0.0;  // signed rows: see Add
-      up += std::max(d, 0.0);
-      down += std::max(-d, 0.0);
-      dmin += keep ? std::min(da[i], db[i]) : 0.0;
-      dmax += keep ? std::max(da[i], db[i]) : 0.0;
-    }
-    e.up = up;
-    e.down = down;
-    e.dmin = dmin;
-    e.dmax = dmax;
+    SumTerms(n_, va, vb, da, db, skip, &e);
     const double wa = W(a);
     const double wb = W(b);
     if (kind == Kind::kGain) {
@@ -131,38 +139,18 @@ class NodeStore {
     return Bounds(kind, a, b, [](int) { return false; });
   }
 
-  const RootTerm& Term(int i) const {
-    return f_.terms[static_cast<std::size_t>(i)];
-  }
-  int TermCount() const {
-    return n_;
-  }
+  const RootTerm& Term(int i) const { return f_.terms[static_cast<std::size_t>(i)]; }
+  int TermCount() const { return n_; }
 
  private:
-  double* Lm(int i) {
-    return data_.data() + static_cast<std::size_t>(i) * 4 * n_;
-  }
-  double* Ph(int i) {
-    return Lm(i) + n_;
-  }
-  double* Dlm(int i) {
-    return Lm(i) + 2 * n_;
-  }
-  double* Dph(int i) {
-    return Lm(i) + 3 * n_;
-  }
-  const double* Lm(int i) const {
-    return data_.data() + static_cast<std::size_t>(i) * 4 * n_;
-  }
-  const double* Ph(int i) const {
-    return Lm(i) + n_;
-  }
-  const double* Dlm(int i) const {
-    return Lm(i) + 2 * n_;
-  }
-  const double* Dph(int i) const {
-    return Lm(i) + 3 * n_;
-  }
+  double* Lm(int i) { return data_.data() + static_cast<std::size_t>(i) * 4 * n_; }
+  double* Ph(int i) { return Lm(i) + n_; }
+  double* Dlm(int i) { return Lm(i) + 2 * n_; }
+  double* Dph(int i) { return Lm(i) + 3 * n_; }
+  const double* Lm(int i) const { return data_.data() + static_cast<std::size_t>(i) * 4 * n_; }
+  const double* Ph(int i) const { return Lm(i) + n_; }
+  const double* Dlm(int i) const { return Lm(i) + 2 * n_; }
+  const double* Dph(int i) const { return Lm(i) + 3 * n_; }
 
   const FrequencyEvaluator& ev_;
   const LoopFactors& f_;
