@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
+#include "crossing_nodes.hpp"
 #include "locus/io.hpp"
 #include "locus/tolerances.hpp"
 #include "loop_factors.hpp"
@@ -13,155 +15,7 @@ namespace locus::detail {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-enum class Kind { kGain, kPhase };
-
-struct Envelope {
-  double up = 0.0;    // largest increase of f over the interval
-  double down = 0.0;  // largest decrease
-  double dmin = 0.0;  // bounds of f'
-  double dmax = 0.0;
-};
-
-// The per-term part of an Envelope from the signed rows of two nodes (values va, vb, derivatives
-// da, db; see NodeStore::Add), terms with skip(i) left out. Summed in any order (a few ulp apart):
-// two at a time.
-template <class Skip>
-void SumTerms(int n, const double* va, const double* vb, const double* da, const double* db,
-              Skip skip, Envelope* e) {
-  double up = 0.0;
-  double down = 0.0;
-  double dmin = 0.0;
-  double dmax = 0.0;
-#pragma omp simd reduction(+ : up, down, dmin, dmax)
-  for (int i = 0; i < n; ++i) {
-    const bool keep = !skip(i);  // a skipped term may be infinite at b: selected, not scaled
-    const double d = keep ? vb[i] - va[i] : 0.0;
-    up += std::max(d, 0.0);
-    down += std::max(-d, 0.0);
-    dmin += keep ? std::min(da[i], db[i]) : 0.0;
-    dmax += keep ? std::max(da[i], db[i]) : 0.0;
-  }
-  e->up += up;
-  e->down += down;
-  e->dmin += dmin;
-  e->dmax += dmax;
-}
-
-// Frequencies with the per-term values the bounds are made of.
-class NodeStore {
- public:
-  explicit NodeStore(const FrequencyEvaluator& ev)
-      : ev_(ev), f_(ev.Factors()), n_(static_cast<int>(f_.terms.size())) {}
-
-  void Reserve(std::size_t nodes) {
-    w_.reserve(nodes);
-    side_.reserve(nodes);
-    logmag_.reserve(nodes);
-    phase_.reserve(nodes);
-    data_.reserve(nodes * 4 * static_cast<std::size_t>(n_));
-  }
-
-  int Add(double w, int side) {
-    const int id = static_cast<int>(w_.size());
-    w_.push_back(w);
-    side_.push_back(side);
-    data_.resize(static_cast<std::size_t>(id + 1) * 4 * static_cast<std::size_t>(n_));
-    double* lm = Lm(id);
-    double* ph = Ph(id);
-    double* dlm = Dlm(id);
-    double* dph = Dph(id);
-    double root_lm = std::log(std::abs(f_.gain)) + f_.OriginOrder() * std::log(w);
-    double root_ph = (f_.gain < 0.0 ? kPi : 0.0) + 0.5 * kPi * f_.OriginOrder() - w * f_.delay_s;
-    EvaluateTerms(f_, w, side, lm, ph, dlm, dph);
-    // Stored with the term's sign, and 0 in the magnitude rows for a mirrored term (it cancels
-    // in |L|): Bounds then sums plain arrays.
-    for (int i = 0; i < n_; ++i) {
-      const RootTerm& t = f_.terms[static_cast<std::size_t>(i)];
-      root_lm += t.sign * lm[i];
-      root_ph += t.sign * ph[i];
-      const double gain_sign = t.magnitude_mirrored ? 0.0 : t.sign;
-      lm[i] *= gain_sign;
-      dlm[i] *= gain_sign;
-      ph[i] *= t.sign;
-      dph[i] *= t.sign;
-    }
-    if (side == 0) {
-      const Complex le = ev_.Loop().LogEvaluate(Complex(0.0, w));
-      const double corr = Remainder2Pi(le.imag() - root_ph);
-      max_correction_ = std::max(max_correction_, std::abs(corr));
-      logmag_.push_back(le.real());
-      phase_.push_back(root_ph + corr);
-    } else {
-      logmag_.push_back(root_lm);
-      phase_.push_back(root_ph);
-    }
-    return id;
-  }
-
-  double W(int i) const { return w_[static_cast<std::size_t>(i)]; }
-  int Side(int i) const { return side_[static_cast<std::size_t>(i)]; }
-  double LogMag(int i) const { return logmag_[static_cast<std::size_t>(i)]; }
-  double Phase(int i) const { return phase_[static_cast<std::size_t>(i)]; }
-  double Value(Kind k, int i) const { return k == Kind::kGain ? LogMag(i) : Phase(i); }
-  int Count() const { return static_cast<int>(w_.size()); }
-  double MaxCorrection() const { return max_correction_; }
-
-  // Bounds over [a, b]; terms for which skip(i) is true are left out.
-  template <class Skip>
-  Envelope Bounds(Kind kind, int a, int b, Skip skip) const {
-    Envelope e;
-    const double* va = kind == Kind::kGain ? Lm(a) : Ph(a);
-    const double* vb = kind == Kind::kGain ? Lm(b) : Ph(b);
-    const double* da = kind == Kind::kGain ? Dlm(a) : Dph(a);
-    const double* db = kind == Kind::kGain ? Dlm(b) : Dph(b);
-    SumTerms(n_, va, vb, da, db, skip, &e);
-    const double wa = W(a);
-    const double wb = W(b);
-    if (kind == Kind::kGain) {
-      const int q = f_.OriginOrder();
-      if (q != 0) {
-        const double d = q * (std::log(wb) - std::log(wa));
-        (d > 0.0 ? e.up : e.down) += std::abs(d);
-        e.dmin += std::min(q / wa, q / wb);
-        e.dmax += std::max(q / wa, q / wb);
-      }
-    } else if (f_.delay_s > 0.0) {
-      e.down += f_.delay_s * std::abs(wb - wa);
-      e.dmin -= f_.delay_s;
-      e.dmax -= f_.delay_s;
-    }
-    return e;
-  }
-  Envelope Bounds(Kind kind, int a, int b) const {
-    return Bounds(kind, a, b, [](int) { return false; });
-  }
-
-  const RootTerm& Term(int i) const { return f_.terms[static_cast<std::size_t>(i)]; }
-  int TermCount() const { return n_; }
-
- private:
-  double* Lm(int i) { return data_.data() + static_cast<std::size_t>(i) * 4 * n_; }
-  double* Ph(int i) { return Lm(i) + n_; }
-  double* Dlm(int i) { return Lm(i) + 2 * n_; }
-  double* Dph(int i) { return Lm(i) + 3 * n_; }
-  const double* Lm(int i) const { return data_.data() + static_cast<std::size_t>(i) * 4 * n_; }
-  const double* Ph(int i) const { return Lm(i) + n_; }
-  const double* Dlm(int i) const { return Lm(i) + 2 * n_; }
-  const double* Dph(int i) const { return Lm(i) + 3 * n_; }
-
-  const FrequencyEvaluator& ev_;
-  const LoopFactors& f_;
-  int n_;
-  std::vector<double> w_;
-  std::vector<int> side_;
-  std::vector<double> logmag_;
-  std::vector<double> phase_;
-  std::vector<double> data_;
-  double max_correction_ = 0.0;
-};
+using namespace crossing;  // NOLINT: Kind, Envelope, NodeStore, kPi, kTwoPi
 
 class Search {
  public:
@@ -179,25 +33,34 @@ class Search {
     double dphase_dt = 0.0;
   };
   // phase_lo..phase_hi, when narrower than pi, brackets the unwrapped phase at w (a monotone
-  // bracket's end values): its branch then follows from the principal value alone.
+  // bracket's end values): its branch then follows from the principal value alone. Else
+  // rational_lo..rational_hi, when narrower than pi, brackets the rational part's phase, arg L +
+  // w T, which then follows from the principal value (the delay's part -w T is exact).
   Point EvaluateAt(double w, bool phase, bool dgain, bool dphase, double phase_lo = 0.0,
-                   double phase_hi = kTwoPi) const;
+                   double phase_hi = kTwoPi, double rational_lo = 0.0,
+                   double rational_hi = kTwoPi) const;
   // monotone: f is proven monotone on [a, b] (then its values between the bracket's ends lie
   // between theirs).
   void Refine(Kind kind, int a, int b, double level, double ga, double gb, bool monotone);
   std::vector<int> GainChainAt(double b, int side, const AxisMode& mode,
                                const std::vector<double>& breakpoints);
 
+  struct Item {
+    int a;
+    int b;
+  };
+
   const FrequencyEvaluator& ev_;
   const LoopFactors& f_;
   SearchRequest req_;
   NodeStore nodes_;
   SearchResult out_;
+  std::vector<Item> stack_;  // Process's intervals to examine
 };
 
 // ln|L|, the unwrapped phase and their derivatives in t = ln w at w, as far as asked for.
 Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, double phase_lo,
-                                 double phase_hi) const {
+                                 double phase_hi, double rational_lo, double rational_hi) const {
   Point p;
   const Complex le = ev_.Loop().LogEvaluate(Complex(0.0, w));
   p.log_magnitude = le.real();
@@ -206,6 +69,11 @@ Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, 
     const double mid = 0.5 * (phase_lo + phase_hi);
     p.phase_rad = mid + Remainder2Pi(le.imag() - mid);
     phase = false;
+  } else if (phase && rational_hi - rational_lo < kPi) {
+    const double mid = 0.5 * (rational_lo + rational_hi);
+    const double wt = w * f_.delay_s;
+    p.phase_rad = mid + Remainder2Pi(le.imag() + wt - mid) - wt;
+    phase = false;
   }
   double root_phase = 0.0;
   double dg = f_.OriginOrder() / w;
@@ -213,10 +81,17 @@ Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, 
   if (phase) {
     root_phase = (f_.gain < 0.0 ? kPi : 0.0) + 0.5 * kPi * f_.OriginOrder() - w * f_.delay_s;
   }
-  for (const RootTerm& t : f_.terms) {
-    if (phase) root_phase += t.sign * TermPhase(t, w, 0);
-    if (dgain && !t.magnitude_mirrored) dg += t.sign * TermDLogMag(t, w);
-    if (dphase) dp += t.sign * TermDPhase(t, w);
+  double slopes[2];
+  if (!phase && nodes_.TermSlopes(w, slopes) && std::isfinite(slopes[0]) &&
+      std::isfinite(slopes[1])) {
+    if (dgain) dg += slopes[0];
+    if (dphase) dp += slopes[1];
+  } else {
+    for (const RootTerm& t : f_.terms) {
+      if (phase) root_phase += t.sign * TermPhase(t, w, 0);
+      if (dgain && !t.magnitude_mirrored) dg += t.sign * TermDLogMag(t, w);
+      if (dphase) dp += t.sign * TermDPhase(t, w);
+    }
   }
   if (phase) p.phase_rad = root_phase + Remainder2Pi(le.imag() - root_phase);
   p.dlog_magnitude_dt = w * dg;
@@ -224,24 +99,85 @@ Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, 
   return p;
 }
 
+// A start for Refine: the root in (0, 1) of the cubic Hermite interpolant of g on [ta, tb] in
+// u = (t - ta) / (tb - ta), from the values ga, gb (opposite signs) and the slopes da, db in t at
+// the ends, by safeguarded Newton on the cubic. Its error is O((tb - ta)^4) where the secant's is
+// O((tb - ta)^2); -1 when the slopes are not finite.
+double HermiteStart(double ga, double gb, double da, double db, double h) {
+  if (!std::isfinite(da) || !std::isfinite(db)) return -1.0;
+  const double m0 = h * da;
+  const double m1 = h * db;
+  // p(u) = c0 + c1 u + c2 u^2 + c3 u^3.
+  const double c0 = ga;
+  const double c1 = m0;
+  const double c2 = -3.0 * ga - 2.0 * m0 + 3.0 * gb - m1;
+  const double c3 = 2.0 * ga + m0 - 2.0 * gb + m1;
+  double lo = 0.0;
+  double hi = 1.0;
+  double u = ga / (ga - gb);
+  for (int it = 0; it < 50; ++it) {
+    const double v = c0 + u * (c1 + u * (c2 + u * c3));
+    if (v == 0.0) break;
+    ((v < 0.0) == (ga < 0.0) ? lo : hi) = u;
+    const double dv = c1 + u * (2.0 * c2 + 3.0 * u * c3);
+    double next = dv != 0.0 ? u - v / dv : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const double step = std::abs(next - u);
+    u = next;
+    if (step <= 1e-14) break;
+  }
+  return u;
+}
+
 // Newton's method in t = ln w on the bracket [a, b] (sign change of f - level), the derivative
-// from the per-root terms; a step that leaves the bracket is replaced by bisection, and the
-// bracket shrinks with every evaluation, so the iteration cannot fail to converge. Stops when
-// the step is below tol::kCrossoverRelTol (relative in w).
+// from the per-root terms, from the root of the bracket's cubic Hermite interpolant (the nodes'
+// values and slopes); a step that leaves the bracket is replaced by bisection, and the bracket
+// shrinks with every evaluation, so the iteration cannot fail to converge. Stops when the step is
+// below tol::kCrossoverRelTol (relative in w). The crossing's ln|L| and phase are those of the
+// last point evaluated, which is within that tolerance of the frequency reported.
 void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb, bool monotone) {
   const bool gain = kind == Kind::kGain;
-  double ta = std::log(nodes_.W(a));
-  double tb = std::log(nodes_.W(b));
+  double ta = nodes_.T(a);
+  double tb = nodes_.T(b);
   double fa = ga;
-  double t = ta - ga * (tb - ta) / (gb - ga);  // secant start
-  if (!(t > ta && t < tb)) t = 0.5 * (ta + tb);
   double fb = gb;
-  auto bracket_lo = [&] { return monotone ? level + std::min(fa, fb) : 0.0; };
-  auto bracket_hi = [&] { return monotone ? level + std::max(fa, fb) : kTwoPi; };
+  const double u = HermiteStart(ga, gb, nodes_.Slope(kind, a), nodes_.Slope(kind, b), tb - ta);
+  double t = u > 0.0 && u < 1.0 ? ta + u * (tb - ta) : ta - ga * (tb - ta) / (gb - ga);
+  if (!(t > ta && t < tb)) t = 0.5 * (ta + tb);
+  // The phase's branch at each point: from a bracket of the phase narrower than pi, or of its
+  // rational part arg L + w T over [a, b] (the per-root terms' envelope; a delay's phase turns
+  // fast, the rest slowly), else from the per-root terms. At a gain crossing the phase over
+  // [a, b] is bracketed by its envelope.
+  double phase_lo = 0.0;
+  double phase_hi = kTwoPi;
+  double rational_lo = 0.0;
+  double rational_hi = kTwoPi;
+  const double slack = tol::kEnvelopeSlack;
+  if (gain) {
+    const Envelope pe = nodes_.Bounds(Kind::kPhase, a, b);
+    phase_lo = nodes_.Phase(a) - pe.down - slack;
+    phase_hi = nodes_.Phase(a) + pe.up + slack;
+    if (!(phase_hi - phase_lo < kPi)) {
+      phase_lo = 0.0;
+      phase_hi = kTwoPi;
+    }
+  }
+  if (f_.delay_s > 0.0) {
+    const Envelope re = nodes_.TermBounds(Kind::kPhase, a, b);
+    const double r0 = nodes_.Phase(a) + nodes_.W(a) * f_.delay_s;
+    rational_lo = r0 - re.down - slack;
+    rational_hi = r0 + re.up + slack;
+  }
+  const bool phase_each = gain && (phase_hi - phase_lo < kPi || rational_hi - rational_lo < kPi);
+  auto bracket_lo = [&] { return !gain ? (monotone ? level + std::min(fa, fb) : 0.0) : phase_lo; };
+  auto bracket_hi = [&] {
+    return !gain ? (monotone ? level + std::max(fa, fb) : kTwoPi) : phase_hi;
+  };
   Point p;
   bool converged = false;
   for (int it = 0; it < 100; ++it) {
-    p = EvaluateAt(std::exp(t), !gain, gain, !gain, bracket_lo(), bracket_hi());
+    p = EvaluateAt(std::exp(t), !gain || phase_each, gain, !gain, bracket_lo(), bracket_hi(),
+                   rational_lo, rational_hi);
     const double g = (gain ? p.log_magnitude : p.phase_rad) - level;
     const double dg = gain ? p.dlog_magnitude_dt : p.dphase_dt;
     if (g == 0.0) {
@@ -278,19 +214,19 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
   c.level = level;
   c.direction = gb > ga ? 1 : -1;
   c.converged = converged;
-  p = EvaluateAt(c.omega_rad_s, true, false, false, gain ? 0.0 : bracket_lo(),
-                 gain ? kTwoPi : bracket_hi());
+  if (!converged || (gain && !phase_each)) {
+    // The phase at a gain crossing whose bracket is too wide; after 100 steps, the last point.
+    p = EvaluateAt(c.omega_rad_s, true, false, false, bracket_lo(), bracket_hi(), rational_lo,
+                   rational_hi);
+  }
   c.log_magnitude = p.log_magnitude;
   c.phase_rad = p.phase_rad;
   (gain ? out_.gain : out_.phase).push_back(c);
 }
 
 void Search::Process(Kind kind, const std::vector<int>& chain) {
-  struct Item {
-    int a;
-    int b;
-  };
-  std::vector<Item> stack;
+  std::vector<Item>& stack = stack_;  // kept between calls: no allocation once grown
+  stack.clear();
   for (std::size_t i = chain.size(); i-- > 1;) stack.push_back({chain[i - 1], chain[i]});
   const double slack = tol::kEnvelopeSlack;
   while (!stack.empty()) {
@@ -406,18 +342,23 @@ SearchResult Search::Run() {
   const double decades = std::log10(hi / lo);
   const int count =
       std::max(2, static_cast<int>(std::ceil(decades * tol::kSearchPointsPerDecade)) + 1);
+  const double delay_step =
+      f_.delay_s > 0.0 ? tol::kSearchDelayStepFraction * kPi / f_.delay_s : 0.0;
+  const double delay_points =
+      f_.delay_s > 0.0 ? std::floor(hi / delay_step) - std::ceil(lo / delay_step) + 1.0 : 0.0;
+  const bool delay_grid = f_.delay_s > 0.0 && delay_points <= tol::kSearchMaxDelayPoints;
+  const std::vector<double> breakpoints = f_.Breakpoints(lo, hi);
+  grid.reserve(static_cast<std::size_t>(count) + breakpoints.size() + 4 +
+               (delay_grid ? static_cast<std::size_t>(std::max(delay_points, 0.0)) + 1 : 0));
   for (int i = 0; i < count; ++i) {
     grid.push_back(lo * std::pow(hi / lo, static_cast<double>(i) / (count - 1)));
   }
   grid.front() = lo;
   grid.back() = hi;
-  const std::vector<double> breakpoints = f_.Breakpoints(lo, hi);
   grid.insert(grid.end(), breakpoints.begin(), breakpoints.end());
-  if (f_.delay_s > 0.0) {
-    const double step = tol::kSearchDelayStepFraction * kPi / f_.delay_s;
-    const double n = std::floor(hi / step) - std::ceil(lo / step) + 1.0;
-    if (n <= tol::kSearchMaxDelayPoints) {
-      for (double k = std::ceil(lo / step); k * step < hi; k += 1.0) grid.push_back(k * step);
+  if (delay_grid) {
+    for (double k = std::ceil(lo / delay_step); k * delay_step < hi; k += 1.0) {
+      grid.push_back(k * delay_step);
     }
   }
   for (double w :
@@ -454,6 +395,7 @@ SearchResult Search::Run() {
     const double s1 = bounds[s + 1];
     if (req_.phase) {
       std::vector<int> chain;
+      chain.reserve(grid.size() + 2);
       if (is_axis(s0)) chain.push_back(nodes_.Add(s0, 1));
       for (std::size_t i = 0; i < grid.size(); ++i) {
         if (grid[i] >= s0 && grid[i] <= s1) chain.push_back(grid_id[i]);
@@ -471,7 +413,9 @@ SearchResult Search::Run() {
       if (g1 == s1 && is_axis(s1)) right = GainChainAt(s1, -1, mode_at(s1), breakpoints);
       const double inner_lo = left.empty() ? g0 : nodes_.W(left.back());
       const double inner_hi = right.empty() ? g1 : nodes_.W(right.front());
-      std::vector<int> chain = left;
+      std::vector<int> chain;
+      chain.reserve(left.size() + grid.size() + right.size());
+      chain = left;
       for (std::size_t i = 0; i < grid.size(); ++i) {
         const bool inside = left.empty() ? grid[i] >= inner_lo : grid[i] > inner_lo;
         const bool below = right.empty() ? grid[i] <= inner_hi : grid[i] < inner_hi;

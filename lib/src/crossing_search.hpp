@@ -2,14 +2,18 @@
 // (unwrapped arg L(jw) = -pi + 2 pi k, any integer k) of a loop in a frequency interval.
 //
 // Grid. Log-spaced points (tol::kSearchPointsPerDecade per decade), every breakpoint of the
-// per-root terms (loop_factors.hpp: Im r and Im r +- |Re r|, so the extra points around a pole
-// or zero scale with its damping), and for a delay T a linear step of
+// per-root terms (loop_factors.hpp: Im r), and for a delay T a linear step of
 // tol::kSearchDelayStepFraction * pi / T. The interval is cut at every j omega axis root.
 //
 // Each grid interval [a, b] is then examined with bounds that follow from monotonicity: every
-// term ln|jw - r|, theta(w; r) and its derivative is monotone between breakpoints, so
+// term ln|jw - r|, theta(w; r) and the derivative of theta is monotone between breakpoints, and
+// the derivative of ln|jw - r| too except for its extremes +-1/(2|Re r|) at Im r +- |Re r|, which
+// join the endpoint values where they lie inside [a, b], so
 //   f(w) in [f(a) - down, f(a) + up],   f'(w) in [sum of per-term minima, sum of maxima],
-// with up/down the sums of the per-term increases/decreases over [a, b] (delay included).
+// with up/down the sums of the per-term increases/decreases over [a, b] (delay included). A
+// node's values f(a) are the coefficient-based response, its phase branch from the per-root sum;
+// when the roots are accurate enough that the per-root sums are within tol::kRootSumTrust
+// (LoopFactors::root_sum_error), the per-root sums themselves.
 //   * no level inside the value bound  -> no crossing (proof);
 //   * derivative bound excludes 0      -> f monotone: one crossing per level strictly between
 //                                         f(a) and f(b), each bracketed by [a, b] (proof);
@@ -18,11 +22,14 @@
 // per sign change (refined) or a tangent crossing when f comes within tol::kTangentCrossing of
 // the level. Brackets are refined in t = ln w by Newton's method safeguarded by bisection (the
 // bracket shrinks at every step; the derivative comes from the per-root terms, the values from
-// the coefficient-based response, FrequencyEvaluator::LogMagnitude / PhaseRad) until the step
+// the coefficient-based response, FrequencyEvaluator::LogMagnitude / PhaseRad), started at the
+// root of the cubic Hermite interpolant of the bracket's end values and slopes, until the step
 // is below tol::kCrossoverRelTol; a Newton step below it ends the iteration even when it would
-// land on a bracket end (the end is then the crossing to rounding). The per-term logarithms and
-// arctangents at a node are computed two at a time (vector_math.hpp, within 4 ulp); the bounds
-// carry tol::kEnvelopeSlack against such rounding.
+// land on a bracket end (the end is then the crossing to rounding). The crossing's ln|L| and
+// phase are those at the last point evaluated (within that tolerance of the crossing). The per-term
+// logarithms and arctangents at a node are computed four or two at a time (vector_math.hpp,
+// within 4 ulp);
+// the bounds carry tol::kEnvelopeSlack against such rounding.
 //
 // Near a j omega axis pole (zero) |L| -> inf (0): the gain search stops at b (1 -+ eta) once the
 // bound f(b(1 - eta)) - down(others) > 0 (< 0 for a zero) proves there is no crossing closer to

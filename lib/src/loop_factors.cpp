@@ -33,6 +33,7 @@ void AddRoots(const Polynomial& p, double sign, LoopFactors* f, int* origin) {
   options.leading_trim = 0.0;  // keep every root: the response is evaluated on all coefficients
   const RootsResult result = p.Roots(options);
   if (!result.converged) {
+    f->root_sum_error = std::numeric_limits<double>::infinity();
     f->roots_converged = false;
     if (!f->roots_message.empty()) f->roots_message += "; ";
     f->roots_message += (sign > 0 ? "zeros: " : "poles: ") + result.message;
@@ -42,13 +43,20 @@ void AddRoots(const Polynomial& p, double sign, LoopFactors* f, int* origin) {
       *origin += root.multiplicity;
       continue;
     }
-    const double mod = std::abs(root.value);
+    const double mod = Abs(root.value);
     RootTerm t;
     t.re = root.value.real();
     t.im = root.value.imag();
     t.sign = sign;
-    if (std::abs(t.im) <= tol::kRealRoot * mod) t.im = 0.0;
+    double error =
+        std::max(root.backward_error, tol::kEps) / tol::kEps * root.forward_error_estimate * mod;
+    if (std::abs(t.im) <= tol::kRealRoot * mod) {
+      error += std::abs(t.im);
+      t.im = 0.0;
+    }
     if (std::abs(t.re) <= tol::kImaginaryAxisRoot * mod) t.re = 0.0;
+    f->root_sum_error += t.re != 0.0 ? root.multiplicity * error / std::abs(t.re)
+                                     : std::numeric_limits<double>::infinity();
     // Right-half-plane branches: conjugate members opposite (the pair's phase is 0 at w = 0);
     // a real zero starts at -180 deg, a real pole at +180 deg, so K(1 - s)/s starts at -90 deg
     // and 1/(s - 1) at -180 deg (MATLAB's bode shows these branches).
@@ -149,7 +157,7 @@ LoopFactors Factorize(const TransferFunction& g) {
   GroupAxisRoots(&f);
   MarkMirrorPairs(&f);
   for (RootTerm& t : f.terms) {
-    t.modulus = std::hypot(t.re, t.im);
+    t.modulus = Abs(Complex(t.re, t.im));
     t.phase0 = TermPhase(t, 0.0, 0);
   }
   return f;
@@ -191,14 +199,7 @@ std::vector<double> LoopFactors::Breakpoints(double lo, double hi) const {
   auto add = [&](double w) {
     if (w > lo && w < hi) out.push_back(w);
   };
-  for (const RootTerm& t : terms) {
-    const double a = std::abs(t.re);
-    add(t.im);
-    if (a > 0.0) {
-      add(t.im - a);
-      add(t.im + a);
-    }
-  }
+  for (const RootTerm& t : terms) add(t.im);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;

@@ -15,11 +15,12 @@
 //
 // Monotonicity (the basis of the certified crossing search). With a = Re r, b = Im r:
 //   d/dw ln|jw - r| = (w - b) / (a^2 + (w - b)^2),   d/dw theta = -a / (a^2 + (w - b)^2).
-// ln|jw - r| is monotone on each side of w = b, its derivative on each side of w = b +- |a|;
-// theta is monotone everywhere (for a != 0) and its derivative on each side of w = b. So between
-// consecutive "breakpoints" {b, b - |a|, b + |a|} (those > 0) every term and every term's
-// derivative is monotone, and the range of a sum over an interval is bounded by the sums of the
-// per-term endpoint extremes.
+// ln|jw - r| is monotone on each side of w = b, and its derivative too except for its extremes
+// +-1/(2|a|) at w = b +- |a|; theta is monotone everywhere (for a != 0) and its derivative on
+// each side of w = b. So between consecutive "breakpoints" {b} (those > 0) every term and every
+// phase derivative is monotone, and the range of a sum over an interval is bounded by the sums
+// of the per-term endpoint extremes; the crossing search adds the closed-form extreme of a
+// magnitude derivative whose w = b +- |a| lies inside the interval.
 #pragma once
 
 #include <string>
@@ -56,6 +57,11 @@ struct LoopFactors {
   std::vector<double> hidden_axis_modes_rad_s;  ///< axis pole/zero pairs cancelled (omega >= 0)
   double delay_s = 0.0;
   bool zero_loop = false;  ///< L = 0
+  /// First-order bound on the error of the root sums ln|L(jw)| and arg L(jw) (every w) from the
+  /// roots' errors: sum over terms of |dr| / |Re r|, |dr| = max(backward error, eps) / eps
+  /// times the root's forward_error_estimate times |r|, plus any imaginary part snapped to 0.
+  /// Infinite with a j omega axis root or a root computation that did not converge.
+  double root_sum_error = 0.0;
   int num_degree = 0;
   int den_degree = 0;
   int rhp_poles = 0;   ///< open-loop poles with Re p > 0 (after axis classification)
@@ -74,7 +80,7 @@ struct LoopFactors {
   double LogReducedDcGain() const;
   /// Nonzero natural frequencies |r|, sorted ascending (with repeats).
   std::vector<double> NaturalFrequencies() const;
-  /// Breakpoints (see the header comment) in (lo, hi), sorted, unique.
+  /// Breakpoints (see the header comment: the Im r) in (lo, hi), sorted, unique.
   std::vector<double> Breakpoints(double lo, double hi) const;
 };
 

@@ -14,6 +14,7 @@
 #include "locus/tolerances.hpp"
 #include "loop_factors.hpp"
 #include "nyquist.hpp"
+#include "vector_math.hpp"
 
 namespace locus {
 
@@ -125,7 +126,7 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex>
       int uncertain = 0;
       for (const Root& r : roots.roots) {
         const double err = roots.converged ? r.forward_error_estimate : 1.0;
-        if (!(err * std::max(std::abs(r.value), 1.0) < std::abs(r.value.real()))) ++uncertain;
+        if (!(err * std::max(detail::Abs(r.value), 1.0) < std::abs(r.value.real()))) ++uncertain;
       }
       if (uncertain > 0) {
         uncertain_why = std::to_string(uncertain) +
@@ -137,7 +138,7 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex>
     }
   }
   for (const Complex& p : out.poles) {
-    const double scale = tol::kClosedLoopAxisPole * std::max(std::abs(p), 1.0);
+    const double scale = tol::kClosedLoopAxisPole * std::max(detail::Abs(p), 1.0);
     if (std::abs(p.real()) <= scale) {
       ++out.on_axis;
     } else if (p.real() > 0.0) {

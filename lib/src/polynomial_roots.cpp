@@ -30,11 +30,13 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <span>
 
 #include "locus/error.hpp"
 #include "locus/io.hpp"
 #include "locus/polynomial.hpp"
 #include "polynomial_aberth.hpp"
+#include "vector_math.hpp"
 
 namespace locus {
 
@@ -51,7 +53,8 @@ double BackwardError(const Polynomial& p, Complex s) {
   return p.Degree() <= 0 ? 0.0 : Horner(p, s).backward;
 }
 
-// Newton's method from s, a step kept only while the backward error decreases; *backward gets
+// Newton's method from s, a step kept only while the backward error decreases (and taken only
+// when it exceeds eps |s|: a smaller one moves s by rounding at most); *backward gets
 // the backward error at the value returned.
 Complex Polish(const Polynomial& p, Complex s, int iterations, bool real, double* backward) {
   if (p.Degree() <= 0) {
@@ -60,7 +63,10 @@ Complex Polish(const Polynomial& p, Complex s, int iterations, bool real, double
   }
   detail::Newton here = Horner(p, s);
   for (int it = 0; it < iterations && here.backward > 0.0 && here.ok; ++it) {
-    const Complex next = s - (real ? Complex(here.ratio.real(), 0.0) : here.ratio);
+    const Complex step = real ? Complex(here.ratio.real(), 0.0) : here.ratio;
+    // A step below one unit in the last place of s changes s by rounding at most: done.
+    if (std::norm(step) <= tol::kEps * tol::kEps * std::norm(s)) break;
+    const Complex next = s - step;
     if (!std::isfinite(next.real()) || !std::isfinite(next.imag())) break;
     const detail::Newton there = Horner(p, next);
     if (!(there.backward < here.backward)) {
@@ -72,6 +78,60 @@ Complex Polish(const Polynomial& p, Complex s, int iterations, bool real, double
   }
   *backward = here.backward;
   return s;
+}
+
+// Polish for many starting values at once, each exactly as Polish would take it (the same steps,
+// kept under the same rule), with the Horner passes of a round shared (detail::NewtonRatios).
+struct PolishJob {
+  Complex s;
+  bool real = false;
+  bool clustered = false;  // from a cluster of close eigenvalues
+  detail::Newton here;
+};
+
+void PolishAll(const Polynomial& p, int iterations, std::vector<PolishJob>* jobs) {
+  std::vector<PolishJob>& js = *jobs;
+  if (p.Degree() <= 0) {
+    for (PolishJob& j : js) j.here = detail::Newton{};
+    return;
+  }
+  const std::vector<double>& a = p.Ascending();
+  const std::span<const double> q(a.data(), a.size() - 1);
+  std::vector<Complex> points(js.size());
+  std::vector<detail::Newton> values(js.size());
+  for (std::size_t k = 0; k < js.size(); ++k) points[k] = js[k].s;
+  detail::NewtonRatios(q, a.back(), points, values.data());
+  for (std::size_t k = 0; k < js.size(); ++k) js[k].here = values[k];
+  std::vector<std::size_t> active(js.size());
+  std::iota(active.begin(), active.end(), 0);
+  std::vector<std::size_t> pending;
+  for (int it = 0; it < iterations && !active.empty(); ++it) {
+    pending.clear();
+    points.clear();
+    for (std::size_t k : active) {
+      const PolishJob& j = js[k];
+      if (!(j.here.backward > 0.0 && j.here.ok)) continue;
+      const Complex step = j.real ? Complex(j.here.ratio.real(), 0.0) : j.here.ratio;
+      if (std::norm(step) <= tol::kEps * tol::kEps * std::norm(j.s)) continue;
+      const Complex next = j.s - step;
+      if (!std::isfinite(next.real()) || !std::isfinite(next.imag())) continue;
+      pending.push_back(k);
+      points.push_back(next);
+    }
+    detail::NewtonRatios(q, a.back(), points, values.data());
+    active.clear();
+    for (std::size_t t = 0; t < pending.size(); ++t) {
+      PolishJob& j = js[pending[t]];
+      const detail::Newton& there = values[t];
+      if (!(there.backward < j.here.backward)) {
+        if (there.backward == j.here.backward) j.s = points[t];
+        continue;
+      }
+      j.s = points[t];
+      j.here = there;
+      active.push_back(pending[t]);
+    }
+  }
 }
 
 // Parlett-Reinsch balancing of a square matrix in place, radix 2 (exact scalings).
@@ -203,9 +263,9 @@ bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult
   } else {
     if (!QuadraticRoots(a[0], a[1], a[2], z)) return false;
     if (z[1].real() > z[0].real()) std::swap(z[0], z[1]);
-    const double big = std::max(std::abs(z[0]), std::abs(z[1]));
-    const double small = std::min(std::abs(z[0]), std::abs(z[1]));
-    if (!(std::abs(z[0] - z[1]) > o.cluster * big) || !(big <= 1e6 * small)) return false;
+    const double big = std::max(detail::Abs(z[0]), detail::Abs(z[1]));
+    const double small = std::min(detail::Abs(z[0]), detail::Abs(z[1]));
+    if (!(detail::Abs(z[0] - z[1]) > o.cluster * big) || !(big <= 1e6 * small)) return false;
   }
   const double eps = std::numeric_limits<double>::epsilon();
   const bool pair = n == 2 && z[0].imag() != 0.0;
@@ -234,17 +294,17 @@ bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult
       const Complex next = pair ? r - v / d : Complex(r.real() - (v / d).real(), 0.0);
       Complex dn;
       const Complex vn = eval(next, &dn);
-      if (std::abs(vn) < std::abs(v)) {
+      if (detail::Abs(vn) < detail::Abs(v)) {
         r = next;
         v = vn;
         d = dn;
       }
     }
-    const double ar = std::abs(r);
+    const double ar = detail::Abs(r);
     double abs_sum = 0.0;
     for (int k = n; k >= 0; --k) abs_sum = abs_sum * ar + std::abs(a[static_cast<std::size_t>(k)]);
-    const double be = abs_sum > 0.0 ? std::abs(v) / abs_sum : 0.0;
-    const double fe = eps * abs_sum / (ar * std::abs(d));
+    const double be = abs_sum > 0.0 ? detail::Abs(v) / abs_sum : 0.0;
+    const double fe = eps * abs_sum / (ar * detail::Abs(d));
     if (!(be <= o.backward_error) || !(fe <= tol::kRootForwardErrorWarn)) return false;
     out->roots.push_back({r, 1, be, false, fe});
     out->worst_forward_error_estimate = std::max(out->worst_forward_error_estimate, fe);
@@ -253,36 +313,59 @@ bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult
   return true;
 }
 
-// Union-find clustering of eigenvalues closer than `cluster` relative to the larger modulus.
-std::vector<std::vector<std::size_t>> Clusters(const std::vector<Complex>& z, double cluster) {
-  std::vector<std::size_t> parent(z.size());
+// Union-find clustering of eigenvalues closer than `cluster` relative to the larger modulus:
+// the indices of z grouped by cluster (in order of each cluster's first member), cluster g being
+// members[start[g] .. start[g + 1]).
+struct ClusterList {
+  std::vector<std::size_t> members;
+  std::vector<std::size_t> start;
+  std::size_t Count() const { return start.size() - 1; }
+  std::span<const std::size_t> Group(std::size_t g) const {
+    return {members.data() + start[g], start[g + 1] - start[g]};
+  }
+};
+
+ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
+  const std::size_t n = z.size();
+  // One buffer: the union-find parents, then each cluster's number by root, then the labels.
+  std::vector<std::size_t> work(3 * n);
+  const std::span<std::size_t> parent(work.data(), n);
+  const std::span<std::size_t> index(work.data() + n, n);
+  const std::span<std::size_t> label(work.data() + 2 * n, n);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](std::size_t i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
   // |z_i - z_j| <= cluster max(|z_i|, |z_j|), compared in squares (no hypot in the O(n^2) loop).
-  std::vector<double> abs2(z.size());
-  for (std::size_t i = 0; i < z.size(); ++i) abs2[i] = std::norm(z[i]);
+  std::vector<double> abs2(n);
+  for (std::size_t i = 0; i < n; ++i) abs2[i] = std::norm(z[i]);
   const double cluster2 = cluster * cluster;
-  for (std::size_t i = 0; i < z.size(); ++i) {
-    for (std::size_t j = i + 1; j < z.size(); ++j) {
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
       if (std::norm(z[i] - z[j]) <= cluster2 * std::max(abs2[i], abs2[j])) {
         parent[find(i)] = find(j);
       }
     }
   }
-  std::vector<std::vector<std::size_t>> groups;
-  std::vector<long> index(z.size(), -1);
-  for (std::size_t i = 0; i < z.size(); ++i) {
+  // Counting sort by cluster: `index` numbers the roots of the union-find forest in order of
+  // first appearance, `count` holds each cluster's size and then its next free slot.
+  std::fill(index.begin(), index.end(), n);
+  std::size_t groups = 0;
+  for (std::size_t i = 0; i < n; ++i) {
     const std::size_t r = find(i);
-    if (index[r] < 0) {
-      index[r] = static_cast<long>(groups.size());
-      groups.emplace_back();
-    }
-    groups[static_cast<std::size_t>(index[r])].push_back(i);
+    if (index[r] == n) index[r] = groups++;
+    label[i] = index[r];
   }
-  return groups;
+  ClusterList out;
+  out.start.assign(groups + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++out.start[label[i] + 1];
+  for (std::size_t g = 0; g < groups; ++g) out.start[g + 1] += out.start[g];
+  const std::span<std::size_t> next = index;  // no longer needed as numbers: the free slots
+  std::copy(out.start.begin(), out.start.end() - 1, next.begin());
+  out.members.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out.members[next[label[i]]++] = i;
+  return out;
 }
 
 // Whether the first `count` of `members` hold each complex value together with its conjugate.
@@ -430,7 +513,6 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
   if (result.zero_roots > 0) result.roots.push_back({0.0, result.zero_roots, 0.0, false});
 
   const int n = p.Degree();
-  const Polynomial dp = p.Derivative();
   if (n >= 1) {
     std::vector<Complex> z;
     if (n == 1) {
@@ -445,22 +527,30 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
                              std::to_string(n));
       }
     }
-    for (const auto& group : Clusters(z, options.cluster)) {
+    const ClusterList clusters = Clusters(z, options.cluster);
+    result.roots.reserve(result.roots.size() + z.size());
+    std::vector<PolishJob> singles;  // the separate roots, polished together after the clusters
+    singles.reserve(z.size());
+    for (std::size_t g = 0; g < clusters.Count(); ++g) {
+      const std::span<const std::size_t> group = clusters.Group(g);
       Complex centre = 0.0;
       for (std::size_t i : group) centre += z[i];
       centre /= static_cast<double>(group.size());
       // Conjugate symmetry: handle each cluster in the closed upper half-plane only, and mirror.
-      const bool real_cluster = std::abs(centre.imag()) <= tol::kRealRoot * std::abs(centre) ||
+      const bool real_cluster = std::abs(centre.imag()) <= tol::kRealRoot * detail::Abs(centre) ||
                                 std::all_of(group.begin(), group.end(),
                                             [&](std::size_t i) { return z[i].imag() == 0.0; });
       if (!real_cluster && centre.imag() < 0.0) continue;
       int m = static_cast<int>(group.size());
       // Try the whole cluster as one m-fold root, then its m' members nearest the centre
       // (m' = m-1 .. 2) with the rest as separate roots.
-      std::vector<std::size_t> members = group;
-      std::sort(members.begin(), members.end(), [&](std::size_t a, std::size_t b) {
-        return std::abs(z[a] - centre) < std::abs(z[b] - centre);
-      });
+      std::vector<std::size_t> members;  // a single root has nothing to merge
+      if (m >= 2) {
+        members.assign(group.begin(), group.end());
+        std::sort(members.begin(), members.end(), [&](std::size_t a, std::size_t b) {
+          return std::abs(z[a] - centre) < std::abs(z[b] - centre);
+        });
+      }
       bool merged = false;
       for (int mm = m; mm >= 2 && !merged; --mm) {
         if (real_cluster && !ConjugateClosed(z, members, mm)) continue;
@@ -476,23 +566,32 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
           merged = true;
         }
       }
-      std::vector<std::size_t> rest = merged ? members : group;
+      const std::span<const std::size_t> rest =
+          merged ? std::span<const std::size_t>(members) : group;
       m = static_cast<int>(group.size());
-      // Separate roots: polish each one.
+      // Separate roots: polished below, all at once.
       for (std::size_t i : rest) {
         const bool real = z[i].imag() == 0.0 || (real_cluster && m == 1);
         if (!real && z[i].imag() < 0.0) continue;
-        double be = 0.0;
-        Complex r = Polish(p, real ? Complex(z[i].real(), 0.0) : z[i], options.polish_iterations,
-                           real, &be);
-        if (!real && std::abs(r.imag()) <= tol::kRealRoot * std::abs(r) && m >= 2) {
-          // A pair that polished onto the real axis stays a conjugate pair of the same value.
-          r = Complex(r.real(), std::abs(r.imag()));
-          be = BackwardError(p, r);
-        }
-        result.roots.push_back({r, 1, be, m >= 2});
-        if (!real) result.roots.push_back({std::conj(r), 1, be, m >= 2});
+        singles.push_back({real ? Complex(z[i].real(), 0.0) : z[i], real, m >= 2, {}});
       }
+    }
+    PolishAll(p, options.polish_iterations, &singles);
+    for (const PolishJob& j : singles) {
+      Complex r = j.s;
+      double be = j.here.backward;
+      double kappa = j.here.Condition();
+      if (!j.real && j.clustered && std::abs(r.imag()) <= tol::kRealRoot * detail::Abs(r)) {
+        // A pair that polished onto the real axis stays a conjugate pair of the same value.
+        r = Complex(r.real(), std::abs(r.imag()));
+        const detail::Newton there = Horner(p, r);
+        be = there.backward;
+        kappa = there.Condition();
+      }
+      // The forward-error estimate of a simple root (see below), from the last Horner pass.
+      const double fe = tol::kEps * kappa;
+      result.roots.push_back({r, 1, be, j.clustered, fe});
+      if (!j.real) result.roots.push_back({std::conj(r), 1, be, j.clustered, fe});
     }
   }
   for (const Root& r : result.roots) {
@@ -510,14 +609,19 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
     const double eps = std::numeric_limits<double>::epsilon();
     const Root* worst = nullptr;
     for (Root& r : result.roots) {
-      const double ar = std::abs(r.value);
       const int m = r.multiplicity;
-      Complex dm = m == 1 ? dp.Evaluate(r.value) : p.Derivative(m).Evaluate(r.value);
+      if (m == 1 && r.value != Complex(0.0, 0.0)) {
+        // Set when the root was pushed: the condition number from Polish's last Horner pass.
+        if (!worst || r.forward_error_estimate > worst->forward_error_estimate) worst = &r;
+        continue;
+      }
+      const double ar = detail::Abs(r.value);
+      Complex dm = m == 1 ? p.Derivative().Evaluate(r.value) : p.Derivative(m).Evaluate(r.value);
       double factorial = 1.0;
       for (int i = 2; i <= m; ++i) factorial *= i;
       dm /= factorial;
       const double scale = ar > 0.0 ? std::pow(ar, m) : 1.0;
-      const double denom = scale * std::abs(dm);
+      const double denom = scale * detail::Abs(dm);
       const double kappa = denom > 0.0 ? p.AbsSum(ar) / denom : INFINITY;
       r.forward_error_estimate = eps * kappa;
       if (r.value == Complex(0.0, 0.0) && result.zero_roots > 0) r.forward_error_estimate = 0.0;

@@ -2,16 +2,28 @@
 // and arctangents of many doubles at once, and the reduction of a phase to (-pi, pi].
 //
 // With glibc's libmvec (x86-64, glibc >= 2.35; CMake defines LOCUS_HAVE_LIBMVEC when it links),
-// two values at a time by its SSE2 variants _ZGVbN2v_log and _ZGVbN2v_atan (the x86-64 vector
-// function ABI; glibc documents at most 4 ulp error for them). Otherwise one at a time by
-// std::log and std::atan. Callers must not need more than a few ulp: the certified crossing
-// search, whose bounds carry tol::kEnvelopeSlack (1e-11) against rounding, uses them for its
-// per-term values.
+// four values at a time by its AVX2 variants _ZGVdN4v_log and _ZGVdN4v_atan where the processor
+// has AVX2 (__builtin_cpu_supports, checked once), then two at a time by the SSE2 variants
+// _ZGVbN2v_log and _ZGVbN2v_atan (the x86-64 vector function ABI; glibc documents at most 4 ulp
+// error for all of them). Otherwise one at a time by std::log and std::atan. Callers must not need
+// more than a few ulp: the certified crossing search, whose bounds carry tol::kEnvelopeSlack
+// (1e-11) against rounding, uses them for its per-term values.
 #pragma once
 
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <span>
+
+// A function marked LOCUS_AVX2_CLONES is compiled twice where the compiler and the C library
+// support it (GCC and clang on x86-64 with glibc's ifunc): for AVX2 (four doubles at a time) and
+// for the x86-64 baseline (two); the loader picks the one the processor runs. For `omp simd`
+// loops (files compiled with -fopenmp-simd) whose result may differ by a few ulp between the two.
+#if defined(__x86_64__) && defined(__GLIBC__) && (defined(__GNUC__) || defined(__clang__))
+#define LOCUS_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define LOCUS_AVX2_CLONES
+#endif
 
 namespace locus::detail {
 
@@ -34,7 +46,16 @@ inline double Remainder2Pi(double x) {
   const double k = (x * (0.5 * std::numbers::inv_pi) + kShifter) - kShifter;
   return ((x - k * kC1) - k * kC2) - k * kC3;
 }
-/// True when the two-at-a-time libmvec variants are in use (for the benchmark's report).
+/// |z| as sqrt(Re^2 + Im^2) where the squares neither overflow nor underflow (|z| within about
+/// [1e-150, 1e150]: within an ulp of std::abs), else std::abs (glibc's hypot, ten times dearer).
+inline double Abs(std::complex<double> z) {
+  const double n = z.real() * z.real() + z.imag() * z.imag();
+  if (n > 1e-300 && n < 1e300) return std::sqrt(n);
+  return std::abs(z);
+}
+/// True when the libmvec variants are in use (for the benchmark's report).
 bool VectorMathFromLibmvec();
+/// Values per call of the widest variant in use: 4 (AVX2), 2 (SSE2) or 1 (libm).
+int VectorMathWidth();
 
 }  // namespace locus::detail

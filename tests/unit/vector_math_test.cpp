@@ -1,6 +1,6 @@
-// The frequency-response inner loops' elementary functions (lib/src/vector_math): the two-at-a-time
-// logarithm and arctangent against std::log and std::atan (glibc documents at most 4 ulp for its
-// vector variants), and the phase reduction against a long-double reference.
+// The frequency-response inner loops' elementary functions (lib/src/vector_math): the four- and
+// two-at-a-time logarithm and arctangent against std::log and std::atan (glibc documents at most
+// 4 ulp for its vector variants), and the phase reduction against a long-double reference.
 #include "../../lib/src/vector_math.hpp"
 
 #include <gtest/gtest.h>
@@ -39,7 +39,8 @@ TEST(VectorMath, LogWithinFourUlpOfStdLog) {
     // Near x = 1 the logarithm is small: an absolute error of 4 ulp of 1 is what is promised.
     worst = std::max(worst, std::min(Ulps(y[i], want), Ulps(1.0 + (y[i] - want), 1.0)));
   }
-  EXPECT_LE(worst, 4.0) << (locus::detail::VectorMathFromLibmvec() ? "libmvec" : "libm");
+  EXPECT_LE(worst, 4.0) << (locus::detail::VectorMathFromLibmvec() ? "libmvec" : "libm")
+                        << ", width " << locus::detail::VectorMathWidth();
   std::vector<double> special = {0.0, INFINITY, -1.0, NAN, 1.0};
   locus::detail::LogInPlace(special);
   EXPECT_EQ(special[0], -INFINITY);
@@ -63,6 +64,28 @@ TEST(VectorMath, AtanWithinFourUlpOfStdAtan) {
   EXPECT_EQ(special[0], 0.5 * std::numbers::pi);
   EXPECT_EQ(special[1], -0.5 * std::numbers::pi);
   EXPECT_EQ(special[2], 0.0);
+}
+
+// Every length from 1 to 11: the four-at-a-time, two-at-a-time and one-at-a-time parts of a
+// span (in that order) each give the same function, at every position.
+TEST(VectorMath, EveryLengthAndPositionAgrees) {
+  const int width = locus::detail::VectorMathWidth();
+  EXPECT_TRUE(width == 1 || width == 2 || width == 4);
+  EXPECT_EQ(width > 1, locus::detail::VectorMathFromLibmvec());
+  const std::vector<double> all = Samples();
+  for (std::size_t n = 1; n <= 11; ++n) {
+    std::vector<double> x(all.begin() + 7 * n, all.begin() + 8 * n);
+    std::vector<double> lg = x;
+    std::vector<double> at = x;
+    locus::detail::LogInPlace(lg);
+    locus::detail::AtanInPlace(at);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double want = std::log(x[i]);
+      EXPECT_LE(std::min(Ulps(lg[i], want), Ulps(1.0 + (lg[i] - want), 1.0)), 4.0)
+          << "log, length " << n << ", position " << i;
+      EXPECT_LE(Ulps(at[i], std::atan(x[i])), 4.0) << "atan, length " << n << ", position " << i;
+    }
+  }
 }
 
 TEST(VectorMath, Remainder2PiReducesByTheTrue2Pi) {

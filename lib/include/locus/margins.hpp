@@ -7,13 +7,13 @@
 //                    unwrapped phase (frequency.hpp), so every crossing of every such level is
 //                    seen, including those the delay alone causes.
 // Grid rule: log-spaced points (tol::kSearchPointsPerDecade per decade) plus, for every pole and
-// zero r, the points Im r and Im r +- |Re r| (denser around lightly damped roots, in proportion
-// to their damping), plus for a delay T a step of tol::kSearchDelayStepFraction * pi/T. Each
-// interval is then proven free of crossings, proven monotone (one crossing per level, bracketed),
-// or bisected, using bounds that hold because every per-root term and its derivative is
-// monotone between those points. Brackets are refined by Newton's method in ln w, safeguarded
-// by bisection inside the shrinking bracket, to tol::kCrossoverRelTol relative in w, on the
-// coefficient-based response (exact delay).
+// zero r, the point Im r, plus for a delay T a step of tol::kSearchDelayStepFraction * pi/T.
+// Each interval is then proven free of crossings, proven monotone (one crossing per level,
+// bracketed), or bisected, using bounds that hold because every per-root term and its derivative
+// is monotone between those points (a magnitude term's derivative apart from its closed-form
+// extremes at Im r +- |Re r|, which the bounds include where they fall inside an interval).
+// Brackets are refined by Newton's method in ln w, safeguarded by bisection inside the shrinking
+// bracket, to tol::kCrossoverRelTol relative in w, on the coefficient-based response (exact delay).
 //
 // Per gain crossover w_c (phi = unwrapped phase there):
 //   phase margin   PM = phi + 180 deg wrapped to (-180, 180]

@@ -43,6 +43,9 @@ inline constexpr int kAberthMinDegree = 6;
 inline constexpr double kAberthStopFactor = 4.0;
 /// Sweeps before the Aberth iteration gives up (the companion matrix takes over).
 inline constexpr int kAberthMaxSweeps = 60;
+/// Most sweeps of the half-work iteration on conjugate-symmetric starting points (reals kept
+/// real, pairs kept pairs) before the full iteration takes over from the same starts.
+inline constexpr int kAberthSymmetricSweeps = 15;
 /// An upper and a lower Aberth approximation are one conjugate pair when they are mirror images
 /// within this, relative to the modulus; otherwise the companion matrix takes over.
 inline constexpr double kAberthPairing = 1e-6;
@@ -90,12 +93,14 @@ inline constexpr double kImaginaryAxisRoot = 1e-10;
 inline constexpr double kCrossoverRelTol = 1e-12;
 /// Base log-spaced points per decade of the crossing search grid (breakpoints are added). The
 /// bisection refines wherever the bounds do not decide, so a coarse base costs no certainty; on
-/// the margins_bench loops 1 per decade needs 14, 21, 55 nodes where 3 needed 26, 33, 64.
+/// the margins_bench loops 1 per decade needs 12, 14, 25 nodes (grid breakpoints Im r only; 14,
+/// 21, 55 when Im r +- |Re r| were grid points too, where 3 per decade needed 26, 33, 64).
 inline constexpr int kSearchPointsPerDecade = 1;
 /// Linear step of the search grid for a delay T, as a fraction of pi/T (the delay alone turns
 /// the phase by at most this fraction of 180 deg between grid points). The bisection refines
 /// where the bounds do not decide; with 4 instead of 1 the margins_bench delay loops need 15,
-/// 22, 56 nodes instead of 23, 30, 64 for the same certified crossovers.
+/// 22, 56 nodes instead of 23, 30, 64 for the same certified crossovers (with Im r +- |Re r| as
+/// grid points; 11, 13, 27 with Im r alone).
 inline constexpr double kSearchDelayStepFraction = 4.0;
 /// Most delay grid points added (beyond, the certified bisection alone resolves the delay).
 inline constexpr int kSearchMaxDelayPoints = 4096;
@@ -119,6 +124,11 @@ inline constexpr double kTangentCrossing = 1e-9;
 /// free of crossings: covers the difference between the root-based and coefficient-based
 /// responses.
 inline constexpr double kEnvelopeSlack = 1e-11;
+/// The crossing search's nodes take ln|L| and arg L from the per-root sums alone (no
+/// coefficient-based evaluation) when the first-order bound on the sums' error from the roots'
+/// errors, sum_i |dr_i| / |Re r_i| (LoopFactors::root_sum_error), is at most this; it is far
+/// below kEnvelopeSlack, which covers the difference.
+inline constexpr double kRootSumTrust = 1e-13;
 /// The coefficient-based phase is unwrapped against the root-based phase; a difference larger
 /// than this (radians) is reported as a diagnostic (inaccurate roots).
 inline constexpr double kPhaseConsistency = 1e-3;
