@@ -48,8 +48,12 @@ void AddRoots(const Polynomial& p, double sign, LoopFactors* f, int* origin) {
     t.re = root.value.real();
     t.im = root.value.imag();
     t.sign = sign;
+    // A root's relative error from its estimate; an m-fold root's copies each move by about the
+    // m-th root of it (its centre is as accurate as a simple root: Root::forward_error_estimate).
+    const double relative =
+        std::max(root.backward_error, tol::kEps) / tol::kEps * root.forward_error_estimate;
     double error =
-        std::max(root.backward_error, tol::kEps) / tol::kEps * root.forward_error_estimate * mod;
+        (root.multiplicity > 1 ? std::pow(relative, 1.0 / root.multiplicity) : relative) * mod;
     if (std::abs(t.im) <= tol::kRealRoot * mod) {
       error += std::abs(t.im);
       t.im = 0.0;

@@ -58,9 +58,10 @@ struct LoopFactors {
   double delay_s = 0.0;
   bool zero_loop = false;  ///< L = 0
   /// First-order bound on the error of the root sums ln|L(jw)| and arg L(jw) (every w) from the
-  /// roots' errors: sum over terms of |dr| / |Re r|, |dr| = max(backward error, eps) / eps
-  /// times the root's forward_error_estimate times |r|, plus any imaginary part snapped to 0.
-  /// Infinite with a j omega axis root or a root computation that did not converge.
+  /// roots' errors: sum over terms of |dr| / |Re r|, |dr| = e |r| with e = max(backward error,
+  /// eps) / eps times the root's forward_error_estimate (e^(1/m) for an m-fold root, whose copies
+  /// each move by that much), plus any imaginary part snapped to 0. Infinite with a j omega axis
+  /// root or a root computation that did not converge.
   double root_sum_error = 0.0;
   int num_degree = 0;
   int den_degree = 0;
