@@ -141,20 +141,21 @@ NodeStore::NodeStore(const FrequencyEvaluator& ev)
   regular_ =
       std::none_of(f_.terms.begin(), f_.terms.end(), [](const RootTerm& t) { return t.re == 0.0; });
   const std::size_t n = f_.terms.size();
-  soa_.resize(10 * n);
+  soa_.resize(kColumns * n);
   for (std::size_t i = 0; i < n; ++i) {
     const RootTerm& t = f_.terms[i];
     const double a = std::abs(t.re);
-    soa_[i] = t.re;
-    soa_[n + i] = t.im;
-    soa_[2 * n + i] = a > 0.0 ? 1.0 / a : 0.0;
-    soa_[3 * n + i] = t.re > 0.0 ? t.branch : 0.0;  // theta = offset + flip atan(x / |a|)
-    soa_[4 * n + i] = t.re > 0.0 ? -1.0 : 1.0;
-    soa_[5 * n + i] = t.sign;
-    soa_[6 * n + i] = t.magnitude_mirrored ? 0.0 : t.sign;
-    soa_[7 * n + i] = t.im + a;  // where d ln|jw - r| / dw has its extremes (SumGainTerms)
-    soa_[8 * n + i] = t.im - a;
-    soa_[9 * n + i] = a > 0.0 ? 0.5 / a : 0.0;  // max of d ln|jw - r| / dw, at w = Im r + |a|
+    auto set = [&](Column c, double v) { soa_[static_cast<std::size_t>(c) * n + i] = v; };
+    set(kRe, t.re);
+    set(kIm, t.im);
+    set(kInvAbsRe, a > 0.0 ? 1.0 / a : 0.0);
+    set(kOffset, t.re > 0.0 ? t.branch : 0.0);
+    set(kFlip, t.re > 0.0 ? -1.0 : 1.0);
+    set(kSign, t.sign);
+    set(kGainSign, t.magnitude_mirrored ? 0.0 : t.sign);
+    set(kAbove, t.im + a);
+    set(kBelow, t.im - a);
+    set(kHalfInvA, a > 0.0 ? 0.5 / a : 0.0);
   }
 }
 
@@ -209,18 +210,13 @@ int NodeStore::Add(double w, int side) {
 bool NodeStore::RegularTerms(double w, double* lm, double* ph, double* dlm, double* dph,
                              double* sum_lm, double* sum_ph) const {
   const int n = n_;
-  const double* re = soa_.data();
-  const double* im = re + n;
-  const double* inv_abs_re = re + 2 * n;
-  const double* offset = re + 3 * n;
-  const double* flip = re + 4 * n;
-  const double* sign = re + 5 * n;
-  const double* gain_sign = re + 6 * n;
-  if (TermsBeforeLogs(n, w, re, im, inv_abs_re, lm, ph, dlm, dph) != 0) return false;
+  if (TermsBeforeLogs(n, w, Col(kRe), Col(kIm), Col(kInvAbsRe), lm, ph, dlm, dph) != 0) {
+    return false;
+  }
   LogInPlace(std::span<double>(lm, static_cast<std::size_t>(n)));
   AtanInPlace(std::span<double>(ph, static_cast<std::size_t>(n)));
   double sums[2];
-  TermsAfterLogs(n, offset, flip, sign, gain_sign, lm, ph, dlm, dph, sums);
+  TermsAfterLogs(n, Col(kOffset), Col(kFlip), Col(kSign), Col(kGainSign), lm, ph, dlm, dph, sums);
   const double slm = sums[0];
   const double sph = sums[1];
   if (!std::isfinite(slm)) return false;
@@ -232,13 +228,8 @@ bool NodeStore::RegularTerms(double w, double* lm, double* ph, double* dlm, doub
 Envelope NodeStore::TermBounds(Kind kind, int a, int b) const {
   double sums[4];
   if (kind == Kind::kGain) {
-    const std::size_t n = static_cast<std::size_t>(n_);
-    const double* gain_sign = soa_.data() + 6 * n;
-    const double* above = soa_.data() + 7 * n;
-    const double* below = soa_.data() + 8 * n;
-    const double* half_inv_a = soa_.data() + 9 * n;
-    SumGainTerms(n_, Lm(a), Lm(b), Dlm(a), Dlm(b), above, below, gain_sign, half_inv_a, W(a), W(b),
-                 sums);
+    SumGainTerms(n_, Lm(a), Lm(b), Dlm(a), Dlm(b), Col(kAbove), Col(kBelow), Col(kGainSign),
+                 Col(kHalfInvA), W(a), W(b), sums);
   } else {
     SumAllTerms(n_, Ph(a), Ph(b), Dph(a), Dph(b), sums);
   }
@@ -247,9 +238,7 @@ Envelope NodeStore::TermBounds(Kind kind, int a, int b) const {
 
 bool NodeStore::TermSlopes(double w, double* slopes) const {
   if (!regular_) return false;
-  const int n = n_;
-  const double* re = soa_.data();
-  TermSlopeSums(n, w, re, re + n, re + 5 * n, re + 6 * n, slopes);
+  TermSlopeSums(n_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), slopes);
   return true;
 }
 

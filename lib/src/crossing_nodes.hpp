@@ -152,8 +152,21 @@ class NodeStore {
   int n_;
   double log_gain_;
   bool regular_ = false;  // no j omega axis term: RegularTerms applies
-  // re, im, 1/|re|, offset, flip, sign, gain sign, im + |re|, im - |re|, 1/(2 |re|) (0 for
-  // re = 0): n_ each.
+  // The terms as arrays, one column of n_ values per Column (see the constructor).
+  enum Column {
+    kRe,
+    kIm,
+    kInvAbsRe,  // 1/|re| (0 for re = 0)
+    kOffset,    // theta = offset + flip atan((w - im) / |re|)
+    kFlip,
+    kSign,
+    kGainSign,  // sign, 0 for a magnitude-mirrored term
+    kAbove,     // im + |re| and im - |re|: where d ln|jw - r| / dw has its extremes
+    kBelow,
+    kHalfInvA,  // 1/(2 |re|), that extreme's size (0 for re = 0)
+    kColumns
+  };
+  const double* Col(Column c) const { return soa_.data() + static_cast<std::size_t>(c) * n_; }
   std::vector<double> soa_;
   std::vector<double> w_;
   std::vector<double> t_;

@@ -106,23 +106,28 @@ bool MakeConjugateSymmetric(std::vector<Complex>* z) {
   return true;
 }
 
+// Conditioning of given starting points (ConditionedStarts, SymmetricStarts): a move of
+// kStartOffset relative to max(|z|, kStartFloor) (the scaled roots' moduli have geometric mean 1),
+// for a start within kStartSame of an earlier one.
+constexpr double kStartOffset = 1e-3;
+constexpr double kStartFloor = 1e-3;
+constexpr double kStartSame = 1e-8;
+
 // Given approximations made usable as starting points: a real one is moved off the real axis
 // (alternately up and down, so that two of them can become a conjugate pair), and one that
 // coincides with an earlier one is moved aside (the corrections divide by z_i - z_j).
 std::vector<Complex> ConditionedStarts(std::span<const Complex> given) {
-  constexpr double kOffset = 1e-3;  // relative to max(|z|, kFloor)
-  constexpr double kFloor = 1e-3;   // the scaled roots' moduli have geometric mean 1
-  constexpr double kSame = 1e-8;
   std::vector<Complex> z(given.begin(), given.end());
   double up = 1.0;
   for (std::size_t i = 0; i < z.size(); ++i) {
-    const double scale = kOffset * std::max(std::abs(z[i]), kFloor);
+    const double scale = kStartOffset * std::max(std::abs(z[i]), kStartFloor);
     if (z[i].imag() == 0.0) {
       z[i] += Complex(0.0, up * scale);
       up = -up;
     }
     for (int turn = 1; turn <= 16; ++turn) {
-      const double near2 = kSame * kSame * std::max(Abs2(z[i]), kFloor * kFloor);
+      const double near2 =
+          kStartSame * kStartSame * std::max(Abs2(z[i]), kStartFloor * kStartFloor);
       const bool clash = std::any_of(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(i),
                                      [&](Complex v) { return Abs2(z[i] - v) <= near2; });
       if (!clash) break;
@@ -279,9 +284,6 @@ bool IterateSymmetric(std::span<const double> q, int reals, int max_sweeps,
 // moved apart (as ConditionedStarts does, keeping reals real and upper members above the axis);
 // *reals gets their count. False when the set is not symmetric.
 bool SymmetricStarts(std::span<const Complex> given, std::vector<Complex>* z, int* reals) {
-  constexpr double kOffset = 1e-3;
-  constexpr double kFloor = 1e-3;
-  constexpr double kSame = 1e-8;
   std::vector<Complex> upper;
   std::vector<Complex> lower;
   upper.reserve(given.size() / 2);
@@ -310,9 +312,9 @@ bool SymmetricStarts(std::span<const Complex> given, std::vector<Complex>* z, in
   for (std::size_t i = 0; i < z->size(); ++i) {
     Complex& v = (*z)[i];
     const bool real = static_cast<int>(i) < *reals;
-    const double scale = kOffset * std::max(Abs(v), kFloor);
+    const double scale = kStartOffset * std::max(Abs(v), kStartFloor);
     for (int turn = 1; turn <= 16; ++turn) {
-      const double near2 = kSame * kSame * std::max(Abs2(v), kFloor * kFloor);
+      const double near2 = kStartSame * kStartSame * std::max(Abs2(v), kStartFloor * kStartFloor);
       const bool clash = std::any_of(z->begin(), z->begin() + static_cast<std::ptrdiff_t>(i),
                                      [&](Complex w) { return Abs2(v - w) <= near2; });
       if (!clash) break;

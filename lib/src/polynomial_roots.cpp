@@ -53,35 +53,10 @@ double BackwardError(const Polynomial& p, Complex s) {
   return p.Degree() <= 0 ? 0.0 : Horner(p, s).backward;
 }
 
-// Newton's method from s, a step kept only while the backward error decreases (and taken only
-// when it exceeds eps |s|: a smaller one moves s by rounding at most); *backward gets
-// the backward error at the value returned.
-Complex Polish(const Polynomial& p, Complex s, int iterations, bool real, double* backward) {
-  if (p.Degree() <= 0) {
-    *backward = 0.0;
-    return s;
-  }
-  detail::Newton here = Horner(p, s);
-  for (int it = 0; it < iterations && here.backward > 0.0 && here.ok; ++it) {
-    const Complex step = real ? Complex(here.ratio.real(), 0.0) : here.ratio;
-    // A step below one unit in the last place of s changes s by rounding at most: done.
-    if (std::norm(step) <= tol::kEps * tol::kEps * std::norm(s)) break;
-    const Complex next = s - step;
-    if (!std::isfinite(next.real()) || !std::isfinite(next.imag())) break;
-    const detail::Newton there = Horner(p, next);
-    if (!(there.backward < here.backward)) {
-      if (there.backward == here.backward) s = next;
-      break;
-    }
-    s = next;
-    here = there;
-  }
-  *backward = here.backward;
-  return s;
-}
-
-// Polish for many starting values at once, each exactly as Polish would take it (the same steps,
-// kept under the same rule), with the Horner passes of a round shared (detail::NewtonRatios).
+// Newton's method from each job's s, a step kept only while the backward error decreases (and
+// taken only when it exceeds eps |s|: a smaller one moves s by rounding at most), for many
+// starting values at once: the Horner passes of a round are shared (detail::NewtonRatios). Each
+// job's `here` ends as the Newton data at the value returned (its backward error, condition).
 struct PolishJob {
   Complex s;
   bool real = false;
@@ -132,6 +107,14 @@ void PolishAll(const Polynomial& p, int iterations, std::vector<PolishJob>* jobs
       active.push_back(pending[t]);
     }
   }
+}
+
+// PolishAll for one starting value; *backward gets the backward error at the value returned.
+Complex Polish(const Polynomial& p, Complex s, int iterations, bool real, double* backward) {
+  std::vector<PolishJob> job = {{s, real, false, {}}};
+  PolishAll(p, iterations, &job);
+  *backward = job.front().here.backward;
+  return job.front().s;
 }
 
 // Parlett-Reinsch balancing of a square matrix in place, radix 2 (exact scalings).
