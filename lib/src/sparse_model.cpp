@@ -9,9 +9,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "locus/error.hpp"
 #include "locus/expression.hpp"
@@ -49,7 +51,8 @@ std::vector<Token> Split(const std::string& line) {
 
 class MarketParser {
  public:
-  MarketParser(const std::string& text, const std::string& name) : in_(text), name_(name) {}
+  MarketParser(const std::string& text, const std::string& name, long max_dimension)
+      : in_(text), name_(name), max_dimension_(max_dimension) {}
 
   SparseMatrixD Parse() {
     std::string line;
@@ -88,15 +91,14 @@ class MarketParser {
            format == "coordinate" ? "expected the size line 'rows columns entries'"
                                   : "expected the size line 'rows columns'");
     }
-    const long rows = Index(size[0], 0, tol::kMatrixMarketMaxDimension, "rows");
-    const long cols = Index(size[1], 0, tol::kMatrixMarketMaxDimension, "columns");
+    const long rows = Index(size[0], 0, max_dimension_, "rows");
+    const long cols = Index(size[1], 0, max_dimension_, "columns");
     if (sym != 0 && rows != cols) {
       Fail(line_, 1, line, "a symmetric or skew-symmetric matrix must be square");
     }
-    std::vector<Eigen::Triplet<double>> t;
+    std::vector<Entry> t;
     if (format == "coordinate") {
       const long entries = Index(size[2], 0, 1L << 40, "entries");
-      std::set<std::pair<long, long>> seen;
       for (long e = 0; e < entries; ++e) {
         if (!Next(&line, true)) {
           Fail(line_ + 1, 1, "",
@@ -116,12 +118,8 @@ class MarketParser {
         if (sym == -1 && i == j) {
           Fail(line_, tok[0].column, tok[0].text, "a skew-symmetric matrix has a zero diagonal");
         }
-        if (!seen.insert({i, j}).second) {
-          Fail(line_, tok[0].column, tok[0].text,
-               "duplicate entry (" + std::to_string(i) + ", " + std::to_string(j) + ")");
-        }
-        t.emplace_back(i - 1, j - 1, v);
-        if (sym != 0 && i != j) t.emplace_back(j - 1, i - 1, sym * v);
+        t.push_back({i - 1, j - 1, v, line_, tok[0].column, false});
+        if (sym != 0 && i != j) t.push_back({j - 1, i - 1, sym * v, line_, tok[0].column, true});
       }
     } else {
       const long total = rows * cols;
@@ -139,20 +137,66 @@ class MarketParser {
           const double v = Value(tok[0], integer);
           ++k;
           if (v != 0.0) {
-            t.emplace_back(i, j, v);
-            if (sym != 0 && i != j) t.emplace_back(j, i, sym * v);
+            t.push_back({i, j, v, line_, 1, false});
+            if (sym != 0 && i != j) t.push_back({j, i, sym * v, line_, 1, true});
           }
         }
       }
     }
     if (Next(&line, true)) Fail(line_, 1, line, "more entries than the size line announces");
-    SparseMatrixD m(rows, cols);
-    m.setFromTriplets(t.begin(), t.end());
-    m.makeCompressed();
-    return m;
+    return Assemble(rows, cols, &t);
   }
 
  private:
+  /// One stored value: 0-based position, the file line and column it came from, and whether it
+  /// is the mirror image of a listed entry (symmetric and skew-symmetric files).
+  struct Entry {
+    long row = 0, col = 0;
+    double value = 0.0;
+    std::size_t line = 0, column = 0;
+    bool mirror = false;
+  };
+
+  /// The compressed column-major matrix of `t`, built directly: one pass of counts over the
+  /// columns, so the cost is O(entries log entries + columns), with no row-sized temporary (a
+  /// column vector with 1e8 rows costs no more than one with 3). A position listed twice is an
+  /// InputError at the earliest line that repeats one.
+  SparseMatrixD Assemble(long rows, long cols, std::vector<Entry>* t) const {
+    std::sort(t->begin(), t->end(), [](const Entry& a, const Entry& b) {
+      if (a.col != b.col) return a.col < b.col;
+      if (a.row != b.row) return a.row < b.row;
+      return a.line < b.line;
+    });
+    const Entry* repeat = nullptr;
+    for (std::size_t k = 1; k < t->size(); ++k) {
+      const Entry& a = (*t)[k - 1];
+      const Entry& b = (*t)[k];
+      if (a.row == b.row && a.col == b.col && !b.mirror && (!repeat || b.line < repeat->line)) {
+        repeat = &b;
+      }
+    }
+    if (repeat) {
+      const std::string i = std::to_string(repeat->row + 1), j = std::to_string(repeat->col + 1);
+      Fail(repeat->line, repeat->column, i, "duplicate entry (" + i + ", " + j + ")");
+    }
+    if (t->size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+      Fail(t->back().line, 1, "", "more stored values than a sparse matrix indexes (2^31 - 1)");
+    }
+    SparseMatrixD m(rows, cols);  // compressed, every column empty
+    m.resizeNonZeros(static_cast<Eigen::Index>(t->size()));
+    int* outer = m.outerIndexPtr();
+    int* inner = m.innerIndexPtr();
+    double* values = m.valuePtr();
+    for (std::size_t k = 0; k < t->size(); ++k) {
+      const Entry& e = (*t)[k];
+      ++outer[e.col + 1];
+      inner[k] = static_cast<int>(e.row);
+      values[k] = e.value;
+    }
+    for (long j = 0; j < cols; ++j) outer[j + 1] += outer[j];
+    return m;
+  }
+
   // Next line; with skip_comments, comment (%) and blank lines are skipped.
   bool Next(std::string* line, bool skip_comments) {
     while (std::getline(in_, *line)) {
@@ -196,6 +240,7 @@ class MarketParser {
 
   std::istringstream in_;
   std::string name_;
+  long max_dimension_;
   std::size_t line_ = 0;
 };
 
@@ -329,8 +374,13 @@ MassChainOptions ApplyMassChainOverrides(MassChainOptions o, const Parameters& v
   return o;
 }
 
-SparseMatrixD ParseMatrixMarket(const std::string& text, const std::string& name) {
-  return MarketParser(text, name).Parse();
+SparseMatrixD ParseMatrixMarket(const std::string& text, const std::string& name,
+                                long max_dimension) {
+  if (!(max_dimension >= 0 && max_dimension <= tol::kMatrixMarketMaxDimension)) {
+    throw std::invalid_argument("ParseMatrixMarket: max_dimension must be from 0 to " +
+                                std::to_string(tol::kMatrixMarketMaxDimension));
+  }
+  return MarketParser(text, name, max_dimension).Parse();
 }
 
 SparseMatrixD ReadMatrixMarket(const std::string& path) {

@@ -1,8 +1,13 @@
 // libFuzzer target: the Matrix Market reader (ParseMatrixMarket, sparse_model.hpp). Any text must
 // either give a matrix or throw InputError naming the file and a line; anything else (a crash,
 // an uncaught exception, a sanitizer report, an allocation beyond libFuzzer's limit) is a
-// finding. A matrix that parses must also hold together:
-//   * its size is within tol::kMatrixMarketMaxDimension and every stored value is finite;
+// finding. The reader is called with a bound of kFuzzMaxDimension rows and columns, not the
+// default tol::kMatrixMarketMaxDimension (1e8): a matrix of 1e8 columns holds a 400 MB column
+// index by design, which under ASan takes longer than the fuzzer's time-out to fill and write
+// back (the CI run of stop 18 found the size line "100000000 100000000 0" that way). The bound
+// check and every other path are the same at either bound. A matrix that parses must also hold
+// together:
+//   * its size is within kFuzzMaxDimension and every stored value is finite;
 //   * written back as "coordinate real general" with %.17g (round-trip) values, it parses again
 //     into the same matrix, entry for entry.
 #include <cmath>
@@ -14,9 +19,10 @@
 
 #include "locus/error.hpp"
 #include "locus/sparse_model.hpp"
-#include "locus/tolerances.hpp"
 
 namespace {
+
+constexpr long kFuzzMaxDimension = 1'000'000;
 
 [[noreturn]] void Finding(const char* what) {
   std::fprintf(stderr, "mtx_fuzz finding: %s\n", what);
@@ -45,13 +51,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   locus::SparseMatrixD m;
   try {
-    m = locus::ParseMatrixMarket(text, "fuzz.mtx");
+    m = locus::ParseMatrixMarket(text, "fuzz.mtx", kFuzzMaxDimension);
   } catch (const locus::InputError& e) {
     if (e.where().input != "fuzz.mtx" || !e.where().line) Finding("error without file and line");
     return 0;
   }
-  if (m.rows() < 0 || m.cols() < 0 || m.rows() > locus::tol::kMatrixMarketMaxDimension ||
-      m.cols() > locus::tol::kMatrixMarketMaxDimension) {
+  if (m.rows() < 0 || m.cols() < 0 || m.rows() > kFuzzMaxDimension ||
+      m.cols() > kFuzzMaxDimension) {
     Finding("matrix size out of range");
   }
   for (Eigen::Index k = 0; k < m.outerSize(); ++k) {
@@ -61,7 +67,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   locus::SparseMatrixD again;
   try {
-    again = locus::ParseMatrixMarket(WriteCoordinate(m), "again.mtx");
+    again = locus::ParseMatrixMarket(WriteCoordinate(m), "again.mtx", kFuzzMaxDimension);
   } catch (const locus::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     Finding("the matrix written back does not parse");

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <stdexcept>
+#include <vector>
 
 #include "locus/error.hpp"
 #include "locus/margins.hpp"
@@ -211,9 +213,10 @@ TEST(MatrixMarket, ParsesCoordinateArrayAndSymmetric) {
   EXPECT_EQ(b.nonZeros(), 2);
 }
 
-void ExpectMarketError(const std::string& text, std::size_t line, const std::string& what) {
+void ExpectMarketError(const std::string& text, std::size_t line, const std::string& what,
+                       long max_dimension = tol::kMatrixMarketMaxDimension) {
   try {
-    (void)ParseMatrixMarket(text, "bad.mtx");
+    (void)ParseMatrixMarket(text, "bad.mtx", max_dimension);
     ADD_FAILURE() << "no error for: " << text;
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().input, "bad.mtx");
@@ -240,6 +243,58 @@ TEST(MatrixMarket, ErrorsNameFileAndLine) {
                     "duplicate");
   ExpectMarketError("%%MatrixMarket matrix coordinate real symmetric\n2 2 1\n1 2 1\n", 3,
                     "lower triangle");
+  // The earliest line that repeats a position is named, whatever the positions' order.
+  ExpectMarketError(
+      "%%MatrixMarket matrix coordinate real general\n3 3 4\n3 3 1\n1 1 1\n1 1 2\n3 3 2\n", 5,
+      "duplicate entry (1, 1)");
+  ExpectMarketError("%%MatrixMarket matrix coordinate real symmetric\n3 3 3\n2 1 1\n3 3 1\n2 1 5\n",
+                    5, "duplicate entry (2, 1)");
+}
+
+TEST(MatrixMarket, MaxDimensionIsTheCallersBound) {
+  const std::string text = "%%MatrixMarket matrix coordinate real general\n11 2 0\n";
+  EXPECT_EQ(ParseMatrixMarket(text, "a.mtx", 11).rows(), 11);
+  ExpectMarketError(text, 2, "rows must be an integer from 0 to 10", 10);
+  EXPECT_THROW((void)ParseMatrixMarket(text, "a.mtx", -1), std::invalid_argument);
+  EXPECT_THROW((void)ParseMatrixMarket(text, "a.mtx", tol::kMatrixMarketMaxDimension + 1),
+               std::invalid_argument);
+}
+
+// The input column of the largest model (1e8 states) is two ints of column index and its one
+// entry: the matrix has no row-sized temporary (Eigen's setFromTriplets would allocate 400 MB).
+TEST(MatrixMarket, TallestColumnCostsItsEntriesOnly) {
+  const long n = tol::kMatrixMarketMaxDimension;
+  const SparseMatrixD b =
+      ParseMatrixMarket("%%MatrixMarket matrix coordinate real general\n" + std::to_string(n) +
+                            " 1 2\n" + std::to_string(n) + " 1 -2.5\n7 1 1e-300\n",
+                        "b.mtx");
+  EXPECT_EQ(b.rows(), n);
+  EXPECT_EQ(b.cols(), 1);
+  EXPECT_EQ(b.nonZeros(), 2);
+  EXPECT_EQ(b.coeff(n - 1, 0), -2.5);
+  EXPECT_EQ(b.coeff(6, 0), 1e-300);
+}
+
+// The direct column-major assembly against Eigen's own setFromTriplets, on a matrix with
+// empty columns, explicit zeros, and the mirror halves of a skew-symmetric file.
+TEST(MatrixMarket, AssemblyAgreesWithEigenTriplets) {
+  const SparseMatrixD a = ParseMatrixMarket(
+      "%%MatrixMarket matrix coordinate real skew-symmetric\n5 5 4\n5 1 3\n2 1 -1\n4 3 0\n"
+      "5 4 7.25\n",
+      "k.mtx");
+  std::vector<Eigen::Triplet<double>> t = {{4, 0, 3.0}, {0, 4, -3.0}, {1, 0, -1.0}, {0, 1, 1.0},
+                                           {3, 2, 0.0}, {2, 3, -0.0}, {4, 3, 7.25}, {3, 4, -7.25}};
+  SparseMatrixD ref(5, 5);
+  ref.setFromTriplets(t.begin(), t.end());
+  ASSERT_EQ(a.nonZeros(), ref.nonZeros());
+  ASSERT_TRUE(a.isCompressed());
+  for (Eigen::Index j = 0; j <= a.cols(); ++j) {
+    EXPECT_EQ(a.outerIndexPtr()[j], ref.outerIndexPtr()[j]) << "column " << j;
+  }
+  for (Eigen::Index k = 0; k < a.nonZeros(); ++k) {
+    EXPECT_EQ(a.innerIndexPtr()[k], ref.innerIndexPtr()[k]) << "entry " << k;
+    EXPECT_EQ(a.valuePtr()[k], ref.valuePtr()[k]) << "entry " << k;
+  }
 }
 
 // A scenario file naming Matrix Market files of a 2-mass chain: same response as the generator.

@@ -38,11 +38,16 @@
 #include "locus/response_function.hpp"
 #include "locus/scenario.hpp"
 #include "locus/sparse_state_space.hpp"
+#include "locus/tolerances.hpp"
 
 namespace locus {
 
-/// Parses Matrix Market text; `name` is the file name used in errors.
-SparseMatrixD ParseMatrixMarket(const std::string& text, const std::string& name);
+/// Parses Matrix Market text; `name` is the file name used in errors. A size line with more
+/// than `max_dimension` rows or columns is an InputError (at most tol::kMatrixMarketMaxDimension,
+/// the default; std::invalid_argument outside 0..that). The matrix costs O(entries + columns)
+/// memory whatever the row count: 4 bytes per column before any entry.
+SparseMatrixD ParseMatrixMarket(const std::string& text, const std::string& name,
+                                long max_dimension = tol::kMatrixMarketMaxDimension);
 /// Reads and parses a Matrix Market file (InputError when it cannot be opened).
 SparseMatrixD ReadMatrixMarket(const std::string& path);
 
