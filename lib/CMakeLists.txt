@@ -12,12 +12,14 @@ target_link_libraries(locus
 target_compile_definitions(locus PRIVATE LOCUS_VERSION="${PROJECT_VERSION}")
 locus_set_warnings(locus)
 
-# The crossing search's per-term loops and envelope sums, and the Aberth iteration's sums, are
-# `omp simd` loops (no OpenMP run time: only the loop's vectorisation, in any summation order).
+# The crossing search's per-term loops and envelope sums, the Aberth iteration's sums and the
+# root clustering's and factor merging's distance counts are `omp simd` loops (no OpenMP run time: only the loop's vectorisation, in any summation order).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/crossing_nodes.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/src/crossing_search.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/src/polynomial_aberth.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/polynomial_roots.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/polynomial_factor_roots.cpp
                               PROPERTIES COMPILE_OPTIONS -fopenmp-simd)
 endif()
 

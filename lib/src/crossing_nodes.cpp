@@ -95,17 +95,23 @@ LOCUS_AVX2_CLONES void SumGainTerms(int n, const double* va, const double* vb, c
   double down = 0.0;
   double dmin = 0.0;
   double dmax = 0.0;
+  // Branch-free (every operand loaded, selections by ?: on values, & on the comparisons), so
+  // that the loop vectorises; each selection is std::max's or std::min's, NaN included.
 #pragma omp simd reduction(+ : up, down, dmin, dmax)
   for (int i = 0; i < n; ++i) {
     const double d = vb[i] - va[i];
-    up += std::max(d, 0.0);
-    down += std::max(-d, 0.0);
+    up += d < 0.0 ? 0.0 : d;                           // std::max(d, 0)
+    down += -d < 0.0 ? 0.0 : -d;                       // std::max(-d, 0)
     const double peak = gain_sign[i] * half_inv_a[i];  // the value at x = +a; -peak at x = -a
-    const bool plus_inside = wa < above[i] && above[i] < wb;
-    const bool minus_inside = wa < below[i] && below[i] < wb;
-    const double extreme = plus_inside ? peak : (minus_inside ? -peak : da[i]);
-    dmin += std::min(std::min(da[i], db[i]), extreme);
-    dmax += std::max(std::max(da[i], db[i]), extreme);
+    const double a = da[i], b = db[i], up_x = above[i], down_x = below[i];
+    const bool plus_inside = (wa < up_x) & (up_x < wb);
+    const bool minus_inside = (wa < down_x) & (down_x < wb);
+    const double other = minus_inside ? -peak : a;
+    const double extreme = plus_inside ? peak : other;
+    const double lo = b < a ? b : a;  // std::min(a, b)
+    const double hi = a < b ? b : a;  // std::max(a, b)
+    dmin += extreme < lo ? extreme : lo;
+    dmax += hi < extreme ? extreme : hi;
   }
   sums[0] = up;
   sums[1] = down;
@@ -234,6 +240,29 @@ Envelope NodeStore::TermBounds(Kind kind, int a, int b) const {
     SumAllTerms(n_, Ph(a), Ph(b), Dph(a), Dph(b), sums);
   }
   return Envelope{sums[0], sums[1], sums[2], sums[3]};
+}
+
+bool NodeStore::TermSums(double w, double* sums) const {
+  if (!regular_) return false;
+  const std::size_t n = static_cast<std::size_t>(n_);
+  scratch_.resize(4 * n);
+  double* lm = scratch_.data();
+  double* ph = lm + n;
+  double* dlm = ph + n;
+  double* dph = dlm + n;
+  double sum_lm = 0.0;
+  double sum_ph = 0.0;
+  if (!RegularTerms(w, lm, ph, dlm, dph, &sum_lm, &sum_ph)) return false;
+  double dg = 0.0;
+  double dp = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    dg += dlm[i];  // signed rows (0 for a mirrored term's magnitude)
+    dp += dph[i];
+  }
+  sums[0] = sum_ph;
+  sums[1] = dg;
+  sums[2] = dp;
+  return std::isfinite(sum_ph) && std::isfinite(dg) && std::isfinite(dp);
 }
 
 bool NodeStore::TermSlopes(double w, double* slopes) const {

@@ -76,6 +76,12 @@ class NodeStore {
   // arrays, as EvaluateAt's loop gives them (in another order); false without the arrays.
   bool TermSlopes(double w, double* slopes) const;
 
+  // RegularTerms at w without storing a node: the per-term sums of arg L (sums[0], the rational
+  // part without the gain's sign, the origin and the delay), d ln|L| / dw (sums[1]) and
+  // d arg L / dw (sums[2]), as EvaluateAt's loop over TermPhase, TermDLogMag and TermDPhase gives
+  // them (within a few ulp per term: the vectorised arctangent). False where RegularTerms is.
+  bool TermSums(double w, double* sums) const;
+
   double W(int i) const { return w_[static_cast<std::size_t>(i)]; }
   double T(int i) const { return t_[static_cast<std::size_t>(i)]; }  ///< ln W(i)
   int Side(int i) const { return side_[static_cast<std::size_t>(i)]; }
@@ -151,7 +157,8 @@ class NodeStore {
   const LoopFactors& f_;
   int n_;
   double log_gain_;
-  bool regular_ = false;  // no j omega axis term: RegularTerms applies
+  bool regular_ = false;                 // no j omega axis term: RegularTerms applies
+  mutable std::vector<double> scratch_;  // TermSums' rows (4 n_)
   // The terms as arrays, one column of n_ values per Column (see the constructor).
   enum Column {
     kRe,

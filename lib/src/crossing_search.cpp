@@ -82,10 +82,15 @@ Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, 
     root_phase = (f_.gain < 0.0 ? kPi : 0.0) + 0.5 * kPi * f_.OriginOrder() - w * f_.delay_s;
   }
   double slopes[2];
+  double sums[3];
   if (!phase && nodes_.TermSlopes(w, slopes) && std::isfinite(slopes[0]) &&
       std::isfinite(slopes[1])) {
     if (dgain) dg += slopes[0];
     if (dphase) dp += slopes[1];
+  } else if (phase && nodes_.TermSums(w, sums)) {
+    root_phase += sums[0];
+    if (dgain) dg += sums[1];
+    if (dphase) dp += sums[2];
   } else {
     for (const RootTerm& t : f_.terms) {
       if (phase) root_phase += t.sign * TermPhase(t, w, 0);

@@ -243,10 +243,32 @@ double Polynomial::Evaluate(double s) const {
   return v;
 }
 
-Complex Polynomial::Evaluate(Complex s) const {
+namespace {
+
+// Horner's sum_k c[k * stride] x^(count - 1 - k) over count coefficients, in real arithmetic:
+// std::complex's product tests each result for NaN (and calls __muldc3 when it is one), which
+// doubles the cost of the loop. A finite result had finite products all along, which are then
+// exactly std::complex's; a non-finite one is recomputed with std::complex (its infinities).
+Complex HornerComplex(const double* c, std::ptrdiff_t stride, std::size_t count, Complex x) {
+  const double xr = x.real(), xi = x.imag();
+  double vr = 0.0, vi = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double ck = c[static_cast<std::ptrdiff_t>(k) * stride];
+    const double tr = vr * xr - vi * xi + ck;
+    vi = vr * xi + vi * xr;
+    vr = tr;
+  }
+  if (std::isfinite(vr) && std::isfinite(vi)) return {vr, vi};
   Complex v = 0.0;
-  for (std::size_t k = a_.size(); k-- > 0;) v = v * s + a_[k];
+  for (std::size_t k = 0; k < count; ++k) v = v * x + c[static_cast<std::ptrdiff_t>(k) * stride];
   return v;
+}
+
+}  // namespace
+
+Complex Polynomial::Evaluate(Complex s) const {
+  if (a_.empty()) return 0.0;
+  return HornerComplex(a_.data() + (a_.size() - 1), -1, a_.size(), s);
 }
 
 ScaledValue Polynomial::EvaluateScaled(Complex s) const {
@@ -255,9 +277,8 @@ ScaledValue Polynomial::EvaluateScaled(Complex s) const {
   const double s2 = std::norm(s);
   if (s2 <= 1.0 || a_.empty()) return {Evaluate(s), 0};
   const Complex t = std::isfinite(s2) ? std::conj(s) / s2 : 1.0 / s;
-  Complex v = 0.0;
-  for (double c : a_) v = v * t + c;  // sum_j a_{n-j} t^j, Horner from a_0 up
-  return {v, Degree()};
+  // sum_j a_{n-j} t^j, Horner from a_0 up.
+  return {HornerComplex(a_.data(), 1, a_.size(), t), Degree()};
 }
 
 double Polynomial::AbsSum(double abs_s) const {

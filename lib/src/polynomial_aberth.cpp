@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -234,7 +235,7 @@ LOCUS_AVX2_CLONES Complex SymmetricAberthSum(int m, int reals, int i, double zr,
 // (its correction is real when the set is symmetric), so roots that are complex where two real
 // starts were, or real where a pair was, are not reached: false after `max_sweeps` sweeps.
 bool IterateSymmetric(std::span<const double> q, int reals, int max_sweeps,
-                      std::vector<Complex>* z_io) {
+                      std::vector<Complex>* z_io, std::vector<Newton>* at_z) {
   std::vector<Complex>& z = *z_io;
   const int m = static_cast<int>(z.size());
   const int n = static_cast<int>(q.size());
@@ -276,7 +277,12 @@ bool IterateSymmetric(std::span<const double> q, int reals, int max_sweeps,
       xi[static_cast<std::size_t>(i)] = next.imag();
     }
   }
-  return remaining == 0;
+  if (remaining > 0) return false;
+  // A member is done when the Newton data of its value pass the test, and then stays: the
+  // data are those at the values returned.
+  at_z->resize(z.size());
+  for (std::size_t i = 0; i < z.size(); ++i) (*at_z)[i] = ratios[i];
+  return true;
 }
 
 // Given approximations that are conjugate-symmetric (each non-real one with its mirror image
@@ -329,6 +335,24 @@ bool SymmetricStarts(std::span<const Complex> given, std::vector<Complex>* z, in
 
 namespace {
 
+// One Horner step for the value v = br + j bi, the derivative d = er + j ei and the sum s at
+// x = xr + j xi (|x| = ax), for V = double (one point) or Double4 (four): the same operations in
+// both, so HornerLanes' lanes are HornerOne's values. By reference only (a Double4 by value
+// would change the calling convention between the AVX2 and baseline clones: -Wpsabi).
+template <class V>
+inline void HornerStep(const V& xr, const V& xi, const V& ax, double ck, V& br, V& bi, V& er, V& ei,
+                       V& s) {
+  const V ter = er * xr - ei * xi + br;  // d = d x + v
+  const V tei = er * xi + ei * xr + bi;
+  const V tbr = br * xr - bi * xi + ck;  // v = v x + c
+  const V tbi = br * xi + bi * xr;
+  er = ter;
+  ei = tei;
+  br = tbr;
+  bi = tbi;
+  s = s * ax + std::abs(ck);
+}
+
 // Horner for v = p(x), d = p'(x) and sum|c_k||x|^k over the coefficients first, c[0],
 // c[stride], ..., c[(count - 1) stride], last, in real arithmetic (std::complex's multiplication
 // checks every product for NaN and would call __muldc3; values here are finite until the final
@@ -337,19 +361,8 @@ void HornerOne(double xr, double xi, double ax, double first, const double* c,
                std::ptrdiff_t stride, int count, double last, double* out) {
   double br = first, bi = 0.0, er = 0.0, ei = 0.0;
   double s = std::abs(first);
-  auto step = [&](double ck) {
-    const double ter = er * xr - ei * xi + br;  // d = d x + v
-    const double tei = er * xi + ei * xr + bi;
-    const double tbr = br * xr - bi * xi + ck;  // v = v x + c
-    const double tbi = br * xi + bi * xr;
-    er = ter;
-    ei = tei;
-    br = tbr;
-    bi = tbi;
-    s = s * ax + std::abs(ck);
-  };
-  for (int k = 0; k < count; ++k) step(c[k * stride]);
-  step(last);
+  for (int k = 0; k < count; ++k) HornerStep(xr, xi, ax, c[k * stride], br, bi, er, ei, s);
+  HornerStep(xr, xi, ax, last, br, bi, er, ei, s);
   out[0] = br;
   out[1] = bi;
   out[2] = er;
@@ -360,33 +373,22 @@ void HornerOne(double xr, double xi, double ax, double first, const double* c,
 constexpr int kLanes = 4;
 
 // HornerOne at kLanes points at once (lane p at xr[p] + j xi[p]; out[5 p ..] as HornerOne's): the
-// same operations lane by lane, so the same values as one point at a time.
-LOCUS_AVX2_CLONES void HornerLanes(const double* xr, const double* xi, const double* ax,
+// same operations lane by lane (HornerStep on Double4, no fused multiply-add), so the same values
+// as one point at a time. The whole state (v, d, the sum, for four points) stays in registers
+// with AVX2.
+LOCUS_AVX2_CLONES void HornerLanes(const double* xr_in, const double* xi_in, const double* ax_in,
                                    double first, const double* c, std::ptrdiff_t stride, int count,
                                    double last, double* out) {
-  double br[kLanes], bi[kLanes], er[kLanes], ei[kLanes], s[kLanes];
-  for (int p = 0; p < kLanes; ++p) {
-    br[p] = first;
-    bi[p] = er[p] = ei[p] = 0.0;
-    s[p] = std::abs(first);
-  }
-  auto step = [&](double ck) {
-    const double ack = std::abs(ck);
-#pragma omp simd
-    for (int p = 0; p < kLanes; ++p) {
-      const double ter = er[p] * xr[p] - ei[p] * xi[p] + br[p];
-      const double tei = er[p] * xi[p] + ei[p] * xr[p] + bi[p];
-      const double tbr = br[p] * xr[p] - bi[p] * xi[p] + ck;
-      const double tbi = br[p] * xi[p] + bi[p] * xr[p];
-      er[p] = ter;
-      ei[p] = tei;
-      br[p] = tbr;
-      bi[p] = tbi;
-      s[p] = s[p] * ax[p] + ack;
-    }
-  };
-  for (int k = 0; k < count; ++k) step(c[k * stride]);
-  step(last);
+  static_assert(kLanes == 4, "Double4 holds four lanes");
+  Double4 xr, xi, ax;
+  std::memcpy(&xr, xr_in, sizeof xr);
+  std::memcpy(&xi, xi_in, sizeof xi);
+  std::memcpy(&ax, ax_in, sizeof ax);
+  const double a0 = std::abs(first);
+  Double4 br = {first, first, first, first}, s = {a0, a0, a0, a0};
+  Double4 bi = {0.0, 0.0, 0.0, 0.0}, er = bi, ei = bi;
+  for (int k = 0; k < count; ++k) HornerStep(xr, xi, ax, c[k * stride], br, bi, er, ei, s);
+  HornerStep(xr, xi, ax, last, br, bi, er, ei, s);
   for (int p = 0; p < kLanes; ++p) {
     out[5 * p] = br[p];
     out[5 * p + 1] = bi[p];
@@ -488,20 +490,52 @@ bool AberthRoots(std::span<const double> q, std::vector<Complex>* roots) {
 }
 
 bool AberthRoots(std::span<const double> q, std::span<const Complex> starts,
-                 std::vector<Complex>* roots) {
+                 std::vector<Complex>* roots, std::vector<Newton>* at_roots) {
+  if (at_roots) at_roots->clear();
   if (starts.size() != q.size()) return false;
   // Symmetric starts (a real polynomial's open-loop poles): first the half-work iteration on the
   // reals and upper members, then, when it does not settle, the full one from the same starts.
   std::vector<Complex> z;
+  std::vector<Newton> at_z;
   int reals = 0;
   if (SymmetricStarts(starts, &z, &reals) &&
-      IterateSymmetric(q, reals, tol::kAberthSymmetricSweeps, &z)) {
+      IterateSymmetric(q, reals, tol::kAberthSymmetricSweeps, &z, &at_z)) {
+    // The set is conjugate-symmetric by construction: what MakeConjugateSymmetric would return,
+    // in its order, without its pairing search: the reals, the upper members within
+    // tol::kRealRoot of the axis snapped to real (twice: for their mirror images), then each
+    // other upper member with its mirror image.
     const std::size_t m = z.size();
-    for (std::size_t i = static_cast<std::size_t>(reals); i < m; ++i) z.push_back(std::conj(z[i]));
-    if (MakeConjugateSymmetric(&z)) {
-      *roots = std::move(z);
-      return true;
+    const std::size_t first_upper = static_cast<std::size_t>(reals);
+    std::vector<Complex> out;
+    std::vector<Newton> at_out;
+    out.reserve(first_upper + 2 * (m - first_upper));
+    at_out.reserve(out.capacity());
+    const auto snapped = [&](std::size_t i) {
+      return std::abs(z[i].imag()) <= tol::kRealRoot * Abs(z[i]);
+    };
+    for (std::size_t i = 0; i < first_upper; ++i) {
+      out.push_back(z[i]);
+      at_out.push_back(at_z[i]);
     }
+    for (int copy = 0; copy < 2; ++copy) {
+      for (std::size_t i = first_upper; i < m; ++i) {
+        if (!snapped(i)) continue;
+        out.emplace_back(z[i].real(), 0.0);
+        at_out.push_back(Newton{});  // a moved value: no data
+      }
+    }
+    for (std::size_t i = first_upper; i < m; ++i) {
+      if (snapped(i)) continue;
+      out.push_back(z[i]);
+      out.push_back(std::conj(z[i]));
+      Newton mirror = at_z[i];  // q real: q(conj x) = conj q(x)
+      mirror.ratio = std::conj(mirror.ratio);
+      at_out.push_back(at_z[i]);
+      at_out.push_back(mirror);
+    }
+    *roots = std::move(out);
+    if (at_roots) *at_roots = std::move(at_out);
+    return true;
   }
   return Iterate(q, ConditionedStarts(starts), roots);
 }

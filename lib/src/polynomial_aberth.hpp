@@ -52,7 +52,10 @@ bool AberthRoots(std::span<const double> q, std::vector<std::complex<double>>* r
 /// sweeps; it cannot turn two reals into a pair or a pair into two reals). Otherwise, or when
 /// that does not settle, the full iteration, with real starts moved off the real axis and
 /// coincident ones apart by 1e-3 relative first. False when starts.size() != n.
+/// With at_roots, after the half-work variant: the Newton data of q at each returned root (ok
+/// false for a value moved after its last evaluation, a near-real pair snapped to the axis), the
+/// evaluations a polishing pass would start with; empty after the full iteration.
 bool AberthRoots(std::span<const double> q, std::span<const std::complex<double>> starts,
-                 std::vector<std::complex<double>>* roots);
+                 std::vector<std::complex<double>>* roots, std::vector<Newton>* at_roots = nullptr);
 
 }  // namespace locus::detail

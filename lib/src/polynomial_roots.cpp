@@ -3,7 +3,8 @@
 //
 // Method.
 //  0. A product that carries its factors is rooted factor by factor (RootsFromFactors), and a
-//     polynomial of degree 1 or 2 with simple, well-separated roots in closed form (SmallRoots).
+//     polynomial of degree 1 or 2 with simple, well-separated roots in closed form (SmallRoots;
+//     both in polynomial_factor_roots.cpp).
 //  1. Exact zero roots (trailing zero coefficients) are taken out; negligible leading
 //     coefficients are trimmed (Polynomial::Trimmed) and counted.
 //  2. The rest, of degree n, is scaled s = alpha x with alpha = |a0/an|^(1/n) (a power of two
@@ -36,6 +37,7 @@
 #include "locus/io.hpp"
 #include "locus/polynomial.hpp"
 #include "polynomial_aberth.hpp"
+#include "polynomial_small_roots.hpp"
 #include "vector_math.hpp"
 
 namespace locus {
@@ -61,6 +63,7 @@ struct PolishJob {
   Complex s;
   bool real = false;
   bool clustered = false;  // from a cluster of close eigenvalues
+  bool known = false;      // `here` already holds the Newton data at s (not evaluated again)
   detail::Newton here;
 };
 
@@ -72,14 +75,20 @@ void PolishAll(const Polynomial& p, int iterations, std::vector<PolishJob>* jobs
   }
   const std::vector<double>& a = p.Ascending();
   const std::span<const double> q(a.data(), a.size() - 1);
-  std::vector<Complex> points(js.size());
+  std::vector<Complex> points;
   std::vector<detail::Newton> values(js.size());
-  for (std::size_t k = 0; k < js.size(); ++k) points[k] = js[k].s;
+  std::vector<std::size_t> pending;
+  points.reserve(js.size());
+  pending.reserve(js.size());
+  for (std::size_t k = 0; k < js.size(); ++k) {
+    if (js[k].known) continue;
+    pending.push_back(k);
+    points.push_back(js[k].s);
+  }
   detail::NewtonRatios(q, a.back(), points, values.data());
-  for (std::size_t k = 0; k < js.size(); ++k) js[k].here = values[k];
+  for (std::size_t t = 0; t < pending.size(); ++t) js[pending[t]].here = values[t];
   std::vector<std::size_t> active(js.size());
   std::iota(active.begin(), active.end(), 0);
-  std::vector<std::size_t> pending;
   for (int it = 0; it < iterations && !active.empty(); ++it) {
     pending.clear();
     points.clear();
@@ -111,7 +120,7 @@ void PolishAll(const Polynomial& p, int iterations, std::vector<PolishJob>* jobs
 
 // PolishAll for one starting value; *backward gets the backward error at the value returned.
 Complex Polish(const Polynomial& p, Complex s, int iterations, bool real, double* backward) {
-  std::vector<PolishJob> job = {{s, real, false, {}}};
+  std::vector<PolishJob> job = {{s, real, false, false, {}}};
   PolishAll(p, iterations, &job);
   *backward = job.front().here.backward;
   return job.front().s;
@@ -153,7 +162,8 @@ void Balance(Eigen::MatrixXd& a) {
 
 // starts: approximations of p's roots (used when there are Degree() of them).
 std::vector<Complex> CompanionEigenvalues(const Polynomial& p, const std::vector<Complex>& starts,
-                                          double* alpha_out) {
+                                          double* alpha_out, std::vector<detail::Newton>* at_z) {
+  at_z->clear();
   const int n = p.Degree();
   const auto& a = p.Ascending();
   // Scale s = alpha x, alpha a power of two near |a0/an|^(1/n).
@@ -174,8 +184,11 @@ std::vector<Complex> CompanionEigenvalues(const Polynomial& p, const std::vector
   if (n >= 3 && static_cast<int>(starts.size()) == n) {
     std::vector<Complex> x(starts);
     for (Complex& v : x) v /= alpha;
-    if (detail::AberthRoots(q, x, &z)) {
+    if (detail::AberthRoots(q, x, &z, at_z)) {
       for (Complex& v : z) v *= alpha;
+      // The data are q's at x = s / alpha: p(s) / p'(s) = alpha q(x) / q'(x); the backward
+      // error and the condition number are the same for p at s as for q at x.
+      for (detail::Newton& d : *at_z) d.ratio *= alpha;
       return z;
     }
   }
@@ -209,93 +222,6 @@ std::vector<Complex> StartsFor(const std::vector<Complex>& given, const RootsRes
   return z;
 }
 
-// The two roots of a0 + a1 s + a2 s^2 (a0 != 0) in closed form, with the larger root from the
-// cancellation-free formula and the smaller from the product of the roots. False when the
-// scaled coefficients overflow (the companion solver handles those).
-bool QuadraticRoots(double a0, double a1, double a2, Complex z[2]) {
-  const double h = 0.5 * a1 / a2;
-  const double c = a0 / a2;
-  const double disc = h * h - c;
-  if (!std::isfinite(h) || !std::isfinite(c) || !std::isfinite(disc) || c == 0.0) return false;
-  if (disc >= 0.0) {
-    const double q = -(h + std::copysign(std::sqrt(disc), h));
-    if (q == 0.0) return false;
-    z[0] = Complex(q, 0.0);
-    z[1] = Complex(c / q, 0.0);
-  } else {
-    const double im = std::sqrt(-disc);
-    z[0] = Complex(-h, im);
-    z[1] = Complex(-h, -im);
-  }
-  return true;
-}
-
-// Roots of a polynomial of degree 1 or 2 without a zero root, when they are simple, well
-// separated and plainly within range: the closed form, one Newton step, and the same acceptance
-// figures as the general path, without its allocations. False leaves the case to the general
-// path (near-double roots, wide ratios that trimming would handle, failed acceptance).
-bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult* out) {
-  const int n = static_cast<int>(a.size()) - 1;
-  if (n < 1 || n > 2 || a[0] == 0.0) return false;
-  for (double c : a) {
-    if (!(std::abs(c) >= 1e-100 && std::abs(c) <= 1e100)) return false;
-  }
-  Complex z[2];
-  if (n == 1) {
-    z[0] = -a[0] / a[1];
-  } else {
-    if (!QuadraticRoots(a[0], a[1], a[2], z)) return false;
-    if (z[1].real() > z[0].real()) std::swap(z[0], z[1]);
-    const double big = std::max(detail::Abs(z[0]), detail::Abs(z[1]));
-    const double small = std::min(detail::Abs(z[0]), detail::Abs(z[1]));
-    if (!(detail::Abs(z[0] - z[1]) > o.cluster * big) || !(big <= 1e6 * small)) return false;
-  }
-  const double eps = std::numeric_limits<double>::epsilon();
-  const bool pair = n == 2 && z[0].imag() != 0.0;
-  out->roots.clear();
-  for (int i = 0; i < n; ++i) {
-    if (pair && i == 1) {
-      Root r = out->roots.front();
-      r.value = std::conj(r.value);
-      out->roots.push_back(r);
-      break;
-    }
-    Complex r = z[i];
-    auto eval = [&](Complex x, Complex* d) {
-      Complex v = a[static_cast<std::size_t>(n)];
-      Complex dv = 0.0;
-      for (int k = n - 1; k >= 0; --k) {
-        dv = dv * x + v;
-        v = v * x + a[static_cast<std::size_t>(k)];
-      }
-      *d = dv;
-      return v;
-    };
-    Complex d;
-    Complex v = eval(r, &d);
-    if (d != 0.0) {
-      const Complex next = pair ? r - v / d : Complex(r.real() - (v / d).real(), 0.0);
-      Complex dn;
-      const Complex vn = eval(next, &dn);
-      if (detail::Abs(vn) < detail::Abs(v)) {
-        r = next;
-        v = vn;
-        d = dn;
-      }
-    }
-    const double ar = detail::Abs(r);
-    double abs_sum = 0.0;
-    for (int k = n; k >= 0; --k) abs_sum = abs_sum * ar + std::abs(a[static_cast<std::size_t>(k)]);
-    const double be = abs_sum > 0.0 ? detail::Abs(v) / abs_sum : 0.0;
-    const double fe = eps * abs_sum / (ar * detail::Abs(d));
-    if (!(be <= o.backward_error) || !(fe <= tol::kRootForwardErrorWarn)) return false;
-    out->roots.push_back({r, 1, be, false, fe});
-    out->worst_forward_error_estimate = std::max(out->worst_forward_error_estimate, fe);
-  }
-  out->degree = n;
-  return true;
-}
-
 // Union-find clustering of eigenvalues closer than `cluster` relative to the larger modulus:
 // the indices of z grouped by cluster (in order of each cluster's first member), cluster g being
 // members[start[g] .. start[g + 1]).
@@ -307,6 +233,22 @@ struct ClusterList {
     return {members.data() + start[g], start[g + 1] - start[g]};
   }
 };
+
+// How many j in (i, n) have |z_i - z_j|^2 <= cluster2 max(|z_i|^2, |z_j|^2), the values given as
+// their real parts, imaginary parts and squared moduli (Clusters' test, branch-free).
+LOCUS_AVX2_CLONES int CloseAfter(const double* re, const double* im, const double* abs2,
+                                 std::size_t i, std::size_t n, double cluster2) {
+  const double ri = re[i], ii = im[i], ai = abs2[i];
+  int count = 0;
+#pragma omp simd reduction(+ : count)
+  for (std::size_t j = i + 1; j < n; ++j) {
+    const double dr = ri - re[j];
+    const double di = ii - im[j];
+    const double big = ai < abs2[j] ? abs2[j] : ai;
+    count += dr * dr + di * di <= cluster2 * big ? 1 : 0;
+  }
+  return count;
+}
 
 ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
   const std::size_t n = z.size();
@@ -321,12 +263,24 @@ ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
     return i;
   };
   // |z_i - z_j| <= cluster max(|z_i|, |z_j|), compared in squares (no hypot in the O(n^2) loop).
-  std::vector<double> abs2(n);
-  for (std::size_t i = 0; i < n; ++i) abs2[i] = std::norm(z[i]);
+  // Most values have no close neighbour: a vectorised count of the close ones after i decides
+  // whether row i needs the union-find pass at all.
+  std::vector<double> parts(3 * n);  // Re z, Im z, |z|^2
+  double* re = parts.data();
+  double* im = re + n;
+  double* abs2 = im + n;
+  for (std::size_t i = 0; i < n; ++i) {
+    re[i] = z[i].real();
+    im[i] = z[i].imag();
+    abs2[i] = re[i] * re[i] + im[i] * im[i];
+  }
   const double cluster2 = cluster * cluster;
   for (std::size_t i = 0; i < n; ++i) {
+    if (CloseAfter(re, im, abs2, i, n, cluster2) == 0) continue;
     for (std::size_t j = i + 1; j < n; ++j) {
-      if (std::norm(z[i] - z[j]) <= cluster2 * std::max(abs2[i], abs2[j])) {
+      const double dr = re[i] - re[j];
+      const double di = im[i] - im[j];
+      if (dr * dr + di * di <= cluster2 * std::max(abs2[i], abs2[j])) {
         parent[find(i)] = find(j);
       }
     }
@@ -412,59 +366,6 @@ std::vector<Complex> RootsResult::All() const {
   return out;
 }
 
-RootsResult Polynomial::RootsFromFactors(const RootsOptions& options, bool* ok) const {
-  RootsResult result;
-  *ok = false;
-  int degree = 0;
-  constexpr double kMerge2 = tol::kFactorRootMerge * tol::kFactorRootMerge;
-  RootsOptions per_factor = options;
-  per_factor.starting_points.clear();  // they are the whole product's
-  for (const Polynomial& f : *factors_) {
-    RootsResult part = f.Roots(per_factor);
-    if (part.trimmed_leading > 0) return result;
-    degree += part.degree;
-    result.zero_roots += part.zero_roots;
-    result.converged = result.converged && part.converged;
-    result.accurate = result.accurate && part.accurate;
-    result.worst_forward_error_estimate =
-        std::max(result.worst_forward_error_estimate, part.worst_forward_error_estimate);
-    if (!part.message.empty() && result.message.find(part.message) == std::string::npos) {
-      if (!result.message.empty()) result.message += "; ";
-      result.message += part.message;
-    }
-    for (const Root& r : part.roots) {
-      if (r.value == Complex(0.0, 0.0)) continue;  // counted in zero_roots
-      Root* same = nullptr;
-      for (Root& q : result.roots) {
-        const double scale2 = std::max(std::norm(q.value), std::norm(r.value));
-        if (std::norm(q.value - r.value) <= kMerge2 * scale2) {
-          same = &q;
-          break;
-        }
-      }
-      if (same) {
-        same->multiplicity += r.multiplicity;
-        same->backward_error = std::max(same->backward_error, r.backward_error);
-        same->forward_error_estimate =
-            std::max(same->forward_error_estimate, r.forward_error_estimate);
-        same->clustered = same->clustered || r.clustered;
-      } else {
-        result.roots.push_back(r);
-      }
-    }
-  }
-  // The expansion underflowed or lost a term: root the coefficients instead.
-  if (degree != Degree() || result.zero_roots != LowestPower()) return result;
-  if (result.zero_roots > 0) result.roots.push_back({0.0, result.zero_roots, 0.0, false});
-  result.degree = degree;
-  std::sort(result.roots.begin(), result.roots.end(), [](const Root& x, const Root& y) {
-    if (x.value.real() != y.value.real()) return x.value.real() > y.value.real();
-    return x.value.imag() > y.value.imag();
-  });
-  *ok = true;
-  return result;
-}
-
 RootsResult Polynomial::Roots(const RootsOptions& options) const {
   std::string why;
   if (!options.IsValid(&why)) throw InputError({.input = "RootsOptions"}, why);
@@ -472,7 +373,7 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
     throw InputError({.input = "polynomial"}, "the zero polynomial has no roots to find");
   if (!factors_ && Degree() <= 2) {
     RootsResult small;
-    if (SmallRoots(a_, options, &small)) return small;
+    if (detail::SmallRoots(a_, options, &small)) return small;
   }
   if (factors_) {
     bool ok = false;
@@ -498,13 +399,14 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
   const int n = p.Degree();
   if (n >= 1) {
     std::vector<Complex> z;
+    std::vector<detail::Newton> at_z;  // Newton data at z from the Aberth iteration, if any
     if (n == 1) {
       z.push_back(-p[0] / p[1]);
-    } else if (Complex q[2]; n == 2 && QuadraticRoots(p[0], p[1], p[2], q)) {
+    } else if (Complex q[2]; n == 2 && detail::QuadraticRoots(p[0], p[1], p[2], q)) {
       z.assign(q, q + 2);  // closed form; clustering and polishing below as for eigenvalues
     } else {
       double alpha = 1.0;
-      z = CompanionEigenvalues(p, StartsFor(options.starting_points, result), &alpha);
+      z = CompanionEigenvalues(p, StartsFor(options.starting_points, result), &alpha, &at_z);
       if (z.size() != static_cast<std::size_t>(n)) {
         throw NumericalError("companion eigenvalue solver did not converge for degree " +
                              std::to_string(n));
@@ -556,7 +458,12 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
       for (std::size_t i : rest) {
         const bool real = z[i].imag() == 0.0 || (real_cluster && m == 1);
         if (!real && z[i].imag() < 0.0) continue;
-        singles.push_back({real ? Complex(z[i].real(), 0.0) : z[i], real, m >= 2, {}});
+        PolishJob job{real ? Complex(z[i].real(), 0.0) : z[i], real, m >= 2, false, {}};
+        if (!at_z.empty() && at_z[i].ok && job.s == z[i]) {
+          job.known = true;  // the iteration's last evaluation was at this very value
+          job.here = at_z[i];
+        }
+        singles.push_back(job);
       }
     }
     PolishAll(p, options.polish_iterations, &singles);

@@ -27,6 +27,14 @@
 
 namespace locus::detail {
 
+/// Four doubles as one value (the GCC and clang vector extension): +, -, * and comparisons act
+/// lane by lane, in the lane's own rounding, so four lanes give the same values as four scalar
+/// evaluations of the same expression. AVX2 code (LOCUS_AVX2_CLONES) holds one in a register;
+/// the baseline clone uses two SSE2 halves. Use it inside a function body only: a Double4
+/// parameter or return value of a function compiled without AVX is a -Wpsabi warning (its ABI
+/// differs between the clones).
+using Double4 = double __attribute__((vector_size(4 * sizeof(double))));
+
 /// x[i] = ln x[i] (in place; special values as std::log).
 void LogInPlace(std::span<double> x);
 /// x[i] = atan x[i] (in place; special values as std::atan).

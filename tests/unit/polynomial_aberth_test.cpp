@@ -137,6 +137,74 @@ TEST(Aberth, FromGivenStartsNearTheRoots) {
   EXPECT_FALSE(locus::detail::AberthRoots(MonicFromRoots(roots), starts, &got));
 }
 
+// Bitwise equality of two Newton records (the lanes must do exactly the one-point operations).
+void ExpectSameNewton(const locus::detail::Newton& a, const locus::detail::Newton& b,
+                      const std::string& where) {
+  EXPECT_EQ(a.ok, b.ok) << where;
+  EXPECT_EQ(a.ratio, b.ratio) << where;
+  EXPECT_EQ(a.backward, b.backward) << where;
+  EXPECT_EQ(a.abs_sum, b.abs_sum) << where;
+  EXPECT_EQ(a.deriv_norm, b.deriv_norm) << where;
+}
+
+TEST(Aberth, BatchedNewtonRatiosAreTheOnePointValues) {
+  // Points inside and outside the unit circle in every count from 1 to 11 (full batches of four,
+  // padded partial ones, and both Horner variants mixed), degrees 1 to 31.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> coef(-3.0, 3.0);
+  std::uniform_real_distribution<double> logr(-2.0, 2.0);
+  std::uniform_real_distribution<double> ang(-std::numbers::pi, std::numbers::pi);
+  for (int degree : {1, 2, 5, 16, 31}) {
+    std::vector<double> q(static_cast<std::size_t>(degree));
+    for (double& c : q) c = coef(rng);
+    for (std::size_t count = 1; count <= 11; ++count) {
+      std::vector<Complex> z(count);
+      for (Complex& v : z) v = std::polar(std::exp(logr(rng)), ang(rng));
+      std::vector<locus::detail::Newton> batch(count);
+      locus::detail::NewtonRatios(q, 1.5, z, batch.data());
+      for (std::size_t i = 0; i < count; ++i) {
+        ExpectSameNewton(batch[i], locus::detail::NewtonRatio(q, 1.5, z[i]),
+                         "degree " + std::to_string(degree) + ", point " + std::to_string(i) +
+                             " of " + std::to_string(count));
+      }
+    }
+  }
+}
+
+TEST(Aberth, NewtonDataAtTheRootsAreThoseOfTheRootsThemselves) {
+  // The half-work iteration hands its last evaluations to the polishing: each one must be the
+  // Newton data at the returned value (a mirror image's the conjugate of its upper member's).
+  std::vector<Complex> roots = {{-0.5, 0.0}, {-4.0, 0.0}};
+  std::vector<Complex> starts = {{-0.6, 0.0}, {-3.5, 0.0}};
+  for (int i = 0; i < 9; ++i) {
+    const double w = 0.2 * std::pow(50.0, i / 8.0);
+    const Complex r(-0.25 * w, 0.9 * w);
+    roots.push_back(r);
+    roots.push_back(std::conj(r));
+    starts.push_back(r * Complex(1.0 + 2e-2, 1e-2));
+    starts.push_back(std::conj(starts.back()));
+  }
+  const std::vector<double> q = MonicFromRoots(roots);
+  std::vector<Complex> got;
+  std::vector<locus::detail::Newton> at;
+  ASSERT_TRUE(locus::detail::AberthRoots(q, starts, &got, &at));
+  ASSERT_EQ(at.size(), got.size());
+  EXPECT_TRUE(ConjugateSymmetric(got));
+  EXPECT_LT(WorstRelative(roots, got), 1e-10);
+  int known = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    if (!at[i].ok) continue;
+    ++known;
+    ExpectSameNewton(at[i], locus::detail::NewtonRatio(q, 1.0, got[i]),
+                     "root " + std::to_string(i));
+  }
+  EXPECT_EQ(known, static_cast<int>(got.size()));  // no pair near the axis here
+  // The full iteration (non-symmetric starts) hands over nothing.
+  starts.back() += Complex(1e-3, 0.0);
+  ASSERT_TRUE(locus::detail::AberthRoots(q, starts, &got, &at));
+  EXPECT_TRUE(at.empty());
+}
+
 TEST(Aberth, CoincidentRealStartsSplitIntoAConjugatePair) {
   // The closed loop of 8/(s+1)^3: (s+1)^3 + 8 = 0 has roots -3 and +-j sqrt(3), and the open-loop
   // poles give three identical real starts: they must be moved apart and off the real axis.
