@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <span>
+#include <vector>
 
 #include "locus/error.hpp"
 #include "locus/tolerances.hpp"
@@ -269,6 +270,48 @@ void EvaluateTerms(const LoopFactors& f, double w, int side, double* lm, double*
   }
 }
 
+void TermPhases(const LoopFactors& f, double w, double* ph) {
+  const std::size_t n = f.terms.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const RootTerm& t = f.terms[i];
+    ph[i] = t.re != 0.0 ? (w - t.im) / std::abs(t.re) : 0.0;  // atan below
+  }
+  AtanInPlace(std::span<double>(ph, n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const RootTerm& t = f.terms[i];
+    if (t.re > 0.0) {
+      ph[i] = t.branch - ph[i];
+    } else if (t.re == 0.0) {
+      ph[i] = TermPhase(t, w, 0);
+    }
+  }
+}
+
+namespace {
+
+// sum over the terms not magnitude-mirrored of -ln(1 - x_i), x_i = ratio(term) in [0, 1/2]:
+// the logarithms of products of up to 512 factors (each factor 1 - x_i >= 1/2 is exact to an
+// ulp, a product of k of them, >= 2^-512, to k ulps: an absolute error of about k eps in the
+// sum, far below tol::kEnvelopeSlack) instead of one log1p per term.
+template <class Ratio>
+double TailLogBound(const LoopFactors& f, Ratio ratio) {
+  double sum = 0.0;
+  double product = 1.0;
+  int factors = 0;
+  for (const RootTerm& t : f.terms) {
+    if (t.magnitude_mirrored) continue;
+    product *= 1.0 - ratio(t);
+    if (++factors == 512) {
+      sum -= std::log(product);
+      product = 1.0;
+      factors = 0;
+    }
+  }
+  return sum - std::log(product);
+}
+
+}  // namespace
+
 double RootLogMagnitude(const LoopFactors& f, double w) {
   double v = std::log(std::abs(f.gain)) + f.OriginOrder() * std::log(w);
   for (const RootTerm& t : f.terms) v += t.sign * TermLogMag(t, w);
@@ -295,10 +338,7 @@ LowTail AnalyseLowTail(const LoopFactors& f, double eps_start) {
   // ln|L(jw)| lies in [centre(w) - b(w), centre(w) + b(w)] for w <= eps, with
   // centre = ln|L0| + q ln w and b = sum -ln(1 - eps/|r|); the side holds for every w <= eps.
   auto gain_side = [&](double eps) {
-    double b = 0.0;
-    for (const RootTerm& t : f.terms) {
-      if (!t.magnitude_mirrored) b -= std::log1p(-eps / t.modulus);
-    }
+    const double b = TailLogBound(f, [&](const RootTerm& t) { return eps / t.modulus; });
     const double centre = log_l0 + q * std::log(eps);
     if (f.gain == 0.0) return -1;
     if (q < 0) return centre - b > slack ? 1 : 0;
@@ -323,6 +363,7 @@ LowTail AnalyseLowTail(const LoopFactors& f, double eps_start) {
     }
   }
   eps = eps0;
+  std::vector<double> phases(f.terms.size());
   for (int iter = 0; iter < 40; ++iter, eps *= 0.1) {
     // Each term's phase moves monotonically away from its value at 0: the deviation of the
     // sum lies in [-down, up]. Its slope (deviation / w) lies in [slope_lo, slope_hi] by the
@@ -332,10 +373,12 @@ LowTail AnalyseLowTail(const LoopFactors& f, double eps_start) {
     double slope_lo = -f.delay_s;
     double slope_hi = -f.delay_s;
     bool any = f.delay_s > 0.0;
-    for (const RootTerm& t : f.terms) {
+    TermPhases(f, eps, phases.data());
+    for (std::size_t i = 0; i < f.terms.size(); ++i) {
+      const RootTerm& t = f.terms[i];
       if (t.re == 0.0) continue;  // constant on (0, |Im r|), and eps < |r|
       any = true;
-      const double dev = t.sign * (TermPhase(t, eps, 0) - t.phase0);
+      const double dev = t.sign * (phases[i] - t.phase0);
       (dev > 0.0 ? up : down) += std::abs(dev);
       const double a = std::abs(t.re);
       auto d = [&](double w) { return a / (a * a + (w - t.im) * (w - t.im)); };
@@ -388,10 +431,7 @@ HighTail AnalyseHighTail(const LoopFactors& f, double w_start) {
   // ln|L(jw)| lies in [lnk - d ln w - b(w), lnk - d ln w + b(w)], b = sum -ln(1 - |r|/w)
   // decreasing in w: the side holds for every w' >= w.
   auto gain_side = [&](double w) {
-    double b = 0.0;
-    for (const RootTerm& t : f.terms) {
-      if (!t.magnitude_mirrored) b -= std::log1p(-t.modulus / w);
-    }
+    const double b = TailLogBound(f, [&](const RootTerm& t) { return t.modulus / w; });
     const double centre = lnk - d * std::log(w);
     if (f.gain == 0.0) return -1;
     if (d > 0) return centre + b < -slack ? -1 : 0;
@@ -419,6 +459,7 @@ HighTail AnalyseHighTail(const LoopFactors& f, double w_start) {
   const bool on_level = QuarterTurnsToLevel(qinf) == 0;
   const double dist = on_level ? 2.0 * kPi : 0.5 * kPi * QuarterTurnsToLevel(qinf);
   w = w0;
+  std::vector<double> phases(f.terms.size());
   for (int iter = 0; iter < 40; ++iter, w *= 10.0) {
     double up = 0.0;
     double down = 0.0;
@@ -426,11 +467,13 @@ HighTail AnalyseHighTail(const LoopFactors& f, double w_start) {
     double slope_hi = 0.0;
     bool any = false;
     const double u = 1.0 / w;
-    for (const RootTerm& t : f.terms) {
+    TermPhases(f, w, phases.data());
+    for (std::size_t i = 0; i < f.terms.size(); ++i) {
+      const RootTerm& t = f.terms[i];
       if (t.re == 0.0) continue;
       any = true;
       const double limit = (t.re > 0.0 && t.branch < 0.0) ? -1.5 * kPi : 0.5 * kPi;
-      const double dev = t.sign * (TermPhase(t, w, 0) - limit);
+      const double dev = t.sign * (phases[i] - limit);
       (dev > 0.0 ? up : down) += std::abs(dev);
       const double a = std::abs(t.re);
       const double r2 = t.re * t.re + t.im * t.im;
