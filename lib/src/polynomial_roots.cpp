@@ -55,10 +55,12 @@ double BackwardError(const Polynomial& p, Complex s) {
   return p.Degree() <= 0 ? 0.0 : Horner(p, s).backward;
 }
 
-// Newton's method from each job's s, a step kept only while the backward error decreases (and
-// taken only when it exceeds eps |s|: a smaller one moves s by rounding at most), for many
-// starting values at once: the Horner passes of a round are shared (detail::NewtonRatios). Each
-// job's `here` ends as the Newton data at the value returned (its backward error, condition).
+// Newton's method from each job's s for many starting values at once (the Horner passes of a
+// round are shared: detail::NewtonRatios). A step is kept only while the backward error
+// decreases, and taken only while it exceeds eps |s| (a smaller one moves s by rounding at most)
+// and the backward error exceeds tol::kPolishBackwardFloor (below it, the computed value is
+// itself rounding). Each job's `here` ends as the Newton data at the value returned (its
+// backward error, condition).
 struct PolishJob {
   Complex s;
   bool real = false;
@@ -94,7 +96,7 @@ void PolishAll(const Polynomial& p, int iterations, std::vector<PolishJob>* jobs
     points.clear();
     for (std::size_t k : active) {
       const PolishJob& j = js[k];
-      if (!(j.here.backward > 0.0 && j.here.ok)) continue;
+      if (!(j.here.backward > tol::kPolishBackwardFloor && j.here.ok)) continue;
       const Complex step = j.real ? Complex(j.here.ratio.real(), 0.0) : j.here.ratio;
       if (std::norm(step) <= tol::kEps * tol::kEps * std::norm(j.s)) continue;
       const Complex next = j.s - step;

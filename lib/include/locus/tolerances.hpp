@@ -33,6 +33,12 @@ inline constexpr double kRootCluster = 0.05;
 inline constexpr double kMultipleRootFactor = 16.0;
 /// Newton polishing iterations per root.
 inline constexpr int kRootPolishIterations = 8;
+/// Newton polishing stops once a root's backward error |p(s)| / sum |a_k| |s|^k is at most this:
+/// s is then an exact root of p with every coefficient changed by at most an ulp, and the
+/// computed backward error carries a rounding error of several eps itself, so a further step
+/// only moves s within the root's own uncertainty (its condition number times eps) while the
+/// computed value happens to decrease.
+inline constexpr double kPolishBackwardFloor = kEps;
 /// A root whose imaginary part is below this relative to its modulus is real.
 inline constexpr double kRealRoot = 1e-10;
 /// Polynomials of at least this degree get their starting root approximations from the
