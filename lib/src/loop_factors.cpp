@@ -245,9 +245,8 @@ void EvaluateTerms(const LoopFactors& f, double w, int side, double* lm, double*
     const RootTerm& t = f.terms[i];
     const double x = w - t.im;
     const double d = t.re * t.re + x * x;
-    lm[i] = d;                                       // ln below
-    ph[i] = t.re != 0.0 ? x / std::abs(t.re) : 0.0;  // atan below
-    if (d >= std::numeric_limits<double>::min()) {   // 1/d finite: one division
+    lm[i] = d;                                      // ln below
+    if (d >= std::numeric_limits<double>::min()) {  // 1/d finite: one division
       const double inv_d = 1.0 / d;
       dlm[i] = x * inv_d;
       dph[i] = -t.re * inv_d;
@@ -257,20 +256,14 @@ void EvaluateTerms(const LoopFactors& f, double w, int side, double* lm, double*
     }
   }
   LogInPlace(std::span<double>(lm, n));
-  AtanInPlace(std::span<double>(ph, n));
   for (std::size_t i = 0; i < n; ++i) {
-    const RootTerm& t = f.terms[i];
     lm[i] *= 0.5;
-    if (!std::isfinite(lm[i])) lm[i] = TermLogMag(t, w);  // d over- or underflowed, or is 0
-    if (t.re > 0.0) {
-      ph[i] = t.branch - ph[i];
-    } else if (t.re == 0.0) {
-      ph[i] = TermPhase(t, w, side);
-    }
+    if (!std::isfinite(lm[i])) lm[i] = TermLogMag(f.terms[i], w);  // d over- or underflowed, or 0
   }
+  TermPhases(f, w, side, ph);
 }
 
-void TermPhases(const LoopFactors& f, double w, double* ph) {
+void TermPhases(const LoopFactors& f, double w, int side, double* ph) {
   const std::size_t n = f.terms.size();
   for (std::size_t i = 0; i < n; ++i) {
     const RootTerm& t = f.terms[i];
@@ -282,7 +275,7 @@ void TermPhases(const LoopFactors& f, double w, double* ph) {
     if (t.re > 0.0) {
       ph[i] = t.branch - ph[i];
     } else if (t.re == 0.0) {
-      ph[i] = TermPhase(t, w, 0);
+      ph[i] = TermPhase(t, w, side);
     }
   }
 }
@@ -373,7 +366,7 @@ LowTail AnalyseLowTail(const LoopFactors& f, double eps_start) {
     double slope_lo = -f.delay_s;
     double slope_hi = -f.delay_s;
     bool any = f.delay_s > 0.0;
-    TermPhases(f, eps, phases.data());
+    TermPhases(f, eps, 0, phases.data());
     for (std::size_t i = 0; i < f.terms.size(); ++i) {
       const RootTerm& t = f.terms[i];
       if (t.re == 0.0) continue;  // constant on (0, |Im r|), and eps < |r|
@@ -467,7 +460,7 @@ HighTail AnalyseHighTail(const LoopFactors& f, double w_start) {
     double slope_hi = 0.0;
     bool any = false;
     const double u = 1.0 / w;
-    TermPhases(f, w, phases.data());
+    TermPhases(f, w, 0, phases.data());
     for (std::size_t i = 0; i < f.terms.size(); ++i) {
       const RootTerm& t = f.terms[i];
       if (t.re == 0.0) continue;

@@ -102,9 +102,9 @@ double TermDPhase(const RootTerm& t, double w);
 void EvaluateTerms(const LoopFactors& f, double w, int side, double* lm, double* ph, double* dlm,
                    double* dph);
 
-/// TermPhase(t, w, 0) for every term of f into ph (f.terms.size() long), the arctangents four or
-/// two at a time (vector_math.hpp: within a few ulp of std::atan).
-void TermPhases(const LoopFactors& f, double w, double* ph);
+/// TermPhase(t, w, side) for every term of f into ph (f.terms.size() long), the arctangents four
+/// or two at a time (vector_math.hpp: within a few ulp of std::atan).
+void TermPhases(const LoopFactors& f, double w, int side, double* ph);
 
 /// Root-sum ln|L(jw)| (may be +-inf at axis roots) and continuous arg L(jw).
 double RootLogMagnitude(const LoopFactors& f, double w);

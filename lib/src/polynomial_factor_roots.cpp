@@ -8,7 +8,7 @@
 
 #include "locus/polynomial.hpp"
 #include "locus/tolerances.hpp"
-#include "polynomial_small_roots.hpp"
+#include "polynomial_roots_detail.hpp"
 #include "vector_math.hpp"
 
 namespace locus {
@@ -106,19 +106,10 @@ bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult
 
 namespace {
 
-// How many k < n have |x_k - v|^2 <= merge2 max(|x_k|^2, |v|^2) (RootsFromFactors' test, the
-// x_k given as their real parts, imaginary parts and squared moduli; branch-free).
-LOCUS_AVX2_CLONES int CloseTo(const double* re, const double* im, const double* abs2, std::size_t n,
-                              double vr, double vi, double va, double merge2) {
-  int count = 0;
-#pragma omp simd reduction(+ : count)
-  for (std::size_t k = 0; k < n; ++k) {
-    const double dr = re[k] - vr;
-    const double di = im[k] - vi;
-    const double big = abs2[k] < va ? va : abs2[k];
-    count += dr * dr + di * di <= merge2 * big ? 1 : 0;
-  }
-  return count;
+// detail::CountCloseBody, compiled for AVX2 and the baseline (see there).
+LOCUS_AVX2_CLONES int MergeCloseCount(const double* re, const double* im, const double* abs2,
+                                      std::size_t n, double vr, double vi, double va, double c2) {
+  return detail::CountCloseBody(re, im, abs2, n, vr, vi, va, c2);
 }
 
 }  // namespace
@@ -162,7 +153,7 @@ RootsResult Polynomial::RootsFromFactors(const RootsOptions& options, bool* ok) 
       // The first earlier root within kFactorRootMerge (relative to the larger modulus).
       Root* same = nullptr;
       const double rr = r.value.real(), ri = r.value.imag(), ra = rr * rr + ri * ri;
-      if (CloseTo(re.data(), im.data(), abs2.data(), re.size(), rr, ri, ra, kMerge2) > 0) {
+      if (MergeCloseCount(re.data(), im.data(), abs2.data(), re.size(), rr, ri, ra, kMerge2) > 0) {
         for (std::size_t k = 0; k < re.size(); ++k) {
           const double dr = re[k] - rr, di = im[k] - ri;
           if (dr * dr + di * di <= kMerge2 * std::max(abs2[k], ra)) {

@@ -37,7 +37,7 @@
 #include "locus/io.hpp"
 #include "locus/polynomial.hpp"
 #include "polynomial_aberth.hpp"
-#include "polynomial_small_roots.hpp"
+#include "polynomial_roots_detail.hpp"
 #include "vector_math.hpp"
 
 namespace locus {
@@ -236,20 +236,10 @@ struct ClusterList {
   }
 };
 
-// How many j in (i, n) have |z_i - z_j|^2 <= cluster2 max(|z_i|^2, |z_j|^2), the values given as
-// their real parts, imaginary parts and squared moduli (Clusters' test, branch-free).
-LOCUS_AVX2_CLONES int CloseAfter(const double* re, const double* im, const double* abs2,
-                                 std::size_t i, std::size_t n, double cluster2) {
-  const double ri = re[i], ii = im[i], ai = abs2[i];
-  int count = 0;
-#pragma omp simd reduction(+ : count)
-  for (std::size_t j = i + 1; j < n; ++j) {
-    const double dr = ri - re[j];
-    const double di = ii - im[j];
-    const double big = ai < abs2[j] ? abs2[j] : ai;
-    count += dr * dr + di * di <= cluster2 * big ? 1 : 0;
-  }
-  return count;
+// detail::CountCloseBody, compiled for AVX2 and the baseline (see there).
+LOCUS_AVX2_CLONES int ClusterCloseCount(const double* re, const double* im, const double* abs2,
+                                        std::size_t n, double vr, double vi, double va, double c2) {
+  return detail::CountCloseBody(re, im, abs2, n, vr, vi, va, c2);
 }
 
 ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
@@ -278,7 +268,10 @@ ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
   }
   const double cluster2 = cluster * cluster;
   for (std::size_t i = 0; i < n; ++i) {
-    if (CloseAfter(re, im, abs2, i, n, cluster2) == 0) continue;
+    if (ClusterCloseCount(re + i + 1, im + i + 1, abs2 + i + 1, n - i - 1, re[i], im[i], abs2[i],
+                          cluster2) == 0) {
+      continue;
+    }
     for (std::size_t j = i + 1; j < n; ++j) {
       const double dr = re[i] - re[j];
       const double di = im[i] - im[j];

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -118,8 +119,8 @@ class MarketParser {
         if (sym == -1 && i == j) {
           Fail(line_, tok[0].column, tok[0].text, "a skew-symmetric matrix has a zero diagonal");
         }
-        t.push_back({i - 1, j - 1, v, line_, tok[0].column, false});
-        if (sym != 0 && i != j) t.push_back({j - 1, i - 1, sym * v, line_, tok[0].column, true});
+        Add(&t, i - 1, j - 1, v, tok[0].column, false);
+        if (sym != 0 && i != j) Add(&t, j - 1, i - 1, sym * v, tok[0].column, true);
       }
     } else {
       const long total = rows * cols;
@@ -137,8 +138,8 @@ class MarketParser {
           const double v = Value(tok[0], integer);
           ++k;
           if (v != 0.0) {
-            t.push_back({i, j, v, line_, 1, false});
-            if (sym != 0 && i != j) t.push_back({j, i, sym * v, line_, 1, true});
+            Add(&t, i, j, v, 1, false);
+            if (sym != 0 && i != j) Add(&t, j, i, sym * v, 1, true);
           }
         }
       }
@@ -149,19 +150,30 @@ class MarketParser {
 
  private:
   /// One stored value: 0-based position, the file line and column it came from, and whether it
-  /// is the mirror image of a listed entry (symmetric and skew-symmetric files).
+  /// is the mirror image of a listed entry (symmetric and skew-symmetric files). 32 bytes: rows
+  /// and columns fit an int (at most tol::kMatrixMarketMaxDimension, 1e8).
   struct Entry {
-    long row = 0, col = 0;
+    int row = 0, col = 0;
     double value = 0.0;
-    std::size_t line = 0, column = 0;
+    std::size_t line = 0;
+    std::uint32_t column = 0;
     bool mirror = false;
   };
+  // Appends an entry read on the current line.
+  void Add(std::vector<Entry>* t, long row, long col, double value, std::size_t column,
+           bool mirror) const {
+    t->push_back({static_cast<int>(row), static_cast<int>(col), value, line_,
+                  static_cast<std::uint32_t>(column), mirror});
+  }
 
   /// The compressed column-major matrix of `t`, built directly: one pass of counts over the
   /// columns, so the cost is O(entries log entries + columns), with no row-sized temporary (a
   /// column vector with 1e8 rows costs no more than one with 3). A position listed twice is an
   /// InputError at the earliest line that repeats one.
   SparseMatrixD Assemble(long rows, long cols, std::vector<Entry>* t) const {
+    if (t->size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+      Fail(t->back().line, 1, "", "more stored values than a sparse matrix indexes (2^31 - 1)");
+    }
     std::sort(t->begin(), t->end(), [](const Entry& a, const Entry& b) {
       if (a.col != b.col) return a.col < b.col;
       if (a.row != b.row) return a.row < b.row;
@@ -179,9 +191,6 @@ class MarketParser {
       const std::string i = std::to_string(repeat->row + 1), j = std::to_string(repeat->col + 1);
       Fail(repeat->line, repeat->column, i, "duplicate entry (" + i + ", " + j + ")");
     }
-    if (t->size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-      Fail(t->back().line, 1, "", "more stored values than a sparse matrix indexes (2^31 - 1)");
-    }
     SparseMatrixD m(rows, cols);  // compressed, every column empty
     m.resizeNonZeros(static_cast<Eigen::Index>(t->size()));
     int* outer = m.outerIndexPtr();
@@ -190,7 +199,7 @@ class MarketParser {
     for (std::size_t k = 0; k < t->size(); ++k) {
       const Entry& e = (*t)[k];
       ++outer[e.col + 1];
-      inner[k] = static_cast<int>(e.row);
+      inner[k] = e.row;
       values[k] = e.value;
     }
     for (long j = 0; j < cols; ++j) outer[j + 1] += outer[j];
