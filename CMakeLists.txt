@@ -26,6 +26,7 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(LocusWarnings)
 include(LocusSanitizers)
 if(LOCUS_BUILD_FUZZ)
@@ -60,3 +61,35 @@ endif()
 if(LOCUS_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# The installed package: headers, libraries, the locus command and the CMake package files
+# (find_package(locus CONFIG [COMPONENTS ...]), see cmake/locusConfig.cmake.in).
+include(CMakePackageConfigHelpers)
+get_property(LOCUS_CONFIG_MODULES GLOBAL PROPERTY LOCUS_MODULES)
+set(LOCUS_CONFIG_DEPS "")
+foreach(_m IN LISTS LOCUS_CONFIG_MODULES)
+  get_property(_d GLOBAL PROPERTY LOCUS_MODULE_DEPS_${_m})
+  string(APPEND LOCUS_CONFIG_DEPS "set(_locus_deps_${_m} ${_d})\n")
+endforeach()
+configure_package_config_file(cmake/locusConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/locusConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/locus)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/locusConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/locusConfig.cmake ${PROJECT_BINARY_DIR}/locusConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindSuiteSparse.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/locus COMPONENT development)
+
+# A Debian package of the whole install (cpack -G DEB in the build folder).
+set(CPACK_PACKAGE_NAME locus)
+set(CPACK_PACKAGE_VENDOR "locus developers")
+set(CPACK_PACKAGE_CONTACT "locus developers <locus@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_GENERATOR DEB)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libsuitesparse-dev, libeigen3-dev, nlohmann-json3-dev, libtomlplusplus-dev, gnuplot-nox")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)

@@ -9,4 +9,8 @@ if(TARGET locus::plots)
   target_compile_definitions(locus_cli PRIVATE LOCUS_HAVE_PLOTS=1)
 endif()
 target_compile_definitions(locus_cli PRIVATE LOCUS_VERSION="${PROJECT_VERSION}")
+# CLI11 (header-only here) and nlohmann/json are parsed once, in a precompiled header, not in
+# each of the command's translation units.
+target_precompile_headers(locus_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>)
 locus_set_warnings(locus_cli)
+install(TARGETS locus_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

@@ -22,15 +22,26 @@ add_custom_command(
 file(GLOB _plots_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(locus_plots ${_plots_sources} ${_generated}/locus_style.hpp)
 add_library(locus::plots ALIAS locus_plots)
+set_target_properties(locus_plots PROPERTIES EXPORT_NAME plots)
 target_include_directories(locus_plots
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${_generated})
 target_include_directories(locus_plots SYSTEM PRIVATE ${LOCUS_GNUPLOT_IOSTREAM_INCLUDE_DIR})
 target_compile_features(locus_plots PUBLIC cxx_std_20)
 target_link_libraries(locus_plots
-  PUBLIC locus::locus
+  PUBLIC locus::io
   PRIVATE Boost::iostreams Boost::system Boost::filesystem Threads::Threads)
 locus_set_warnings(locus_plots)
+# Installed and exported like a library module (find_package(locus COMPONENTS plots)).
+set_property(GLOBAL APPEND PROPERTY LOCUS_MODULES plots)
+set_property(GLOBAL PROPERTY LOCUS_MODULE_DEPS_plots io)
+install(TARGETS locus_plots EXPORT locus-plots-targets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        COMPONENT development)
+install(EXPORT locus-plots-targets NAMESPACE locus::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/locus COMPONENT development)
 
 # The README's example figures (plots/examples/gallery.cpp): locus_plots_gallery DIR [png|svg].
 add_executable(locus_plots_gallery examples/gallery.cpp)

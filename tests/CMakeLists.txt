@@ -2,14 +2,41 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 find_package(Python3 COMPONENTS Interpreter)
 
-# Unit tests: every tests/unit/*_test.cpp, one executable, one CTest test per case.
-file(GLOB _unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
-add_executable(locus_unit_tests ${_unit_sources})
-target_link_libraries(locus_unit_tests PRIVATE locus::locus GTest::gtest GTest::gtest_main)
-target_compile_definitions(locus_unit_tests PRIVATE
-  LOCUS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-locus_set_warnings(locus_unit_tests)
-gtest_discover_tests(locus_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Unit tests beside their modules: tests/<module>/*_test.cpp is one executable,
+# locus_<module>_tests, linking locus::<module> (and with it the modules below) and seeing the
+# module's private headers; one CTest test per case. EXTRA names further modules a module's
+# tests use (tests/tools/check_includes.py allows exactly these). tests/locus/ tests the umbrella.
+function(locus_add_module_tests module)
+  cmake_parse_arguments(T "" "" "EXTRA" ${ARGN})
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  add_executable(locus_${module}_tests ${_sources})
+  target_link_libraries(locus_${module}_tests PRIVATE locus::${module} GTest::gtest GTest::gtest_main)
+  foreach(_extra IN LISTS T_EXTRA)
+    target_link_libraries(locus_${module}_tests PRIVATE locus::${_extra})
+  endforeach()
+  if(EXISTS ${PROJECT_SOURCE_DIR}/lib/${module}/src)
+    target_include_directories(locus_${module}_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/${module}/src)
+  endif()
+  target_include_directories(locus_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(locus_${module}_tests PRIVATE
+    LOCUS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  locus_set_warnings(locus_${module}_tests)
+  gtest_discover_tests(locus_${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+locus_add_module_tests(core)
+locus_add_module_tests(delay)
+locus_add_module_tests(model)
+locus_add_module_tests(pilot)
+locus_add_module_tests(frequency)
+locus_add_module_tests(rootlocus EXTRA frequency)
+locus_add_module_tests(sparse)
+locus_add_module_tests(sim EXTRA frequency)
+locus_add_module_tests(scenario)
+locus_add_module_tests(io)
+locus_add_module_tests(study)
+locus_add_module_tests(paper)
+locus_add_module_tests(locus)
 
 # Command-line tests: shell/python scripts that run the built `locus` and check exit codes,
 # messages and outputs. Each tests/cli/*.sh is one CTest test.
@@ -32,4 +59,44 @@ if(LOCUS_FUZZ_SMOKE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 20 ${CMAKE_BINARY_DIR}-fuzz
                    expression scenario mtx)
   set_tests_properties(fuzz.smoke PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)
+endif()
+
+# The module layout's include rules (tests/tools/check_includes.py): no upward or cyclic include,
+# named by file and line; the self-test plants each kind of violation and expects it found.
+add_test(NAME layout.includes
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_includes.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME layout.includes_self_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_includes.py
+                 --self-test)
+
+# Install and package: `cmake --install` into a scratch prefix and an out-of-tree project built
+# against it with find_package(locus) (tests/consumer, every C++ block of the README); the .deb
+# made by CPack unpacked with dpkg -x and its command run from there (tests/package/deb_test.sh).
+if(TARGET locus_cli)
+  set(_consumer_flags "")
+  if(LOCUS_SANITIZE)
+    set(_consumer_flags "-fsanitize=address,undefined -fno-omit-frame-pointer")
+  endif()
+  add_test(NAME package.consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                   ${CMAKE_CXX_COMPILER} "${_consumer_flags}")
+  add_test(NAME package.deb
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/deb-work)
+  set_tests_properties(package.consumer package.deb PROPERTIES TIMEOUT 900 RESOURCE_LOCK install)
+endif()
+
+# The README cannot drift: every `$ locus ...` example with printed output is run and compared
+# (tests/readme/check_readme.py says the normalisation); its C++ blocks are built by
+# package.consumer.
+if(TARGET locus_cli)
+  add_test(NAME readme.examples
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_readme.py
+                   ${PROJECT_SOURCE_DIR}/README.md $<TARGET_FILE:locus_cli>)
+  add_test(NAME readme.check_self_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_readme.py
+                   --self-test)
+  set_tests_properties(readme.examples PROPERTIES TIMEOUT 900)
 endif()

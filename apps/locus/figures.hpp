@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "locus/frequency.hpp"
-#include "locus/frequency_curves.hpp"
-#include "locus/margins.hpp"
-#include "locus/root_locus.hpp"
+#include "locus/frequency/frequency.hpp"
+#include "locus/frequency/frequency_curves.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/rootlocus/root_locus.hpp"
 
 #if LOCUS_HAVE_PLOTS
 #include "locus/plots/figure.hpp"

@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "frequency_options.hpp"
-#include "locus/pade.hpp"
-#include "locus/tolerances.hpp"
+#include "locus/delay/pade.hpp"
+#include "locus/core/tolerances.hpp"
 
 namespace locus::cli {
 

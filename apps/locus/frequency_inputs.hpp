@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "locus/frequency.hpp"
-#include "locus/margins.hpp"
+#include "locus/frequency/frequency.hpp"
+#include "locus/frequency/margins.hpp"
 #include "model_input.hpp"
 
 namespace locus::cli {

@@ -8,8 +8,8 @@
 #include <string>
 #include <utility>
 
-#include "locus/error.hpp"
-#include "locus/tolerances.hpp"
+#include "locus/core/error.hpp"
+#include "locus/core/tolerances.hpp"
 
 namespace locus::cli {
 

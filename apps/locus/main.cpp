@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "command.hpp"
-#include "locus/error.hpp"
+#include "locus/core/error.hpp"
 
 #ifndef LOCUS_VERSION
 #define LOCUS_VERSION "unknown"

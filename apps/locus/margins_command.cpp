@@ -20,11 +20,11 @@
 #include "figures.hpp"
 #include "frequency_inputs.hpp"
 #include "frequency_options.hpp"
-#include "locus/error.hpp"
-#include "locus/io.hpp"
+#include "locus/core/error.hpp"
+#include "locus/io/io.hpp"
 #include "locus/io/margins_io.hpp"
-#include "locus/margins.hpp"
-#include "locus/sparse_model.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/scenario/sparse_model.hpp"
 #include "param_option.hpp"
 #include "sparse_input.hpp"
 #include "staged_outputs.hpp"
@@ -43,7 +43,7 @@ struct State {
 };
 
 std::string Cell(double x) {
-  if (!std::isfinite(x)) return io::Format(x);
+  if (!std::isfinite(x)) return locus::Format(x);
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", x);
   return buf;

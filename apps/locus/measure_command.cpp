@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "command.hpp"
-#include "locus/io.hpp"
+#include "locus/core/format.hpp"
 #include "sim_cli.hpp"
 #include "staged_outputs.hpp"
 
@@ -108,10 +108,10 @@ int Run(const SimCliState& state) {
            "open_loop_measured_db,open_loop_model_db,open_loop_measured_deg,"
            "open_loop_model_deg,remnant_share\n";
     for (const Row& x : rows) {
-      csv << io::Format(x.w) << "," << io::Format(x.yp_db) << "," << io::Format(x.yp_db_model)
-          << "," << io::Format(x.yp_deg) << "," << io::Format(x.yp_deg_model) << ","
-          << io::Format(x.l_db) << "," << io::Format(x.l_db_model) << "," << io::Format(x.l_deg)
-          << "," << io::Format(x.l_deg_model) << "," << io::Format(x.share) << "\n";
+      csv << locus::Format(x.w) << "," << locus::Format(x.yp_db) << "," << locus::Format(x.yp_db_model)
+          << "," << locus::Format(x.yp_deg) << "," << locus::Format(x.yp_deg_model) << ","
+          << locus::Format(x.l_db) << "," << locus::Format(x.l_db_model) << "," << locus::Format(x.l_deg)
+          << "," << locus::Format(x.l_deg_model) << "," << locus::Format(x.share) << "\n";
     }
     outputs.WriteText(state.csv, csv.str());
   }
@@ -146,8 +146,8 @@ int Run(const SimCliState& state) {
   std::cout << "scenario   " << description << "\n"
             << "vehicle    " << model.vehicle_description << "\n";
   for (const std::string& a : model.assumptions) std::cout << "assumes    " << a << "\n";
-  std::cout << "run        " << r.total_steps << " steps of " << io::Format(r.step_s) << " s, seed "
-            << options.seed << ", remnant rms " << io::Format(options.remnant.rms) << "\n\n";
+  std::cout << "run        " << r.total_steps << " steps of " << locus::Format(r.step_s) << " s, seed "
+            << options.seed << ", remnant rms " << locus::Format(options.remnant.rms) << "\n\n";
   std::printf("%11s  %21s  %21s  %21s  %21s  %8s\n", "", "|Y_p| dB", "arg Y_p deg", "|Y_p Y_c| dB",
               "arg Y_p Y_c deg", "remnant");
   std::printf("%11s  %10s %10s  %10s %10s  %10s %10s  %10s %10s  %8s\n", "omega_rad_s", "measured",

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "command.hpp"
-#include "locus/error.hpp"
-#include "locus/io.hpp"
-#include "locus/study.hpp"
+#include "locus/core/error.hpp"
+#include "locus/io/io.hpp"
+#include "locus/study/study.hpp"
 #include "study_options.hpp"
 
 namespace locus::cli {

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "frequency_options.hpp"
-#include "locus/io.hpp"
+#include "locus/core/format.hpp"
 
 namespace locus::cli {
 namespace {
@@ -14,7 +14,7 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 }
 
 std::string Pair(const std::pair<double, double>& p) {
-  return "[" + io::Format(p.first) + ", " + io::Format(p.second) + "]";
+  return "[" + locus::Format(p.first) + ", " + locus::Format(p.second) + "]";
 }
 
 // Which [analysis] keys the file sets (delay counts when it is not the default "exact").
@@ -150,12 +150,12 @@ std::optional<std::pair<double, double>> AnalysisChoices::Gains(bool cli_given) 
 std::optional<double> AnalysisChoices::AtGain(std::optional<double> cli) {
   consumed_keys_.push_back("at_gain");
   if (cli) {
-    if (scenario_ != nullptr) Note("at_gain", io::Format(*cli), "--at-gain");
+    if (scenario_ != nullptr) Note("at_gain", locus::Format(*cli), "--at-gain");
     return cli;
   }
   if (scenario_ == nullptr) return std::nullopt;
   if (scenario_->analysis.at_gain) {
-    Note("at_gain", io::Format(*scenario_->analysis.at_gain), "[analysis]");
+    Note("at_gain", locus::Format(*scenario_->analysis.at_gain), "[analysis]");
     return scenario_->analysis.at_gain;
   }
   Note("at_gain", "the nominal gain", "default");

@@ -12,9 +12,9 @@
 #include <utility>
 #include <vector>
 
-#include "locus/expression.hpp"
-#include "locus/model_source.hpp"
-#include "locus/scenario.hpp"
+#include "locus/model/expression.hpp"
+#include "locus/scenario/model_source.hpp"
+#include "locus/scenario/scenario.hpp"
 
 namespace locus::cli {
 

@@ -15,12 +15,12 @@
 #include "command.hpp"
 #include "figures.hpp"
 #include "frequency_inputs.hpp"
-#include "locus/frequency_curves.hpp"
-#include "locus/io.hpp"
+#include "locus/frequency/frequency_curves.hpp"
+#include "locus/io/io.hpp"
 #include "locus/io/curves_io.hpp"
 #include "locus/io/margins_io.hpp"
-#include "locus/margins.hpp"
-#include "locus/tolerances.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/core/tolerances.hpp"
 #include "param_option.hpp"
 #include "staged_outputs.hpp"
 
@@ -61,8 +61,8 @@ int Run(const State& st) {
   const MarginReport margins = Margins(in.input.model.loop, mo);
   std::cout << "Nyquist curve of " << in.input.model.name << " (" << in.DelayModel() << " delay)\n"
             << "  " << data.omega_rad_s.size() << " points (" << data.base_points << " base, "
-            << data.added_points << " adaptive) from " << io::Format(data.omega_rad_s.front())
-            << " to " << io::Format(data.omega_rad_s.back()) << " rad/s (" << data.range.rule
+            << data.added_points << " adaptive) from " << locus::Format(data.omega_rad_s.front())
+            << " to " << locus::Format(data.omega_rad_s.back()) << " rad/s (" << data.range.rule
             << ")\n";
   std::cout << io::MarginsTable(margins, in.input.model.name);
   for (const std::string& a : in.input.model.assumptions) std::cout << "  - assumes: " << a << "\n";

@@ -20,19 +20,19 @@
 #include <vector>
 
 #include "command.hpp"
-#include "locus/error.hpp"
-#include "locus/io.hpp"
-#include "locus/pade.hpp"
+#include "locus/core/error.hpp"
+#include "locus/io/io.hpp"
+#include "locus/delay/pade.hpp"
 
 namespace locus::cli {
 namespace {
 
 // Shortest text that reads back as the same double ("0.025", not "0.025000000000000001").
 std::string Exact(double x) {
-  if (!std::isfinite(x)) return io::Format(x);
+  if (!std::isfinite(x)) return locus::Format(x);
   char buf[64];
   const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
-  return ec == std::errc() ? std::string(buf, end) : io::Format(x, 17);
+  return ec == std::errc() ? std::string(buf, end) : locus::Format(x, 17);
 }
 
 double ParseDelay(const std::string& text) {
@@ -76,7 +76,7 @@ void PrintRoots(const char* title, const std::vector<Complex>& roots) {
   for (const Complex& z : roots) {
     const double wn = std::abs(z);
     std::cout << "  " << Cell(Exact(z.real()), 26) << Cell(Exact(z.imag()), 26)
-              << Cell(io::Format(wn, 12), 20) << io::Format(-z.real() / wn, 10) << "\n";
+              << Cell(locus::Format(wn, 12), 20) << locus::Format(-z.real() / wn, 10) << "\n";
   }
 }
 
@@ -122,7 +122,7 @@ std::string PadeCsv(const PadeApproximant& p) {
     throw InputError({.input = "--num-order", .text = a.num_order}, e.message());
   }
   if (input == "PadeOptions") {
-    throw InputError({.input = "--phase-error-deg", .text = io::Format(a.phase_error_deg, 17)},
+    throw InputError({.input = "--phase-error-deg", .text = locus::Format(a.phase_error_deg, 17)},
                      e.message());
   }
   throw e;
@@ -161,7 +161,7 @@ int RunPade(const Arguments& a) {
     return 0;
   }
   std::cout << "formed in x = s*T, T = " << Exact(delay_s) << " s; poles and zeros certified to "
-            << io::Format(tol::kPadeRootAccuracy, 3) << " relative\n"
+            << locus::Format(tol::kPadeRootAccuracy, 3) << " relative\n"
             << "\nR(s) = N(s)/D(s), coefficients in DESCENDING powers of s (highest first, "
                "constant last):\n"
             << "num  " << List(p.num.Descending()) << "\n"
@@ -170,12 +170,12 @@ int RunPade(const Arguments& a) {
             << "D(s) = " << p.den.ToString() << "\n";
   PrintRoots("poles", p.poles);
   PrintRoots("zeros", p.zeros);
-  std::cout << "\naccurate band: omega <= " << io::Format(p.band_rad_s, 12)
-            << " rad/s  (omega*T <= " << io::Format(p.band_rad_s * delay_s, 12)
-            << "), where |phase error| <= " << io::Format(p.phase_error_deg) << " deg";
+  std::cout << "\naccurate band: omega <= " << locus::Format(p.band_rad_s, 12)
+            << " rad/s  (omega*T <= " << locus::Format(p.band_rad_s * delay_s, 12)
+            << "), where |phase error| <= " << locus::Format(p.phase_error_deg) << " deg";
   if (m != n) {
     std::cout << "\n  and ||R(j omega)| - 1| <= "
-              << io::Format(p.phase_error_deg * std::numbers::pi / 180.0, 4)
+              << locus::Format(p.phase_error_deg * std::numbers::pi / 180.0, 4)
               << " (the same bound in radians, since M != N)";
   }
   std::cout << "\n";

@@ -20,9 +20,9 @@
 #include <thread>
 
 #include "command.hpp"
-#include "locus/error.hpp"
-#include "locus/io.hpp"
-#include "locus/pilot/paper_study.hpp"
+#include "locus/core/error.hpp"
+#include "locus/io/io.hpp"
+#include "locus/paper/paper_study.hpp"
 #include "paper_figures.hpp"
 #include "paper_report.hpp"
 #include "paper_time_histories.hpp"
@@ -189,7 +189,7 @@ int RunPaper(const std::string& out, double fig7_gain) {
   options.fig7_vehicle_gain = fig7_gain;
   std::string why;
   if (!options.IsValid(&why)) {
-    throw InputError({.input = "--fig7-gain", .text = io::Format(fig7_gain)}, why);
+    throw InputError({.input = "--fig7-gain", .text = locus::Format(fig7_gain)}, why);
   }
   CheckOutDir(out);
   const auto t0 = std::chrono::steady_clock::now();
@@ -218,8 +218,8 @@ int RunPaper(const std::string& out, double fig7_gain) {
   std::cout << "locus paper: Hess (1983) reproduced; wrote " << names.size() << " files to "
             << staging.Target().string() << "/ (" << figures.size()
             << " figures as PNG and SVG, report.md, summary.json)\n"
-            << "  computed in " << io::Format(compute_s, 3) << " s, written in "
-            << io::Format(write_s, 3) << " s; K_v = " << io::Format(study.options.fig7_vehicle_gain)
+            << "  computed in " << locus::Format(compute_s, 3) << " s, written in "
+            << locus::Format(write_s, 3) << " s; K_v = " << locus::Format(study.options.fig7_vehicle_gain)
             << " (Fig. 7 vehicle K_v/s), " << study.fig12.delay_model << " for the Fig. 12 locus\n"
             << PaperStdoutSummary(study);
   return 0;

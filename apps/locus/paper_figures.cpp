@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "figures.hpp"
-#include "locus/io.hpp"
+#include "locus/core/format.hpp"
 
 namespace locus::cli {
 
@@ -60,8 +60,8 @@ plots::BodePlot Table2Figure(const std::vector<pilot::Table2Row>& rows) {
         plots::AxisRange{10.0 * std::floor(lo / 10.0) - 10.0, 10.0 * std::ceil(hi / 10.0) + 40.0};
   }
   p.title = "Table 2: Y_p (solid) and the simplified forms fitted over " +
-            io::Format(rows.front().fit.omega_min_rad_s) + "-" +
-            io::Format(rows.front().fit.omega_max_rad_s) + " rad/s (dashed)";
+            locus::Format(rows.front().fit.omega_min_rad_s) + "-" +
+            locus::Format(rows.front().fit.omega_max_rad_s) + " rad/s (dashed)";
   return p;
 }
 
@@ -71,10 +71,10 @@ std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& s) {
   std::vector<PaperFigure> out;
   out.push_back({"fig11_inner_locus",
                  "Fig. 11: inner-loop root locus of Table 1 row 6 in K2 (0 to " +
-                     io::Format(s.fig11.gain_max) +
-                     "), closed-loop poles at K2 = " + io::Format(s.fig11.gain_max) + " marked",
+                     locus::Format(s.fig11.gain_max) +
+                     "), closed-loop poles at K2 = " + locus::Format(s.fig11.gain_max) + " marked",
                  LocusPlot(s.fig11.locus, "Fig. 11: inner loop, row 6, 0 <= K2 <= " +
-                                              io::Format(s.fig11.gain_max))});
+                                              locus::Format(s.fig11.gain_max))});
   {
     plots::RootLocusPlot detail =
         LocusPlot(s.fig11.locus, "Fig. 11: inner loop, row 6 (detail: the real branch)");
@@ -85,9 +85,9 @@ std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& s) {
     detail.imag_range_rad_s = plots::AxisRange{-0.375 * (hi - lo), 0.375 * (hi - lo)};
     out.push_back(
         {"fig11_inner_locus_detail",
-         "Fig. 11, detail: the real branch from " + io::Format(s.fig11.real_branch_start) +
-             " toward the zero at " + io::Format(s.fig11.real_branch_zero) + ", at " +
-             io::Format(s.fig11.real_branch_end, 4) + " for K2 = " + io::Format(s.fig11.gain_max),
+         "Fig. 11, detail: the real branch from " + locus::Format(s.fig11.real_branch_start) +
+             " toward the zero at " + locus::Format(s.fig11.real_branch_zero) + ", at " +
+             locus::Format(s.fig11.real_branch_end, 4) + " for K2 = " + locus::Format(s.fig11.gain_max),
          std::move(detail)});
   }
   const std::string outer_title = "Fig. 12: outer loop, row 6, Y_c = K_v/s, " +
@@ -107,7 +107,7 @@ std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& s) {
                        s.fig12.delay_model +
                        " for the delay), j omega crossings labelled with "
                        "their gains, closed-loop poles at the nominal K_e = " +
-                       io::Format(s.fig12.nominal_gain) + " marked",
+                       locus::Format(s.fig12.nominal_gain) + " marked",
                    std::move(whole)});
   }
   {
@@ -127,12 +127,12 @@ std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& s) {
   out.push_back({"fig9_bode_rate_control",
                  "Fig. 9: Bode plot of Y_p Y_c, row 5, rate control of the Fig. 7 vehicle",
                  BodeFigure(s.fig9, "Fig. 9: rate control (row 5), K_v = " +
-                                        io::Format(s.options.fig7_vehicle_gain))});
+                                        locus::Format(s.options.fig7_vehicle_gain))});
   out.push_back({"fig10_bode_displacement",
                  "Fig. 10: Bode plot of Y_p Y_c, row 6, displacement control of the Fig. 7 "
                  "vehicle",
                  BodeFigure(s.fig10, "Fig. 10: displacement control (row 6), K_v = " +
-                                         io::Format(s.options.fig7_vehicle_gain))});
+                                         locus::Format(s.options.fig7_vehicle_gain))});
   out.push_back({"table2_pilot_forms",
                  "Table 2: Y_p of rows 1-3 against the fitted simplified forms, k = 0, 1, 2",
                  Table2Figure(s.table2)});

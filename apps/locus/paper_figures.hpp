@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "locus/pilot/paper_study.hpp"
+#include "locus/paper/paper_study.hpp"
 
 #if LOCUS_HAVE_PLOTS
 #include "locus/plots/figure.hpp"

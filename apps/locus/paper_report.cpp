@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "locus/io.hpp"
+#include "locus/io/io.hpp"
 
 namespace locus::cli {
 namespace {
@@ -13,10 +13,10 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 std::string F(double x, int digits = 6) {
-  return io::Format(x, digits);
+  return locus::Format(x, digits);
 }
 std::string Z(Complex z, int digits = 6) {
-  return io::Format(z, digits);
+  return locus::Format(z, digits);
 }
 
 Json Num(double x) {

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "locus/pilot/paper_study.hpp"
+#include "locus/paper/paper_study.hpp"
 #include "paper_figures.hpp"
 
 namespace locus::cli {

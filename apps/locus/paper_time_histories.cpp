@@ -10,10 +10,10 @@
 #include <cmath>
 #include <sstream>
 
-#include "locus/error.hpp"
-#include "locus/io.hpp"
+#include "locus/core/error.hpp"
+#include "locus/io/io.hpp"
 #include "locus/pilot/scenarios.hpp"
-#include "locus/sim.hpp"
+#include "locus/sim/sim.hpp"
 
 namespace locus::cli {
 namespace {
@@ -49,7 +49,7 @@ PaperTimeHistory Run(const std::string& figure, const std::string& scenario,
   const sim::SimulationResult r = sim::Simulate(model, f, o);
   if (r.diverged) {
     throw NumericalError(figure + ": the simulated " + scenario +
-                         " loop diverged at t = " + io::Format(r.diverged_at_s, 6) + " s");
+                         " loop diverged at t = " + locus::Format(r.diverged_at_s, 6) + " s");
   }
   PaperTimeHistory h;
   h.figure = figure;
@@ -101,7 +101,7 @@ void AddTimeHistoryFigures([[maybe_unused]] const std::vector<PaperTimeHistory>&
     p.signals = {e, u};
     figures->push_back({h.stem,
                         h.figure + ": e_d(t) and u_δ(t) of the simulated structural model, " +
-                            h.scenario + ", K = " + io::Format(h.vehicle_gain),
+                            h.scenario + ", K = " + locus::Format(h.vehicle_gain),
                         p});
   }
 #endif
@@ -117,16 +117,16 @@ std::string PaperTimeHistoryMarkdown(const std::vector<PaperTimeHistory>& runs,
         "ω̄ = rms(du/dt) / rms(u) over the segment shown.\n\n"
      << "Assumptions: Table 1 rows 1 and 2 with their P1 as a random switch (mean dwell 0.5 s "
         "in position 1), no remnant, vehicle gain K = "
-     << io::Format(kVehicleGain)
+     << locus::Format(kVehicleGain)
      << " for both (the paper gives none; at K = 1 the row-2 loop is unstable), ten sines "
         "from 0.3 to 15 rad/s on the display (amplitude 1 up to 1.5 rad/s, 0.1 above), step "
-     << io::Format(kStepS) << " s, seed 1, " << io::Format(kWarmupS) << " s warm-up, then the "
-     << io::Format(kSegmentS) << " s segment shown.\n\n"
+     << locus::Format(kStepS) << " s, seed 1, " << locus::Format(kWarmupS) << " s warm-up, then the "
+     << locus::Format(kSegmentS) << " s segment shown.\n\n"
      << "| figure | scenario | ω̄ of u_δ (rad/s) | ω̄ of e_d (rad/s) |\n|---|---|---|---|\n";
   for (const PaperTimeHistory& h : runs) {
     md << "| " << h.figure << " | " << h.scenario << " | "
-       << io::Format(h.u_mean_frequency_rad_s, 4) << " | "
-       << io::Format(h.e_mean_frequency_rad_s, 4) << " |\n";
+       << locus::Format(h.u_mean_frequency_rad_s, 4) << " | "
+       << locus::Format(h.e_mean_frequency_rad_s, 4) << " |\n";
   }
   md << "\nVerdict: " << (ClaimAgrees(runs) ? "**agrees**" : "**disagrees**")
      << " (ω̄ of u_δ lower for Y_c = K than for Y_c = K/s).\n\n";

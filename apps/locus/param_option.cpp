@@ -1,7 +1,7 @@
 #include "param_option.hpp"
 
-#include "locus/error.hpp"
-#include "locus/transfer_function.hpp"
+#include "locus/core/error.hpp"
+#include "locus/core/transfer_function.hpp"
 
 namespace locus::cli {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "locus/expression.hpp"
+#include "locus/model/expression.hpp"
 
 namespace locus::cli {
 

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "locus/error.hpp"
+#include "locus/core/error.hpp"
 
 namespace locus::cli {
 

@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "command.hpp"
-#include "locus/error.hpp"
-#include "locus/expression.hpp"
-#include "locus/io.hpp"
-#include "locus/model_source.hpp"
-#include "locus/polynomial.hpp"
+#include "locus/core/error.hpp"
+#include "locus/model/expression.hpp"
+#include "locus/io/io.hpp"
+#include "locus/scenario/model_source.hpp"
+#include "locus/core/polynomial.hpp"
 #include "model_input.hpp"
 #include "param_option.hpp"
 
@@ -80,15 +80,15 @@ void PrintRoots(const char* title, const RootsResult& r) {
             << "multiplicity\n";
   for (const Root& root : r.roots) {
     const double wn = std::abs(root.value);
-    const std::string zeta = wn == 0.0 ? "-" : io::Format(-root.value.real() / wn, 8);
-    std::cout << "  " << Cell(io::Format(root.value.real(), 14), 20)
-              << Cell(io::Format(root.value.imag(), 14), 20) << Cell(io::Format(wn, 12), 18)
+    const std::string zeta = wn == 0.0 ? "-" : locus::Format(-root.value.real() / wn, 8);
+    std::cout << "  " << Cell(locus::Format(root.value.real(), 14), 20)
+              << Cell(locus::Format(root.value.imag(), 14), 20) << Cell(locus::Format(wn, 12), 18)
               << Cell(zeta, 14) << root.multiplicity << "\n";
   }
 }
 
 std::string Num17(double x) {
-  if (!std::isfinite(x)) return io::Format(x);
+  if (!std::isfinite(x)) return locus::Format(x);
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", x);
   return buf;
@@ -142,9 +142,9 @@ int RunPoles(const std::string& spec, bool json, const std::vector<std::string>&
   }
   std::cout << "model    " << model.name << "  (" << model.kind << ")\n"
             << "G(s)     " << g.ToString() << "\n"
-            << "gain     " << io::Format(g.ZpkGain(), 14)
+            << "gain     " << locus::Format(g.ZpkGain(), 14)
             << "   (zero/pole/gain: lead(N)/lead(D))\n"
-            << "delay_s  " << io::Format(g.Delay(), 14) << "\n";
+            << "delay_s  " << locus::Format(g.Delay(), 14) << "\n";
   for (const std::string& a : model.assumptions) std::cout << "assumes  " << a << "\n";
   if (g.Num().IsZero()) std::cout << "G = 0: no zeros, no gain\n";
   PrintRoots("poles", poles);

@@ -39,12 +39,12 @@
 
 #include "command.hpp"
 #include "figures.hpp"
-#include "locus/error.hpp"
-#include "locus/expression.hpp"
-#include "locus/io.hpp"
-#include "locus/model_source.hpp"
-#include "locus/pade.hpp"
-#include "locus/root_locus.hpp"
+#include "locus/core/error.hpp"
+#include "locus/model/expression.hpp"
+#include "locus/io/io.hpp"
+#include "locus/scenario/model_source.hpp"
+#include "locus/delay/pade.hpp"
+#include "locus/rootlocus/root_locus.hpp"
 #include "model_input.hpp"
 #include "param_option.hpp"
 #include "staged_outputs.hpp"
@@ -255,7 +255,7 @@ nlohmann::json ToJson(const Report& rep) {
 std::string Join(const std::vector<Complex>& zs) {
   if (zs.empty()) return "none";
   std::string out;
-  for (Complex z : zs) out += (out.empty() ? "" : ", ") + io::Format(z);
+  for (Complex z : zs) out += (out.empty() ? "" : ", ") + locus::Format(z);
   return out;
 }
 
@@ -265,8 +265,8 @@ void PrintCrossings(const char* title, const std::vector<JwCrossing>& c, const s
     return;
   }
   for (const JwCrossing& x : c) {
-    std::cout << title << "omega = " << io::Format(x.omega_rad_s, 12) << " rad/s   " << k << " = "
-              << io::Format(x.gain, 12) << "\n";
+    std::cout << title << "omega = " << locus::Format(x.omega_rad_s, 12) << " rad/s   " << k << " = "
+              << locus::Format(x.gain, 12) << "\n";
     title = "              ";
   }
 }
@@ -277,26 +277,26 @@ void PrintTable(const Report& rep) {
   const RootLocusDiagnostics& d = r.diagnostics;
   std::cout << "model         " << rep.model->name << "  (" << rep.model->kind << ")\n"
             << "G(s)          " << rep.g->ToString() << "   [L = " << k << " G, nominal " << k
-            << " = " << io::Format(rep.model->nominal_gain) << "]\n";
+            << " = " << locus::Format(rep.model->nominal_gain) << "]\n";
   if (rep.pade > 0)
-    std::cout << "delay         exp(-" << io::Format(rep.model->loop.Delay())
+    std::cout << "delay         exp(-" << locus::Format(rep.model->loop.Delay())
               << " s) replaced by its [" << rep.pade << "/" << rep.pade << "] Pade approximant\n";
   for (const std::string& a : rep.model->assumptions) std::cout << "assumes       " << a << "\n";
   std::cout << "locus         1 + " << k << " G(s) = 0, " << k
             << (r.negative ? " <= 0 (0 deg)" : " >= 0 (180 deg)") << "\n"
             << "gain range    |" << k << "| ";
   if (!d.traced && d.gain_max_automatic) {
-    std::cout << ">= " << io::Format(d.gain_min) << " (no upper limit: nothing was traced)\n\n";
+    std::cout << ">= " << locus::Format(d.gain_min) << " (no upper limit: nothing was traced)\n\n";
   } else {
-    std::cout << "in [" << io::Format(d.gain_min) << ", " << io::Format(d.gain_max) << "]"
+    std::cout << "in [" << locus::Format(d.gain_min) << ", " << locus::Format(d.gain_max) << "]"
               << (d.gain_max_automatic ? " (automatic: branches at their zeros or asymptotes)" : "")
               << "\n\n";
   }
   std::cout << "poles         " << Join(r.poles) << "\n"
             << "zeros         " << Join(r.zeros) << "\n";
   if (r.asymptotes.centroid) {
-    std::cout << "asymptotes    centroid " << io::Format(*r.asymptotes.centroid, 12) << ", angles";
-    for (double a : r.asymptotes.angles_deg) std::cout << " " << io::Format(a, 8);
+    std::cout << "asymptotes    centroid " << locus::Format(*r.asymptotes.centroid, 12) << ", angles";
+    for (double a : r.asymptotes.angles_deg) std::cout << " " << locus::Format(a, 8);
     std::cout << " deg\n";
   } else {
     std::cout << "asymptotes    none\n";
@@ -304,27 +304,27 @@ void PrintTable(const Report& rep) {
   if (r.breakaway.empty()) std::cout << "breakaway     none in the range\n";
   for (std::size_t i = 0; i < r.breakaway.size(); ++i) {
     const BreakawayPoint& b = r.breakaway[i];
-    std::cout << (i ? "              " : "breakaway     ") << "s = " << io::Format(b.s, 12) << "   "
-              << k << " = " << io::Format(b.gain, 12) << "   (" << b.multiplicity << " branches)\n";
+    std::cout << (i ? "              " : "breakaway     ") << "s = " << locus::Format(b.s, 12) << "   "
+              << k << " = " << locus::Format(b.gain, 12) << "   (" << b.multiplicity << " branches)\n";
   }
   for (std::size_t i = 0; i < r.departure.size(); ++i)
     std::cout << (i ? "              " : "departure     ") << "from "
-              << io::Format(r.departure[i].pole, 10) << ": "
-              << io::Format(r.departure[i].angle_deg, 10) << " deg\n";
+              << locus::Format(r.departure[i].pole, 10) << ": "
+              << locus::Format(r.departure[i].angle_deg, 10) << " deg\n";
   for (std::size_t i = 0; i < r.arrival.size(); ++i)
     std::cout << (i ? "              " : "arrival       ") << "at "
-              << io::Format(r.arrival[i].zero, 10) << ": " << io::Format(r.arrival[i].angle_deg, 10)
+              << locus::Format(r.arrival[i].zero, 10) << ": " << locus::Format(r.arrival[i].angle_deg, 10)
               << " deg\n";
   PrintCrossings(rep.pade > 0 ? "jw (Pade)     " : "jw crossings  ", r.jw_crossings, k);
   if (rep.exact && rep.pade > 0) PrintCrossings("jw (exact)    ", *rep.exact, k);
   if (r.at_gain) {
-    std::cout << "at " << k << " = " << io::Format(r.at_gain->gain) << "  closed-loop poles "
+    std::cout << "at " << k << " = " << locus::Format(r.at_gain->gain) << "  closed-loop poles "
               << Join(r.at_gain->poles) << "\n";
   }
   if (rep.point) {
-    std::cout << "at s = " << io::Format(rep.point->s) << "   " << k << " = "
-              << io::Format(rep.point->gain, 12) << " (imaginary part "
-              << io::Format(rep.point->gain_imag + 0.0, 3) << ": "
+    std::cout << "at s = " << locus::Format(rep.point->s) << "   " << k << " = "
+              << locus::Format(rep.point->gain, 12) << " (imaginary part "
+              << locus::Format(rep.point->gain_imag + 0.0, 3) << ": "
               << (rep.point->on_locus ? "on the locus" : "not on the locus") << ")\n";
   }
   std::cout << "\n";
@@ -341,7 +341,7 @@ void PrintTable(const Report& rep) {
               << "\n";
     if (!d.complete) std::cout << "INCOMPLETE    " << d.why_incomplete << "\n";
     for (std::size_t i = 0; i < r.branches.size(); ++i) {
-      std::cout << "              " << i << ": from " << io::Format(r.branches[i].front().s, 8)
+      std::cout << "              " << i << ": from " << locus::Format(r.branches[i].front().s, 8)
                 << " to " << r.branch_ends[i].Describe() << "\n";
     }
   }

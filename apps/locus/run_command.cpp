@@ -18,15 +18,15 @@
 #include "command.hpp"
 #include "figures.hpp"
 #include "frequency_inputs.hpp"
-#include "locus/error.hpp"
-#include "locus/expression.hpp"
-#include "locus/frequency_curves.hpp"
-#include "locus/io.hpp"
+#include "locus/core/error.hpp"
+#include "locus/model/expression.hpp"
+#include "locus/frequency/frequency_curves.hpp"
+#include "locus/io/io.hpp"
 #include "locus/io/margins_io.hpp"
-#include "locus/margins.hpp"
-#include "locus/pade.hpp"
-#include "locus/root_locus.hpp"
-#include "locus/tolerances.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/delay/pade.hpp"
+#include "locus/rootlocus/root_locus.hpp"
+#include "locus/core/tolerances.hpp"
 #include "param_option.hpp"
 #include "staged_outputs.hpp"
 
@@ -53,7 +53,7 @@ plots::RootLocusPlot LocusFigure(const FrequencyInputs& in, std::size_t index) {
   if (g.HasDelay()) {
     if (in.pade_order == 0) {
       throw InputError({.input = sc.file, .key = key + ".type", .text = "rlocus"},
-                       "the loop has a delay exp(-" + io::Format(g.Delay()) +
+                       "the loop has a delay exp(-" + locus::Format(g.Delay()) +
                            " s): a root locus needs analysis.delay = \"pade:N\" (the exact "
                            "quasi-polynomial has infinitely many branches)");
     }

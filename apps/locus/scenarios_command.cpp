@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "locus/io.hpp"
+#include "locus/io/io.hpp"
 #include "locus/pilot/scenarios.hpp"
 
 namespace locus::cli {
@@ -14,7 +14,7 @@ namespace {
 constexpr std::size_t kLineWidth = 100;
 
 std::string DefaultText(const pilot::ScenarioParameter& p) {
-  return p.default_value ? io::Format(*p.default_value) : "(unused)";
+  return p.default_value ? locus::Format(*p.default_value) : "(unused)";
 }
 
 void PrintText(std::ostream& out) {
@@ -65,7 +65,7 @@ std::string ToCsv() {
   for (const auto& s : pilot::ListBuiltinScenarios()) {
     for (const auto& p : s.parameters) {
       out += s.name + "," + p.name + "," +
-             (p.default_value ? io::Format(*p.default_value, 17) : std::string()) + "," +
+             (p.default_value ? locus::Format(*p.default_value, 17) : std::string()) + "," +
              quote(p.description) + "\n";
     }
   }

@@ -9,10 +9,10 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "locus/error.hpp"
-#include "locus/expression.hpp"
-#include "locus/io.hpp"
-#include "locus/scenario.hpp"
+#include "locus/core/error.hpp"
+#include "locus/model/expression.hpp"
+#include "locus/core/format.hpp"
+#include "locus/scenario/scenario.hpp"
 #include "param_option.hpp"
 
 namespace locus::cli {
@@ -48,11 +48,11 @@ void AddSimOptions(CLI::App& sub, SimCliState* s, const std::string& csv_help,
                  "builtin = \"...\"")
       ->required();
   sub.add_option("--time", s->time_s,
-                 "simulated seconds, warm-up included (default " + io::Format(d.duration_s) + ")");
+                 "simulated seconds, warm-up included (default " + locus::Format(d.duration_s) + ")");
   sub.add_option("--warmup", s->warmup_s,
-                 "seconds before the measurement window (default " + io::Format(d.warmup_s) +
+                 "seconds before the measurement window (default " + locus::Format(d.warmup_s) +
                      "); the sines have integer periods in the rest");
-  sub.add_option("--step", s->step_s, "fixed step DT in s (default " + io::Format(d.step_s) + ")");
+  sub.add_option("--step", s->step_s, "fixed step DT in s (default " + locus::Format(d.step_s) + ")");
   sub.add_option("--seed", s->seed, "seed of the random switch and remnant (default 1)");
   sub.add_option("--csv", s->csv, csv_help);
   AddPlotOptions(sub, &s->plot);
@@ -64,7 +64,7 @@ void AddSimOptions(CLI::App& sub, SimCliState* s, const std::string& csv_help,
                  "remnant shaping filter H(s), strictly proper and stable (default 1/(0.1*s+1))");
   sub.add_option("--dwell", s->dwell_s,
                  "mean dwell time in switch position 1 (error rate), s (default " +
-                     io::Format(d.switch_dwell_s) + ")");
+                     locus::Format(d.switch_dwell_s) + ")");
   sub.add_option("--saturation", s->saturation, "manipulator saturation |u_v| <= X (default none)");
   sub.add_option("--rate-limit", s->rate_limit,
                  "manipulator rate limit |du_v/dt| <= X per s (default none)");
@@ -169,8 +169,8 @@ sim::Forcing MakeForcing(const SimCliState& s, const sim::SimulationOptions& o) 
                         o.step_s;
   f.sines = sim::DesignSumOfSines(design, window);
   f.description = std::to_string(design.components) + " sines, " +
-                  io::Format(design.omega_min_rad_s) + " to " + io::Format(design.omega_max_rad_s) +
-                  " rad/s (prime cycle counts), shelf at " + io::Format(design.shelf_rad_s) +
+                  locus::Format(design.omega_min_rad_s) + " to " + locus::Format(design.omega_max_rad_s) +
+                  " rad/s (prime cycle counts), shelf at " + locus::Format(design.shelf_rad_s) +
                   " rad/s";
   return f;
 }

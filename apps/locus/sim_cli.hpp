@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "locus/pilot/scenarios.hpp"
-#include "locus/sim.hpp"
+#include "locus/sim/sim.hpp"
 #include "plot_option.hpp"
 
 namespace locus::cli {

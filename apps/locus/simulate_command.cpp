@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "command.hpp"
-#include "locus/io.hpp"
+#include "locus/core/format.hpp"
 #include "sim_cli.hpp"
 #include "staged_outputs.hpp"
 
@@ -75,23 +75,23 @@ int Run(const SimCliState& state) {
             << (forcing.description.empty() ? std::string("sum of sines") : forcing.description)
             << "\n"
             << "steps          " << h.time_s.size() << " of " << r.total_steps << " (dt "
-            << io::Format(r.step_s) << " s, warm-up " << r.warmup_steps << ", window "
-            << io::Format(r.window_s) << " s)\n"
-            << "step check     dt*max|lambda| = " << io::Format(r.step_mode_product, 4)
-            << " (max|lambda| " << io::Format(r.fastest_mode_rad_s, 6) << " rad/s)\n";
+            << locus::Format(r.step_s) << " s, warm-up " << r.warmup_steps << ", window "
+            << locus::Format(r.window_s) << " s)\n"
+            << "step check     dt*max|lambda| = " << locus::Format(r.step_mode_product, 4)
+            << " (max|lambda| " << locus::Format(r.fastest_mode_rad_s, 6) << " rad/s)\n";
   for (const sim::DelayLine& d : r.delays) {
     if (d.requested_s == 0.0) continue;
-    std::cout << "delay line     " << d.name << " " << io::Format(d.requested_s)
-              << " s = " << d.steps << " steps (" << io::Format(d.realised_s) << " s)\n";
+    std::cout << "delay line     " << d.name << " " << locus::Format(d.requested_s)
+              << " s = " << d.steps << " steps (" << locus::Format(d.realised_s) << " s)\n";
   }
-  std::cout << "switch         position 1 for " << io::Format(100.0 * r.fraction_position1, 4)
+  std::cout << "switch         position 1 for " << locus::Format(100.0 * r.fraction_position1, 4)
             << " % of the steps, " << r.switch_changes << " changes\n";
   if (r.diverged) {
-    std::cout << "DIVERGED       at t = " << io::Format(r.diverged_at_s, 6) << " s\n";
+    std::cout << "DIVERGED       at t = " << locus::Format(r.diverged_at_s, 6) << " s\n";
   } else {
-    std::cout << "rms (window)   e_d " << io::Format(Rms(h.displayed_error, from), 6)
-              << ", u_delta " << io::Format(Rms(h.pilot_output, from), 6) << ", y "
-              << io::Format(Rms(h.output, from), 6) << ", r " << io::Format(Rms(h.command, from), 6)
+    std::cout << "rms (window)   e_d " << locus::Format(Rms(h.displayed_error, from), 6)
+              << ", u_delta " << locus::Format(Rms(h.pilot_output, from), 6) << ", y "
+              << locus::Format(Rms(h.output, from), 6) << ", r " << locus::Format(Rms(h.command, from), 6)
               << "\n";
   }
   for (const std::string& n : r.notes) std::cout << "note           " << n << "\n";

@@ -11,9 +11,9 @@
 
 #include "command.hpp"
 #include "frequency_options.hpp"
-#include "locus/error.hpp"
-#include "locus/io.hpp"
-#include "locus/study.hpp"
+#include "locus/core/error.hpp"
+#include "locus/io/io.hpp"
+#include "locus/study/study.hpp"
 #include "study_options.hpp"
 
 namespace locus::cli {
@@ -55,7 +55,7 @@ int RunSolve(const State& s) {
   std::optional<std::pair<double, double>> bracket;
   if (!s.bracket.empty()) bracket = ParseBracket(s.bracket);
   if (!std::isfinite(s.rel_tol) || s.rel_tol >= 1e-2) {
-    throw InputError({.input = "--rel-tol", .text = io::Format(s.rel_tol)},
+    throw InputError({.input = "--rel-tol", .text = locus::Format(s.rel_tol)},
                      "the relative tolerance must be finite and below 1e-2 (<= 0: the default)");
   }
   study::SolveOptions options;
@@ -92,13 +92,13 @@ int RunSolve(const State& s) {
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::cout << r.parameter << " = " << io::Format(r.value, 15) << "\n"
-            << "  " << r.measure << " = " << io::Format(r.measure_value, 15) << " (target "
-            << io::Format(r.target, 15) << ", residual " << io::Format(r.residual, 3)
-            << ", allowed " << io::Format(r.residual_tolerance, 3) << ")\n"
-            << "  bracket " << io::Format(r.bracket_lo) << ":" << io::Format(r.bracket_hi)
+  std::cout << r.parameter << " = " << locus::Format(r.value, 15) << "\n"
+            << "  " << r.measure << " = " << locus::Format(r.measure_value, 15) << " (target "
+            << locus::Format(r.target, 15) << ", residual " << locus::Format(r.residual, 3)
+            << ", allowed " << locus::Format(r.residual_tolerance, 3) << ")\n"
+            << "  bracket " << locus::Format(r.bracket_lo) << ":" << locus::Format(r.bracket_hi)
             << (r.bracket_automatic ? " (searched around the nominal value)" : " (given)")
-            << ", tolerance " << io::Format(r.tolerance, 3) << " in " << r.parameter << "\n"
+            << ", tolerance " << locus::Format(r.tolerance, 3) << " in " << r.parameter << "\n"
             << "  Brent: " << r.iterations << " iterations, " << r.evaluations
             << " evaluations of the measure\n";
   for (const auto& a : r.assumptions) std::cout << "  - assumes: " << a << "\n";

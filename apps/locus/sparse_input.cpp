@@ -1,7 +1,7 @@
 #include "sparse_input.hpp"
 
-#include "locus/scenario.hpp"
-#include "locus/sparse_model.hpp"
+#include "locus/scenario/scenario.hpp"
+#include "locus/scenario/sparse_model.hpp"
 
 namespace locus::cli {
 

@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "locus/expression.hpp"
-#include "locus/model_source.hpp"
+#include "locus/model/expression.hpp"
+#include "locus/scenario/model_source.hpp"
 
 namespace locus::cli {
 

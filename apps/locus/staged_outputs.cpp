@@ -4,8 +4,8 @@
 #include <iostream>
 #include <random>
 
-#include "locus/error.hpp"
-#include "locus/io.hpp"
+#include "locus/core/error.hpp"
+#include "locus/io/io.hpp"
 
 namespace locus::cli {
 

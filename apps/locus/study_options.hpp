@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "frequency_options.hpp"
-#include "locus/error.hpp"
-#include "locus/expression.hpp"
+#include "locus/core/error.hpp"
+#include "locus/model/expression.hpp"
 
 namespace locus::cli {
 

@@ -17,8 +17,8 @@
 
 #include "command.hpp"
 #include "frequency_options.hpp"
-#include "locus/io.hpp"
-#include "locus/study.hpp"
+#include "locus/io/io.hpp"
+#include "locus/study/study.hpp"
 #include "plot_option.hpp"
 #include "staged_outputs.hpp"
 #include "study_options.hpp"
@@ -82,7 +82,7 @@ plots::LinePlot SweepFigure(const study::SweepResult& r) {
         plots::LineSeries s;
         for (std::size_t a = 1; a < row.parameters.size(); ++a) {
           s.label +=
-              (a > 1 ? ", " : "") + r.grid.axes[a].name + " = " + io::Format(row.parameters[a], 4);
+              (a > 1 ? ", " : "") + r.grid.axes[a].name + " = " + locus::Format(row.parameters[a], 4);
         }
         panel.series.push_back(s);
       }

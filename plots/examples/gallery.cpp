@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "locus/error.hpp"
+#include "locus/core/error.hpp"
 #include "locus/plots/plots.hpp"
-#include "locus/transfer_function.hpp"
+#include "locus/core/transfer_function.hpp"
 
 namespace {
 

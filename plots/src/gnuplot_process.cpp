@@ -15,7 +15,7 @@
 #include <cstring>
 #include <thread>
 
-#include "locus/error.hpp"
+#include "locus/core/error.hpp"
 
 extern char** environ;
 

@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "gnuplot_process.hpp"
-#include "locus/error.hpp"
-#include "locus/io.hpp"
+#include "locus/core/error.hpp"
+#include "locus/io/io.hpp"
 #include "locus_style.hpp"
 #include "script.hpp"
 

@@ -9,7 +9,7 @@
 #include <functional>
 #include <limits>
 
-#include "locus/error.hpp"
+#include "locus/core/error.hpp"
 #include "plot_test_util.hpp"
 
 namespace locus::plots::testing {

@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "locus/pade.hpp"
+#include "locus/delay/pade.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 //    same TransferFunction from its hand-derived coefficients.
 #include <benchmark/benchmark.h>
 
-#include "locus/model_source.hpp"
+#include "locus/scenario/model_source.hpp"
 #include "locus/pilot/scenarios.hpp"
 
 namespace {

@@ -14,8 +14,8 @@
 #include <cmath>
 #include <random>
 
-#include "locus/polynomial.hpp"
-#include "locus/transfer_function.hpp"
+#include "locus/core/polynomial.hpp"
+#include "locus/core/transfer_function.hpp"
 
 namespace {
 

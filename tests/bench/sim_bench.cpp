@@ -14,7 +14,7 @@
 #include <numbers>
 
 #include "locus/pilot/scenarios.hpp"
-#include "locus/sim.hpp"
+#include "locus/sim/sim.hpp"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "locus/study.hpp"
+#include "locus/study/study.hpp"
 
 namespace {
 

@@ -18,10 +18,10 @@
 #include <numbers>
 #include <string_view>
 
-#include "locus/error.hpp"
-#include "locus/expression.hpp"
-#include "locus/margins.hpp"
-#include "locus/root_locus.hpp"
+#include "locus/core/error.hpp"
+#include "locus/model/expression.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/rootlocus/root_locus.hpp"
 
 namespace {
 

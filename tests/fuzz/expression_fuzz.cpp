@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "locus/error.hpp"
-#include "locus/expression.hpp"
+#include "locus/core/error.hpp"
+#include "locus/model/expression.hpp"
 
 namespace {
 bool Finite(const locus::Polynomial& p) {

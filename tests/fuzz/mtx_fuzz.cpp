@@ -17,8 +17,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "locus/error.hpp"
-#include "locus/sparse_model.hpp"
+#include "locus/core/error.hpp"
+#include "locus/scenario/sparse_model.hpp"
 
 namespace {
 

@@ -32,7 +32,10 @@ if [[ ! -f "$build/CMakeCache.txt" ]]; then
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLOCUS_BUILD_FUZZ=ON -DLOCUS_BUILD_APPS=OFF \
     -DLOCUS_BUILD_PLOTS=OFF -DLOCUS_BUILD_TESTS=OFF -DLOCUS_BUILD_BENCH=OFF >/dev/null
 fi
-cmake --build "$build" >/dev/null
+# Only the fuzzers and the modules they link (not every module of the library).
+targets=()
+for f in "$here"/*_fuzz.cpp; do targets+=("$(basename "$f" .cpp)"); done
+cmake --build "$build" --target "${targets[@]}" >/dev/null
 mkdir -p "$build/artifacts"
 status=0
 for fuzzer in "$build"/bin/*_fuzz; do

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <string>
 
-#include "locus/error.hpp"
-#include "locus/scenario.hpp"
-#include "locus/sparse_model.hpp"
+#include "locus/core/error.hpp"
+#include "locus/scenario/scenario.hpp"
+#include "locus/scenario/sparse_model.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > 2048) return -1;

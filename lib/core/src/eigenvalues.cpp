@@ -1,0 +1,25 @@
+#include "locus/core/detail/eigenvalues.hpp"
+
+#include <Eigen/Eigenvalues>
+
+namespace locus::detail {
+
+bool Eigenvalues(const Eigen::MatrixXd& m, std::vector<std::complex<double>>* values) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(m, /*computeEigenvectors=*/false);
+  const auto& ev = solver.eigenvalues();
+  values->assign(ev.begin(), ev.end());
+  return solver.info() == Eigen::Success;
+}
+
+bool GeneralizedEigenvalues(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                            std::vector<std::complex<double>>* alphas, std::vector<double>* betas) {
+  alphas->clear();
+  betas->clear();
+  const Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> solver(a, b, /*computeEigenvectors=*/false);
+  if (solver.info() != Eigen::Success) return false;
+  alphas->assign(solver.alphas().begin(), solver.alphas().end());
+  betas->assign(solver.betas().begin(), solver.betas().end());
+  return true;
+}
+
+}  // namespace locus::detail

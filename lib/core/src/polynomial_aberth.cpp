@@ -1,0 +1,543 @@
+#include "polynomial_aberth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
+
+#include "locus/core/tolerances.hpp"
+#include "locus/core/detail/vector_math.hpp"
+
+namespace locus::detail {
+
+namespace {
+
+using Complex = std::complex<double>;
+
+// a / b without the special-value handling of the library's complex division (__divdc3, which
+// costs more than the rest of a sweep). Values here are those of the scaled polynomial; an
+// overflow shows up as a non-finite step, and the caller then falls back to the companion matrix.
+Complex Div(Complex a, Complex b) {
+  const double d = b.real() * b.real() + b.imag() * b.imag();
+  return {(a.real() * b.real() + a.imag() * b.imag()) / d,
+          (a.imag() * b.real() - a.real() * b.imag()) / d};
+}
+
+double Abs2(Complex a) {
+  return a.real() * a.real() + a.imag() * a.imag();
+}
+
+// Starting points: for each edge (k1, k2) of the upper convex hull of (k, log|q_k|), k2 - k1
+// points on the circle of radius (|q_k1| / |q_k2|)^(1/(k2 - k1)), angles offset so that no
+// point starts on the real axis or on a conjugate of another.
+std::vector<Complex> StartingPoints(std::span<const double> q) {
+  const int n = static_cast<int>(q.size());
+  auto coef = [&](int k) { return k == n ? 1.0 : std::abs(q[static_cast<std::size_t>(k)]); };
+  std::vector<int> hull;
+  for (int k = 0; k <= n; ++k) {
+    if (coef(k) == 0.0) continue;
+    const double lk = std::log(coef(k));
+    while (hull.size() >= 2) {
+      const int a = hull[hull.size() - 2];
+      const int b = hull.back();
+      const double la = std::log(coef(a));
+      const double lb = std::log(coef(b));
+      // Drop b when it lies on or below the chord from a to k.
+      if ((lb - la) * (k - a) <= (lk - la) * (b - a)) {
+        hull.pop_back();
+      } else {
+        break;
+      }
+    }
+    hull.push_back(k);
+  }
+  std::vector<Complex> z;
+  z.reserve(q.size());
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  for (std::size_t e = 0; e + 1 < hull.size(); ++e) {
+    const int k1 = hull[e];
+    const int k2 = hull[e + 1];
+    const int m = k2 - k1;
+    const double r = std::pow(coef(k1) / coef(k2), 1.0 / m);
+    for (int j = 0; j < m; ++j) {
+      const double angle = kTwoPi * j / m + kTwoPi * k1 / n + 0.7;
+      z.push_back(std::polar(r, angle));
+    }
+  }
+  return z;
+}
+
+// Real values snapped, the others paired with their mirror images into exact conjugates.
+bool MakeConjugateSymmetric(std::vector<Complex>* z) {
+  std::vector<Complex> upper;
+  std::vector<Complex> lower;
+  std::vector<Complex> out;
+  upper.reserve(z->size() / 2);
+  lower.reserve(z->size() / 2);
+  out.reserve(z->size());
+  for (const Complex& v : *z) {
+    if (std::abs(v.imag()) <= tol::kRealRoot * Abs(v)) {
+      out.emplace_back(v.real(), 0.0);
+    } else {
+      (v.imag() > 0.0 ? upper : lower).push_back(v);
+    }
+  }
+  if (upper.size() != lower.size()) return false;
+  std::vector<bool> used(lower.size(), false);
+  constexpr double kPairing2 = tol::kAberthPairing * tol::kAberthPairing;
+  for (const Complex& u : upper) {
+    std::size_t best = lower.size();
+    double best_d2 = INFINITY;  // distances compared in squares: no hypot in the O(n^2) loop
+    for (std::size_t j = 0; j < lower.size(); ++j) {
+      if (used[j]) continue;
+      const double d2 = Abs2(u - std::conj(lower[j]));
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = j;
+      }
+    }
+    if (best == lower.size() || !(best_d2 <= kPairing2 * Abs2(u))) return false;
+    used[best] = true;
+    const Complex m = 0.5 * (u + std::conj(lower[best]));
+    out.push_back(m);
+    out.push_back(std::conj(m));
+  }
+  *z = std::move(out);
+  return true;
+}
+
+// Conditioning of given starting points (ConditionedStarts, SymmetricStarts): a move of
+// kStartOffset relative to max(|z|, kStartFloor) (the scaled roots' moduli have geometric mean 1),
+// for a start within kStartSame of an earlier one.
+constexpr double kStartOffset = 1e-3;
+constexpr double kStartFloor = 1e-3;
+constexpr double kStartSame = 1e-8;
+
+// Given approximations made usable as starting points: a real one is moved off the real axis
+// (alternately up and down, so that two of them can become a conjugate pair), and one that
+// coincides with an earlier one is moved aside (the corrections divide by z_i - z_j).
+std::vector<Complex> ConditionedStarts(std::span<const Complex> given) {
+  std::vector<Complex> z(given.begin(), given.end());
+  double up = 1.0;
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    const double scale = kStartOffset * std::max(std::abs(z[i]), kStartFloor);
+    if (z[i].imag() == 0.0) {
+      z[i] += Complex(0.0, up * scale);
+      up = -up;
+    }
+    for (int turn = 1; turn <= 16; ++turn) {
+      const double near2 =
+          kStartSame * kStartSame * std::max(Abs2(z[i]), kStartFloor * kStartFloor);
+      const bool clash = std::any_of(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(i),
+                                     [&](Complex v) { return Abs2(z[i] - v) <= near2; });
+      if (!clash) break;
+      z[i] += std::polar(scale, 0.7 + 1.3 * turn);
+    }
+  }
+  return z;
+}
+
+// The Newton ratios of a sweep at once (NewtonRatios), for the members not done: a Gauss-Seidel
+// sweep changes z[i] only at i's own turn, so each value is the one the turn would evaluate.
+class SweepRatios {
+ public:
+  explicit SweepRatios(std::size_t m) : nr_(m) {
+    points_.reserve(m);
+    which_.reserve(m);
+    batch_.resize(m);
+  }
+  void Compute(std::span<const double> q, const std::vector<Complex>& z,
+               const std::vector<bool>& done) {
+    points_.clear();
+    which_.clear();
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      if (done[i]) continue;
+      points_.push_back(z[i]);
+      which_.push_back(i);
+    }
+    NewtonRatios(q, 1.0, points_, batch_.data());
+    for (std::size_t k = 0; k < which_.size(); ++k) nr_[which_[k]] = batch_[k];
+  }
+  const Newton& operator[](std::size_t i) const { return nr_[i]; }
+
+ private:
+  std::vector<Newton> nr_;
+  std::vector<Complex> points_;
+  std::vector<std::size_t> which_;
+  std::vector<Newton> batch_;
+};
+
+bool Iterate(std::span<const double> q, std::vector<Complex> z, std::vector<Complex>* roots) {
+  const int n = static_cast<int>(q.size());
+  if (n < 1 || q[0] == 0.0) return false;
+  if (static_cast<int>(z.size()) != n) return false;
+  std::vector<bool> done(z.size(), false);
+  const double stop = tol::kAberthStopFactor * n * std::numeric_limits<double>::epsilon();
+  int remaining = n;
+  SweepRatios ratios(z.size());
+  for (int sweep = 0; sweep < tol::kAberthMaxSweeps && remaining > 0; ++sweep) {
+    ratios.Compute(q, z, done);
+    for (int i = 0; i < n; ++i) {
+      if (done[static_cast<std::size_t>(i)]) continue;
+      const Complex zi = z[static_cast<std::size_t>(i)];
+      const Newton& nr = ratios[static_cast<std::size_t>(i)];
+      if (nr.backward <= stop) {
+        done[static_cast<std::size_t>(i)] = true;
+        --remaining;
+        continue;
+      }
+      if (!nr.ok) return false;
+      Complex sum = 0.0;
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        const Complex d = zi - z[static_cast<std::size_t>(j)];
+        const double inv = 1.0 / Abs2(d);
+        sum += Complex(d.real() * inv, -d.imag() * inv);
+      }
+      const Complex denom = 1.0 - nr.ratio * sum;
+      const Complex step = denom != 0.0 ? Div(nr.ratio, denom) : nr.ratio;
+      const Complex next = zi - step;
+      if (!std::isfinite(next.real()) || !std::isfinite(next.imag())) return false;
+      z[static_cast<std::size_t>(i)] = next;
+    }
+  }
+  if (remaining > 0) return false;
+  if (!MakeConjugateSymmetric(&z)) return false;
+  *roots = std::move(z);
+  return true;
+}
+
+// sum over j != i of 1/(z - x_j) plus, for j >= reals, 1/(z - conj(x_j)) (an upper member's
+// mirror image, z's own one included), z = zr + j zim, x_j = xr[j] + j xi[j]. Summed in any order.
+LOCUS_AVX2_CLONES Complex SymmetricAberthSum(int m, int reals, int i, double zr, double zim,
+                                             const double* xr, const double* xi) {
+  double sr = 0.0;
+  double si = 0.0;
+#pragma omp simd reduction(+ : sr, si)
+  for (int j = 0; j < m; ++j) {
+    const double dr = zr - xr[j];
+    const double d1 = zim - xi[j];
+    const double d2 = zim + xi[j];
+    const bool direct = j != i;
+    const bool mirror = j >= reals;
+    const double inv1 = direct ? 1.0 / (dr * dr + d1 * d1) : 0.0;
+    const double inv2 = mirror ? 1.0 / (dr * dr + d2 * d2) : 0.0;
+    sr += dr * (inv1 + inv2);
+    si -= d1 * inv1 + d2 * inv2;
+  }
+  return {sr, si};
+}
+
+// The Gauss-Seidel Aberth iteration on a conjugate-symmetric set, each conjugate pair carried by
+// its upper member: the first `reals` entries of z are real, the rest are upper members (Im > 0)
+// whose mirror images are implied. Half the work of Iterate per sweep; a real member stays real
+// (its correction is real when the set is symmetric), so roots that are complex where two real
+// starts were, or real where a pair was, are not reached: false after `max_sweeps` sweeps.
+bool IterateSymmetric(std::span<const double> q, int reals, int max_sweeps,
+                      std::vector<Complex>* z_io, std::vector<Newton>* at_z) {
+  std::vector<Complex>& z = *z_io;
+  const int m = static_cast<int>(z.size());
+  const int n = static_cast<int>(q.size());
+  if (n < 1 || q[0] == 0.0 || reals + 2 * (m - reals) != n) return false;
+  std::vector<bool> done(z.size(), false);
+  std::vector<double> xr(z.size());  // z as arrays, for the vectorised sums
+  std::vector<double> xi(z.size());
+  for (std::size_t j = 0; j < z.size(); ++j) {
+    xr[j] = z[j].real();
+    xi[j] = z[j].imag();
+  }
+  const double stop = tol::kAberthStopFactor * n * std::numeric_limits<double>::epsilon();
+  int remaining = m;
+  SweepRatios ratios(z.size());
+  for (int sweep = 0; sweep < max_sweeps && remaining > 0; ++sweep) {
+    ratios.Compute(q, z, done);
+    for (int i = 0; i < m; ++i) {
+      if (done[static_cast<std::size_t>(i)]) continue;
+      const Complex zi = z[static_cast<std::size_t>(i)];
+      const Newton& nr = ratios[static_cast<std::size_t>(i)];
+      if (nr.backward <= stop) {
+        done[static_cast<std::size_t>(i)] = true;
+        --remaining;
+        continue;
+      }
+      if (!nr.ok) return false;
+      // sum over every other root approximation of 1/(zi - zj), mirror images included.
+      const Complex s = SymmetricAberthSum(m, reals, i, zi.real(), zi.imag(), xr.data(), xi.data());
+      const Complex sum(s.real(), i < reals ? 0.0 : s.imag());
+      const Complex ratio = i < reals ? Complex(nr.ratio.real(), 0.0) : nr.ratio;
+      const Complex denom = 1.0 - ratio * sum;
+      const Complex step = denom != 0.0 ? Div(ratio, denom) : ratio;
+      Complex next = zi - step;
+      if (i < reals) next = Complex(next.real(), 0.0);
+      if (!std::isfinite(next.real()) || !std::isfinite(next.imag())) return false;
+      if (i >= reals && !(next.imag() > 0.0)) return false;  // a pair would have to split
+      z[static_cast<std::size_t>(i)] = next;
+      xr[static_cast<std::size_t>(i)] = next.real();
+      xi[static_cast<std::size_t>(i)] = next.imag();
+    }
+  }
+  if (remaining > 0) return false;
+  // A member is done when the Newton data of its value pass the test, and then stays: the
+  // data are those at the values returned.
+  at_z->resize(z.size());
+  for (std::size_t i = 0; i < z.size(); ++i) (*at_z)[i] = ratios[i];
+  return true;
+}
+
+// Given approximations that are conjugate-symmetric (each non-real one with its mirror image
+// within tol::kAberthPairing), as the reals followed by the upper members, with coincident ones
+// moved apart (as ConditionedStarts does, keeping reals real and upper members above the axis);
+// *reals gets their count. False when the set is not symmetric.
+bool SymmetricStarts(std::span<const Complex> given, std::vector<Complex>* z, int* reals) {
+  std::vector<Complex> upper;
+  std::vector<Complex> lower;
+  upper.reserve(given.size() / 2);
+  lower.reserve(given.size() / 2);
+  z->clear();
+  z->reserve(given.size());  // room for the mirror images the caller appends
+  for (const Complex& v : given) {
+    if (v.imag() == 0.0) {
+      z->push_back(v);
+    } else {
+      (v.imag() > 0.0 ? upper : lower).push_back(v);
+    }
+  }
+  if (upper.size() != lower.size()) return false;
+  *reals = static_cast<int>(z->size());
+  constexpr double kPairing2 = tol::kAberthPairing * tol::kAberthPairing;
+  std::vector<bool> used(lower.size(), false);
+  for (const Complex& u : upper) {
+    std::size_t j = 0;
+    while (j < lower.size() && (used[j] || !(Abs2(u - std::conj(lower[j])) <= kPairing2 * Abs2(u))))
+      ++j;
+    if (j == lower.size()) return false;
+    used[j] = true;
+    z->push_back(u);
+  }
+  for (std::size_t i = 0; i < z->size(); ++i) {
+    Complex& v = (*z)[i];
+    const bool real = static_cast<int>(i) < *reals;
+    const double scale = kStartOffset * std::max(Abs(v), kStartFloor);
+    for (int turn = 1; turn <= 16; ++turn) {
+      const double near2 = kStartSame * kStartSame * std::max(Abs2(v), kStartFloor * kStartFloor);
+      const bool clash = std::any_of(z->begin(), z->begin() + static_cast<std::ptrdiff_t>(i),
+                                     [&](Complex w) { return Abs2(v - w) <= near2; });
+      if (!clash) break;
+      v += real ? Complex(turn % 2 ? scale : -scale, 0.0) : std::polar(scale, 0.7 + 1.3 * turn);
+      if (!real && !(v.imag() > 0.0)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+namespace {
+
+// One Horner step for the value v = br + j bi, the derivative d = er + j ei and the sum s at
+// x = xr + j xi (|x| = ax), for V = double (one point) or Double4 (four): the same operations in
+// both, so HornerLanes' lanes are HornerOne's values. By reference only (a Double4 by value
+// would change the calling convention between the AVX2 and baseline clones: -Wpsabi).
+template <class V>
+inline void HornerStep(const V& xr, const V& xi, const V& ax, double ck, V& br, V& bi, V& er, V& ei,
+                       V& s) {
+  const V ter = er * xr - ei * xi + br;  // d = d x + v
+  const V tei = er * xi + ei * xr + bi;
+  const V tbr = br * xr - bi * xi + ck;  // v = v x + c
+  const V tbi = br * xi + bi * xr;
+  er = ter;
+  ei = tei;
+  br = tbr;
+  bi = tbi;
+  s = s * ax + std::abs(ck);
+}
+
+// Horner for v = p(x), d = p'(x) and sum|c_k||x|^k over the coefficients first, c[0],
+// c[stride], ..., c[(count - 1) stride], last, in real arithmetic (std::complex's multiplication
+// checks every product for NaN and would call __muldc3; values here are finite until the final
+// test). One point; HornerLanes does the same operations for several.
+void HornerOne(double xr, double xi, double ax, double first, const double* c,
+               std::ptrdiff_t stride, int count, double last, double* out) {
+  double br = first, bi = 0.0, er = 0.0, ei = 0.0;
+  double s = std::abs(first);
+  for (int k = 0; k < count; ++k) HornerStep(xr, xi, ax, c[k * stride], br, bi, er, ei, s);
+  HornerStep(xr, xi, ax, last, br, bi, er, ei, s);
+  out[0] = br;
+  out[1] = bi;
+  out[2] = er;
+  out[3] = ei;
+  out[4] = s;
+}
+
+constexpr int kLanes = 4;
+
+// HornerOne at kLanes points at once (lane p at xr[p] + j xi[p]; out[5 p ..] as HornerOne's): the
+// same operations lane by lane (HornerStep on Double4, no fused multiply-add), so the same values
+// as one point at a time. The whole state (v, d, the sum, for four points) stays in registers
+// with AVX2.
+LOCUS_AVX2_CLONES void HornerLanes(const double* xr_in, const double* xi_in, const double* ax_in,
+                                   double first, const double* c, std::ptrdiff_t stride, int count,
+                                   double last, double* out) {
+  static_assert(kLanes == 4, "Double4 holds four lanes");
+  Double4 xr, xi, ax;
+  std::memcpy(&xr, xr_in, sizeof xr);
+  std::memcpy(&xi, xi_in, sizeof xi);
+  std::memcpy(&ax, ax_in, sizeof ax);
+  const double a0 = std::abs(first);
+  Double4 br = {first, first, first, first}, s = {a0, a0, a0, a0};
+  Double4 bi = {0.0, 0.0, 0.0, 0.0}, er = bi, ei = bi;
+  for (int k = 0; k < count; ++k) HornerStep(xr, xi, ax, c[k * stride], br, bi, er, ei, s);
+  HornerStep(xr, xi, ax, last, br, bi, er, ei, s);
+  for (int p = 0; p < kLanes; ++p) {
+    out[5 * p] = br[p];
+    out[5 * p + 1] = bi[p];
+    out[5 * p + 2] = er[p];
+    out[5 * p + 3] = ei[p];
+    out[5 * p + 4] = s[p];
+  }
+}
+
+// The Newton ratio, backward error and condition parts at z from the Horner values h (v, d, sum)
+// of p in z (inner, |z| <= 1) or of the reversed polynomial in y = 1/z.
+Newton FinishNewton(int n, bool inner, Complex z, double az2, const double* h) {
+  const double vr = h[0], vi = h[1], dr = h[2], di = h[3], abs_sum = h[4];
+  Newton out;
+  out.backward = abs_sum > 0.0 ? std::sqrt(vr * vr + vi * vi) / abs_sum : 0.0;
+  out.abs_sum = abs_sum;
+  if (inner) {
+    out.deriv_norm = az2 * (dr * dr + di * di);
+    if (dr == 0.0 && di == 0.0) return out;
+    out.ratio = Div({vr, vi}, {dr, di});
+  } else {
+    // r(y) = y^n p(1/y) = q_0 y^n + ... + q_{n-1} y + lead, y = 1/z:
+    // p(z) / p'(z) = z r(y) / (n r(y) - y r'(y)).
+    const Complex y = std::conj(z) / az2;
+    const Complex rv(vr, vi);
+    const Complex den = static_cast<double>(n) * rv -
+                        Complex(y.real() * dr - y.imag() * di, y.real() * di + y.imag() * dr);
+    // sum|p_k||z|^k = |z|^n abs_sum and |z| |p'(z)| = |z|^n |den|.
+    out.deriv_norm = std::norm(den);
+    if (den == 0.0) return out;
+    out.ratio = Div(Complex(z.real() * vr - z.imag() * vi, z.real() * vi + z.imag() * vr), den);
+  }
+  out.ok = std::isfinite(out.ratio.real()) && std::isfinite(out.ratio.imag());
+  return out;
+}
+
+}  // namespace
+
+void NewtonRatios(std::span<const double> q, double lead, std::span<const Complex> z, Newton* out) {
+  const int n = static_cast<int>(q.size());
+  // p(z) from the leading coefficient down (lead, q[n-1], ..., q[1], then q[0]) for |z| <= 1;
+  // the reversed polynomial in 1/z from q_0 up (q[0], q[1], ..., q[n-1], then lead) above.
+  for (const bool inner : {true, false}) {
+    const double first = inner ? lead : q[0];
+    const double* c = inner ? q.data() + (n - 1) : q.data() + 1;
+    const std::ptrdiff_t stride = inner ? -1 : 1;
+    const double last = inner ? q[0] : lead;
+    std::size_t index[kLanes];
+    double xr[kLanes], xi[kLanes], ax[kLanes], h[5 * kLanes];
+    int m = 0;
+    auto flush = [&] {
+      if (m == 1) {
+        HornerOne(xr[0], xi[0], ax[0], first, c, stride, n - 1, last, h);
+      } else if (m > 1) {
+        for (int p = m; p < kLanes; ++p) xr[p] = xi[p] = ax[p] = 0.0;
+        HornerLanes(xr, xi, ax, first, c, stride, n - 1, last, h);
+      }
+      for (int p = 0; p < m; ++p) {
+        const Complex zp = z[index[p]];
+        out[index[p]] = FinishNewton(n, inner, zp, Abs2(zp), h + 5 * p);
+      }
+      m = 0;
+    };
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      const double az2 = Abs2(z[i]);
+      if ((az2 <= 1.0) != inner) continue;
+      if (inner) {
+        xr[m] = z[i].real();
+        xi[m] = z[i].imag();
+        ax[m] = std::sqrt(az2);
+      } else {
+        const Complex y = std::conj(z[i]) / az2;
+        xr[m] = y.real();
+        xi[m] = y.imag();
+        ax[m] = 1.0 / std::sqrt(az2);
+      }
+      index[m++] = i;
+      if (m == kLanes) flush();
+    }
+    flush();
+  }
+}
+
+Newton NewtonRatio(std::span<const double> q, double lead, Complex z) {
+  const int n = static_cast<int>(q.size());
+  const double az2 = Abs2(z);
+  double h[5];
+  if (az2 <= 1.0) {
+    HornerOne(z.real(), z.imag(), std::sqrt(az2), lead, q.data() + (n - 1), -1, n - 1, q[0], h);
+    return FinishNewton(n, true, z, az2, h);
+  }
+  const Complex y = std::conj(z) / az2;
+  HornerOne(y.real(), y.imag(), 1.0 / std::sqrt(az2), q[0], q.data() + 1, 1, n - 1, lead, h);
+  return FinishNewton(n, false, z, az2, h);
+}
+
+bool AberthRoots(std::span<const double> q, std::vector<Complex>* roots) {
+  return Iterate(q, StartingPoints(q), roots);
+}
+
+bool AberthRoots(std::span<const double> q, std::span<const Complex> starts,
+                 std::vector<Complex>* roots, std::vector<Newton>* at_roots) {
+  if (at_roots) at_roots->clear();
+  if (starts.size() != q.size()) return false;
+  // Symmetric starts (a real polynomial's open-loop poles): first the half-work iteration on the
+  // reals and upper members, then, when it does not settle, the full one from the same starts.
+  std::vector<Complex> z;
+  std::vector<Newton> at_z;
+  int reals = 0;
+  if (SymmetricStarts(starts, &z, &reals) &&
+      IterateSymmetric(q, reals, tol::kAberthSymmetricSweeps, &z, &at_z)) {
+    // The set is conjugate-symmetric by construction: what MakeConjugateSymmetric would return,
+    // in its order, without its pairing search: the reals, the upper members within
+    // tol::kRealRoot of the axis snapped to real (twice: for their mirror images), then each
+    // other upper member with its mirror image.
+    const std::size_t m = z.size();
+    const std::size_t first_upper = static_cast<std::size_t>(reals);
+    std::vector<Complex> out;
+    std::vector<Newton> at_out;
+    out.reserve(first_upper + 2 * (m - first_upper));
+    at_out.reserve(out.capacity());
+    const auto snapped = [&](std::size_t i) {
+      return std::abs(z[i].imag()) <= tol::kRealRoot * Abs(z[i]);
+    };
+    for (std::size_t i = 0; i < first_upper; ++i) {
+      out.push_back(z[i]);
+      at_out.push_back(at_z[i]);
+    }
+    for (int copy = 0; copy < 2; ++copy) {
+      for (std::size_t i = first_upper; i < m; ++i) {
+        if (!snapped(i)) continue;
+        out.emplace_back(z[i].real(), 0.0);
+        at_out.push_back(Newton{});  // a moved value: no data
+      }
+    }
+    for (std::size_t i = first_upper; i < m; ++i) {
+      if (snapped(i)) continue;
+      out.push_back(z[i]);
+      out.push_back(std::conj(z[i]));
+      Newton mirror = at_z[i];  // q real: q(conj x) = conj q(x)
+      mirror.ratio = std::conj(mirror.ratio);
+      at_out.push_back(at_z[i]);
+      at_out.push_back(mirror);
+    }
+    *roots = std::move(out);
+    if (at_roots) *at_roots = std::move(at_out);
+    return true;
+  }
+  return Iterate(q, ConditionedStarts(starts), roots);
+}
+
+}  // namespace locus::detail

@@ -1,0 +1,187 @@
+// The nodes of the certified crossing search (detail of crossing_search.cpp): the frequencies
+// with the per-root term values, signed, that the interval bounds are made of, the bounds
+// themselves (crossing_search.hpp gives the method), and the vectorised loops over the terms.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "locus/frequency/frequency.hpp"
+#include "loop_factors.hpp"
+
+namespace locus::detail::crossing {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+enum class Kind { kGain, kPhase };
+
+struct Envelope {
+  double up = 0.0;    // largest increase of f over the interval
+  double down = 0.0;  // largest decrease
+  double dmin = 0.0;  // bounds of f'
+  double dmax = 0.0;
+};
+
+// The per-term part of an Envelope from the signed rows of two nodes (values va, vb, derivatives
+// da, db; see NodeStore::Add) with the terms for which skip(i) is true left out (near a j omega
+// axis root), added to *e.
+template <class Skip>
+void SumTerms(int n, const double* va, const double* vb, const double* da, const double* db,
+              Skip skip, Envelope* e) {
+  double up = 0.0;
+  double down = 0.0;
+  double dmin = 0.0;
+  double dmax = 0.0;
+#pragma omp simd reduction(+ : up, down, dmin, dmax)
+  for (int i = 0; i < n; ++i) {
+    const bool keep = !skip(i);  // a skipped term may be infinite at b: selected, not scaled
+    const double d = keep ? vb[i] - va[i] : 0.0;
+    up += std::max(d, 0.0);
+    down += std::max(-d, 0.0);
+    dmin += keep ? std::min(da[i], db[i]) : 0.0;
+    dmax += keep ? std::max(da[i], db[i]) : 0.0;
+  }
+  e->up += up;
+  e->down += down;
+  e->dmin += dmin;
+  e->dmax += dmax;
+}
+
+// Frequencies with the per-term values the bounds are made of.
+class NodeStore {
+ public:
+  explicit NodeStore(const FrequencyEvaluator& ev);
+
+  void Reserve(std::size_t nodes) {
+    w_.reserve(nodes);
+    t_.reserve(nodes);
+    side_.reserve(nodes);
+    logmag_.reserve(nodes);
+    phase_.reserve(nodes);
+    data_.reserve(nodes * 4 * static_cast<std::size_t>(n_));
+  }
+
+  int Add(double w, int side);
+
+  // EvaluateTerms and the signing of Add in two vectorisable passes over the term arrays, for
+  // loops without j omega axis terms: the same values (the sums in another order). False, with
+  // the rows to be redone, when a term needs EvaluateTerms' special cases (|jw - r|^2 below the
+  // smallest normal double, a non-finite logarithm).
+  bool RegularTerms(double w, double* lm, double* ph, double* dlm, double* dph, double* sum_lm,
+                    double* sum_ph) const;
+
+  // The per-term sums of d ln|L| / dw (slopes[0]) and d arg L / dw (slopes[1]) at w from the term
+  // arrays, as EvaluateAt's loop gives them (in another order); false without the arrays.
+  bool TermSlopes(double w, double* slopes) const;
+
+  // RegularTerms at w without storing a node: the per-term sums of arg L (sums[0], the rational
+  // part without the gain's sign, the origin and the delay), d ln|L| / dw (sums[1]) and
+  // d arg L / dw (sums[2]), as EvaluateAt's loop over TermPhase, TermDLogMag and TermDPhase gives
+  // them (within a few ulp per term: the vectorised arctangent). False where RegularTerms is.
+  bool TermSums(double w, double* sums) const;
+
+  double W(int i) const { return w_[static_cast<std::size_t>(i)]; }
+  double T(int i) const { return t_[static_cast<std::size_t>(i)]; }  ///< ln W(i)
+  int Side(int i) const { return side_[static_cast<std::size_t>(i)]; }
+  double LogMag(int i) const { return logmag_[static_cast<std::size_t>(i)]; }
+  double Phase(int i) const { return phase_[static_cast<std::size_t>(i)]; }
+  double Value(Kind k, int i) const { return k == Kind::kGain ? LogMag(i) : Phase(i); }
+  int Count() const { return static_cast<int>(w_.size()); }
+  double MaxCorrection() const { return max_correction_; }
+
+  // Bounds over [a, b]; terms for which skip(i) is true are left out.
+  template <class Skip>
+  Envelope Bounds(Kind kind, int a, int b, Skip skip) const {
+    Envelope e;
+    const double* va = kind == Kind::kGain ? Lm(a) : Ph(a);
+    const double* vb = kind == Kind::kGain ? Lm(b) : Ph(b);
+    const double* da = kind == Kind::kGain ? Dlm(a) : Dph(a);
+    const double* db = kind == Kind::kGain ? Dlm(b) : Dph(b);
+    SumTerms(n_, va, vb, da, db, skip, &e);
+    AddOriginAndDelay(kind, a, b, &e);
+    return e;
+  }
+  Envelope Bounds(Kind kind, int a, int b) const {
+    Envelope e = TermBounds(kind, a, b);
+    AddOriginAndDelay(kind, a, b, &e);
+    return e;
+  }
+  // The per-root terms' part of Bounds (for the phase: the rational part's, without the delay).
+  Envelope TermBounds(Kind kind, int a, int b) const;
+  // The origin's (gain) or the delay's (phase) part of an Envelope over [W(a), W(b)].
+  void AddOriginAndDelay(Kind kind, int a, int b, Envelope* env) const {
+    Envelope& e = *env;
+    const double wa = W(a);
+    const double wb = W(b);
+    if (kind == Kind::kGain) {
+      const int q = f_.OriginOrder();
+      if (q != 0) {
+        const double d = q * (T(b) - T(a));
+        (d > 0.0 ? e.up : e.down) += std::abs(d);
+        e.dmin += std::min(q / wa, q / wb);
+        e.dmax += std::max(q / wa, q / wb);
+      }
+    } else if (f_.delay_s > 0.0) {
+      e.down += f_.delay_s * std::abs(wb - wa);
+      e.dmin -= f_.delay_s;
+      e.dmax -= f_.delay_s;
+    }
+  }
+
+  // d f / d ln w at node i (the sum of the signed derivative rows, with the origin's and the
+  // delay's parts).
+  double Slope(Kind kind, int i) const {
+    const double* d = kind == Kind::kGain ? Dlm(i) : Dph(i);
+    double s = 0.0;
+    for (int k = 0; k < n_; ++k) s += d[k];
+    const double w = W(i);
+    return kind == Kind::kGain ? f_.OriginOrder() + w * s : w * (s - f_.delay_s);
+  }
+
+  const RootTerm& Term(int i) const { return f_.terms[static_cast<std::size_t>(i)]; }
+  int TermCount() const { return n_; }
+
+ private:
+  double* Lm(int i) { return data_.data() + static_cast<std::size_t>(i) * 4 * n_; }
+  double* Ph(int i) { return Lm(i) + n_; }
+  double* Dlm(int i) { return Lm(i) + 2 * n_; }
+  double* Dph(int i) { return Lm(i) + 3 * n_; }
+  const double* Lm(int i) const { return data_.data() + static_cast<std::size_t>(i) * 4 * n_; }
+  const double* Ph(int i) const { return Lm(i) + n_; }
+  const double* Dlm(int i) const { return Lm(i) + 2 * n_; }
+  const double* Dph(int i) const { return Lm(i) + 3 * n_; }
+
+  const FrequencyEvaluator& ev_;
+  const LoopFactors& f_;
+  int n_;
+  double log_gain_;
+  bool regular_ = false;                 // no j omega axis term: RegularTerms applies
+  mutable std::vector<double> scratch_;  // TermSums' rows (4 n_)
+  // The terms as arrays, one column of n_ values per Column (see the constructor).
+  enum Column {
+    kRe,
+    kIm,
+    kInvAbsRe,  // 1/|re| (0 for re = 0)
+    kOffset,    // theta = offset + flip atan((w - im) / |re|)
+    kFlip,
+    kSign,
+    kGainSign,  // sign, 0 for a magnitude-mirrored term
+    kAbove,     // im + |re| and im - |re|: where d ln|jw - r| / dw has its extremes
+    kBelow,
+    kHalfInvA,  // 1/(2 |re|), that extreme's size (0 for re = 0)
+    kColumns
+  };
+  const double* Col(Column c) const { return soa_.data() + static_cast<std::size_t>(c) * n_; }
+  std::vector<double> soa_;
+  std::vector<double> w_;
+  std::vector<double> t_;
+  std::vector<int> side_;
+  std::vector<double> logmag_;
+  std::vector<double> phase_;
+  std::vector<double> data_;
+  double max_correction_ = 0.0;
+};
+
+}  // namespace locus::detail::crossing

@@ -1,0 +1,468 @@
+#include "crossing_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "crossing_nodes.hpp"
+#include "locus/core/format.hpp"
+#include "locus/core/tolerances.hpp"
+#include "loop_factors.hpp"
+#include "locus/core/detail/vector_math.hpp"
+
+namespace locus::detail {
+
+namespace {
+
+using namespace crossing;  // NOLINT: Kind, Envelope, NodeStore, kPi, kTwoPi
+
+class Search {
+ public:
+  Search(const FrequencyEvaluator& ev, const SearchRequest& req)
+      : ev_(ev), f_(ev.Factors()), req_(req), nodes_(ev) {}
+
+  SearchResult Run();
+
+ private:
+  void Process(Kind kind, const std::vector<int>& chain);
+  struct Point {
+    double log_magnitude = 0.0;
+    double phase_rad = 0.0;
+    double dlog_magnitude_dt = 0.0;
+    double dphase_dt = 0.0;
+  };
+  // phase_lo..phase_hi, when narrower than pi, brackets the unwrapped phase at w (a monotone
+  // bracket's end values): its branch then follows from the principal value alone. Else
+  // rational_lo..rational_hi, when narrower than pi, brackets the rational part's phase, arg L +
+  // w T, which then follows from the principal value (the delay's part -w T is exact).
+  Point EvaluateAt(double w, bool phase, bool dgain, bool dphase, double phase_lo = 0.0,
+                   double phase_hi = kTwoPi, double rational_lo = 0.0,
+                   double rational_hi = kTwoPi) const;
+  // monotone: f is proven monotone on [a, b] (then its values between the bracket's ends lie
+  // between theirs).
+  void Refine(Kind kind, int a, int b, double level, double ga, double gb, bool monotone);
+  std::vector<int> GainChainAt(double b, int side, const AxisMode& mode,
+                               const std::vector<double>& breakpoints);
+
+  struct Item {
+    int a;
+    int b;
+  };
+
+  const FrequencyEvaluator& ev_;
+  const LoopFactors& f_;
+  SearchRequest req_;
+  NodeStore nodes_;
+  SearchResult out_;
+  std::vector<Item> stack_;  // Process's intervals to examine
+};
+
+// ln|L|, the unwrapped phase and their derivatives in t = ln w at w, as far as asked for.
+Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, double phase_lo,
+                                 double phase_hi, double rational_lo, double rational_hi) const {
+  Point p;
+  const Complex le = ev_.Loop().LogEvaluate(Complex(0.0, w));
+  p.log_magnitude = le.real();
+  if (phase && phase_hi - phase_lo < kPi) {
+    // |phase - mid| <= pi/2: the representative of the principal value nearest mid is it.
+    const double mid = 0.5 * (phase_lo + phase_hi);
+    p.phase_rad = mid + Remainder2Pi(le.imag() - mid);
+    phase = false;
+  } else if (phase && rational_hi - rational_lo < kPi) {
+    const double mid = 0.5 * (rational_lo + rational_hi);
+    const double wt = w * f_.delay_s;
+    p.phase_rad = mid + Remainder2Pi(le.imag() + wt - mid) - wt;
+    phase = false;
+  }
+  double root_phase = 0.0;
+  double dg = f_.OriginOrder() / w;
+  double dp = -f_.delay_s;
+  if (phase) {
+    root_phase = (f_.gain < 0.0 ? kPi : 0.0) + 0.5 * kPi * f_.OriginOrder() - w * f_.delay_s;
+  }
+  double slopes[2];
+  double sums[3];
+  if (!phase && nodes_.TermSlopes(w, slopes) && std::isfinite(slopes[0]) &&
+      std::isfinite(slopes[1])) {
+    if (dgain) dg += slopes[0];
+    if (dphase) dp += slopes[1];
+  } else if (phase && nodes_.TermSums(w, sums)) {
+    root_phase += sums[0];
+    if (dgain) dg += sums[1];
+    if (dphase) dp += sums[2];
+  } else {
+    for (const RootTerm& t : f_.terms) {
+      if (phase) root_phase += t.sign * TermPhase(t, w, 0);
+      if (dgain && !t.magnitude_mirrored) dg += t.sign * TermDLogMag(t, w);
+      if (dphase) dp += t.sign * TermDPhase(t, w);
+    }
+  }
+  if (phase) p.phase_rad = root_phase + Remainder2Pi(le.imag() - root_phase);
+  p.dlog_magnitude_dt = w * dg;
+  p.dphase_dt = w * dp;
+  return p;
+}
+
+// A start for Refine: the root in (0, 1) of the cubic Hermite interpolant of g on [ta, tb] in
+// u = (t - ta) / (tb - ta), from the values ga, gb (opposite signs) and the slopes da, db in t at
+// the ends, by safeguarded Newton on the cubic. Its error is O((tb - ta)^4) where the secant's is
+// O((tb - ta)^2); -1 when the slopes are not finite.
+double HermiteStart(double ga, double gb, double da, double db, double h) {
+  if (!std::isfinite(da) || !std::isfinite(db)) return -1.0;
+  const double m0 = h * da;
+  const double m1 = h * db;
+  // p(u) = c0 + c1 u + c2 u^2 + c3 u^3.
+  const double c0 = ga;
+  const double c1 = m0;
+  const double c2 = -3.0 * ga - 2.0 * m0 + 3.0 * gb - m1;
+  const double c3 = 2.0 * ga + m0 - 2.0 * gb + m1;
+  double lo = 0.0;
+  double hi = 1.0;
+  double u = ga / (ga - gb);
+  for (int it = 0; it < 50; ++it) {
+    const double v = c0 + u * (c1 + u * (c2 + u * c3));
+    if (v == 0.0) break;
+    ((v < 0.0) == (ga < 0.0) ? lo : hi) = u;
+    const double dv = c1 + u * (2.0 * c2 + 3.0 * u * c3);
+    double next = dv != 0.0 ? u - v / dv : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const double step = std::abs(next - u);
+    u = next;
+    if (step <= 1e-14) break;
+  }
+  return u;
+}
+
+// Newton's method in t = ln w on the bracket [a, b] (sign change of f - level), the derivative
+// from the per-root terms, from the root of the bracket's cubic Hermite interpolant (the nodes'
+// values and slopes); a step that leaves the bracket is replaced by bisection, and the bracket
+// shrinks with every evaluation, so the iteration cannot fail to converge. Stops when the step is
+// below tol::kCrossoverRelTol (relative in w). The crossing's ln|L| and phase are those of the
+// last point evaluated, which is within that tolerance of the frequency reported.
+void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb, bool monotone) {
+  const bool gain = kind == Kind::kGain;
+  double ta = nodes_.T(a);
+  double tb = nodes_.T(b);
+  double fa = ga;
+  double fb = gb;
+  const double u = HermiteStart(ga, gb, nodes_.Slope(kind, a), nodes_.Slope(kind, b), tb - ta);
+  double t = u > 0.0 && u < 1.0 ? ta + u * (tb - ta) : ta - ga * (tb - ta) / (gb - ga);
+  if (!(t > ta && t < tb)) t = 0.5 * (ta + tb);
+  // The phase's branch at each point: from a bracket of the phase narrower than pi, or of its
+  // rational part arg L + w T over [a, b] (the per-root terms' envelope; a delay's phase turns
+  // fast, the rest slowly), else from the per-root terms. At a gain crossing the phase over
+  // [a, b] is bracketed by its envelope.
+  double phase_lo = 0.0;
+  double phase_hi = kTwoPi;
+  double rational_lo = 0.0;
+  double rational_hi = kTwoPi;
+  const double slack = tol::kEnvelopeSlack;
+  if (gain) {
+    const Envelope pe = nodes_.Bounds(Kind::kPhase, a, b);
+    phase_lo = nodes_.Phase(a) - pe.down - slack;
+    phase_hi = nodes_.Phase(a) + pe.up + slack;
+    if (!(phase_hi - phase_lo < kPi)) {
+      phase_lo = 0.0;
+      phase_hi = kTwoPi;
+    }
+  }
+  if (f_.delay_s > 0.0) {
+    const Envelope re = nodes_.TermBounds(Kind::kPhase, a, b);
+    const double r0 = nodes_.Phase(a) + nodes_.W(a) * f_.delay_s;
+    rational_lo = r0 - re.down - slack;
+    rational_hi = r0 + re.up + slack;
+  }
+  const bool phase_each = gain && (phase_hi - phase_lo < kPi || rational_hi - rational_lo < kPi);
+  auto bracket_lo = [&] { return !gain ? (monotone ? level + std::min(fa, fb) : 0.0) : phase_lo; };
+  auto bracket_hi = [&] {
+    return !gain ? (monotone ? level + std::max(fa, fb) : kTwoPi) : phase_hi;
+  };
+  Point p;
+  bool converged = false;
+  for (int it = 0; it < 100; ++it) {
+    p = EvaluateAt(std::exp(t), !gain || phase_each, gain, !gain, bracket_lo(), bracket_hi(),
+                   rational_lo, rational_hi);
+    const double g = (gain ? p.log_magnitude : p.phase_rad) - level;
+    const double dg = gain ? p.dlog_magnitude_dt : p.dphase_dt;
+    if (g == 0.0) {
+      converged = true;
+      break;
+    }
+    if ((g < 0.0) == (fa < 0.0)) {
+      ta = t;
+      fa = g;
+    } else {
+      tb = t;
+      fb = g;
+    }
+    const double newton = dg != 0.0 ? g / dg : kPi;  // kPi: no Newton step
+    if (std::abs(newton) <= tol::kCrossoverRelTol) {
+      // Newton's step is below the tolerance: done, even when t - newton rounds onto or past a
+      // bracket end (an end that is the crossing to rounding: bisecting towards it from the
+      // other side would take some 40 halvings).
+      t = std::clamp(t - newton, ta, tb);
+      converged = true;
+      break;
+    }
+    double next = t - newton;
+    if (!(next > ta && next < tb)) next = 0.5 * (ta + tb);
+    const double step = std::abs(next - t);
+    t = next;
+    if (step <= tol::kCrossoverRelTol || tb - ta <= tol::kCrossoverRelTol) {
+      converged = true;
+      break;
+    }
+  }
+  Crossing c;
+  c.omega_rad_s = std::exp(t);
+  c.level = level;
+  c.direction = gb > ga ? 1 : -1;
+  c.converged = converged;
+  if (!converged || (gain && !phase_each)) {
+    // The phase at a gain crossing whose bracket is too wide; after 100 steps, the last point.
+    p = EvaluateAt(c.omega_rad_s, true, false, false, bracket_lo(), bracket_hi(), rational_lo,
+                   rational_hi);
+  }
+  c.log_magnitude = p.log_magnitude;
+  c.phase_rad = p.phase_rad;
+  (gain ? out_.gain : out_.phase).push_back(c);
+}
+
+void Search::Process(Kind kind, const std::vector<int>& chain) {
+  std::vector<Item>& stack = stack_;  // kept between calls: no allocation once grown
+  stack.clear();
+  for (std::size_t i = chain.size(); i-- > 1;) stack.push_back({chain[i - 1], chain[i]});
+  const double slack = tol::kEnvelopeSlack;
+  while (!stack.empty()) {
+    if (++out_.intervals > tol::kSearchMaxIntervals) {
+      out_.capped = true;
+      return;
+    }
+    const Item it = stack.back();
+    stack.pop_back();
+    const int a = it.a;
+    const int b = it.b;
+    const double wa = nodes_.W(a);
+    const double wb = nodes_.W(b);
+    if (kind == Kind::kPhase && (wb <= req_.phase_lo_rad_s || wa >= req_.phase_hi_rad_s) &&
+        nodes_.Side(a) == 0 && nodes_.Side(b) == 0) {
+      // Outside the reported range only crossings with |L| >= 1 matter (Nyquist).
+      const Envelope g = nodes_.Bounds(Kind::kGain, a, b);
+      if (nodes_.LogMag(a) + g.up < -slack) continue;
+    }
+    const Envelope e = nodes_.Bounds(kind, a, b);
+    const double fa = nodes_.Value(kind, a);
+    const double fb = nodes_.Value(kind, b);
+    const double lo_v = fa - e.down - slack;
+    const double hi_v = fa + e.up + slack;
+    double kmin = 0.0;
+    double kmax = 0.0;
+    if (kind == Kind::kGain) {
+      if (!(lo_v <= 0.0 && 0.0 <= hi_v)) continue;
+    } else {
+      kmin = std::ceil((lo_v + kPi) / kTwoPi);
+      kmax = std::floor((hi_v + kPi) / kTwoPi);
+      if (!(kmin <= kmax)) continue;
+    }
+    auto level_of = [&](double k) { return kind == Kind::kGain ? 0.0 : -kPi + kTwoPi * k; };
+    if (e.up == 0.0 && e.down == 0.0) {
+      for (double k = kmin; k <= kmax; k += 1.0) {
+        if (std::abs(fa - level_of(k)) <= slack) {
+          (kind == Kind::kGain ? out_.gain_on_level : out_.phase_on_level).push_back({wa, wb});
+        }
+      }
+      continue;
+    }
+    const bool monotone = e.dmin > 0.0 || e.dmax < 0.0;
+    const bool tiny = wb <= wa * (1.0 + tol::kSearchMinRelWidth);
+    if (!monotone && !tiny) {
+      const int m = nodes_.Add(std::sqrt(wa * wb), 0);
+      stack.push_back({m, b});
+      stack.push_back({a, m});
+      continue;
+    }
+    for (double k = kmin; k <= kmax; k += 1.0) {
+      const double level = level_of(k);
+      const double ga = fa - level;
+      const double gb = fb - level;
+      if ((ga < 0.0 && gb >= 0.0) || (ga > 0.0 && gb <= 0.0)) {
+        Refine(kind, a, b, level, ga, gb, monotone);
+      } else if (!monotone && std::min(std::abs(ga), std::abs(gb)) <= tol::kTangentCrossing) {
+        Crossing c;
+        c.omega_rad_s = std::abs(ga) <= std::abs(gb) ? wa : wb;
+        c.level = level;
+        c.direction = 0;
+        c.log_magnitude = ev_.LogMagnitude(c.omega_rad_s);
+        c.phase_rad = ev_.PhaseRad(c.omega_rad_s);
+        (kind == Kind::kGain ? out_.gain : out_.phase).push_back(c);
+      }
+    }
+  }
+}
+
+// Nodes approaching the axis mode at b from `side` until the gap to b is proven free of gain
+// crossings; ascending in omega.
+std::vector<int> Search::GainChainAt(double b, int side, const AxisMode& mode,
+                                     const std::vector<double>& breakpoints) {
+  const int limit = nodes_.Add(b, side);
+  auto at_b = [&](int i) {
+    const RootTerm& t = nodes_.Term(i);
+    return t.re == 0.0 && std::abs(t.im) == b;
+  };
+  std::vector<int> chain;
+  double eta = 1e-6;
+  bool ok = false;
+  for (int it = 0; it < 5 && !ok; ++it, eta *= 1e-2) {
+    const double w = b * (1.0 + side * eta);
+    const int id = nodes_.Add(w, 0);
+    chain.push_back(id);
+    const double lo = std::min(w, b);
+    const double hi = std::max(w, b);
+    const bool breakpoint_inside =
+        std::any_of(breakpoints.begin(), breakpoints.end(),
+                    [&](double x) { return x > lo && x < hi && x != b; });
+    if (breakpoint_inside) continue;
+    const Envelope e = nodes_.Bounds(Kind::kGain, id, limit, at_b);
+    if (mode.poles > 0) {
+      ok = nodes_.LogMag(id) - e.down > tol::kEnvelopeSlack;
+    } else {
+      ok = nodes_.LogMag(id) + e.up < -tol::kEnvelopeSlack;
+    }
+  }
+  if (!ok) {
+    out_.notes.push_back("a gain crossover within " + locus::Format(eta * 100.0, 3) +
+                         " relative of the j omega axis " + (mode.poles > 0 ? "pole" : "zero") +
+                         " at " + locus::Format(b) + " rad/s cannot be excluded");
+  }
+  if (side > 0) std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
+SearchResult Search::Run() {
+  const double lo = req_.lo_rad_s;
+  const double hi = req_.hi_rad_s;
+  if (f_.zero_loop || !(hi > lo)) return out_;
+  std::vector<double> grid;
+  const double decades = std::log10(hi / lo);
+  const int count =
+      std::max(2, static_cast<int>(std::ceil(decades * tol::kSearchPointsPerDecade)) + 1);
+  const double delay_step =
+      f_.delay_s > 0.0 ? tol::kSearchDelayStepFraction * kPi / f_.delay_s : 0.0;
+  const double delay_points =
+      f_.delay_s > 0.0 ? std::floor(hi / delay_step) - std::ceil(lo / delay_step) + 1.0 : 0.0;
+  const bool delay_grid = f_.delay_s > 0.0 && delay_points <= tol::kSearchMaxDelayPoints;
+  const std::vector<double> breakpoints = f_.Breakpoints(lo, hi);
+  grid.reserve(static_cast<std::size_t>(count) + breakpoints.size() + 4 +
+               (delay_grid ? static_cast<std::size_t>(std::max(delay_points, 0.0)) + 1 : 0));
+  for (int i = 0; i < count; ++i) {
+    grid.push_back(lo * std::pow(hi / lo, static_cast<double>(i) / (count - 1)));
+  }
+  grid.front() = lo;
+  grid.back() = hi;
+  grid.insert(grid.end(), breakpoints.begin(), breakpoints.end());
+  if (delay_grid) {
+    for (double k = std::ceil(lo / delay_step); k * delay_step < hi; k += 1.0) {
+      grid.push_back(k * delay_step);
+    }
+  }
+  for (double w :
+       {req_.gain_lo_rad_s, req_.gain_hi_rad_s, req_.phase_lo_rad_s, req_.phase_hi_rad_s}) {
+    if (w > lo && w < hi) grid.push_back(w);
+  }
+  std::vector<double> axis;
+  for (const AxisMode& m : f_.axis_modes) {
+    if (m.omega_rad_s > lo && m.omega_rad_s < hi) axis.push_back(m.omega_rad_s);
+  }
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+  grid.erase(std::remove_if(grid.begin(), grid.end(),
+                            [&](double w) {
+                              return std::find(axis.begin(), axis.end(), w) != axis.end() ||
+                                     w < lo || w > hi;
+                            }),
+             grid.end());
+  nodes_.Reserve(2 * grid.size() + 8 * axis.size() + 64);
+  std::vector<int> grid_id(grid.size());
+  for (std::size_t i = 0; i < grid.size(); ++i) grid_id[i] = nodes_.Add(grid[i], 0);
+
+  std::vector<double> bounds = {lo};
+  bounds.insert(bounds.end(), axis.begin(), axis.end());
+  bounds.push_back(hi);
+  auto is_axis = [&](double w) { return std::find(axis.begin(), axis.end(), w) != axis.end(); };
+  auto mode_at = [&](double w) {
+    return *std::find_if(f_.axis_modes.begin(), f_.axis_modes.end(),
+                         [&](const AxisMode& m) { return m.omega_rad_s == w; });
+  };
+
+  for (std::size_t s = 0; s + 1 < bounds.size(); ++s) {
+    const double s0 = bounds[s];
+    const double s1 = bounds[s + 1];
+    if (req_.phase) {
+      std::vector<int> chain;
+      chain.reserve(grid.size() + 2);
+      if (is_axis(s0)) chain.push_back(nodes_.Add(s0, 1));
+      for (std::size_t i = 0; i < grid.size(); ++i) {
+        if (grid[i] >= s0 && grid[i] <= s1) chain.push_back(grid_id[i]);
+      }
+      if (is_axis(s1)) chain.push_back(nodes_.Add(s1, -1));
+      Process(Kind::kPhase, chain);
+    }
+    if (req_.gain) {
+      const double g0 = std::max(s0, req_.gain_lo_rad_s);
+      const double g1 = std::min(s1, req_.gain_hi_rad_s);
+      if (!(g1 > g0)) continue;
+      std::vector<int> left;
+      std::vector<int> right;
+      if (g0 == s0 && is_axis(s0)) left = GainChainAt(s0, 1, mode_at(s0), breakpoints);
+      if (g1 == s1 && is_axis(s1)) right = GainChainAt(s1, -1, mode_at(s1), breakpoints);
+      const double inner_lo = left.empty() ? g0 : nodes_.W(left.back());
+      const double inner_hi = right.empty() ? g1 : nodes_.W(right.front());
+      std::vector<int> chain;
+      chain.reserve(left.size() + grid.size() + right.size());
+      chain = left;
+      for (std::size_t i = 0; i < grid.size(); ++i) {
+        const bool inside = left.empty() ? grid[i] >= inner_lo : grid[i] > inner_lo;
+        const bool below = right.empty() ? grid[i] <= inner_hi : grid[i] < inner_hi;
+        if (inside && below) chain.push_back(grid_id[i]);
+      }
+      chain.insert(chain.end(), right.begin(), right.end());
+      Process(Kind::kGain, chain);
+    }
+  }
+  auto by_omega = [](const Crossing& x, const Crossing& y) {
+    return x.omega_rad_s < y.omega_rad_s;
+  };
+  for (auto* list : {&out_.gain, &out_.phase}) {
+    std::sort(list->begin(), list->end(), by_omega);
+    // A tangent crossing can be seen from two neighbouring tiny intervals: keep one. Two
+    // crossings of opposite directions are two crossings however close (|L| = 1 just below and
+    // just above an undamped pole, 5e-12 apart for 1/(s^2 + 2e11 + 1)): never merged.
+    list->erase(std::unique(list->begin(), list->end(),
+                            [](const Crossing& x, const Crossing& y) {
+                              const bool opposite = x.direction != 0 && y.direction != 0 &&
+                                                    x.direction != y.direction;
+                              return !opposite && x.level == y.level &&
+                                     std::abs(x.omega_rad_s - y.omega_rad_s) <=
+                                         1e-10 * y.omega_rad_s;
+                            }),
+                list->end());
+  }
+  out_.nodes = nodes_.Count();
+  out_.max_phase_correction_rad = nodes_.MaxCorrection();
+  if (out_.capped) {
+    out_.notes.push_back("the crossing search stopped after " +
+                         std::to_string(tol::kSearchMaxIntervals) +
+                         " intervals: the crossover lists may be incomplete");
+  }
+  return out_;
+}
+
+}  // namespace
+
+SearchResult FindCrossings(const FrequencyEvaluator& loop, const SearchRequest& request) {
+  Search search(loop, request);
+  return search.Run();
+}
+
+}  // namespace locus::detail

@@ -1,0 +1,526 @@
+// Bode data and stability margins of a loop known by its frequency response only
+// (ResponseFunction, e.g. a SparseLoop): refined grid, Brent refinement of the crossovers,
+// Nyquist winding of 1 + L with the tail rules of response_function.hpp.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+
+#include "locus/core/detail/brent.hpp"
+#include "locus/core/error.hpp"
+#include "locus/core/format.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/frequency/response_function.hpp"
+#include "locus/core/tolerances.hpp"
+
+namespace locus {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kRadToDeg = 180.0 / kPi;
+
+// Principal value of x in (-pi, pi].
+double Wrap(double x) {
+  double r = std::remainder(x, 2.0 * kPi);
+  if (r <= -kPi) r += 2.0 * kPi;
+  return r;
+}
+
+double Db(Complex l) {
+  return 20.0 * std::log10(std::abs(l));
+}
+
+struct Sample {
+  double w = 0.0;
+  Complex l;
+};
+
+// A log grid over [lo, hi], refined where `split` says so (batches of midpoints, evaluated
+// together so that a ResponseFunction can use its threads).
+class Grid {
+ public:
+  Grid(const ResponseFunction& f, double lo, double hi, int points)
+      : Grid(f, LogSpaced(lo, hi, points)) {}
+  Grid(const ResponseFunction& f, const std::vector<double>& w) : f_(f) {
+    const std::vector<Complex> l = f_.Evaluate(w);
+    for (std::size_t i = 0; i < w.size(); ++i) samples_.push_back({w[i], l[i]});
+    evaluations_ = static_cast<int>(w.size());
+  }
+
+  static std::vector<double> LogSpaced(double lo, double hi, int points) {
+    std::vector<double> w(static_cast<std::size_t>(points));
+    for (int i = 0; i < points; ++i) {
+      w[static_cast<std::size_t>(i)] =
+          std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * i / (points - 1));
+    }
+    w.back() = hi;
+    return w;
+  }
+
+  template <typename Split>
+  void Refine(const Split& split, int max_points) {
+    for (;;) {
+      std::vector<double> mids;
+      for (std::size_t i = 0; i + 1 < samples_.size(); ++i) {
+        const Sample& a = samples_[i];
+        const Sample& b = samples_[i + 1];
+        if (!split(a, b)) continue;
+        if (b.w / a.w - 1.0 <= tol::kResponseMinRelWidth) {
+          unresolved_ = true;
+          continue;
+        }
+        mids.push_back(std::sqrt(a.w * b.w));
+      }
+      if (mids.empty()) return;
+      if (static_cast<int>(samples_.size() + mids.size()) > max_points) {
+        capped_ = true;
+        return;
+      }
+      const std::vector<Complex> l = f_.Evaluate(mids);
+      evaluations_ += static_cast<int>(mids.size());
+      for (std::size_t i = 0; i < mids.size(); ++i) samples_.push_back({mids[i], l[i]});
+      std::sort(samples_.begin(), samples_.end(),
+                [](const Sample& x, const Sample& y) { return x.w < y.w; });
+    }
+  }
+
+  const std::vector<Sample>& Samples() const { return samples_; }
+  int Evaluations() const { return evaluations_; }
+  bool Capped() const { return capped_; }
+  bool Unresolved() const { return unresolved_; }
+
+ private:
+  const ResponseFunction& f_;
+  std::vector<Sample> samples_;
+  int evaluations_ = 0;
+  bool capped_ = false;
+  bool unresolved_ = false;
+};
+
+// Net number of poles at s = 0 (slope of ln|L| in ln w at the bottom), when integer-like.
+std::optional<int> OriginOrder(const std::vector<Sample>& s, double* estimate) {
+  const double slope = (std::log(std::abs(s[1].l)) - std::log(std::abs(s[0].l))) /
+                       (std::log(s[1].w) - std::log(s[0].w));
+  *estimate = -slope;
+  if (!std::isfinite(slope)) return std::nullopt;
+  const double q = std::round(-slope);
+  if (std::abs(-slope - q) > tol::kResponseOriginSlope) return std::nullopt;
+  return static_cast<int>(q);
+}
+
+// The unwrapped phase along the grid (radians): the first sample on the branch nearest
+// -q pi/2, then principal steps.
+std::vector<double> UnwrappedPhase(const std::vector<Sample>& s, int q) {
+  std::vector<double> phi(s.size());
+  const double target = -q * kPi / 2.0;
+  phi[0] = target + Wrap(std::arg(s[0].l) - target);
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    phi[i] = phi[i - 1] + Wrap(std::arg(s[i].l) - std::arg(s[i - 1].l));
+  }
+  return phi;
+}
+
+bool Tracked(const Sample& a, const Sample& b) {
+  return std::max(std::abs(a.l), std::abs(b.l)) > tol::kResponseTrackMagnitude;
+}
+
+GainCrossover MakeGain(double w, double phase_rad, bool converged) {
+  GainCrossover g;
+  g.omega_rad_s = w;
+  g.phase_deg = phase_rad * kRadToDeg;
+  double pm = std::remainder(phase_rad + kPi, 2.0 * kPi);
+  if (pm <= -kPi) pm = kPi;
+  g.phase_margin_deg = pm * kRadToDeg;
+  const double wrapped = pm >= 0.0 ? pm : pm + 2.0 * kPi;
+  g.delay_margin_s = wrapped / w;
+  g.converged = converged;
+  return g;
+}
+
+double LightRatio() {
+  return std::pow(10.0, 1.0 / tol::kResponsePointsPerDecade) - 1.0;
+}
+
+bool LightlyDamped(Complex p, double lo, double hi) {
+  const double wd = std::abs(p.imag()), sigma = std::abs(p.real());
+  return wd >= lo && wd <= hi && sigma > 0.0 && sigma < LightRatio() * wd;
+}
+
+}  // namespace
+
+ResonanceSet ResponseFunction::Resonances(double, double) const {
+  ResonanceSet out;
+  out.method = "the loop gives no poles and zeros";
+  return out;
+}
+
+std::vector<double> ResponseSearchGrid(double lo, double hi, const std::vector<Complex>& resonant) {
+  const double decades = std::log10(hi / lo);
+  const int base =
+      std::max(16, static_cast<int>(std::ceil(decades * tol::kResponsePointsPerDecade)) + 1);
+  std::vector<double> w = Grid::LogSpaced(lo, hi, base);
+  const double ratio = LightRatio();
+  for (const Complex& p : resonant) {
+    if (!LightlyDamped(p, lo, hi)) continue;
+    const double wd = std::abs(p.imag());
+    w.push_back(wd);
+    for (double d = tol::kResonanceSpacing * std::abs(p.real()); d <= ratio * wd; d *= 2.0) {
+      if (wd - d > lo) w.push_back(wd - d);
+      if (wd + d < hi) w.push_back(wd + d);
+    }
+  }
+  std::sort(w.begin(), w.end());
+  w.erase(std::unique(w.begin(), w.end()), w.end());
+  return w;
+}
+
+BodeData Bode(const ResponseFunction& loop, const BodeOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError({.input = "BodeOptions"}, why);
+  BodeData out;
+  if (options.omega_min_rad_s > 0.0) {
+    out.range.lo_rad_s = options.omega_min_rad_s;
+    out.range.hi_rad_s = options.omega_max_rad_s;
+    out.range.rule = "given";
+  } else {
+    out.range = loop.DefaultRange();
+  }
+  const int points = options.points > 0 ? options.points : tol::kBodeDefaultPoints;
+  Grid grid(loop, out.range.lo_rad_s, out.range.hi_rad_s, points);
+  if (options.adaptive) {
+    double peak = 0.0;
+    for (const Sample& x : grid.Samples()) {
+      if (std::isfinite(std::abs(x.l))) peak = std::max(peak, std::abs(x.l));
+    }
+    const double floor = tol::kResponseBodeFloor * peak;
+    grid.Refine(
+        [floor](const Sample& a, const Sample& b) {
+          const double ma = std::abs(a.l), mb = std::abs(b.l);
+          if (!(ma > 0.0) || !(mb > 0.0) || !std::isfinite(ma) || !std::isfinite(mb)) {
+            return false;
+          }
+          if (ma < floor && mb < floor) return false;
+          return std::abs(Wrap(std::arg(b.l) - std::arg(a.l))) * kRadToDeg >
+                     tol::kBodeMaxPhaseStepDeg ||
+                 std::abs(Db(b.l) - Db(a.l)) > tol::kBodeMaxMagnitudeStepDb;
+        },
+        tol::kBodeMaxPoints);
+  }
+  const std::vector<Sample>& s = grid.Samples();
+  double q_estimate = 0.0;
+  const std::optional<int> q = OriginOrder(s, &q_estimate);
+  const std::vector<double> phi = UnwrappedPhase(s, q.value_or(0));
+  int dropped = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!std::isfinite(std::abs(s[i].l)) || std::abs(s[i].l) == 0.0) {
+      ++dropped;
+      continue;
+    }
+    out.omega_rad_s.push_back(s[i].w);
+    out.magnitude_db.push_back(Db(s[i].l));
+    out.phase_deg.push_back(phi[i] * kRadToDeg);
+  }
+  out.base_points = points;
+  out.added_points = static_cast<int>(s.size()) - points;
+  out.notes.push_back("response-based Bode of " + loop.Description() +
+                      ": the phase is unwrapped along the grid from the branch nearest " +
+                      locus::Format(-90.0 * q.value_or(0)) + " deg at the lowest frequency");
+  if (!q) {
+    out.notes.push_back("the low-frequency slope " + locus::Format(-q_estimate) +
+                        " is not an integer: the range does not reach the asymptote, the phase "
+                        "branch may be off by a multiple of 90 deg");
+  }
+  if (options.adaptive) {
+    out.notes.push_back("no refinement where |L| is below " + locus::Format(tol::kResponseBodeFloor) +
+                        " x its largest base-grid value (the phase there may step more than " +
+                        locus::Format(tol::kBodeMaxPhaseStepDeg) + " deg)");
+  }
+  if (dropped > 0) {
+    out.notes.push_back(std::to_string(dropped) +
+                        " points where |L| is 0 or infinite in double precision are left out");
+  }
+  if (grid.Capped()) {
+    out.notes.push_back("refinement stopped at " + std::to_string(tol::kBodeMaxPoints) +
+                        " points: the phase may jump by more than " +
+                        locus::Format(tol::kBodeMaxPhaseStepDeg) + " deg between points");
+  }
+  return out;
+}
+
+MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError({.input = "MarginOptions"}, why);
+  MarginReport rep;
+  rep.delay_s = loop.Delay();
+  auto note = [&](const std::string& n) { rep.notes.push_back(n); };
+  note("response-based analysis of " + loop.Description() +
+       " (no poles and zeros: crossovers from a refined grid, see response_function.hpp)");
+  if (options.pade_order > 0) note("the Pade option is ignored: the response uses the exact delay");
+  const bool default_range = !(options.omega_min_rad_s > 0.0);
+  if (default_range) {
+    rep.range = loop.DefaultRange();
+  } else {
+    rep.range.lo_rad_s = options.omega_min_rad_s;
+    rep.range.hi_rad_s = options.omega_max_rad_s;
+    rep.range.rule = "given";
+  }
+  // The search also covers what the Nyquist count needs: from the bottom of the default range
+  // (the low asymptote) to where |L| < 1 is proven.
+  const FrequencyRange def = default_range ? rep.range : loop.DefaultRange();
+  double lo = std::min(rep.range.lo_rad_s, def.lo_rad_s);
+  double hi = std::max(rep.range.hi_rad_s, def.hi_rad_s);
+  const bool tail_proven = loop.MagnitudeBoundAbove(hi) < 1.0;
+  // Certification: grid points at and around every lightly damped pole whose peak can matter
+  // and every lightly damped zero (ResponseSearchGrid).
+  const ResonanceSet res = loop.Resonances(lo, hi);
+  std::vector<Complex> resonant;
+  std::vector<double> peaks;
+  int light_poles = 0;
+  for (const Complex& z : res.zeros) {
+    if (LightlyDamped(z, lo, hi)) resonant.push_back(z);
+  }
+  const int light_zeros = static_cast<int>(resonant.size());
+  std::vector<Complex> candidates;
+  for (const Complex& p : res.poles) {
+    if (LightlyDamped(p, lo, hi)) {
+      candidates.push_back(p);
+      peaks.push_back(std::abs(p.imag()));
+    }
+  }
+  light_poles = static_cast<int>(candidates.size());
+  const std::vector<Complex> at_peaks =
+      peaks.empty() ? std::vector<Complex>() : loop.Evaluate(peaks);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const double mag = std::abs(at_peaks[i]);
+    if (!(mag < tol::kResonanceScreenMagnitude)) resonant.push_back(candidates[i]);
+  }
+  const int sampled_poles = static_cast<int>(resonant.size()) - light_zeros;
+  Grid grid(loop, ResponseSearchGrid(lo, hi, resonant));
+  const double max_step = tol::kResponseMaxPhaseStepDeg;
+  grid.Refine(
+      [max_step](const Sample& a, const Sample& b) {
+        if (!Tracked(a, b)) return false;
+        const double dl = std::abs(Wrap(std::arg(b.l) - std::arg(a.l))) * kRadToDeg;
+        const double df = std::abs(Wrap(std::arg(1.0 + b.l) - std::arg(1.0 + a.l))) * kRadToDeg;
+        return dl > max_step || df > max_step ||
+               std::abs(Db(b.l) - Db(a.l)) > tol::kBodeMaxMagnitudeStepDb;
+      },
+      tol::kResponseMaxPoints);
+  const std::vector<Sample>& s = grid.Samples();
+  double q_estimate = 0.0;
+  const std::optional<int> q = OriginOrder(s, &q_estimate);
+  const std::vector<double> phi = UnwrappedPhase(s, q.value_or(0));
+  rep.search_lo_rad_s = lo;
+  rep.search_hi_rad_s = hi;
+  rep.search_intervals = static_cast<int>(s.size()) - 1;
+
+  // Single-frequency evaluations for the refinement.
+  auto eval = [&](double w) { return loop.Evaluate({w})[0]; };
+  int untracked = 0;
+  for (std::size_t i = 0; i + 1 < s.size(); ++i) {
+    const Sample& a = s[i];
+    const Sample& b = s[i + 1];
+    if (!Tracked(a, b)) {
+      ++untracked;
+      if (!rep.untracked_rad_s.empty() && rep.untracked_rad_s.back().second == a.w) {
+        rep.untracked_rad_s.back().second = b.w;
+      } else {
+        rep.untracked_rad_s.emplace_back(a.w, b.w);
+      }
+      continue;
+    }
+    const double ta = std::log(a.w), tb = std::log(b.w);
+    // Phase on this interval, continuous from a.
+    auto phase_at = [&](Complex l) { return phi[i] + Wrap(std::arg(l) - std::arg(a.l)); };
+    const double ga = std::log(std::abs(a.l)), gb = std::log(std::abs(b.l));
+    if ((ga < 0.0) != (gb < 0.0) && std::isfinite(ga) && std::isfinite(gb)) {
+      const detail::BrentResult r =
+          detail::BrentZero([&](double t) { return std::log(std::abs(eval(std::exp(t)))); }, ta, tb,
+                            ga, gb, tol::kCrossoverRelTol);
+      const double w = std::exp(r.x);
+      GainCrossover g = MakeGain(w, phase_at(eval(w)), r.converged);
+      g.direction = gb > ga ? 1 : -1;
+      if (w >= rep.range.lo_rad_s && w <= rep.range.hi_rad_s) rep.gain_crossovers.push_back(g);
+    }
+    // Levels -pi + 2 pi k between phi[i] and phi[i + 1].
+    const double p0 = phi[i], p1 = phi[i + 1];
+    const double kmin = std::ceil((std::min(p0, p1) + kPi) / (2.0 * kPi));
+    const double kmax = std::floor((std::max(p0, p1) + kPi) / (2.0 * kPi));
+    for (double k = kmin; k <= kmax; k += 1.0) {
+      const double level = -kPi + 2.0 * kPi * k;
+      if (p0 == level && i > 0) continue;  // counted on the previous interval
+      const detail::BrentResult r =
+          detail::BrentZero([&](double t) { return phase_at(eval(std::exp(t))) - level; }, ta, tb,
+                            p0 - level, p1 - level, tol::kCrossoverRelTol);
+      const double w = std::exp(r.x);
+      const Complex l = eval(w);
+      PhaseCrossover p;
+      p.omega_rad_s = w;
+      p.magnitude = std::abs(l);
+      p.gain_margin = 1.0 / p.magnitude;
+      p.gain_margin_db = -Db(l);
+      p.phase_deg = level * kRadToDeg;
+      p.direction = p1 > p0 ? 1 : -1;
+      p.converged = r.converged;
+      if (w >= rep.range.lo_rad_s && w <= rep.range.hi_rad_s) rep.phase_crossovers.push_back(p);
+    }
+  }
+  rep.search_nodes = grid.Evaluations();
+  if (untracked > 0) {
+    note(std::to_string(untracked) +
+         " grid intervals have |L| <= " + locus::Format(tol::kResponseTrackMagnitude) +
+         " at both ends: the phase is not tracked there and their phase crossovers (gain "
+         "margins above " +
+         locus::Format(-20.0 * std::log10(tol::kResponseTrackMagnitude)) +
+         " dB) are not listed; the unwrapped phases after them may be off by a multiple of 360 "
+         "deg (the margins are not)");
+  }
+  if (grid.Capped()) {
+    note("the grid reached " + std::to_string(tol::kResponseMaxPoints) +
+         " points before every step was resolved: crossovers may be missing");
+  }
+  if (res.certified && !grid.Capped()) {
+    rep.grid_certification =
+        "certified: " + res.method + "; " + std::to_string(light_poles) +
+        " lightly damped pole(s) in the band, " + std::to_string(sampled_poles) +
+        " with |L| >= " + locus::Format(tol::kResonanceScreenMagnitude) +
+        " at their peak sampled at spacing " + locus::Format(tol::kResonanceSpacing) +
+        " |Re p| around |Im p| (the others peak below that), " + std::to_string(light_zeros) +
+        " lightly damped zero(s) sampled likewise";
+    note("grid " + rep.grid_certification);
+  } else {
+    rep.grid_certification =
+        "not certified: " + (grid.Capped() ? std::string("the grid was capped") : res.method);
+    note("grid " + rep.grid_certification +
+         "; assumption: no resonance peak narrower than the final grid spacing rises to |L| >= 1 "
+         "between grid points (the grid is refined where |L| > " +
+         locus::Format(tol::kResponseTrackMagnitude) + " until steps are below " +
+         locus::Format(max_step) + " deg and " + locus::Format(tol::kBodeMaxMagnitudeStepDb) + " dB)");
+  }
+
+  // Headline margins (MATLAB margin's choice).
+  for (const auto& p : rep.phase_crossovers) {
+    if (std::isnan(rep.gain_margin_omega_rad_s) ||
+        std::abs(p.gain_margin_db) < std::abs(rep.gain_margin_db)) {
+      rep.gain_margin = p.gain_margin;
+      rep.gain_margin_db = p.gain_margin_db;
+      rep.gain_margin_omega_rad_s = p.omega_rad_s;
+    }
+  }
+  for (const auto& g : rep.gain_crossovers) {
+    if (std::isnan(rep.phase_margin_omega_rad_s) ||
+        std::abs(g.phase_margin_deg) < std::abs(rep.phase_margin_deg)) {
+      rep.phase_margin_deg = g.phase_margin_deg;
+      rep.phase_margin_omega_rad_s = g.omega_rad_s;
+    }
+    if (std::isnan(rep.delay_margin_omega_rad_s) || g.delay_margin_s < rep.delay_margin_s) {
+      rep.delay_margin_s = g.delay_margin_s;
+      rep.delay_margin_omega_rad_s = g.omega_rad_s;
+    }
+  }
+  if (rep.gain_crossovers.empty()) {
+    note("no gain crossover in the range: the phase and delay margins are infinite");
+  }
+  if (rep.phase_crossovers.empty()) note("no phase crossover listed: the gain margin is infinite");
+  if (loop.Delay() > 0.0) {
+    note("the delay gives infinitely many phase crossovers: " +
+         std::to_string(rep.phase_crossovers.size()) + " listed up to " +
+         locus::Format(rep.range.hi_rad_s) + " rad/s");
+  }
+
+  // Nyquist: winding of F = 1 + L (degrees) over 0+ .. inf, doubled, plus the indentation.
+  NyquistCount& ny = rep.nyquist;
+  ny.applied = true;
+  const PoleFacts facts = loop.OpenLoopPoles();
+  std::string undecided;
+  double min_f = std::numeric_limits<double>::infinity();
+  double winding = 0.0;
+  for (std::size_t i = 0; i + 1 < s.size(); ++i) {
+    const double step = Wrap(std::arg(1.0 + s[i + 1].l) - std::arg(1.0 + s[i].l));
+    if (Tracked(s[i], s[i + 1]) && std::abs(step) * kRadToDeg > max_step) {
+      undecided = "the Nyquist curve passes too close to -1 near " + locus::Format(s[i].w) +
+                  " rad/s to resolve its winding";
+    }
+    winding += step;
+    min_f = std::min(min_f, std::abs(1.0 + s[i].l));
+  }
+  if (!q) {
+    undecided = "the low-frequency slope of |L| (" + locus::Format(-q_estimate) +
+                " per decade of w, in powers) is not an integer at " + locus::Format(lo) +
+                " rad/s: the origin behaviour is not known";
+  }
+  const int qq = q.value_or(0);
+  const double f0 = std::arg(1.0 + s.front().l);
+  const double base_angle = qq > 0 ? -qq * kPi / 2.0 : 0.0;
+  const double period = qq > 0 ? kPi : (qq == 0 ? kPi : 2.0 * kPi);
+  const double f0_limit = base_angle + period * std::round((f0 - base_angle) / period);
+  if (undecided.empty() && std::abs(f0 - f0_limit) > kPi / 6.0) {
+    undecided = "arg(1 + L) at " + locus::Format(lo) +
+                " rad/s is not near its low-frequency limit: widen the range downwards";
+  }
+  const double low = f0 - f0_limit;
+  const double indentation = qq > 0 ? -qq * kPi : 0.0;
+  double high = 0.0;
+  if (!tail_proven) {
+    if (undecided.empty()) {
+      undecided = "no bound proves |L| < 1 above " + locus::Format(hi) +
+                  " rad/s: the rest of the Nyquist curve is not known";
+    }
+  } else if (loop.Delay() == 0.0 || loop.HighFrequencyGain() == 0.0) {
+    high = Wrap(std::arg(1.0 + loop.HighFrequencyGain()) - std::arg(1.0 + s.back().l));
+  }
+  if (undecided.empty() && grid.Capped()) undecided = "the grid was capped";
+  const double total = 2.0 * (low + winding + high) + indentation;
+  const double turns = -total / (2.0 * kPi);  // clockwise encirclements of -1
+  if (undecided.empty() && std::abs(turns - std::round(turns)) > 0.05) {
+    undecided = "the winding " + locus::Format(turns) + " turns is not an integer";
+  }
+  if (undecided.empty() && min_f <= 1e-9) {
+    undecided = "1 + L(jw) vanishes on the grid: a closed-loop pole on the j omega axis";
+  }
+  if (undecided.empty() && facts.nonzero_axis_poles.value_or(false)) {
+    undecided = "open-loop poles on the j omega axis at w != 0 (" + facts.source +
+                "): the indentations there are not handled by the response-based count";
+  }
+  ny.detail = "winding of 1 + L: 2 x (" + locus::Format(low * kRadToDeg, 4) + " below the range + " +
+              locus::Format(winding * kRadToDeg, 6) + " on the grid + " +
+              locus::Format(high * kRadToDeg, 4) + " above) " +
+              (qq > 0 ? "- " + std::to_string(qq) + " x 180 (poles at s = 0) " : "") + "deg";
+  if (undecided.empty()) {
+    const int n = static_cast<int>(std::round(turns));
+    ny.clockwise_encirclements = n;
+    if (facts.rhp_poles) {
+      ny.open_loop_rhp_poles = *facts.rhp_poles;
+      ny.closed_loop_rhp_poles = n + *facts.rhp_poles;
+      ny.stable = *ny.closed_loop_rhp_poles == 0;
+      ny.detail += "; N = " + std::to_string(n) + ", P = " + std::to_string(*facts.rhp_poles) +
+                   " (" + facts.source +
+                   "), Z = N + P = " + std::to_string(*ny.closed_loop_rhp_poles);
+      if (!*ny.stable) {
+        ny.reason = std::to_string(*ny.closed_loop_rhp_poles) +
+                    " closed-loop pole(s) in the right half-plane";
+      }
+    } else {
+      ny.reason = "N = " + std::to_string(n) + " but P is unknown: " + facts.source;
+    }
+  } else {
+    ny.reason = undecided;
+  }
+  rep.closed_loop_stable = ny.stable;
+  if (!ny.stable.has_value()) note("closed-loop stability undecided: " + ny.reason);
+  rep.closed_loop_poles.computed = false;
+  rep.closed_loop_poles.reason =
+      "not computed for a response-based loop (ClosedLoopPolesNear gives the poles nearest a "
+      "point)";
+  if (rep.closed_loop_stable.has_value() && !*rep.closed_loop_stable &&
+      !rep.gain_crossovers.empty()) {
+    note(
+        "the closed loop is not stable: the delay margins are the delays at which a crossover "
+        "reaches -1 (MATLAB's definition), not margins to instability");
+  }
+  return rep;
+}
+
+}  // namespace locus

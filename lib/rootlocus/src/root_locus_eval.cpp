@@ -1,0 +1,436 @@
+// Factored evaluation of D and N for the root locus, the shared loop data, and the assignment
+// solver used to match branches to re-solved roots.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "locus/core/error.hpp"
+#include "locus/core/format.hpp"
+#include "root_locus_detail.hpp"
+
+namespace locus::detail {
+
+namespace {
+
+constexpr double kRenormHigh = 0x1p200;
+constexpr double kRenormLow = 0x1p-200;
+
+// Moves the binary exponent of max(|re|, |im|) into *exponent (the slow path, out of line).
+[[gnu::noinline]] void Rescale(double* re, double* im, int* exponent, double mag) {
+  if (!(mag > 0.0) || !std::isfinite(mag)) return;
+  int e = 0;
+  std::frexp(mag, &e);
+  *re = std::ldexp(*re, -e);
+  *im = std::ldexp(*im, -e);
+  *exponent += e;
+}
+
+// Keeps re + j im within [2^-200, 2^200] by moving a power of two into *exponent (inline: two
+// comparisons per factor on the common path).
+inline void Renormalize(double* re, double* im, int* exponent) {
+  const double mag = std::max(std::abs(*re), std::abs(*im));
+  if (mag > kRenormHigh || mag < kRenormLow) [[unlikely]]
+    Rescale(re, im, exponent, mag);
+}
+
+void Renormalize(ScaledComplex* z) {
+  double re = z->mantissa.real();
+  double im = z->mantissa.imag();
+  Renormalize(&re, &im, &z->exponent);
+  z->mantissa = Complex(re, im);
+}
+
+// (re + j im) *= (qr + j qi)^m in real arithmetic (no __muldc3), then renormalised.
+void MultiplyPower(double* re, double* im, int* exponent, double qr, double qi, int m) {
+  for (int k = 0; k < m; ++k) {
+    const double r = *re * qr - *im * qi;
+    *im = *re * qi + *im * qr;
+    *re = r;
+  }
+  Renormalize(re, im, exponent);
+}
+
+Complex Ldexp(Complex z, int e) {
+  return {std::ldexp(z.real(), e), std::ldexp(z.imag(), e)};
+}
+
+Factored MakeFactored(const Polynomial& p, std::vector<std::string>* notes, const char* what) {
+  Factored f;
+  f.lead = p.Leading();
+  f.degree = std::max(0, p.Degree());
+  if (p.Degree() <= 0) return f;
+  const RootsResult roots = LocusRoots(p);  // no leading trim: the factors keep the degree
+  if (!roots.converged && notes) {
+    notes->push_back(std::string("the roots of the ") + what +
+                     " did not all meet the backward-error test: " + roots.message);
+  }
+  for (const Root& r : roots.roots) f.factors.push_back({r.value, r.multiplicity});
+  return f;
+}
+
+}  // namespace
+
+void ScaledComplex::Rescale() {
+  Renormalize(this);
+}
+
+void ScaledComplex::Divide(Complex z) {
+  mantissa /= z;
+  Renormalize(this);
+}
+
+Complex ScaledComplex::Value() const {
+  return Ldexp(mantissa, exponent);
+}
+
+Complex ScaledComplex::Ratio(const ScaledComplex& other) const {
+  return Ldexp(mantissa / other.mantissa, exponent - other.exponent);
+}
+
+double ScaledComplex::Log2Abs() const {
+  return std::log2(std::abs(mantissa)) + static_cast<double>(exponent);
+}
+
+ScaledComplex Factored::Value(Complex s) const {
+  if (!paired) return ValueWithout(s, factors.size());
+  double re = lead, im = 0.0;
+  int exponent = 0;
+  for (const Factor& f : singles) {
+    MultiplyPower(&re, &im, &exponent, s.real() - f.root.real(), s.imag() - f.root.imag(),
+                  f.multiplicity);
+  }
+  for (const Factor& f : pairs) {  // (s - r)(s - conj r), as in Evaluate
+    const double a = s.real() - f.root.real();
+    const double b = s.imag() - f.root.imag(), c = s.imag() + f.root.imag();
+    MultiplyPower(&re, &im, &exponent, a * a - b * c, a * (b + c), f.multiplicity);
+  }
+  return {Complex(re, im), exponent};
+}
+
+ScaledComplex Factored::ValueWithout(Complex s, std::size_t skip) const {
+  // Renormalised by a power of two when the value leaves [2^-200, 2^200].
+  double re = lead, im = 0.0;
+  int exponent = 0;
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    if (i == skip) continue;
+    const double dr = s.real() - factors[i].root.real(), di = s.imag() - factors[i].root.imag();
+    MultiplyPower(&re, &im, &exponent, dr, di, factors[i].multiplicity);
+  }
+  return {Complex(re, im), exponent};
+}
+
+void Factored::LogDerivatives(Complex s, Complex* first, Complex* second) const {
+  double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
+  for (const Factor& f : factors) {
+    const double dr = s.real() - f.root.real(), di = s.imag() - f.root.imag();
+    const double inv = 1.0 / (dr * dr + di * di);
+    const double cr = dr * inv, ci = -di * inv;  // 1 / (s - r)
+    const double m = static_cast<double>(f.multiplicity);
+    ar += m * cr;
+    ai += m * ci;
+    br += m * (cr * cr - ci * ci);
+    bi += m * (2.0 * cr * ci);
+  }
+  *first = Complex(ar, ai);
+  *second = Complex(br, bi);
+}
+
+void Factored::Pair() {
+  singles.clear();
+  pairs.clear();
+  std::vector<char> used(factors.size(), 0);
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    if (used[i]) continue;
+    used[i] = 1;
+    const Factor& f = factors[i];
+    if (f.root.imag() != 0.0) {
+      std::size_t j = i + 1;
+      while (j < factors.size() && (used[j] || factors[j].root != std::conj(f.root) ||
+                                    factors[j].multiplicity != f.multiplicity))
+        ++j;
+      if (j < factors.size()) {
+        used[j] = 1;
+        pairs.push_back({f.root.imag() > 0.0 ? f.root : std::conj(f.root), f.multiplicity});
+        continue;
+      }
+    }
+    singles.push_back(f);
+  }
+  paired = true;
+}
+
+void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex* second) const {
+  if (!paired) {
+    *value = Value(s);
+    LogDerivatives(s, first, second);
+    return;
+  }
+  double re = lead, im = 0.0;
+  int exponent = 0;
+  double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
+  for (const Factor& f : singles) {
+    const double dr = s.real() - f.root.real(), di = s.imag() - f.root.imag();
+    MultiplyPower(&re, &im, &exponent, dr, di, f.multiplicity);
+    const double inv = 1.0 / (dr * dr + di * di);
+    const double cr = dr * inv, ci = -di * inv;
+    const double m = static_cast<double>(f.multiplicity);
+    ar += m * cr;
+    ai += m * ci;
+    br += m * (cr * cr - ci * ci);
+    bi += m * (2.0 * cr * ci);
+  }
+  for (const Factor& f : pairs) {
+    const double a = s.real() - f.root.real();
+    const double b = s.imag() - f.root.imag(), c = s.imag() + f.root.imag();
+    const double qr = a * a - b * c, qi = a * (b + c);  // (s - r)(s - conj r)
+    MultiplyPower(&re, &im, &exponent, qr, qi, f.multiplicity);
+    const double inv = 1.0 / (qr * qr + qi * qi);
+    const double pr = qr * inv, pi = -qi * inv;     // P = 1/q
+    const double lr = 2.0 * a * pr - (b + c) * pi;  // L = (2a + j(b + c)) P
+    const double li = 2.0 * a * pi + (b + c) * pr;
+    const double m = static_cast<double>(f.multiplicity);
+    ar += m * lr;
+    ai += m * li;
+    br += m * (lr * lr - li * li - 2.0 * pr);  // L^2 - 2 P
+    bi += m * (2.0 * lr * li - 2.0 * pi);
+  }
+  *value = {Complex(re, im), exponent};
+  *first = Complex(ar, ai);
+  *second = Complex(br, bi);
+}
+
+std::vector<Complex> Factored::All() const {
+  std::vector<Complex> out;
+  for (const Factor& f : factors)
+    out.insert(out.end(), static_cast<std::size_t>(f.multiplicity), f.root);
+  return out;
+}
+
+double LoopData::LocalScale(Complex s) const {
+  return std::max(Modulus(s), scale_floor);
+}
+
+Complex LoopData::GainAt(Complex s) const {
+  ScaledComplex d = fden.Value(s);
+  const ScaledComplex nv = fnum.Value(s);
+  if (nv.mantissa == 0.0) return {std::numeric_limits<double>::infinity(), 0.0};
+  if (delay_s > 0.0) {
+    // exp(sT) = 2^(Re(s) T / ln 2) exp(j Im(s) T), with the power of two in the exponent.
+    const double x = s.real() * delay_s / std::numbers::ln2;
+    const double whole = std::floor(x);
+    d.mantissa *= std::exp2(x - whole) * std::polar(1.0, s.imag() * delay_s);
+    d.exponent += static_cast<int>(whole);
+  }
+  return -d.Ratio(nv);
+}
+
+// Removes one instance of `root` from f (the factor nearest it).
+void RemoveOne(Factored* f, Complex root) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < f->factors.size(); ++i)
+    if (std::abs(f->factors[i].root - root) < std::abs(f->factors[best].root - root)) best = i;
+  if (--f->factors[best].multiplicity == 0)
+    f->factors.erase(f->factors.begin() + static_cast<long>(best));
+  --f->degree;
+}
+
+LoopData PrepareLoop(const TransferFunction& g, bool negative, double cancel_tolerance,
+                     std::vector<Complex>* cancelled) {
+  LoopData loop;
+  loop.num = g.Num();
+  loop.den = g.Den();
+  loop.delay_s = g.Delay();
+  loop.sign = negative ? -1.0 : 1.0;
+  loop.fden = MakeFactored(loop.den, &loop.notes, "denominator");
+  loop.fnum = MakeFactored(loop.num, &loop.notes, "numerator");
+  // Pole/zero cancellation with TransferFunction::Minimal's rule (a zero and its nearest pole
+  // closer than tolerance * max(1, |z|, |p|); conjugate pairs together), on these roots.
+  std::vector<Complex> removed;
+  if (cancel_tolerance > 0.0) {
+    for (bool again = true; again;) {
+      again = false;
+      const std::vector<Complex> zeros = loop.fnum.All(), poles = loop.fden.All();
+      for (Complex z : zeros) {
+        if (z.imag() < 0.0 || poles.empty()) continue;
+        Complex p = poles.front();
+        for (Complex q : poles)
+          if (std::abs(q - z) < std::abs(p - z)) p = q;
+        if (std::abs(p - z) > cancel_tolerance * std::max({1.0, std::abs(z), std::abs(p)}))
+          continue;
+        const Complex mid = 0.5 * (z + p);
+        RemoveOne(&loop.fnum, z);
+        RemoveOne(&loop.fden, p);
+        removed.push_back(mid);
+        if (z.imag() > 0.0) {
+          RemoveOne(&loop.fnum, std::conj(z));
+          RemoveOne(&loop.fden, std::conj(p));
+          removed.push_back(std::conj(mid));
+        }
+        again = true;
+        break;
+      }
+    }
+  }
+  if (!removed.empty()) {
+    loop.num = Polynomial::FromRoots(loop.fnum.All(), loop.num.Leading());
+    loop.den = Polynomial::FromRoots(loop.fden.All(), loop.den.Leading());
+  }
+  if (cancelled) *cancelled = removed;
+  loop.fden.Pair();
+  loop.fnum.Pair();
+  loop.n = loop.den.Degree();
+  loop.m = loop.num.Degree();
+  double big = 0.0;
+  double small = std::numeric_limits<double>::infinity();
+  for (const Factored* f : {&loop.fden, &loop.fnum}) {
+    for (const Factor& r : f->factors) {
+      const double a = std::abs(r.root);
+      big = std::max(big, a);
+      if (a > 0.0) small = std::min(small, a);
+    }
+  }
+  const int q = loop.n - loop.m;
+  if (q >= 1 && loop.n >= 1) {
+    const double sum_p = -loop.den[loop.n - 1] / loop.den[loop.n];
+    const double sum_z = loop.m >= 1 ? -loop.num[loop.m - 1] / loop.num[loop.m] : 0.0;
+    big = std::max(big, std::abs((sum_p - sum_z) / q));
+  }
+  loop.scale = big > 0.0 ? big : 1.0;
+  loop.scale_floor = std::isfinite(small) ? small : loop.scale;
+  return loop;
+}
+
+bool IsMultipleRoot(const LoopData& loop, Complex s) {
+  // D'/D - N'/N + T = sum m/(s - p) - sum m/(s - z) + T, compared with the sum of the moduli of
+  // its terms (the scale of its rounding error).
+  Complex gap = loop.delay_s;
+  double scale = loop.delay_s;
+  for (const Factor& f : loop.fden.factors) {
+    const Complex term = static_cast<double>(f.multiplicity) / (s - f.root);
+    gap += term;
+    scale += Modulus(term);
+  }
+  for (const Factor& f : loop.fnum.factors) {
+    const Complex term = static_cast<double>(f.multiplicity) / (s - f.root);
+    gap -= term;
+    scale += Modulus(term);
+  }
+  return std::isfinite(scale) && std::abs(gap) <= tol::kLocusMultipleRoot * scale;
+}
+
+double CharValue::Residual() const {
+  const double denom = Modulus(d) + Modulus(kn);
+  return denom > 0.0 ? Modulus(f) / denom : 0.0;
+}
+
+CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain) {
+  CharValue out;
+  ScaledComplex dv, kv;
+  Complex ld1, ld2, ln1 = 0.0, ln2 = 0.0;
+  loop.fden.Evaluate(s, &dv, &ld1, &ld2);
+  loop.fnum.Evaluate(s, &kv, &ln1, &ln2);
+  kv.mantissa *= gain;
+  int e = dv.exponent;
+  if (kv.mantissa != 0.0) e = dv.mantissa != 0.0 ? std::max(e, kv.exponent) : kv.exponent;
+  out.d = Ldexp(dv.mantissa, dv.exponent - e);
+  out.kn = kv.mantissa == 0.0 ? Complex(0.0) : Ldexp(kv.mantissa, kv.exponent - e);
+  if (out.kn == 0.0) ln1 = ln2 = 0.0;
+  out.f = out.d + out.kn;
+  out.f1 = out.d * ld1 + out.kn * ln1;
+  out.f2 = out.d * (ld1 * ld1 - ld2) + out.kn * (ln1 * ln1 - ln2);
+  out.kn1 = out.kn * ln1;
+  out.exponent = e;
+  for (Complex z : {out.f, out.f1, out.f2, out.kn1}) {
+    if (!std::isfinite(z.real()) || !std::isfinite(z.imag())) out.finite = false;
+  }
+  return out;
+}
+
+CharValue EvaluateCharacteristicValue(const LoopData& loop, Complex s, double gain,
+                                      const CharValue& near) {
+  CharValue out = near;
+  const ScaledComplex dv = loop.fden.Value(s);
+  ScaledComplex kv = loop.fnum.Value(s);
+  kv.mantissa *= gain;
+  out.d = Ldexp(dv.mantissa, dv.exponent - near.exponent);
+  out.kn = kv.mantissa == 0.0 ? Complex(0.0) : Ldexp(kv.mantissa, kv.exponent - near.exponent);
+  out.f = out.d + out.kn;
+  if (!std::isfinite(out.f.real()) || !std::isfinite(out.f.imag())) out.finite = false;
+  return out;
+}
+
+std::vector<int> Assign(const std::vector<std::vector<double>>& cost) {
+  // Kuhn-Munkres with potentials (1-based internally).
+  const int n = static_cast<int>(cost.size());
+  if (n == 0) return {};
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> u(static_cast<std::size_t>(n) + 1, 0.0), v(u);
+  std::vector<int> p(static_cast<std::size_t>(n) + 1, 0), way(p);
+  auto at = [&](int i, int j) {
+    return cost[static_cast<std::size_t>(i - 1)][static_cast<std::size_t>(j - 1)];
+  };
+  for (int i = 1; i <= n; ++i) {
+    p[0] = i;
+    int j0 = 0;
+    std::vector<double> minv(static_cast<std::size_t>(n) + 1, inf);
+    std::vector<char> used(static_cast<std::size_t>(n) + 1, 0);
+    do {
+      used[static_cast<std::size_t>(j0)] = 1;
+      const int i0 = p[static_cast<std::size_t>(j0)];
+      double delta = inf;
+      int j1 = 0;
+      for (int j = 1; j <= n; ++j) {
+        const auto ju = static_cast<std::size_t>(j);
+        if (used[ju]) continue;
+        const double cur = at(i0, j) - u[static_cast<std::size_t>(i0)] - v[ju];
+        if (cur < minv[ju]) {
+          minv[ju] = cur;
+          way[ju] = j0;
+        }
+        if (minv[ju] < delta) {
+          delta = minv[ju];
+          j1 = j;
+        }
+      }
+      LOCUS_ASSERT(j1 != 0, "assignment: cost matrix must be finite");
+      for (int j = 0; j <= n; ++j) {
+        const auto ju = static_cast<std::size_t>(j);
+        if (used[ju]) {
+          u[static_cast<std::size_t>(p[ju])] += delta;
+          v[ju] -= delta;
+        } else {
+          minv[ju] -= delta;
+        }
+      }
+      j0 = j1;
+    } while (p[static_cast<std::size_t>(j0)] != 0);
+    do {
+      const int j1 = way[static_cast<std::size_t>(j0)];
+      p[static_cast<std::size_t>(j0)] = p[static_cast<std::size_t>(j1)];
+      j0 = j1;
+    } while (j0 != 0);
+  }
+  std::vector<int> column(static_cast<std::size_t>(n), -1);
+  for (int j = 1; j <= n; ++j) {
+    const int row = p[static_cast<std::size_t>(j)];
+    if (row > 0) column[static_cast<std::size_t>(row - 1)] = j - 1;
+  }
+  return column;
+}
+
+double NormalizeDeg(double deg) {
+  double x = std::fmod(deg, 360.0);
+  if (x <= -180.0) x += 360.0;
+  if (x > 180.0) x -= 360.0;
+  return x;
+}
+
+bool GainRange::Contains(double abs_gain) const {
+  const double slack = 1e-12;
+  if (abs_gain < min * (1.0 - slack)) return false;
+  if (max > 0.0 && abs_gain > max * (1.0 + slack)) return false;
+  return true;
+}
+
+}  // namespace locus::detail

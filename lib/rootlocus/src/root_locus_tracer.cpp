@@ -1,0 +1,483 @@
+// Continuation tracer of the root-locus branches; the method is described in root_locus.hpp.
+//
+// Parametrisation t = ln|K|, K = sign e^t. A node holds s, ds/dt and d2s/dt2. Steps are either
+// a second-order Taylor predictor in t, or a leap predicted by a local power law
+//   s(K) = c + (s0 - c) ((K - Kp) / (K0 - Kp))^e
+// where the branch is known to follow one: next to its start pole (c = p, Kp = 0, e = 1/mu),
+// approaching a breakaway point (c = s_b, Kp = K_b, e = 1/mu), next to its end zero (c = z,
+// Kp = 0, e = -1/mu), on its asymptote (c = centroid, Kp = 0, e = 1/q), or escaping to infinity
+// (c = 0, Kp = K*, e = -1). Every step, of either kind, passes the same acceptance tests.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "locus/core/error.hpp"
+#include "locus/core/format.hpp"
+#include "root_locus_tracer.hpp"
+
+namespace locus::detail::trace {
+
+Node Tracer::MakeNode(Complex s, double t, double gain, bool real, const CharValue& cv) const {
+  Node n;
+  n.t = t;
+  n.gain = gain;
+  n.s = s;
+  n.real = real;
+  n.v = -cv.kn / cv.f1;
+  n.a = n.v - (cv.f2 * n.v * n.v + 2.0 * cv.kn1 * n.v) / cv.f1;
+  if (real) {
+    n.s = s.real();
+    n.v = n.v.real();
+    n.a = n.a.real();
+  }
+  n.residual = cv.Residual();
+  return n;
+}
+
+std::optional<Node> Tracer::Correct(Complex guess, double t, double gain, bool real,
+                                    double max_move) const {
+  // Halley's iteration first (one evaluation fewer per point); where it fails (next to a
+  // multiple root, where f''/f' is large), Newton's as before.
+  if (std::optional<Node> n = CorrectWith(true, guess, t, gain, real, max_move)) return n;
+  return CorrectWith(false, guess, t, gain, real, max_move);
+}
+
+std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, double gain,
+                                        bool real, double max_move) const {
+  Complex s = real ? Complex(guess.real(), 0.0) : guess;
+  const Complex start = s;
+  CharValue last;
+  for (int it = 0; it < kNewtonIterations; ++it) {
+    const CharValue cv = EvaluateCharacteristic(loop_, s, gain);
+    if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
+    last = cv;
+    // Halley's step (f'' is at hand): delta = (f/f') / (1 - (f/f') f''/(2 f')), cubically
+    // convergent; Newton's step where the correction term is not small.
+    const Complex newton = cv.f / cv.f1;
+    const Complex half_curv = 0.5 * cv.f2 / cv.f1;
+    const Complex corr = newton * half_curv;
+    const bool cubic = halley && Modulus(corr) <= 0.25;
+    Complex delta = cubic ? newton / (1.0 - corr) : newton;
+    if (real) delta = delta.real();
+    if (!std::isfinite(delta.real()) || !std::isfinite(delta.imag())) return std::nullopt;
+    s -= delta;
+    if (Modulus(s - start) > max_move) return std::nullopt;
+    // The error after this step: Newton's about |f''/(2 f')| |delta|^2, Halley's about
+    // |f''/(2 f')|^2 |delta|^3 (the third-derivative term is of the same order; a factor 10 of
+    // margin). Stop once that is below the rounding of s.
+    const double d = Modulus(delta), scale = loop_.LocalScale(s);
+    const double c = Modulus(half_curv);
+    if (d <= 1e-15 * scale) break;
+    if (cubic ? c * c * d * d * d <= 1e-17 * scale : c * d * d <= 1e-16 * scale) break;
+  }
+  // The residual at the final s, from the values of D and N there; the tangent and curvature
+  // from the derivatives at the last iterate (one step away, a relative error of the order of
+  // |f''/f'| times that step: far below anything the step control resolves).
+  const CharValue cv = EvaluateCharacteristicValue(loop_, s, gain, last);
+  if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
+  // Accepted on the residual, or when s is a root to within its own rounding (next to a zero at
+  // a large gain |s - z| is tiny and the double grid of s limits the residual).
+  const bool rounding = std::abs(cv.f / cv.f1) <= 8.0 * tol::kEps * loop_.LocalScale(s);
+  if (!(cv.Residual() <= set_.residual) && !rounding) return std::nullopt;
+  return MakeNode(s, t, gain, real, cv);
+}
+
+bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, bool law, int tighten,
+                    double* factor) const {
+  // A repair (tighten > 0) starts from the defaults when the settings are looser.
+  const double shrink = std::ldexp(1.0, -tighten);
+  const bool repair = tighten > 0;
+  const double chord_tol =
+      (repair ? std::min(set_.chord, tol::kLocusChord) : set_.chord) * shrink * shrink;
+  const double turn_tol =
+      (repair ? std::min(set_.turn_rad, tol::kLocusTurnDeg * kPi / 180.0) : set_.turn_rad) * shrink;
+  const double pc_tol =
+      (repair ? std::min(set_.pc, tol::kLocusPredictorCorrector) : set_.pc) * shrink;
+  const double scale = std::max(loop_.LocalScale(n0.s), loop_.LocalScale(n1.s));
+  const double ell = Modulus(n1.s - n0.s);
+  const double pc = Modulus(n1.s - guess);
+  double turn = 0.0;
+  if (std::abs(n0.v) > 0.0 && std::abs(n1.v) > 0.0) turn = std::abs(std::arg(n1.v / n0.v));
+  double chord = std::max(Curvature(n0), Curvature(n1)) * ell * ell / 8.0;
+  if (!law && ell > 0.0) {
+    const Complex mid = h * (n0.v - n1.v) / 8.0;
+    const Complex u = (n1.s - n0.s) / ell;
+    chord = std::max(chord, std::abs((mid * std::conj(u)).imag()));
+  }
+  const double r_chord = chord / (chord_tol * scale);
+  const double r_turn = turn / turn_tol;
+  const double r_pc = pc / (pc_tol * ell + 1e-13 * scale);
+  const double f =
+      0.9 * std::min({std::pow(std::max(r_chord, 1e-12), -0.5), 1.0 / std::max(r_turn, 1e-12),
+                      std::pow(std::max(r_pc, 1e-12), -0.5)});
+  *factor = std::clamp(f, 0.2, 2.5);
+  return r_chord <= 1.0 && r_turn <= 1.0 && r_pc <= 1.0;
+}
+
+std::optional<double> Tracer::OnAsymptote(Complex s, double mag) const {
+  const int q = loop_.n - loop_.m;
+  if (q < 1 || !asym_.centroid) return std::nullopt;
+  const Complex off = s - *asym_.centroid;
+  const double rho = std::pow(mag * std::abs(loop_.fnum.lead / loop_.fden.lead), 1.0 / q);
+  double best = std::numeric_limits<double>::infinity(), best_angle = 0.0;
+  for (double a : asym_.angles_deg) {
+    const double d = std::abs(off - std::polar(rho, a * kPi / 180.0));
+    if (d < best) {
+      best = d;
+      best_angle = a;
+    }
+  }
+  if (best <= set_.end * std::abs(off)) return best_angle;
+  return std::nullopt;
+}
+
+std::optional<Law> Tracer::ZoneLaw(const Branch& b, double mag_target, double* leap_mag) const {
+  const Node& n0 = b.Last();
+  const double mag0 = std::abs(n0.gain);
+  *leap_mag = mag_target;
+  // Leaving the start pole or a breakaway point.
+  if (b.leave && (b.leave_limit <= 0.0 || mag0 < b.leave_limit)) {
+    const Law& law = *b.leave;
+    const double dist = std::abs(n0.s - law.centre);
+    if (dist > 0.0 && dist <= 0.5 * b.leave_reach) {
+      const double dk =
+          std::abs(n0.gain - law.pivot) * std::pow(b.leave_reach / dist, 1.0 / law.exponent);
+      double target = std::abs(law.pivot) + dk;
+      target = std::min(target, mag_target);
+      if (b.leave_limit > 0.0) target = std::min(target, b.leave_limit);
+      if (target > mag0 * (1.0 + 1e-9)) {
+        *leap_mag = target;
+        return law;
+      }
+    }
+  }
+  // Approaching the breakaway points or the escape of the pending event.
+  if (pending_ && pending_->PreMag() == mag_target) {
+    if (pending_->escape) {
+      if (std::abs(n0.s) >= 0.1 * escape_radius_ && n0.real) {
+        return Law{0.0, pending_->gain, -1.0};
+      }
+    } else {
+      for (const EventPoint& p : pending_->points) {
+        const double dist = std::abs(n0.s - p.s);
+        if (dist == 0.0 || dist > p.reach) continue;
+        const double expect =
+            std::pow(std::abs(p.c) * std::abs(pending_->gain - n0.gain), 1.0 / p.mu);
+        if (expect >= 0.5 * dist && expect <= 2.0 * dist) {
+          return Law{p.s, pending_->gain, 1.0 / p.mu};
+        }
+      }
+    }
+  }
+  // Back from infinity (deg N = deg D): the escape law while |s| is large.
+  if (b.pole < 0 && escape_gain_ != 0.0 && std::abs(n0.s) >= 0.1 * escape_radius_) {
+    const double rest = std::abs(n0.s) / (0.05 * escape_radius_);
+    *leap_mag =
+        std::min(mag_target, std::abs(escape_gain_) + (mag0 - std::abs(escape_gain_)) * rest);
+    if (*leap_mag > mag0 * (1.0 + 1e-12)) return Law{0.0, escape_gain_, -1.0};
+    *leap_mag = mag_target;
+  }
+  // At the end: next to a zero, or on an asymptote, beyond every finite branch point.
+  if (mag0 >= 2.0 * conv_hi_) {
+    for (const Factor& z : loop_.fnum.factors) {
+      if (std::abs(n0.s - z.root) <= set_.end * loop_.scale) {
+        return Law{z.root, 0.0, -1.0 / z.multiplicity};
+      }
+    }
+    if (OnAsymptote(n0.s, mag0)) {
+      return Law{*asym_.centroid, 0.0, 1.0 / (loop_.n - loop_.m)};
+    }
+  }
+  return std::nullopt;
+}
+
+void Tracer::Advance(Branch& b, double t_target, double mag_target) {
+  while (b.active && b.Last().t < t_target) {
+    if (Spend(1, b.Last().gain)) {
+      b.active = false;
+      break;
+    }
+    if (static_cast<int>(b.nodes.size()) >= set_.max_points) {
+      Note("a branch reached the limit of " + std::to_string(set_.max_points) +
+           " points at K = " + locus::Format(b.Last().gain) + " and was stopped there");
+      b.active = false;
+      break;
+    }
+    const Node n0 = b.Last();
+    const double scale = loop_.LocalScale(n0.s);
+    double factor = 0.25;
+    if (b.nodes.size() - 1 != b.law_failed_at) {
+      double leap_mag = mag_target;
+      if (const std::optional<Law> law = ZoneLaw(b, mag_target, &leap_mag)) {
+        // A rejected leap is retried shorter: halfway to the target in log |K - pivot|.
+        bool done = false;
+        for (int attempt = 0; attempt < kLawAttempts && !done; ++attempt) {
+          const double t1 = leap_mag == mag_target ? t_target : std::log(leap_mag);
+          const double gain1 = Gain(leap_mag);
+          const Complex guess = law->Predict(n0.s, n0.gain, gain1);
+          const double move = std::abs(guess - n0.s) + 1e-12 * scale;
+          std::optional<Node> n1 = Correct(guess, t1, gain1, n0.real, move);
+          if (n1 && Accept(n0, *n1, guess, t1 - n0.t, true, b.tighten, &factor)) {
+            n1->law = *law;
+            b.nodes.push_back(*n1);
+            ++diag_->steps_accepted;
+            done = true;
+            break;
+          }
+          const double d0 = std::abs(n0.gain - law->pivot), d1 = std::abs(gain1 - law->pivot);
+          const double mid = law->pivot + (gain1 > law->pivot ? 1.0 : -1.0) * std::sqrt(d0 * d1);
+          leap_mag = std::abs(mid);
+          if (!(leap_mag > std::abs(n0.gain) * (1.0 + 1e-9))) break;
+        }
+        if (done) continue;
+        b.law_failed_at = b.nodes.size() - 1;
+      }
+    }
+    double h = std::min(b.h, kMaxStep);
+    double t1 = n0.t + h, mag1 = 0.0;
+    const bool clipped = t1 >= t_target;
+    if (clipped) {
+      t1 = t_target;
+      mag1 = mag_target;
+      h = t1 - n0.t;
+    } else {
+      mag1 = std::exp(t1);
+    }
+    const double gain1 = Gain(mag1);
+    const Complex guess = n0.s + h * n0.v + 0.5 * h * h * n0.a;
+    const double move = 2.0 * std::abs(guess - n0.s) + 1e-12 * scale;
+    std::optional<Node> n1 = Correct(guess, t1, gain1, n0.real, move);
+    if (n1 && Accept(n0, *n1, guess, h, false, b.tighten, &factor)) {
+      b.nodes.push_back(*n1);
+      ++diag_->steps_accepted;
+      if (!clipped || factor < 1.0) b.h = h * factor;
+      continue;
+    }
+    ++diag_->steps_rejected;
+    b.h = h * std::min(factor, 0.5);
+    if (b.h < kMinStep) Stall(b, t_target, mag_target);
+  }
+}
+
+void Tracer::Stall(Branch& b, double t_target, double mag_target) {
+  // The step controller cannot continue: take the root of a full re-solve nearest the
+  // prediction a short step on; the checkpoints decide whether that was another branch's root.
+  const Node n0 = b.Last();
+  if (++b.stalls > kMaxStalls) {
+    Note("the tracer gave up on a branch at K = " + locus::Format(n0.gain) +
+         ", s = " + locus::Format(n0.s) + " after " + std::to_string(kMaxStalls) + " stalls");
+    b.active = false;
+    b.abandoned = true;
+    return;
+  }
+  Note("the tracer stalled at K = " + locus::Format(n0.gain) + ", s = " + locus::Format(n0.s) +
+       "; the branch continues from the nearest root of a full re-solve");
+  const double h = std::min(kStallStep, t_target - n0.t);
+  const double t1 = n0.t + h;
+  const double mag1 = h == t_target - n0.t ? mag_target : std::exp(t1);
+  const Complex guess = n0.s + h * n0.v + 0.5 * h * h * n0.a;
+  const std::vector<Complex> roots = Resolve(mag1);
+  if (roots.empty()) {
+    b.active = false;
+    return;
+  }
+  Complex best = roots.front();
+  for (Complex r : roots)
+    if (std::abs(r - guess) < std::abs(best - guess)) best = r;
+  const bool real = n0.real && best.imag() == 0.0;
+  std::optional<Node> n1 = Correct(best, t1, Gain(mag1), real, 1e-6 * loop_.LocalScale(best));
+  if (!n1) {
+    const CharValue cv = EvaluateCharacteristic(loop_, best, Gain(mag1));
+    n1 = MakeNode(best, t1, Gain(mag1), real, cv);
+  }
+  n1->jump = true;
+  b.nodes.push_back(*n1);
+  b.h = kStallStep;
+}
+
+bool Tracer::Spend(long units, double gain) {
+  diag_->work += units;
+  if (diag_->complete && diag_->work > set_.max_work) {
+    diag_->complete = false;
+    diag_->why_incomplete = "the trace reached its work bound of " + std::to_string(set_.max_work) +
+                            " units (RootLocusOptions::max_work) at K = " + locus::Format(gain) +
+                            "; the branches end where they were";
+    Note(diag_->why_incomplete);
+  }
+  return !diag_->complete;
+}
+
+std::vector<Complex> Tracer::Resolve(double mag, bool multiple) {
+  Spend(loop_.n, Gain(mag));
+  const Polynomial c = loop_.den + Gain(mag) * loop_.num;
+  if (c.Degree() <= 0) return {};
+  if (multiple) {
+    // At a breakaway gain: a multiple root, which no inclusion disc isolates.
+    RootsOptions o;
+    o.leading_trim = 0.0;
+    return c.Roots(o).All();
+  }
+  return LocusRoots(c).All();
+}
+
+std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag) const {
+  const std::optional<Interpolant> ip = Interpolate(b, t, mag);
+  if (!ip) return std::nullopt;
+  if (ip->exact) return ip->s;
+  const Node& n0 = *ip->n0;
+  const Node& n1 = *ip->n1;
+  const double move = Modulus(n1.s - n0.s) + 1e-12 * loop_.LocalScale(n0.s);
+  const std::optional<Node> n = Correct(ip->s, t, Gain(mag), n0.real && n1.real, move);
+  if (!n) return std::nullopt;
+  return n->s;
+}
+
+std::optional<Tracer::Interpolant> Tracer::Interpolate(const Branch& b, double t,
+                                                       double mag) const {
+  const auto& nodes = b.nodes;
+  std::size_t i = nodes.size();
+  for (std::size_t k = nodes.size(); k-- > 0;) {
+    if (!nodes[k].special && nodes[k].t <= t) {
+      i = k;
+      break;
+    }
+  }
+  if (i == nodes.size()) return std::nullopt;
+  if (nodes[i].t == t) return Interpolant{nodes[i].s, true, &nodes[i], &nodes[i]};
+  if (i + 1 >= nodes.size()) return std::nullopt;
+  const Node& n0 = nodes[i];
+  const Node& n1 = nodes[i + 1];
+  if (n1.special || n1.jump) return std::nullopt;
+  Complex guess;
+  if (n1.law) {
+    guess = n1.law->Predict(n0.s, n0.gain, Gain(mag));
+  } else {
+    const double h = n1.t - n0.t, tau = (t - n0.t) / h;
+    const double tau2 = tau * tau, tau3 = tau2 * tau;
+    guess = (2 * tau3 - 3 * tau2 + 1) * n0.s + (tau3 - 2 * tau2 + tau) * h * n0.v +
+            (-2 * tau3 + 3 * tau2) * n1.s + (tau3 - tau2) * h * n1.v;
+  }
+  return Interpolant{guess, false, &n0, &n1};
+}
+
+void Tracer::Separate(double t_from, double t_to) {
+  // Consecutive points of a branch must be closer to each other than to any other branch at the
+  // first point's gain: a step longer than kSeparation times that distance is split in two.
+  constexpr double kSeparation = 0.8;
+  constexpr int kMaxSplits = 40;
+  struct Box {
+    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+    // Whether s is farther than d from the box (squared distances: no hypot in this loop).
+    bool Farther(Complex s, double d) const {
+      const double dx = std::max({x0 - s.real(), 0.0, s.real() - x1});
+      const double dy = std::max({y0 - s.imag(), 0.0, s.imag() - y1});
+      return dx * dx + dy * dy > d * d;
+    }
+  };
+  auto first_index = [&](const Branch& b) {
+    std::size_t k = 0;
+    while (k + 1 < b.nodes.size() && b.nodes[k + 1].t <= t_from) ++k;
+    return k;
+  };
+  std::vector<Box> boxes(branches_.size());
+  for (std::size_t i = 0; i < branches_.size(); ++i) {
+    const Branch& b = branches_[i];
+    double pad = 0.0;
+    for (std::size_t k = first_index(b); k < b.nodes.size() && b.nodes[k].t <= t_to; ++k) {
+      const Complex s = b.nodes[k].s;
+      boxes[i].x0 = std::min(boxes[i].x0, s.real());
+      boxes[i].x1 = std::max(boxes[i].x1, s.real());
+      boxes[i].y0 = std::min(boxes[i].y0, s.imag());
+      boxes[i].y1 = std::max(boxes[i].y1, s.imag());
+      pad = std::max(pad, 4.0 * set_.chord * loop_.LocalScale(s));
+    }
+    boxes[i].x0 -= pad;
+    boxes[i].x1 += pad;
+    boxes[i].y0 -= pad;
+    boxes[i].y1 += pad;
+  }
+  auto covers = [&](const Branch& b, double t) {
+    if (b.nodes.empty() || b.Last().t < t) return false;
+    for (const Node& n : b.nodes)
+      if (!n.special && n.t <= t) return true;
+    return false;
+  };
+  for (std::size_t i = 0; i < branches_.size(); ++i) {
+    Branch& b = branches_[i];
+    int splits = 0;
+    for (std::size_t k = first_index(b); k + 1 < b.nodes.size() && b.nodes[k + 1].t <= t_to;) {
+      if (Spend(1, b.nodes[k].gain)) return;
+      const Node n0 = b.nodes[k], n1 = b.nodes[k + 1];
+      const double ell = Modulus(n1.s - n0.s);
+      if (n0.special || n1.special || n1.jump || ell == 0.0 || splits >= kMaxSplits) {
+        if (splits >= kMaxSplits) {
+          Note("a step at K = " + locus::Format(n0.gain) +
+               " could not be split until it was shorter than the distance to the next branch");
+        }
+        ++k;
+        splits = 0;
+        continue;
+      }
+      double dmin = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < branches_.size(); ++j) {
+        const Branch& other = branches_[j];
+        if (j == i || other.nodes.size() < 2) continue;
+        if (other.nodes[0].special && other.nodes[1].t > n0.t && other.pole >= 0) {
+          // Not started yet at this gain: on its start expansion from the pole.
+          const Factor& p = loop_.fden.factors[static_cast<std::size_t>(other.pole)];
+          const Complex s =
+              p.root + (other.nodes[1].s - p.root) *
+                           std::pow(std::abs(n0.gain / other.nodes[1].gain), 1.0 / p.multiplicity);
+          dmin = std::min(dmin, Modulus(s - n0.s));
+          continue;
+        }
+        if (boxes[j].Farther(n0.s, ell) || !covers(other, n0.t)) continue;
+        // The interpolated position (within the chord tolerance of the branch, margin 4x) is
+        // enough where it is clearly far; the corrected one where the test could go either way.
+        if (const std::optional<Interpolant> ip = Interpolate(other, n0.t, std::abs(n0.gain))) {
+          const double margin = 4.0 * set_.chord * loop_.LocalScale(ip->s);
+          const double far = Modulus(ip->s - n0.s) - margin;
+          if (ip->exact || far * kSeparation >= 1.25 * ell) {
+            dmin = std::min(dmin, ip->exact ? Modulus(ip->s - n0.s) : far);
+            continue;
+          }
+        }
+        if (const std::optional<Complex> s = Locate(other, n0.t, std::abs(n0.gain)))
+          dmin = std::min(dmin, Modulus(*s - n0.s));
+      }
+      if (ell <= kSeparation * dmin) {
+        ++k;
+        splits = 0;
+        continue;
+      }
+      // Split where the predicted curve is 0.7 dmin away from n0 (bisection on the predictor).
+      auto predict = [&](double t) {
+        if (n1.law) return n1.law->Predict(n0.s, n0.gain, Gain(std::exp(t)));
+        const double h = n1.t - n0.t, tau = (t - n0.t) / h;
+        const double tau2 = tau * tau, tau3 = tau2 * tau;
+        return (2 * tau3 - 3 * tau2 + 1) * n0.s + (tau3 - 2 * tau2 + tau) * h * n0.v +
+               (-2 * tau3 + 3 * tau2) * n1.s + (tau3 - tau2) * h * n1.v;
+      };
+      const double want = std::min(0.7 * dmin, 0.5 * ell);
+      double lo = n0.t, hi = n1.t;
+      for (int it = 0; it < 50; ++it) {
+        const double t = 0.5 * (lo + hi);
+        (Modulus(predict(t) - n0.s) < want ? lo : hi) = t;
+      }
+      const double t_mid = lo > n0.t ? lo : 0.5 * (n0.t + n1.t);
+      const double mag_mid = std::exp(t_mid);
+      const Complex guess = predict(t_mid);
+      std::optional<Node> mid = Correct(guess, t_mid, Gain(mag_mid), n0.real && n1.real, ell);
+      if (!mid) {
+        splits = kMaxSplits;
+        continue;
+      }
+      mid->law = n1.law;
+      b.nodes.insert(b.nodes.begin() + static_cast<long>(k) + 1, *mid);
+      ++splits;
+    }
+  }
+}
+
+}  // namespace locus::detail::trace

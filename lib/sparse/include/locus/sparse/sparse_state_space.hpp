@@ -1,0 +1,190 @@
+// Large sparse single-input single-output descriptor models with an exact input delay:
+//
+//   E x' = A x + B u(t - T),   y = C x + D u(t - T),   G(s) = (C (sE - A)^-1 B + D) exp(-T s)
+//
+// A and E are n x n Eigen::SparseMatrix<double> (E empty means the identity), B an n-vector,
+// C an n-row-vector, D a number, T >= 0 s. E may be singular (a descriptor model with algebraic
+// equations) as long as sE - A is regular; the frequency response then still is
+// C (jwE - A)^-1 B + D.
+//
+// Frequency response (SparseFrequencyEvaluator): the pattern of jwE - A is the union of the
+// patterns of A and E (the diagonal when E = I), fixed for every w. KLU (SuiteSparse) analyses it
+// once (BTF + AMD ordering, klu_analyze); every frequency is one complex numeric factorization
+// (klu_z_factor, plain partial pivoting: KLU's tol = 1 instead of its default 0.001,
+// which prefers the diagonal and loses digits on a stiff chain at low frequency; row scaling) and
+// one solve, G = C x + D. Frequencies are split over std::thread workers; each worker has its own
+// klu_common and numeric object, the symbolic analysis is shared read-only. Cost per frequency
+// about the fill of the LU factors (O(n) for banded models such as the mass chain); memory one
+// factorization per worker. A singular jwE - A (w on a j omega axis pole) gives inf.
+//
+// Eigenvalues nearest a point (NearestEigenvalues): shift-and-invert Arnoldi (Spectra's
+// GenEigsComplexShiftSolver) on Re[(A - sigma E)^-1 E] for a complex shift sigma, the operator
+// applied through one KLU complex factorization of A - sigma E (the same symbolic/numeric
+// split). Spectra recovers lambda from the real-part operator and picks the root with the
+// smaller residual; since that operator has lambda and conj(lambda) as one eigenvalue, 2 count
+// are computed and the count nearest sigma kept; every returned eigenvalue is checked by its
+// residual
+// ||A v - lambda E v|| / (||A||_1 + |lambda| ||E||_1) ||v|| <= tol::kShiftInvertResidual.
+//
+// Mass chain (MassChain): n masses in a line, neighbours joined by a spring k and a damper c
+// in parallel; ends "fixed" (a spring and damper to a wall at each end: n + 1 springs) or
+// "free" (no walls: n - 1 springs, a rigid-body mode, two poles at s = 0). With the chain's
+// Laplacian L (tridiag(-1, 2, -1) for fixed ends; for free ends the same with 1 in the two
+// corners):
+//   M = m (I - mu L)   (mu = mass_coupling, 0 <= mu < 1/4; mu = 1/6 is the consistent mass
+//                       matrix of a uniform bar, mu = 0 lumped masses),
+//   K = k L,   C = c L,
+//   M q'' + C q' + K q = e_1 f,   y = e_n^T q (position) or e_n^T q' (velocity), times `gain`.
+// States x = [q; q'] (2n), E = [I 0; 0 M], A = [0 I; -K -C]: every matrix stays sparse (M^-1
+// would be dense for mu > 0). M, K and L share the eigenvectors sin(i j pi/(n+1)) (fixed) or
+// cos((i - 1/2) j pi / n) (free); with theta_j = j pi/(n+1), j = 1..n (fixed) or j pi / n,
+// j = 0..n-1 (free), and l_j = 4 sin^2(theta_j/2):
+//   undamped natural frequencies  w_j = sqrt(k l_j / (m (1 - mu l_j))),
+//   poles                         m (1 - mu l_j) s^2 + c l_j s + k l_j = 0.
+// Poles: none in the open right half-plane (M > 0, K >= 0, C >= 0: a passive system); on the
+// j omega axis the rigid-body pair at 0 (free ends) and, for c = 0, every flexible mode.
+// Magnitude bound (PoleFacts::magnitude_bound): in modal form G = sum_j g phi_j(1) phi_j(n) /
+// (m_j s^2 + c_j s + k_j) with orthonormal phi_j and m_j = m (1 - mu l_j) >= m (1 - 4 mu);
+// |k_j - m_j w^2 + j c_j w| >= m_j (w^2 - w_max^2) and sum |phi_j(1) phi_j(n)| <= 1 give
+// |G(jw)| <= |g| w^r / (m (1 - 4 mu) (w^2 - w_max^2)) for w > w_max (r = 1 for velocity output,
+// 0 for position), decreasing in w; w_max is the largest undamped natural frequency.
+// Poles in a band (PoleFacts::poles_in_band): the roots of m_j s^2 + c_j s + k_j above. Zeros:
+// M s^2 + C s + K is tridiagonal with off-diagonal m mu s^2 - c s - k, so the end-to-end
+// transfer function has the numerator (m mu s^2 - c s - k)^(n-1) (times s for velocity output),
+// whose roots are real (discriminant c^2 + 4 m mu k >= 0): no lightly damped zeros.
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <complex>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "locus/frequency/response_function.hpp"
+#include "locus/model/state_space.hpp"
+#include "locus/core/transfer_function.hpp"
+
+namespace locus {
+
+using SparseMatrixD = Eigen::SparseMatrix<double>;
+
+class SparseStateSpace {
+ public:
+  SparseStateSpace();  ///< zero static gain
+  /// e may be empty (0 x 0): the identity. Throws InputError for mismatched dimensions (naming
+  /// them), non-finite entries, a negative or non-finite delay.
+  SparseStateSpace(SparseMatrixD a, SparseMatrixD e, Eigen::VectorXd b, Eigen::RowVectorXd c,
+                   double d, double delay_s = 0.0);
+  static SparseStateSpace FromDense(const StateSpace& g);
+  static SparseStateSpace FromTransferFunction(const TransferFunction& g);
+
+  const SparseMatrixD& A() const { return a_; }
+  /// Empty when E is the identity.
+  const SparseMatrixD& E() const { return e_; }
+  bool HasDescriptor() const { return e_.rows() > 0; }
+  const Eigen::VectorXd& B() const { return b_; }
+  const Eigen::RowVectorXd& C() const { return c_; }
+  double D() const { return d_; }
+  double Delay() const { return delay_s_; }
+  int States() const { return static_cast<int>(a_.rows()); }
+  SparseStateSpace WithDelay(double delay_s) const;
+  SparseStateSpace WithPoleFacts(PoleFacts facts) const;
+  const PoleFacts& Facts() const { return facts_; }
+
+  /// The dense model, E^-1 applied to A and B (LU); InputError above
+  /// tol::kSparseToDenseMaxStates or for a singular E.
+  StateSpace ToDense() const;
+  /// ToDense().ToTransferFunction() (small models only).
+  TransferFunction ToTransferFunction() const;
+  /// G(j w) by one sparse LU (SparseFrequencyEvaluator for many frequencies).
+  Complex FrequencyResponse(double omega_rad_s) const;
+
+ private:
+  SparseMatrixD a_, e_;
+  Eigen::VectorXd b_;
+  Eigen::RowVectorXd c_;
+  double d_ = 0.0;
+  double delay_s_ = 0.0;
+  PoleFacts facts_;
+};
+
+struct SparseResponseOptions {
+  /// Worker threads; <= 0 means std::thread::hardware_concurrency() (at least 1). Never more
+  /// than the number of frequencies.
+  int threads = 0;
+  bool IsValid(std::string* why) const;
+};
+
+/// G(j w) of a sparse model at many frequencies (see the header comment). Thread-safe: every
+/// call uses its own numeric objects.
+class SparseFrequencyEvaluator {
+ public:
+  /// Throws NumericalError when KLU's analysis fails (out of memory, invalid pattern).
+  explicit SparseFrequencyEvaluator(const SparseStateSpace& g);
+  ~SparseFrequencyEvaluator();
+  SparseFrequencyEvaluator(const SparseFrequencyEvaluator&) = delete;
+  SparseFrequencyEvaluator& operator=(const SparseFrequencyEvaluator&) = delete;
+
+  Complex Response(double omega_rad_s) const;
+  std::vector<Complex> Responses(const std::vector<double>& omega_rad_s,
+                                 const SparseResponseOptions& options = {}) const;
+  /// Nonzeros of the factor L + U of the last factorization (a measure of the fill), 0 before.
+  long FactorNonzeros() const;
+  const SparseStateSpace& Model() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Eigenvalues of the pencil (A, E) nearest `sigma` (complex), closest first.
+struct EigenvaluesNear {
+  std::vector<Complex> values;    ///< the `count` nearest sigma, closest first
+  std::vector<double> residuals;  ///< per value, as in the header comment
+  int iterations = 0;
+  bool converged = false;
+  std::string message;
+};
+struct NearestOptions {
+  int count = 6;  ///< eigenvalues wanted (>= 1, 2 count + 3 <= n)
+  /// Krylov dimension; <= 0 means max(2 count + 1, 20), capped at n.
+  int krylov_dimension = 0;
+  double tolerance = 0.0;  ///< <= 0: tol::kShiftInvertTol
+  bool IsValid(std::string* why) const;
+};
+/// Throws InputError for invalid options or a model too small (n < 2 count + 3: use the dense
+/// eigenvalues), NumericalError when A - sigma E cannot be factored (sigma is an eigenvalue:
+/// move it).
+EigenvaluesNear NearestEigenvalues(const SparseStateSpace& g, Complex sigma,
+                                   const NearestOptions& options = {});
+
+struct MassChainOptions {
+  int masses = 10;               ///< n >= 1 (2n states)
+  double mass_kg = 1.0;          ///< m > 0
+  double stiffness_n_m = 1.0;    ///< k > 0
+  double damping_n_s_m = 0.01;   ///< c >= 0
+  double mass_coupling = 0.0;    ///< mu in [0, 1/4)
+  bool free_ends = false;        ///< true: no walls, a rigid-body mode (poles at 0)
+  bool velocity_output = false;  ///< sense the last mass's velocity instead of its position
+  double gain = 1.0;             ///< output scale (nonzero)
+  bool IsValid(std::string* why) const;
+};
+/// The chain of the header comment, with its PoleFacts. InputError for invalid options.
+SparseStateSpace MassChain(const MassChainOptions& options);
+/// Its undamped natural frequencies w_j in rad/s, ascending (closed form of the header).
+std::vector<double> MassChainNaturalFrequencies(const MassChainOptions& options);
+
+/// u -> first -> second -> y (block lower-triangular realisation); delays add; E blocks kept.
+SparseStateSpace Series(const SparseStateSpace& first, const SparseStateSpace& second);
+SparseStateSpace Series(const SparseStateSpace& first, const TransferFunction& second);
+SparseStateSpace Series(const TransferFunction& first, const SparseStateSpace& second);
+/// g / (1 - sign g h); both delay-free (InputError otherwise, as for StateSpace).
+SparseStateSpace Feedback(const SparseStateSpace& g, const SparseStateSpace& h, int sign = -1);
+SparseStateSpace Feedback(const SparseStateSpace& g,
+                          const TransferFunction& h = TransferFunction::Gain(1.0), int sign = -1);
+
+}  // namespace locus

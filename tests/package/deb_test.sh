@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The Debian package test: CPack makes the .deb of BUILD_DIR, dpkg -x unpacks it into a scratch
+# root (nothing is installed on the machine), and the command is run from there; the package's
+# control fields and its CMake package files are checked.
+#
+#   tests/package/deb_test.sh BUILD_DIR WORK_DIR
+set -euo pipefail
+build="$1" work="$2"
+rm -rf "$work"
+mkdir -p "$work"
+command -v dpkg-deb >/dev/null || { echo "deb: dpkg-deb not found" >&2; exit 1; }
+cpack -G DEB --config "$build/CPackConfig.cmake" -B "$work" >"$work/cpack.log" 2>&1 || {
+  tail -n 30 "$work/cpack.log" >&2; echo "deb: cpack failed" >&2; exit 1; }
+debs=("$work"/*.deb)
+[[ ${#debs[@]} -eq 1 && -f "${debs[0]}" ]] || { echo "deb: expected one .deb in $work" >&2; exit 1; }
+deb="${debs[0]}"
+version="$(sed -n 's/^set(CPACK_PACKAGE_VERSION "\(.*\)")$/\1/p' "$build/CPackConfig.cmake")"
+[[ "$(dpkg-deb -f "$deb" Package)" == locus ]] || { echo "deb: Package is not locus" >&2; exit 1; }
+[[ "$(dpkg-deb -f "$deb" Version)" == "$version" ]] || {
+  echo "deb: Version is $(dpkg-deb -f "$deb" Version), the build says $version" >&2; exit 1; }
+dpkg -x "$deb" "$work/root"
+for f in usr/bin/locus usr/include/locus/locus.hpp usr/lib/cmake/locus/locusConfig.cmake; do
+  [[ -e "$work/root/$f" ]] || { echo "deb: the package has no /$f" >&2; exit 1; }
+done
+out="$("$work/root/usr/bin/locus" pade 0.5 3)"
+first="$(head -n 1 <<<"$out")"
+[[ "$first" == "Pade approximant [3/3] of exp(-0.5*s)" ]] || {
+  echo "deb: unexpected output of the unpacked locus: $first" >&2; exit 1; }
+[[ "$("$work/root/usr/bin/locus" --version)" == *"$version"* ]] || {
+  echo "deb: locus --version does not say $version" >&2; exit 1; }
+echo "deb: $(basename "$deb") ($(du -h "$deb" | cut -f1)): unpacked, /usr/bin/locus ran: $first"
