@@ -1,11 +1,11 @@
 // `locus bode MODEL [--delay exact|pade:N] [--range WMIN:WMAX] [--points N] [--csv FILE]
 //  [--json] [--plot FILE] [--show]`: magnitude (dB) and unwrapped phase (deg) of L(j omega) with
-// the exact delay (or its [N/N] Pade approximant), on the adaptive grid of locus/frequency.hpp
-// (denser near resonances and crossovers). CSV "omega_rad_s,magnitude_db,phase_deg" on stdout
-// unless --csv FILE (written atomically), --plot or --show is given; --json prints JSON. --plot
-// draws the Bode plot with every gain and phase crossover in the range marked with its margin.
-// A scenario file's [analysis] delay, range_rad_s and points apply unless given here. Bad
-// options exit 2 naming the option, and no file is written.
+// the exact delay (or its [N/N] Pade approximant), on the adaptive grid of
+// locus/frequency/frequency.hpp (denser near resonances and crossovers). CSV
+// "omega_rad_s,magnitude_db,phase_deg" on stdout unless --csv FILE (written atomically), --plot or
+// --show is given; --json prints JSON. --plot draws the Bode plot with every gain and phase
+// crossover in the range marked with its margin. A scenario file's [analysis] delay, range_rad_s
+// and points apply unless given here. Bad options exit 2 naming the option, and no file is written.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -17,11 +17,11 @@
 #include "frequency_options.hpp"
 #include "locus/core/error.hpp"
 #include "locus/frequency/frequency.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/frequency/tolerances.hpp"
 #include "locus/io/io.hpp"
 #include "locus/io/margins_io.hpp"
-#include "locus/frequency/margins.hpp"
 #include "locus/scenario/sparse_model.hpp"
-#include "locus/core/tolerances.hpp"
 #include "param_option.hpp"
 #include "sparse_input.hpp"
 #include "staged_outputs.hpp"

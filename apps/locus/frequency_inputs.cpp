@@ -4,7 +4,7 @@
 
 #include "frequency_options.hpp"
 #include "locus/delay/pade.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace locus::cli {
 

@@ -1,6 +1,6 @@
 // `locus measure SCENARIO [--time T] [--step DT] [--seed N] [--csv FILE] [--plot FILE] ...`:
 // the describing functions Y_p = u_delta/e_d and Y_p Y_c = y/e_d measured from a simulated
-// sum-of-sines run by Fourier analysis at the forcing frequencies (locus/sim.hpp), printed
+// sum-of-sines run by Fourier analysis at the forcing frequencies (locus/sim/sim.hpp), printed
 // beside the analytic ones of the structural model, with the remnant share of u_delta at each
 // frequency. --csv writes the table; --plot draws the analytic curves and the measured points on
 // one Bode chart. A run that diverges has no describing function: exit 1.
@@ -108,10 +108,11 @@ int Run(const SimCliState& state) {
            "open_loop_measured_db,open_loop_model_db,open_loop_measured_deg,"
            "open_loop_model_deg,remnant_share\n";
     for (const Row& x : rows) {
-      csv << locus::Format(x.w) << "," << locus::Format(x.yp_db) << "," << locus::Format(x.yp_db_model)
-          << "," << locus::Format(x.yp_deg) << "," << locus::Format(x.yp_deg_model) << ","
-          << locus::Format(x.l_db) << "," << locus::Format(x.l_db_model) << "," << locus::Format(x.l_deg)
-          << "," << locus::Format(x.l_deg_model) << "," << locus::Format(x.share) << "\n";
+      csv << locus::Format(x.w) << "," << locus::Format(x.yp_db) << ","
+          << locus::Format(x.yp_db_model) << "," << locus::Format(x.yp_deg) << ","
+          << locus::Format(x.yp_deg_model) << "," << locus::Format(x.l_db) << ","
+          << locus::Format(x.l_db_model) << "," << locus::Format(x.l_deg) << ","
+          << locus::Format(x.l_deg_model) << "," << locus::Format(x.share) << "\n";
     }
     outputs.WriteText(state.csv, csv.str());
   }
@@ -146,8 +147,9 @@ int Run(const SimCliState& state) {
   std::cout << "scenario   " << description << "\n"
             << "vehicle    " << model.vehicle_description << "\n";
   for (const std::string& a : model.assumptions) std::cout << "assumes    " << a << "\n";
-  std::cout << "run        " << r.total_steps << " steps of " << locus::Format(r.step_s) << " s, seed "
-            << options.seed << ", remnant rms " << locus::Format(options.remnant.rms) << "\n\n";
+  std::cout << "run        " << r.total_steps << " steps of " << locus::Format(r.step_s)
+            << " s, seed " << options.seed << ", remnant rms " << locus::Format(options.remnant.rms)
+            << "\n\n";
   std::printf("%11s  %21s  %21s  %21s  %21s  %8s\n", "", "|Y_p| dB", "arg Y_p deg", "|Y_p Y_c| dB",
               "arg Y_p Y_c deg", "remnant");
   std::printf("%11s  %10s %10s  %10s %10s  %10s %10s  %10s %10s  %8s\n", "omega_rad_s", "measured",

@@ -1,8 +1,8 @@
 // `locus nyquist MODEL [--delay exact|pade:N] [--range WMIN:WMAX] [--points N] [--json]
 //  [--csv FILE] [--plot FILE] [--show]`: the Nyquist curve L(j omega), omega > 0, on the adaptive
-// Bode grid (locus/frequency_curves.hpp), with the exact delay or its [N/N] Pade approximant.
-// A summary table by default (range, points, the crossings of the negative real axis with
-// their gain margins, the closed-loop verdict of `locus margins`); --json prints the schema of
+// Bode grid (locus/frequency/frequency_curves.hpp), with the exact delay or its [N/N] Pade
+// approximant. A summary table by default (range, points, the crossings of the negative real axis
+// with their gain margins, the closed-loop verdict of `locus margins`); --json prints the schema of
 // locus/io/curves_io.hpp, --csv FILE writes "omega_rad_s,real,imag". --plot draws L(j omega)
 // and its mirror image with the critical point -1 and the unit circle.
 // A scenario file's [analysis] delay, range_rad_s and points apply unless given here. Bad
@@ -16,11 +16,11 @@
 #include "figures.hpp"
 #include "frequency_inputs.hpp"
 #include "locus/frequency/frequency_curves.hpp"
-#include "locus/io/io.hpp"
-#include "locus/io/curves_io.hpp"
-#include "locus/io/margins_io.hpp"
 #include "locus/frequency/margins.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/frequency/tolerances.hpp"
+#include "locus/io/curves_io.hpp"
+#include "locus/io/io.hpp"
+#include "locus/io/margins_io.hpp"
 #include "param_option.hpp"
 #include "staged_outputs.hpp"
 

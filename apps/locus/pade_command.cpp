@@ -21,8 +21,9 @@
 
 #include "command.hpp"
 #include "locus/core/error.hpp"
-#include "locus/io/io.hpp"
 #include "locus/delay/pade.hpp"
+#include "locus/delay/tolerances.hpp"
+#include "locus/io/io.hpp"
 
 namespace locus::cli {
 namespace {

@@ -1,5 +1,5 @@
 // `locus paper [--out DIR] [--fig7-gain K_v]`: the reproduction of Hess (1983). Computes the paper
-// study (locus/pilot/paper_study.hpp), then writes into DIR (default ./paper-out) the figures (PNG
+// study (locus/paper/paper_study.hpp), then writes into DIR (default ./paper-out) the figures (PNG
 // and SVG, through the plots library), report.md and summary.json, and prints a short summary.
 //
 // Files are written into a fresh staging directory beside DIR and moved into place only when
@@ -219,7 +219,8 @@ int RunPaper(const std::string& out, double fig7_gain) {
             << staging.Target().string() << "/ (" << figures.size()
             << " figures as PNG and SVG, report.md, summary.json)\n"
             << "  computed in " << locus::Format(compute_s, 3) << " s, written in "
-            << locus::Format(write_s, 3) << " s; K_v = " << locus::Format(study.options.fig7_vehicle_gain)
+            << locus::Format(write_s, 3)
+            << " s; K_v = " << locus::Format(study.options.fig7_vehicle_gain)
             << " (Fig. 7 vehicle K_v/s), " << study.fig12.delay_model << " for the Fig. 12 locus\n"
             << PaperStdoutSummary(study);
   return 0;

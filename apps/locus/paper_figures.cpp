@@ -83,12 +83,13 @@ std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& s) {
     const double hi = s.fig11.real_branch_zero - 0.2 * s.fig11.real_branch_start;
     detail.real_range_1_s = plots::AxisRange{lo, hi};
     detail.imag_range_rad_s = plots::AxisRange{-0.375 * (hi - lo), 0.375 * (hi - lo)};
-    out.push_back(
-        {"fig11_inner_locus_detail",
-         "Fig. 11, detail: the real branch from " + locus::Format(s.fig11.real_branch_start) +
-             " toward the zero at " + locus::Format(s.fig11.real_branch_zero) + ", at " +
-             locus::Format(s.fig11.real_branch_end, 4) + " for K2 = " + locus::Format(s.fig11.gain_max),
-         std::move(detail)});
+    out.push_back({"fig11_inner_locus_detail",
+                   "Fig. 11, detail: the real branch from " +
+                       locus::Format(s.fig11.real_branch_start) + " toward the zero at " +
+                       locus::Format(s.fig11.real_branch_zero) + ", at " +
+                       locus::Format(s.fig11.real_branch_end, 4) +
+                       " for K2 = " + locus::Format(s.fig11.gain_max),
+                   std::move(detail)});
   }
   const std::string outer_title = "Fig. 12: outer loop, row 6, Y_c = K_v/s, " +
                                   s.fig12.delay_model + ", gain " + s.fig12.gain_name;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "locus/io/io.hpp"
+#include "locus/paper/tolerances.hpp"
 
 namespace locus::cli {
 namespace {

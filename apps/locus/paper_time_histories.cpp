@@ -120,8 +120,8 @@ std::string PaperTimeHistoryMarkdown(const std::vector<PaperTimeHistory>& runs,
      << locus::Format(kVehicleGain)
      << " for both (the paper gives none; at K = 1 the row-2 loop is unstable), ten sines "
         "from 0.3 to 15 rad/s on the display (amplitude 1 up to 1.5 rad/s, 0.1 above), step "
-     << locus::Format(kStepS) << " s, seed 1, " << locus::Format(kWarmupS) << " s warm-up, then the "
-     << locus::Format(kSegmentS) << " s segment shown.\n\n"
+     << locus::Format(kStepS) << " s, seed 1, " << locus::Format(kWarmupS)
+     << " s warm-up, then the " << locus::Format(kSegmentS) << " s segment shown.\n\n"
      << "| figure | scenario | ω̄ of u_δ (rad/s) | ω̄ of e_d (rad/s) |\n|---|---|---|---|\n";
   for (const PaperTimeHistory& h : runs) {
     md << "| " << h.figure << " | " << h.scenario << " | "

@@ -19,10 +19,10 @@
 
 #include "command.hpp"
 #include "locus/core/error.hpp"
-#include "locus/model/expression.hpp"
-#include "locus/io/io.hpp"
-#include "locus/scenario/model_source.hpp"
 #include "locus/core/polynomial.hpp"
+#include "locus/io/io.hpp"
+#include "locus/model/expression.hpp"
+#include "locus/scenario/model_source.hpp"
 #include "model_input.hpp"
 #include "param_option.hpp"
 

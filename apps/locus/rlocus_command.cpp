@@ -40,11 +40,12 @@
 #include "command.hpp"
 #include "figures.hpp"
 #include "locus/core/error.hpp"
-#include "locus/model/expression.hpp"
-#include "locus/io/io.hpp"
-#include "locus/scenario/model_source.hpp"
 #include "locus/delay/pade.hpp"
+#include "locus/delay/tolerances.hpp"
+#include "locus/io/io.hpp"
+#include "locus/model/expression.hpp"
 #include "locus/rootlocus/root_locus.hpp"
+#include "locus/scenario/model_source.hpp"
 #include "model_input.hpp"
 #include "param_option.hpp"
 #include "staged_outputs.hpp"
@@ -265,8 +266,8 @@ void PrintCrossings(const char* title, const std::vector<JwCrossing>& c, const s
     return;
   }
   for (const JwCrossing& x : c) {
-    std::cout << title << "omega = " << locus::Format(x.omega_rad_s, 12) << " rad/s   " << k << " = "
-              << locus::Format(x.gain, 12) << "\n";
+    std::cout << title << "omega = " << locus::Format(x.omega_rad_s, 12) << " rad/s   " << k
+              << " = " << locus::Format(x.gain, 12) << "\n";
     title = "              ";
   }
 }
@@ -295,7 +296,8 @@ void PrintTable(const Report& rep) {
   std::cout << "poles         " << Join(r.poles) << "\n"
             << "zeros         " << Join(r.zeros) << "\n";
   if (r.asymptotes.centroid) {
-    std::cout << "asymptotes    centroid " << locus::Format(*r.asymptotes.centroid, 12) << ", angles";
+    std::cout << "asymptotes    centroid " << locus::Format(*r.asymptotes.centroid, 12)
+              << ", angles";
     for (double a : r.asymptotes.angles_deg) std::cout << " " << locus::Format(a, 8);
     std::cout << " deg\n";
   } else {
@@ -304,8 +306,9 @@ void PrintTable(const Report& rep) {
   if (r.breakaway.empty()) std::cout << "breakaway     none in the range\n";
   for (std::size_t i = 0; i < r.breakaway.size(); ++i) {
     const BreakawayPoint& b = r.breakaway[i];
-    std::cout << (i ? "              " : "breakaway     ") << "s = " << locus::Format(b.s, 12) << "   "
-              << k << " = " << locus::Format(b.gain, 12) << "   (" << b.multiplicity << " branches)\n";
+    std::cout << (i ? "              " : "breakaway     ") << "s = " << locus::Format(b.s, 12)
+              << "   " << k << " = " << locus::Format(b.gain, 12) << "   (" << b.multiplicity
+              << " branches)\n";
   }
   for (std::size_t i = 0; i < r.departure.size(); ++i)
     std::cout << (i ? "              " : "departure     ") << "from "
@@ -313,8 +316,8 @@ void PrintTable(const Report& rep) {
               << locus::Format(r.departure[i].angle_deg, 10) << " deg\n";
   for (std::size_t i = 0; i < r.arrival.size(); ++i)
     std::cout << (i ? "              " : "arrival       ") << "at "
-              << locus::Format(r.arrival[i].zero, 10) << ": " << locus::Format(r.arrival[i].angle_deg, 10)
-              << " deg\n";
+              << locus::Format(r.arrival[i].zero, 10) << ": "
+              << locus::Format(r.arrival[i].angle_deg, 10) << " deg\n";
   PrintCrossings(rep.pade > 0 ? "jw (Pade)     " : "jw crossings  ", r.jw_crossings, k);
   if (rep.exact && rep.pade > 0) PrintCrossings("jw (exact)    ", *rep.exact, k);
   if (r.at_gain) {

@@ -10,8 +10,8 @@
 #include <iostream>
 
 #include "locus/core/error.hpp"
-#include "locus/model/expression.hpp"
 #include "locus/core/format.hpp"
+#include "locus/model/expression.hpp"
 #include "locus/scenario/scenario.hpp"
 #include "param_option.hpp"
 
@@ -47,12 +47,14 @@ void AddSimOptions(CLI::App& sub, SimCliState* s, const std::string& csv_help,
                  "a built-in pilot scenario (locus scenarios) or a scenario file with [model] "
                  "builtin = \"...\"")
       ->required();
-  sub.add_option("--time", s->time_s,
-                 "simulated seconds, warm-up included (default " + locus::Format(d.duration_s) + ")");
+  sub.add_option(
+      "--time", s->time_s,
+      "simulated seconds, warm-up included (default " + locus::Format(d.duration_s) + ")");
   sub.add_option("--warmup", s->warmup_s,
                  "seconds before the measurement window (default " + locus::Format(d.warmup_s) +
                      "); the sines have integer periods in the rest");
-  sub.add_option("--step", s->step_s, "fixed step DT in s (default " + locus::Format(d.step_s) + ")");
+  sub.add_option("--step", s->step_s,
+                 "fixed step DT in s (default " + locus::Format(d.step_s) + ")");
   sub.add_option("--seed", s->seed, "seed of the random switch and remnant (default 1)");
   sub.add_option("--csv", s->csv, csv_help);
   AddPlotOptions(sub, &s->plot);
@@ -169,9 +171,9 @@ sim::Forcing MakeForcing(const SimCliState& s, const sim::SimulationOptions& o) 
                         o.step_s;
   f.sines = sim::DesignSumOfSines(design, window);
   f.description = std::to_string(design.components) + " sines, " +
-                  locus::Format(design.omega_min_rad_s) + " to " + locus::Format(design.omega_max_rad_s) +
-                  " rad/s (prime cycle counts), shelf at " + locus::Format(design.shelf_rad_s) +
-                  " rad/s";
+                  locus::Format(design.omega_min_rad_s) + " to " +
+                  locus::Format(design.omega_max_rad_s) + " rad/s (prime cycle counts), shelf at " +
+                  locus::Format(design.shelf_rad_s) + " rad/s";
   return f;
 }
 

@@ -1,6 +1,6 @@
 // `locus simulate SCENARIO [--time T] [--step DT] [--seed N] [--csv FILE] [--plot FILE] ...`:
 // a fixed-step simulation of the pilot/vehicle loop of a built-in pilot scenario (or a scenario
-// file built on one), driven by a sum of sines on the display or a CSV command (locus/sim.hpp).
+// file built on one), driven by a sum of sines on the display or a CSV command (locus/sim/sim.hpp).
 // Prints a summary (the step check, the delay lines, the switch statistics, the RMS of the
 // signals over the measurement window, the notes); --csv writes every step (HistoryCsv), --plot
 // the time histories of r, e_d, y and u_delta. A run that diverges is reported (exit 0) with its
@@ -91,8 +91,8 @@ int Run(const SimCliState& state) {
   } else {
     std::cout << "rms (window)   e_d " << locus::Format(Rms(h.displayed_error, from), 6)
               << ", u_delta " << locus::Format(Rms(h.pilot_output, from), 6) << ", y "
-              << locus::Format(Rms(h.output, from), 6) << ", r " << locus::Format(Rms(h.command, from), 6)
-              << "\n";
+              << locus::Format(Rms(h.output, from), 6) << ", r "
+              << locus::Format(Rms(h.command, from), 6) << "\n";
   }
   for (const std::string& n : r.notes) std::cout << "note           " << n << "\n";
   if (!state.csv.empty()) std::cout << "wrote          " << state.csv << "\n";

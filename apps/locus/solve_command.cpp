@@ -1,6 +1,6 @@
 // `locus solve MODEL --find NAME --such-that MEASURE=VALUE [--bracket LO:HI] [--set NAME=VALUE]
 // [--delay exact|pade:N] [--rel-tol X] [--max-evaluations N] [--json]`: the value of one
-// parameter at which a measure of locus/study.hpp meets a target, by Brent's method, with the
+// parameter at which a measure of locus/study/study.hpp meets a target, by Brent's method, with the
 // residual, the tolerance and the number of evaluations. A bracket without a sign change exits 2;
 // no convergence (or a jump of the measure instead of a root) exits 1.
 #include <iostream>

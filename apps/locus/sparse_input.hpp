@@ -1,4 +1,4 @@
-// Sparse state-space models as MODEL (locus/sparse_model.hpp): "mass-chain:N[,...]" or a
+// Sparse state-space models as MODEL (locus/scenario/sparse_model.hpp): "mass-chain:N[,...]" or a
 // scenario file whose [model] is state_space or mass_chain. `locus bode` and `locus margins`
 // accept them; the other commands refuse them through LoadModel with a message saying which do.
 #pragma once

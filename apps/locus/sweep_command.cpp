@@ -1,10 +1,10 @@
 // `locus sweep MODEL --param NAME=START:STOP:COUNT[:log] [--param ...] [--measure LIST]
 // [--set NAME=VALUE ...] [--delay exact|pade:N] [--jobs N] [--shard I/N] [--out FILE.csv|.json]
-// [--json] [--plot FILE]`: the measures of locus/study.hpp at every point of a full grid, one row
-// per point in grid order whatever --jobs is; a failing point is a row with its error. All cores
-// by default; a progress bar on stderr when stderr is a terminal. --shard I/N evaluates one of N
-// disjoint slices; `locus merge` joins the slices into the unsharded output. Sparse models
-// (mass-chain specs, state_space / mass_chain scenario files) as locus/study.hpp says.
+// [--json] [--plot FILE]`: the measures of locus/study/study.hpp at every point of a full grid, one
+// row per point in grid order whatever --jobs is; a failing point is a row with its error. All
+// cores by default; a progress bar on stderr when stderr is a terminal. --shard I/N evaluates one
+// of N disjoint slices; `locus merge` joins the slices into the unsharded output. Sparse models
+// (mass-chain specs, state_space / mass_chain scenario files) as locus/study/study.hpp says.
 #include <unistd.h>
 
 #include <cmath>
@@ -81,8 +81,8 @@ plots::LinePlot SweepFigure(const study::SweepResult& r) {
       if (fresh) {
         plots::LineSeries s;
         for (std::size_t a = 1; a < row.parameters.size(); ++a) {
-          s.label +=
-              (a > 1 ? ", " : "") + r.grid.axes[a].name + " = " + locus::Format(row.parameters[a], 4);
+          s.label += (a > 1 ? ", " : "") + r.grid.axes[a].name + " = " +
+                     locus::Format(row.parameters[a], 4);
         }
         panel.series.push_back(s);
       }

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "locus/core/error.hpp"
-#include "locus/plots/plots.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/plots/plots.hpp"
 
 namespace {
 

@@ -28,9 +28,9 @@
 #include <string>
 #include <vector>
 
-#include "locus/frequency/margins.hpp"
 #include "locus/core/polynomial.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/frequency/margins.hpp"
 
 namespace {
 

@@ -5,8 +5,8 @@
 //    same TransferFunction from its hand-derived coefficients.
 #include <benchmark/benchmark.h>
 
-#include "locus/scenario/model_source.hpp"
 #include "locus/pilot/scenarios.hpp"
+#include "locus/scenario/model_source.hpp"
 
 namespace {
 

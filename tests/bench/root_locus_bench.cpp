@@ -34,8 +34,8 @@
 #include <map>
 #include <string>
 
-#include "locus/rootlocus/root_locus.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/rootlocus/root_locus.hpp"
 
 namespace {
 

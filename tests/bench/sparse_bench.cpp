@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "locus/sparse/sparse_state_space.hpp"
 #include "locus/model/state_space.hpp"
+#include "locus/sparse/sparse_state_space.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// The Aberth-Ehrlich starting approximations of Polynomial::Roots (lib/src/polynomial_aberth),
+// The Aberth-Ehrlich starting approximations of Polynomial::Roots (lib/core/src/polynomial_aberth),
 // against polynomials built from known roots.
 #include "polynomial_aberth.hpp"
 

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "locus/core/error.hpp"
+#include "locus/core/tolerances.hpp"
 
 namespace locus {
 namespace {

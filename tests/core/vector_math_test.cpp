@@ -1,6 +1,6 @@
-// The frequency-response inner loops' elementary functions (lib/src/vector_math): the four- and
-// two-at-a-time logarithm and arctangent against std::log and std::atan (glibc documents at most
-// 4 ulp for its vector variants), and the phase reduction against a long-double reference.
+// The frequency-response inner loops' elementary functions (lib/core/src/vector_math): the four-
+// and two-at-a-time logarithm and arctangent against std::log and std::atan (glibc documents at
+// most 4 ulp for its vector variants), and the phase reduction against a long-double reference.
 #include "locus/core/detail/vector_math.hpp"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Independent high-precision references for tests/unit/margins_reference_test.cpp.
+"""Independent high-precision references for tests/frequency/margins_reference_test.cpp.
 
 Run:  /usr/bin/python3 tests/data/make_margin_references.py > tests/data/margin_references.json
 

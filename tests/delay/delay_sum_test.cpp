@@ -7,6 +7,7 @@
 #include <complex>
 
 #include "locus/core/error.hpp"
+#include "locus/delay/tolerances.hpp"
 
 namespace locus {
 namespace {

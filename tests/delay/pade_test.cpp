@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "locus/core/error.hpp"
+#include "locus/delay/tolerances.hpp"
 
 namespace locus {
 namespace {

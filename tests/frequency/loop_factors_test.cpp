@@ -1,6 +1,7 @@
-// The factored view of a loop (lib/src/loop_factors): the bound on the root sums' error that lets
-// the crossing search's nodes skip the coefficient-based evaluation (LoopFactors::root_sum_error,
-// tol::kRootSumTrust), against an independent long-double evaluation of the factors.
+// The factored view of a loop (lib/frequency/src/loop_factors): the bound on the root sums' error
+// that lets the crossing search's nodes skip the coefficient-based evaluation
+// (LoopFactors::root_sum_error, tol::kRootSumTrust), against an independent long-double evaluation
+// of the factors.
 #include "loop_factors.hpp"
 
 #include <gtest/gtest.h>
@@ -11,8 +12,8 @@
 #include <numbers>
 
 #include "locus/core/polynomial.hpp"
-#include "locus/core/tolerances.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace {
 

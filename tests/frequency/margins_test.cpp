@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "locus/core/error.hpp"
+#include "locus/delay/tolerances.hpp"
 #include "margins_test_util.hpp"
 
 namespace locus {

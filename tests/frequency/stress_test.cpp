@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "locus/frequency/frequency.hpp"
-#include "locus/frequency/margins.hpp"
 #include "locus/core/polynomial.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/frequency/frequency.hpp"
+#include "locus/frequency/margins.hpp"
 
 namespace {
 

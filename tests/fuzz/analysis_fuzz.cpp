@@ -19,8 +19,9 @@
 #include <string_view>
 
 #include "locus/core/error.hpp"
-#include "locus/model/expression.hpp"
+#include "locus/core/tolerances.hpp"
 #include "locus/frequency/margins.hpp"
+#include "locus/model/expression.hpp"
 #include "locus/rootlocus/root_locus.hpp"
 
 namespace {

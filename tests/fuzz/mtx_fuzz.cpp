@@ -19,6 +19,7 @@
 
 #include "locus/core/error.hpp"
 #include "locus/scenario/sparse_model.hpp"
+#include "locus/sparse/tolerances.hpp"
 
 namespace {
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "locus/core/error.hpp"
+#include "locus/delay/tolerances.hpp"
 
 namespace locus {
 namespace {

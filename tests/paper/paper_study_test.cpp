@@ -1,4 +1,4 @@
-// The paper study (locus/pilot/paper_study.hpp) against independent values: the Fig. 11 cubic by
+// The paper study (locus/paper/paper_study.hpp) against independent values: the Fig. 11 cubic by
 // bisection, the Fig. 12 crossing by bisection of the phase condition written out here, mpmath
 // values (the commands are in the comments), closed forms of the crossover model and of the
 // Table 2 asymptotes, and fits of functions whose parameters are known by construction.
@@ -15,6 +15,7 @@
 #include <string>
 
 #include "locus/core/error.hpp"
+#include "locus/paper/tolerances.hpp"
 
 namespace locus::pilot {
 namespace {

@@ -15,10 +15,10 @@
 #include <random>
 #include <vector>
 
-#include "locus/frequency/margins.hpp"
 #include "locus/core/polynomial.hpp"
-#include "locus/rootlocus/root_locus.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/rootlocus/root_locus.hpp"
 
 namespace {
 

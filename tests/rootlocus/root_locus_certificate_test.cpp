@@ -7,8 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "root_locus_detail.hpp"
+#include "locus/core/tolerances.hpp"
 #include "locus/rootlocus/root_locus.hpp"
+#include "root_locus_detail.hpp"
 
 namespace locus {
 namespace {

@@ -12,7 +12,7 @@
 #include <numbers>
 
 #include "locus/rootlocus/root_locus.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/rootlocus/tolerances.hpp"
 
 namespace locus {
 namespace {

@@ -9,9 +9,9 @@
 #include <cmath>
 
 #include "locus/frequency/margins.hpp"
-#include "locus/sparse/sparse_loop.hpp"
+#include "locus/frequency/tolerances.hpp"
 #include "locus/scenario/sparse_model.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/sparse/sparse_loop.hpp"
 
 namespace locus {
 namespace {

@@ -13,9 +13,10 @@
 
 #include "locus/core/error.hpp"
 #include "locus/frequency/margins.hpp"
-#include "locus/sparse/sparse_loop.hpp"
+#include "locus/frequency/tolerances.hpp"
 #include "locus/scenario/sparse_model.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/sparse/sparse_loop.hpp"
+#include "locus/sparse/tolerances.hpp"
 
 namespace locus {
 namespace {

@@ -1,6 +1,6 @@
-// The simulation unit (locus/sim.hpp and its private parts in lib/src/sim_detail.hpp) against
-// independent values: closed-form step responses and zero-order-hold maps, the C++ standard's
-// fixed output of std::mt19937_64, statistics with bounds derived from the process, the
+// The simulation unit (locus/sim/sim.hpp and its private parts in lib/sim/src/sim_detail.hpp)
+// against independent values: closed-form step responses and zero-order-hold maps, the C++
+// standard's fixed output of std::mt19937_64, statistics with bounds derived from the process, the
 // describing function of the sampled loop derived by Poisson summation, and the stability
 // verdict of locus::Margins.
 #include "locus/sim/sim.hpp"
@@ -11,10 +11,10 @@
 #include <complex>
 #include <numbers>
 
-#include "sim_detail.hpp"
 #include "locus/core/error.hpp"
 #include "locus/frequency/margins.hpp"
 #include "locus/pilot/scenarios.hpp"
+#include "sim_detail.hpp"
 
 namespace locus::sim {
 namespace {

@@ -1,8 +1,8 @@
-// Sweeps of sparse state-space models (locus/study.hpp, "Sparse targets"): every row equals the
-// single-point response-based margins of the same model built directly (spec text, PilotFactor),
-// rows are identical for any number of jobs, a small chain swept through a scenario file equals
-// the sweep of its transfer function (StateSpace -> TF path, the roots-based margins, JwCrossings
-// and the quasi-polynomial dominant pole), and parameter names map as documented.
+// Sweeps of sparse state-space models (locus/study/study.hpp, "Sparse targets"): every row equals
+// the single-point response-based margins of the same model built directly (spec text,
+// PilotFactor), rows are identical for any number of jobs, a small chain swept through a scenario
+// file equals the sweep of its transfer function (StateSpace -> TF path, the roots-based margins,
+// JwCrossings and the quasi-polynomial dominant pole), and parameter names map as documented.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,8 +14,8 @@
 
 #include "locus/core/error.hpp"
 #include "locus/frequency/margins.hpp"
-#include "locus/sparse/sparse_loop.hpp"
 #include "locus/scenario/sparse_model.hpp"
+#include "locus/sparse/sparse_loop.hpp"
 #include "locus/study/study.hpp"
 
 namespace locus::study {

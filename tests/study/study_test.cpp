@@ -1,6 +1,6 @@
-// Design studies (locus/study.hpp): grid specs, sweep values against the single-point analyses
-// and against closed forms, determinism across --jobs, shards merged against the unsharded run,
-// and `solve` against the closed-form gain of K/(s(s+1)(s+2)) for a phase margin.
+// Design studies (locus/study/study.hpp): grid specs, sweep values against the single-point
+// analyses and against closed forms, determinism across --jobs, shards merged against the unsharded
+// run, and `solve` against the closed-form gain of K/(s(s+1)(s+2)) for a phase margin.
 #include "locus/study/study.hpp"
 
 #include <gtest/gtest.h>

@@ -6,7 +6,7 @@ namespace locus::detail {
 
 bool Eigenvalues(const Eigen::MatrixXd& m, std::vector<std::complex<double>>* values) {
   const Eigen::EigenSolver<Eigen::MatrixXd> solver(m, /*computeEigenvectors=*/false);
-  const auto& ev = solver.eigenvalues();
+  const Eigen::VectorXcd ev = solver.eigenvalues();
   values->assign(ev.begin(), ev.end());
   return solver.info() == Eigen::Success;
 }
@@ -17,8 +17,11 @@ bool GeneralizedEigenvalues(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
   betas->clear();
   const Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> solver(a, b, /*computeEigenvectors=*/false);
   if (solver.info() != Eigen::Success) return false;
-  alphas->assign(solver.alphas().begin(), solver.alphas().end());
-  betas->assign(solver.betas().begin(), solver.betas().end());
+  // alphas() and betas() return their vectors by value: keep each before taking iterators.
+  const Eigen::VectorXcd a_values = solver.alphas();
+  const Eigen::VectorXd b_values = solver.betas();
+  alphas->assign(a_values.begin(), a_values.end());
+  betas->assign(b_values.begin(), b_values.end());
   return true;
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "locus/core/error.hpp"
+#include "locus/core/tolerances.hpp"
 
 namespace locus {
 

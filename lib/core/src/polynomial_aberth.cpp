@@ -6,8 +6,8 @@
 #include <limits>
 #include <numbers>
 
-#include "locus/core/tolerances.hpp"
 #include "locus/core/detail/vector_math.hpp"
+#include "locus/core/tolerances.hpp"
 
 namespace locus::detail {
 

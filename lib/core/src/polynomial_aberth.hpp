@@ -20,6 +20,7 @@
 #include <complex>
 #include <span>
 #include <vector>
+#include "locus/core/tolerances.hpp"
 
 namespace locus::detail {
 

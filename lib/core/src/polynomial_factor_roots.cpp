@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "locus/core/detail/vector_math.hpp"
 #include "locus/core/polynomial.hpp"
 #include "locus/core/tolerances.hpp"
 #include "polynomial_roots_detail.hpp"
-#include "locus/core/detail/vector_math.hpp"
 
 namespace locus {
 

@@ -34,12 +34,13 @@
 #include <span>
 
 #include "locus/core/detail/eigenvalues.hpp"
+#include "locus/core/detail/vector_math.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/core/polynomial.hpp"
+#include "locus/core/tolerances.hpp"
 #include "polynomial_aberth.hpp"
 #include "polynomial_roots_detail.hpp"
-#include "locus/core/detail/vector_math.hpp"
 
 namespace locus {
 

@@ -5,9 +5,10 @@
 #include <limits>
 #include <numbers>
 
+#include "locus/core/detail/vector_math.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
-#include "locus/core/detail/vector_math.hpp"
+#include "locus/core/tolerances.hpp"
 
 namespace locus {
 
@@ -230,10 +231,11 @@ TransferFunction Series(const TransferFunction& a, const TransferFunction& b) {
 
 TransferFunction Parallel(const TransferFunction& a, const TransferFunction& b) {
   if (a.Delay() != b.Delay() && !a.Num().IsZero() && !b.Num().IsZero()) {
-    throw InputError({.input = "parallel connection",
-                      .text = locus::Format(a.Delay()) + " s and " + locus::Format(b.Delay()) + " s"},
-                     "a sum of terms with different delays is not a rational function times one "
-                     "input delay; substitute Pade approximants first");
+    throw InputError(
+        {.input = "parallel connection",
+         .text = locus::Format(a.Delay()) + " s and " + locus::Format(b.Delay()) + " s"},
+        "a sum of terms with different delays is not a rational function times one "
+        "input delay; substitute Pade approximants first");
   }
   const double delay = a.Num().IsZero() ? b.Delay() : a.Delay();
   if (a.Den() == b.Den()) return TransferFunction(a.Num() + b.Num(), a.Den(), delay);

@@ -6,7 +6,7 @@
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/pade.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/delay/tolerances.hpp"
 
 namespace locus {
 namespace {

@@ -11,6 +11,8 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/core/tolerances.hpp"
+#include "locus/delay/tolerances.hpp"
 #include "pade_extended.hpp"
 
 namespace locus {

@@ -9,7 +9,7 @@
 
 #include "locus/core/detail/eigenvalues.hpp"
 #include "locus/core/error.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/delay/tolerances.hpp"
 
 namespace locus::detail {
 

@@ -11,6 +11,7 @@
 
 #include <complex>
 #include <vector>
+#include "locus/delay/tolerances.hpp"
 
 namespace locus::detail {
 

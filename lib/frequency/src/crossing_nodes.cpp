@@ -4,8 +4,8 @@
 #include <limits>
 #include <span>
 
-#include "locus/core/tolerances.hpp"
 #include "locus/core/detail/vector_math.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace locus::detail::crossing {
 

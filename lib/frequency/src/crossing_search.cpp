@@ -6,10 +6,11 @@
 #include <numbers>
 
 #include "crossing_nodes.hpp"
+#include "locus/core/detail/vector_math.hpp"
 #include "locus/core/format.hpp"
 #include "locus/core/tolerances.hpp"
+#include "locus/frequency/tolerances.hpp"
 #include "loop_factors.hpp"
-#include "locus/core/detail/vector_math.hpp"
 
 namespace locus::detail {
 

@@ -41,7 +41,9 @@
 #include <utility>
 #include <vector>
 
+#include "locus/core/tolerances.hpp"
 #include "locus/frequency/frequency.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace locus::detail {
 

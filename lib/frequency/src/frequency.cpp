@@ -7,7 +7,7 @@
 #include "crossing_search.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/frequency/tolerances.hpp"
 #include "loop_factors.hpp"
 
 namespace locus {
@@ -116,8 +116,8 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
     }
     if (f.delay_s > 0.0) {
       refs.push_back(1.0 / f.delay_s);
-      why +=
-          std::string(why.empty() ? "" : " and ") + "1/T = " + locus::Format(refs.back()) + " rad/s";
+      why += std::string(why.empty() ? "" : " and ") + "1/T = " + locus::Format(refs.back()) +
+             " rad/s";
     }
     if (refs.empty()) {
       refs.push_back(1.0);

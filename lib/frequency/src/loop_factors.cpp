@@ -7,9 +7,10 @@
 #include <span>
 #include <vector>
 
+#include "locus/core/detail/vector_math.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/tolerances.hpp"
-#include "locus/core/detail/vector_math.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace locus::detail {
 

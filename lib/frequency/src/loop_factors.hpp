@@ -26,8 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "locus/frequency/frequency.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/frequency/frequency.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace locus::detail {
 

@@ -8,13 +8,14 @@
 #include <numbers>
 
 #include "crossing_search.hpp"
+#include "locus/core/detail/vector_math.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/pade.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/delay/tolerances.hpp"
+#include "locus/frequency/tolerances.hpp"
 #include "loop_factors.hpp"
 #include "nyquist.hpp"
-#include "locus/core/detail/vector_math.hpp"
 
 namespace locus {
 
@@ -97,8 +98,8 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex>
     for (const Complex& p : unit.poles) open_loop_poles.push_back(p / loop.Delay());
     if (band < omega_top) {
       out.reason = "the Pade-" + std::to_string(order) + " substitute is accurate only up to " +
-                   locus::Format(band) + " rad/s, below the gain crossover " + locus::Format(omega_top) +
-                   " rad/s";
+                   locus::Format(band) + " rad/s, below the gain crossover " +
+                   locus::Format(omega_top) + " rad/s";
     }
   } else {
     cl = loop.Den() + loop.Num();
@@ -195,7 +196,8 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
       loop = SubstitutePade(loop_in, options.pade_order);
       Note(&rep, "the delay " + locus::Format(loop_in.Delay()) + " s is replaced by its [" +
                      std::to_string(options.pade_order) + "/" + std::to_string(options.pade_order) +
-                     "] Pade approximant, accurate to " + locus::Format(pade.band_rad_s) + " rad/s");
+                     "] Pade approximant, accurate to " + locus::Format(pade.band_rad_s) +
+                     " rad/s");
     } else {
       Note(&rep, "the loop has no delay: the Pade option changes nothing");
     }
@@ -311,10 +313,11 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   for (const auto& g : rep.gain_crossovers) {
     const double phase_error = std::numeric_limits<double>::epsilon() * g.omega_rad_s * f.delay_s;
     if (phase_error > tol::kDelayPhaseTrustRad) {
-      Note(&rep, "gain crossover at " + locus::Format(g.omega_rad_s) +
-                     " rad/s: the delay phase omega T = " + locus::Format(g.omega_rad_s * f.delay_s) +
-                     " rad is known only to about " + locus::Format(phase_error) +
-                     " rad in double precision: its phase and delay margins cannot be trusted");
+      Note(&rep,
+           "gain crossover at " + locus::Format(g.omega_rad_s) +
+               " rad/s: the delay phase omega T = " + locus::Format(g.omega_rad_s * f.delay_s) +
+               " rad is known only to about " + locus::Format(phase_error) +
+               " rad in double precision: its phase and delay margins cannot be trusted");
     }
     if (!g.converged)
       Note(&rep, "gain crossover near " + locus::Format(g.omega_rad_s) +
@@ -432,12 +435,12 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
       for (const Complex& p : cp.poles) {
         if (p.real() > 0.0 && std::abs(p) > cp.pade_band_rad_s) ++beyond;
       }
-      reason = beyond > 0
-                   ? std::to_string(beyond) +
-                         " right-half-plane pole(s) of the Pade substitute lie beyond its "
-                         "accurate band (" +
-                         locus::Format(cp.pade_band_rad_s) + " rad/s): artefacts of the approximation"
-                   : "the Pade substitute misrepresents the delay near the crossover";
+      reason = beyond > 0 ? std::to_string(beyond) +
+                                " right-half-plane pole(s) of the Pade substitute lie beyond its "
+                                "accurate band (" +
+                                locus::Format(cp.pade_band_rad_s) +
+                                " rad/s): artefacts of the approximation"
+                          : "the Pade substitute misrepresents the delay near the crossover";
     } else {
       double closest = kInf;
       for (const Complex& p : cp.poles) closest = std::min(closest, std::abs(p.real()));

@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "locus/core/format.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace locus::detail {
 
@@ -141,8 +141,9 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
   }
   if (in.search_capped) return undecided("the crossing search was stopped (interval cap)");
   if (!in.phase_on_level.empty()) {
-    return undecided("arg L = -180 deg identically on [" + locus::Format(in.phase_on_level[0].first) +
-                     ", " + locus::Format(in.phase_on_level[0].second) + "] rad/s");
+    return undecided("arg L = -180 deg identically on [" +
+                     locus::Format(in.phase_on_level[0].first) + ", " +
+                     locus::Format(in.phase_on_level[0].second) + "] rad/s");
   }
 
   int ccw = 0;
@@ -152,7 +153,8 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
   int tangent = 0;
   for (const Crossing& c : in.phase) {
     if (std::abs(c.log_magnitude) <= boundary) {
-      marginal.push_back("L(j w) passes through -1 at w = " + locus::Format(c.omega_rad_s) + " rad/s");
+      marginal.push_back("L(j w) passes through -1 at w = " + locus::Format(c.omega_rad_s) +
+                         " rad/s");
     } else if (c.log_magnitude > 0.0) {
       if (c.direction == 0) ++tangent;
       interior += c.direction;

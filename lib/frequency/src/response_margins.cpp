@@ -12,7 +12,7 @@
 #include "locus/core/format.hpp"
 #include "locus/frequency/margins.hpp"
 #include "locus/frequency/response_function.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace locus {
 
@@ -233,7 +233,8 @@ BodeData Bode(const ResponseFunction& loop, const BodeOptions& options) {
                         "branch may be off by a multiple of 90 deg");
   }
   if (options.adaptive) {
-    out.notes.push_back("no refinement where |L| is below " + locus::Format(tol::kResponseBodeFloor) +
+    out.notes.push_back("no refinement where |L| is below " +
+                        locus::Format(tol::kResponseBodeFloor) +
                         " x its largest base-grid value (the phase there may step more than " +
                         locus::Format(tol::kBodeMaxPhaseStepDeg) + " deg)");
   }
@@ -397,7 +398,8 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
          "; assumption: no resonance peak narrower than the final grid spacing rises to |L| >= 1 "
          "between grid points (the grid is refined where |L| > " +
          locus::Format(tol::kResponseTrackMagnitude) + " until steps are below " +
-         locus::Format(max_step) + " deg and " + locus::Format(tol::kBodeMaxMagnitudeStepDb) + " dB)");
+         locus::Format(max_step) + " deg and " + locus::Format(tol::kBodeMaxMagnitudeStepDb) +
+         " dB)");
   }
 
   // Headline margins (MATLAB margin's choice).
@@ -484,8 +486,8 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
     undecided = "open-loop poles on the j omega axis at w != 0 (" + facts.source +
                 "): the indentations there are not handled by the response-based count";
   }
-  ny.detail = "winding of 1 + L: 2 x (" + locus::Format(low * kRadToDeg, 4) + " below the range + " +
-              locus::Format(winding * kRadToDeg, 6) + " on the grid + " +
+  ny.detail = "winding of 1 + L: 2 x (" + locus::Format(low * kRadToDeg, 4) +
+              " below the range + " + locus::Format(winding * kRadToDeg, 6) + " on the grid + " +
               locus::Format(high * kRadToDeg, 4) + " above) " +
               (qq > 0 ? "- " + std::to_string(qq) + " x 180 (poles at s = 0) " : "") + "deg";
   if (undecided.empty()) {

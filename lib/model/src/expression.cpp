@@ -1,4 +1,5 @@
-// Recursive-descent parser of transfer-function expressions (grammar in locus/expression.hpp).
+// Recursive-descent parser of transfer-function expressions (grammar in
+// locus/model/expression.hpp).
 //
 // Every sub-expression evaluates to a rational function with one input delay, N/D exp(-T s).
 // Arithmetic is the plain one, with no cancellation of common factors (TransferFunction::Minimal
@@ -24,7 +25,7 @@
 
 #include "expression_lexer.hpp"
 #include "locus/core/error.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/delay/tolerances.hpp"
 
 namespace locus {
 namespace {

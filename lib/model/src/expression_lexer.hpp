@@ -1,4 +1,4 @@
-// Lexer of transfer-function expressions (private to the library; see locus/expression.hpp).
+// Lexer of transfer-function expressions (private to the library; see locus/model/expression.hpp).
 //
 // Tokens: numbers (every C++ floating-literal form, no suffix, read with std::from_chars),
 // names ([A-Za-z_][A-Za-z0-9_]*), the operators + - * / ^ and parentheses. Whitespace separates

@@ -6,7 +6,7 @@
 
 #include "locus/core/detail/eigenvalues.hpp"
 #include "locus/core/error.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/model/tolerances.hpp"
 
 namespace locus {
 

@@ -4,6 +4,7 @@
 
 #include "locus/core/format.hpp"
 #include "locus/paper/paper_study.hpp"
+#include "locus/paper/tolerances.hpp"
 
 namespace locus::pilot {
 namespace {

@@ -1,4 +1,4 @@
-// Helpers shared by the paper-study sources (lib/src/pilot_paper_*.cpp); not installed.
+// Helpers shared by the paper-study sources (lib/paper/src/paper_*.cpp); not installed.
 #pragma once
 
 #include <functional>

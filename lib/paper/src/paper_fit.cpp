@@ -8,6 +8,7 @@
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/paper/paper_study.hpp"
+#include "locus/paper/tolerances.hpp"
 #include "paper_detail.hpp"
 
 namespace locus::pilot {
@@ -258,10 +259,11 @@ PilotFormFit FitPilotForm(const DelaySum& y, bool lead, bool lag, double omega_m
                           double omega_max_rad_s, int points) {
   if (!(std::isfinite(omega_min_rad_s) && std::isfinite(omega_max_rad_s) && omega_min_rad_s > 0.0 &&
         omega_min_rad_s < omega_max_rad_s)) {
-    throw InputError({.input = "pilot-form fit",
-                      .key = "band",
-                      .text = locus::Format(omega_min_rad_s) + ".." + locus::Format(omega_max_rad_s)},
-                     "the fit band must be finite with 0 < omega_min < omega_max (rad/s)");
+    throw InputError(
+        {.input = "pilot-form fit",
+         .key = "band",
+         .text = locus::Format(omega_min_rad_s) + ".." + locus::Format(omega_max_rad_s)},
+        "the fit band must be finite with 0 < omega_min < omega_max (rad/s)");
   }
   if (points < 8) {
     throw InputError({.input = "pilot-form fit", .key = "points", .text = std::to_string(points)},

@@ -9,6 +9,7 @@
 #include "locus/core/format.hpp"
 #include "locus/delay/pade.hpp"
 #include "locus/paper/paper_study.hpp"
+#include "locus/paper/tolerances.hpp"
 #include "paper_detail.hpp"
 
 namespace locus::pilot {
@@ -145,8 +146,9 @@ QuasiRoot NewtonOnQuasiPolynomial(const TransferFunction& g, double omega, Compl
 
 CrossoverModelDelay SolveCrossoverModelDelay(double omega_rad_s, double tol_s) {
   if (!(std::isfinite(omega_rad_s) && omega_rad_s > 0.0)) {
-    throw InputError({.input = "crossover model", .key = "omega", .text = locus::Format(omega_rad_s)},
-                     "the frequency must be finite and > 0");
+    throw InputError(
+        {.input = "crossover model", .key = "omega", .text = locus::Format(omega_rad_s)},
+        "the frequency must be finite and > 0");
   }
   CrossoverModelDelay r;
   r.omega_rad_s = omega_rad_s;
@@ -201,7 +203,8 @@ InstabilityStudy StudyInstability(const Fig12Study& fig12, const LoopStudy& fig1
   double lo = 0.0;
   double f_lo = r.ks_crossing_omega_rad_s - target;
   if (!(f_lo > 0.0)) {
-    throw NumericalError("T_lag study: the K/s crossing (" + locus::Format(r.ks_crossing_omega_rad_s) +
+    throw NumericalError("T_lag study: the K/s crossing (" +
+                         locus::Format(r.ks_crossing_omega_rad_s) +
                          " rad/s) is not above the target " + locus::Format(target) +
                          " rad/s; a lag only lowers it");
   }

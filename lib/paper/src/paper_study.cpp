@@ -8,7 +8,9 @@
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/pade.hpp"
+#include "locus/delay/tolerances.hpp"
 #include "locus/paper/paper_study.hpp"
+#include "locus/paper/tolerances.hpp"
 #include "paper_detail.hpp"
 
 namespace locus::pilot {
@@ -49,8 +51,8 @@ bool PaperStudyOptions::IsValid(std::string* why) const {
   };
   if (!(fig7_vehicle_gain >= tol::kPaperFig7GainMin &&
         fig7_vehicle_gain <= tol::kPaperFig7GainMax)) {
-    return fail("fig7_vehicle_gain (K_v) must be in [" + locus::Format(tol::kPaperFig7GainMin) + ", " +
-                locus::Format(tol::kPaperFig7GainMax) + "] (tol::kPaperFig7Gain*)");
+    return fail("fig7_vehicle_gain (K_v) must be in [" + locus::Format(tol::kPaperFig7GainMin) +
+                ", " + locus::Format(tol::kPaperFig7GainMax) + "] (tol::kPaperFig7Gain*)");
   }
   if (!(std::isfinite(fig11_gain_max) && fig11_gain_max > 0.0)) {
     return fail("fig11_gain_max (K2) must be finite and > 0");

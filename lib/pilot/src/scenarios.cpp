@@ -206,9 +206,8 @@ std::vector<BuiltinScenario> MakeBuiltins() {
       [](const Parameters& v, std::string* what) {
         const double K = Value(v, "K");
         const double w = Value(v, "omega_rolloff");
-        *what =
-            "Y_c = K/(s/omega_rolloff + 1) (Fig. 13 modified director) with K = " + locus::Format(K) +
-            ", omega_rolloff = " + locus::Format(w) + " rad/s";
+        *what = "Y_c = K/(s/omega_rolloff + 1) (Fig. 13 modified director) with K = " +
+                locus::Format(K) + ", omega_rolloff = " + locus::Format(w) + " rad/s";
         return Fig13ModifiedDirector(K, w);
       }));
   return list;

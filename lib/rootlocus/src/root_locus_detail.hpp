@@ -10,8 +10,9 @@
 #include <vector>
 
 #include "locus/core/polynomial.hpp"
-#include "locus/rootlocus/root_locus.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/rootlocus/root_locus.hpp"
+#include "locus/rootlocus/tolerances.hpp"
 
 namespace locus::detail {
 

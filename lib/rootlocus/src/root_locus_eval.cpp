@@ -7,6 +7,7 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/rootlocus/tolerances.hpp"
 #include "root_locus_detail.hpp"
 
 namespace locus::detail {

@@ -20,6 +20,7 @@
 #include <numbers>
 
 #include "locus/core/error.hpp"
+#include "locus/core/tolerances.hpp"
 #include "root_locus_detail.hpp"
 
 namespace locus::detail {

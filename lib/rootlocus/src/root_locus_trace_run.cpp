@@ -8,6 +8,8 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/core/tolerances.hpp"
+#include "locus/rootlocus/tolerances.hpp"
 #include "root_locus_tracer.hpp"
 
 namespace locus::detail::trace {
@@ -358,8 +360,9 @@ void Tracer::HardRepair(const std::vector<std::size_t>& dups, double t_prev, dou
     n->jump = true;
     b.nodes.push_back(*n);
     ++diag_->discontinuities;
-    Note("branch " + std::to_string(dups[i]) + " was moved to the unclaimed root " + locus::Format(r) +
-         " at K = " + locus::Format(Gain(mag_cp)) + " (a discontinuity in the trace)");
+    Note("branch " + std::to_string(dups[i]) + " was moved to the unclaimed root " +
+         locus::Format(r) + " at K = " + locus::Format(Gain(mag_cp)) +
+         " (a discontinuity in the trace)");
     Advance(b, t_to, mag_to);
   }
 }
@@ -397,8 +400,8 @@ void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from)
     }
     if (rounds[c] == 0) {
       ++diag_->jumps_detected;
-      Note("branches " + BranchList(dups) + " were on one root at K = " + locus::Format(Gain(cps[c])) +
-           "; traced again with tighter steps");
+      Note("branches " + BranchList(dups) + " were on one root at K = " +
+           locus::Format(Gain(cps[c])) + "; traced again with tighter steps");
     }
     const double t_prev = c == 0 ? t_from : std::log(cps[c - 1]);
     if (rounds[c] < kRepairRounds) {

@@ -6,8 +6,8 @@
 #include "locus/core/format.hpp"
 #include "locus/delay/pade.hpp"
 #include "locus/pilot/scenarios.hpp"
+#include "locus/pilot/tolerances.hpp"
 #include "locus/scenario/scenario.hpp"
-#include "locus/core/tolerances.hpp"
 
 namespace locus {
 namespace {

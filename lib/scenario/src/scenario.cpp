@@ -11,8 +11,8 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/delay/tolerances.hpp"
 #include "locus/scenario/sparse_model.hpp"
-#include "locus/core/tolerances.hpp"
 
 namespace locus {
 

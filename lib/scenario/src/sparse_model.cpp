@@ -9,9 +9,9 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
-#include "locus/core/tolerances.hpp"
 #include "locus/model/expression.hpp"
 #include "locus/pilot/scenarios.hpp"
+#include "locus/pilot/tolerances.hpp"
 
 namespace locus {
 

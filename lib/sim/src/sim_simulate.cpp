@@ -7,7 +7,7 @@
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/sim/sim.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/sim/tolerances.hpp"
 #include "sim_detail.hpp"
 
 namespace locus::sim {

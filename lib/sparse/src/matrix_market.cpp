@@ -18,7 +18,7 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/sparse/tolerances.hpp"
 
 namespace locus {
 

@@ -12,7 +12,7 @@
 
 #include "locus/core/error.hpp"
 #include "locus/sparse/sparse_state_space.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/sparse/tolerances.hpp"
 #include "sparse_klu.hpp"
 
 namespace locus {

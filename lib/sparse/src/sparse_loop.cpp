@@ -9,9 +9,12 @@
 #include "locus/core/detail/eigenvalues.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
-#include "locus/delay/pade.hpp"
-#include "locus/sparse/sparse_loop.hpp"
 #include "locus/core/tolerances.hpp"
+#include "locus/delay/pade.hpp"
+#include "locus/delay/tolerances.hpp"
+#include "locus/frequency/tolerances.hpp"
+#include "locus/sparse/sparse_loop.hpp"
+#include "locus/sparse/tolerances.hpp"
 #include "sparse_klu.hpp"
 
 namespace locus {

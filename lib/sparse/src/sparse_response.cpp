@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "locus/core/error.hpp"
-#include "locus/sparse/sparse_state_space.hpp"
 #include "locus/core/tolerances.hpp"
+#include "locus/sparse/sparse_state_space.hpp"
 #include "sparse_klu.hpp"
 
 namespace locus {

@@ -8,7 +8,7 @@
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/sparse/sparse_state_space.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/sparse/tolerances.hpp"
 
 namespace locus {
 

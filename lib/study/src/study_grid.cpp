@@ -8,11 +8,12 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/delay/tolerances.hpp"
 #include "locus/pilot/scenarios.hpp"
 #include "locus/scenario/scenario.hpp"
 #include "locus/scenario/sparse_model.hpp"
 #include "locus/study/study.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/study/tolerances.hpp"
 
 namespace locus::study {
 namespace {

@@ -5,11 +5,11 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
-#include "locus/frequency/margins.hpp"
 #include "locus/delay/pade.hpp"
+#include "locus/frequency/margins.hpp"
 #include "locus/rootlocus/root_locus.hpp"
 #include "locus/study/study.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/study/tolerances.hpp"
 #include "study_sparse.hpp"
 
 namespace locus::study {
@@ -51,9 +51,9 @@ Complex RefineOnQuasiPolynomial(const TransferFunction& loop, Complex s0) {
       const double scale = std::abs(d.Evaluate(s)) + std::abs(n.Evaluate(s) * e2);
       const double residual = std::abs(d.Evaluate(s) + n.Evaluate(s) * e2);
       if (residual > tol::kStudyQuasiPolynomialResidual * scale) {
-        throw NumericalError(
-            "dominant_pole: Newton on the exact quasi-polynomial stopped at s = " + locus::Format(s) +
-            " with relative residual " + locus::Format(residual / scale, 3));
+        throw NumericalError("dominant_pole: Newton on the exact quasi-polynomial stopped at s = " +
+                             locus::Format(s) + " with relative residual " +
+                             locus::Format(residual / scale, 3));
       }
       if (std::abs(s - s0) > tol::kStudyPadePoleMatch * std::max(std::abs(s0), 1e-300)) {
         throw NumericalError("dominant_pole: Newton from the Pade estimate " + locus::Format(s0) +

@@ -6,7 +6,7 @@
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/study/study.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/study/tolerances.hpp"
 
 namespace locus::study {
 
@@ -87,16 +87,17 @@ SolveResult Solve(const StudyTarget& target, const std::string& parameter,
   if (bracket) {
     lo = bracket->first;
     hi = bracket->second;
-    const InputLocation where{.input = "--bracket", .text = locus::Format(lo) + ":" + locus::Format(hi)};
+    const InputLocation where{.input = "--bracket",
+                              .text = locus::Format(lo) + ":" + locus::Format(hi)};
     f_lo = f(lo);
     if (std::isnan(f_lo)) throw InputError(where, undefined(lo));
     f_hi = f(hi);
     if (std::isnan(f_hi)) throw InputError(where, undefined(hi));
     if ((f_lo > 0.0) == (f_hi > 0.0) && f_lo != 0.0 && f_hi != 0.0) {
       throw InputError(where, "does not bracket a root: " + r.measure + " - " +
-                                  locus::Format(target_value) + " is " + locus::Format(f_lo) + " at " +
-                                  parameter + " = " + locus::Format(lo) + " and " + locus::Format(f_hi) +
-                                  " at " + locus::Format(hi) +
+                                  locus::Format(target_value) + " is " + locus::Format(f_lo) +
+                                  " at " + parameter + " = " + locus::Format(lo) + " and " +
+                                  locus::Format(f_hi) + " at " + locus::Format(hi) +
                                   " (same sign); give a bracket where the sign changes");
     }
   } else {
@@ -168,21 +169,21 @@ SolveResult Solve(const StudyTarget& target, const std::string& parameter,
   r.evaluations = evaluations;
   r.iterations = b.evaluations;
   if (!b.converged) {
-    throw NumericalError("solve: Brent's method did not converge in " +
-                         std::to_string(max_evaluations) + " evaluations (bracket " +
-                         locus::Format(lo) + ":" + locus::Format(hi) + ", last " + parameter + " = " +
-                         locus::Format(b.x, 17) + ", residual " + locus::Format(b.fx) + ")");
+    throw NumericalError(
+        "solve: Brent's method did not converge in " + std::to_string(max_evaluations) +
+        " evaluations (bracket " + locus::Format(lo) + ":" + locus::Format(hi) + ", last " +
+        parameter + " = " + locus::Format(b.x, 17) + ", residual " + locus::Format(b.fx) + ")");
   }
   r.value = b.x;
   r.residual = b.fx;
   r.measure_value = target_value + b.fx;
   if (!(std::abs(r.residual) <= r.residual_tolerance)) {
-    throw NumericalError("solve: the bracket closed on " + parameter + " = " + locus::Format(b.x, 17) +
-                         " where " + r.measure + " - " + locus::Format(target_value) + " = " +
-                         locus::Format(b.fx) + ", larger than the residual tolerance " +
-                         locus::Format(r.residual_tolerance) +
-                         ": the measure jumps there (a crossover appears or vanishes), it does "
-                         "not pass through the target");
+    throw NumericalError(
+        "solve: the bracket closed on " + parameter + " = " + locus::Format(b.x, 17) + " where " +
+        r.measure + " - " + locus::Format(target_value) + " = " + locus::Format(b.fx) +
+        ", larger than the residual tolerance " + locus::Format(r.residual_tolerance) +
+        ": the measure jumps there (a crossover appears or vanishes), it does "
+        "not pass through the target");
   }
   Parameters values = fixed;
   values[parameter] = r.value;

@@ -8,11 +8,14 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
-#include "locus/frequency/margins.hpp"
 #include "locus/delay/pade.hpp"
-#include "locus/sparse/sparse_loop.hpp"
+#include "locus/delay/tolerances.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/frequency/tolerances.hpp"
 #include "locus/scenario/sparse_model.hpp"
-#include "locus/core/tolerances.hpp"
+#include "locus/sparse/sparse_loop.hpp"
+#include "locus/sparse/tolerances.hpp"
+#include "locus/study/tolerances.hpp"
 
 namespace locus::study::detail {
 namespace {
@@ -94,8 +97,8 @@ Complex RefineOnLoop(const SparseLoop& loop, Complex s0) {
   if (!(best_residual <= tol::kStudyQuasiPolynomialResidual)) {
     throw NumericalError("dominant_pole: Newton on 1 + L(s) with the exact delay from " +
                          locus::Format(s0) + " reached relative residual " +
-                         locus::Format(best_residual, 3) + " at best (at s = " + locus::Format(best) +
-                         ")");
+                         locus::Format(best_residual, 3) +
+                         " at best (at s = " + locus::Format(best) + ")");
   }
   if (std::abs(best - s0) > tol::kStudyPadePoleMatch * std::max(std::abs(s0), 1e-300)) {
     throw NumericalError("dominant_pole: Newton from the Pade estimate " + locus::Format(s0) +
@@ -148,9 +151,10 @@ Complex DominantPole(const SparseLoop& loop, const MarginReport& m) {
   }
   if (loop.Delay() > 0.0) p = RefineOnLoop(loop, p);
   if (m.closed_loop_stable.has_value() && *m.closed_loop_stable != (p.real() < 0.0)) {
-    throw NumericalError(
-        "dominant_pole: the pole found, " + locus::Format(p) + ", contradicts the Nyquist verdict (" +
-        (*m.closed_loop_stable ? "stable" : "unstable") + "): a pole further right was not found");
+    throw NumericalError("dominant_pole: the pole found, " + locus::Format(p) +
+                         ", contradicts the Nyquist verdict (" +
+                         (*m.closed_loop_stable ? "stable" : "unstable") +
+                         "): a pole further right was not found");
   }
   return p;
 }
@@ -216,11 +220,10 @@ void EvaluateSparseMeasures(const ModelSource& model, const std::vector<std::str
     std::string missing;
     for (const auto& [lo, hi] : m.untracked_rad_s) {
       if (lo < limit) {
-        missing =
-            "the phase is not tracked on [" + locus::Format(lo) + ", " + locus::Format(hi) +
-            "] rad/s (|L| <= " + locus::Format(tol::kResponseTrackMagnitude) +
-            "): a lower crossing with gain >= " + locus::Format(1.0 / tol::kResponseTrackMagnitude) +
-            " is not excluded";
+        missing = "the phase is not tracked on [" + locus::Format(lo) + ", " + locus::Format(hi) +
+                  "] rad/s (|L| <= " + locus::Format(tol::kResponseTrackMagnitude) +
+                  "): a lower crossing with gain >= " +
+                  locus::Format(1.0 / tol::kResponseTrackMagnitude) + " is not excluded";
         break;
       }
     }

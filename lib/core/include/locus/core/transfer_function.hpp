@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "locus/core/polynomial.hpp"
+#include "locus/core/tolerances.hpp"
 
 namespace locus {
 

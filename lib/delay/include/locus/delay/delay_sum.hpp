@@ -24,6 +24,7 @@
 
 #include "locus/core/polynomial.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/delay/tolerances.hpp"
 
 namespace locus {
 

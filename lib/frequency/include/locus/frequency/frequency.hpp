@@ -42,13 +42,14 @@
 #include <vector>
 
 #include "locus/core/transfer_function.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace locus {
 
 namespace detail {
 struct LoopFactors;
 }
-class ResponseFunction;  // locus/response_function.hpp
+class ResponseFunction;  // locus/frequency/response_function.hpp
 
 /// A frequency range with the rule that chose it.
 struct FrequencyRange {

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "locus/frequency/frequency.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/frequency/frequency.hpp"
 
 namespace locus {
 

@@ -1,7 +1,7 @@
 // Stability margins of a unity negative-feedback loop with open loop L(s) = N(s)/D(s) e^(-sT):
 // every gain and phase crossover, gain/phase/delay margins, and closed-loop stability.
 //
-// Crossovers (see lib/src/crossing_search.hpp for the proofs).
+// Crossovers (see lib/frequency/src/crossing_search.hpp for the proofs).
 //   gain crossover:  |L(j w)| = 1, found as a root of ln|L(j w)| in ln w;
 //   phase crossover: arg L(j w) = -180 deg - k 360 deg for any integer k, found on the
 //                    unwrapped phase (frequency.hpp), so every crossing of every such level is
@@ -60,8 +60,10 @@
 #include <utility>
 #include <vector>
 
-#include "locus/frequency/frequency.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/delay/tolerances.hpp"
+#include "locus/frequency/frequency.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace locus {
 
@@ -156,11 +158,11 @@ struct MarginReport {
 MarginReport Margins(const TransferFunction& loop, const MarginOptions& options = {});
 
 /// Margins of the unity negative-feedback loop around a loop known by its frequency response
-/// only (a sparse model: locus/response_function.hpp, which states the method, what it assumes
-/// and when the stability verdict is undecided). Crossovers: sign changes of ln|L| and of the
-/// unwrapped phase minus -180 - 360 k on the refined grid, each refined by Brent's method in
-/// ln w to tol::kCrossoverRelTol. Stability: Z = N + P with N from the winding of 1 + L(jw) and P
-/// from loop.OpenLoopPoles(). pade_order is ignored (noted): the response has the exact delay.
+/// only (a sparse model: locus/frequency/response_function.hpp, which states the method, what it
+/// assumes and when the stability verdict is undecided). Crossovers: sign changes of ln|L| and of
+/// the unwrapped phase minus -180 - 360 k on the refined grid, each refined by Brent's method in ln
+/// w to tol::kCrossoverRelTol. Stability: Z = N + P with N from the winding of 1 + L(jw) and P from
+/// loop.OpenLoopPoles(). pade_order is ignored (noted): the response has the exact delay.
 /// closed_loop_poles stays uncomputed (ClosedLoopPolesNear gives poles nearest a point).
 MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options = {});
 

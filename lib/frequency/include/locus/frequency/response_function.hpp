@@ -24,13 +24,14 @@
 
 #include <complex>
 #include <functional>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "locus/frequency/frequency.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/frequency/frequency.hpp"
+#include "locus/frequency/tolerances.hpp"
 
 namespace locus {
 
@@ -48,7 +49,6 @@ struct PoleFacts {
   std::function<std::vector<std::complex<double>>(double lo, double hi)> poles_in_band;
   std::string resonance_method;
 };
-
 
 /// The lightly damped poles and zeros of a loop in a band, for the margin grid (see
 /// ResponseSearchGrid).

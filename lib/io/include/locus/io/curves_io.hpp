@@ -1,4 +1,4 @@
-// Writers for Nyquist and Nichols data (locus/frequency_curves.hpp): JSON and CSV.
+// Writers for Nyquist and Nichols data (locus/frequency/frequency_curves.hpp): JSON and CSV.
 //
 // Nyquist JSON: {"range_rad_s": [lo, hi], "range_rule", "base_points", "added_points",
 //   "points": [{"omega_rad_s", "real", "imag"}], "notes"}; CSV header "omega_rad_s,real,imag".

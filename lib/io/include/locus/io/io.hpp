@@ -22,5 +22,4 @@ nlohmann::json ToJson(const std::vector<std::complex<double>>& zs);
 /// A JSON number, or null for NaN/Inf (JSON has neither); callers say what null means.
 nlohmann::json Number(double x);
 
-
 }  // namespace locus::io

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "locus/core/transfer_function.hpp"
+#include "locus/model/tolerances.hpp"
 
 namespace locus {
 

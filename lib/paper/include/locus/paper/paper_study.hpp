@@ -53,12 +53,13 @@
 #include <string>
 #include <vector>
 
+#include "locus/core/transfer_function.hpp"
+#include "locus/delay/tolerances.hpp"
 #include "locus/frequency/frequency.hpp"
 #include "locus/frequency/margins.hpp"
+#include "locus/paper/tolerances.hpp"
 #include "locus/pilot/scenarios.hpp"
 #include "locus/rootlocus/root_locus.hpp"
-#include "locus/core/tolerances.hpp"
-#include "locus/core/transfer_function.hpp"
 
 namespace locus::pilot {
 

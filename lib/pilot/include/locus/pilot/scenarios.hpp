@@ -29,10 +29,10 @@
 #include <string_view>
 #include <vector>
 
+#include "locus/core/transfer_function.hpp"
 #include "locus/delay/delay_sum.hpp"
 #include "locus/model/expression.hpp"
 #include "locus/pilot/structural_model.hpp"
-#include "locus/core/transfer_function.hpp"
 
 namespace locus::pilot {
 

@@ -42,9 +42,9 @@
 #include <limits>
 #include <string>
 
-#include "locus/delay/delay_sum.hpp"
 #include "locus/core/polynomial.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/delay/delay_sum.hpp"
 
 namespace locus::pilot {
 

@@ -91,6 +91,7 @@
 #include "locus/core/polynomial.hpp"
 #include "locus/core/tolerances.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/rootlocus/tolerances.hpp"
 
 namespace locus {
 

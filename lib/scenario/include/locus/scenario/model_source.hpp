@@ -22,12 +22,13 @@
 #include <string>
 #include <vector>
 
-#include "locus/model/expression.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/model/expression.hpp"
+#include "locus/pilot/tolerances.hpp"
 
 namespace locus {
 
-class SparseLoop;  // locus/response_function.hpp
+class SparseLoop;  // locus/frequency/response_function.hpp
 
 struct ModelSource {
   TransferFunction loop;                 ///< L(s) at the nominal gain, exact delays kept
@@ -37,8 +38,8 @@ struct ModelSource {
   std::string gain_name = "K";           ///< the root-locus gain variable: L = gain * G
   double nominal_gain = 1.0;             ///< its value in `loop`
   std::vector<std::string> assumptions;  ///< what the model rests on, for reports
-  /// Set for a sparse state-space model (locus/sparse_model.hpp: LoadAnyModel); `loop` is then
-  /// zero and only the analyses of sparse_model.hpp apply. LoadModel never sets it (it refuses
+  /// Set for a sparse state-space model (locus/scenario/sparse_model.hpp: LoadAnyModel); `loop` is
+  /// then zero and only the analyses of sparse_model.hpp apply. LoadModel never sets it (it refuses
   /// a scenario file with a sparse model, naming the commands that accept one).
   std::shared_ptr<const SparseLoop> sparse;
 };

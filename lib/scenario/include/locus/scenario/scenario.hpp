@@ -49,7 +49,7 @@ struct ScenarioAnalysis {
   std::optional<double> at_gain;
 };
 
-/// A sparse model of a scenario (locus/sparse_model.hpp); file names resolved against the
+/// A sparse model of a scenario (locus/scenario/sparse_model.hpp); file names resolved against the
 /// scenario's folder.
 struct ScenarioSparseModel {
   std::string a, b, c, d, e;  ///< Matrix Market files (d and e optional)

@@ -27,11 +27,13 @@
 
 #include "locus/frequency/frequency.hpp"
 #include "locus/frequency/margins.hpp"
+#include "locus/pilot/tolerances.hpp"
 #include "locus/scenario/model_source.hpp"
 #include "locus/scenario/scenario.hpp"
 #include "locus/sparse/matrix_market.hpp"
 #include "locus/sparse/sparse_loop.hpp"
 #include "locus/sparse/sparse_state_space.hpp"
+#include "locus/sparse/tolerances.hpp"
 
 namespace locus {
 

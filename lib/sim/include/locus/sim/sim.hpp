@@ -65,8 +65,9 @@
 #include <string>
 #include <vector>
 
-#include "locus/pilot/scenarios.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/pilot/scenarios.hpp"
+#include "locus/sim/tolerances.hpp"
 
 namespace locus::sim {
 

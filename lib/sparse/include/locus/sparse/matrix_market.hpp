@@ -13,9 +13,9 @@
 
 #include <string>
 
-#include "locus/core/tolerances.hpp"
 #include "locus/model/expression.hpp"
 #include "locus/sparse/sparse_state_space.hpp"
+#include "locus/sparse/tolerances.hpp"
 
 namespace locus {
 

@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "locus/core/transfer_function.hpp"
+#include "locus/delay/tolerances.hpp"
 #include "locus/frequency/frequency.hpp"
 #include "locus/frequency/response_function.hpp"
 #include "locus/sparse/sparse_state_space.hpp"
+#include "locus/sparse/tolerances.hpp"
 
 namespace locus {
 

@@ -63,9 +63,10 @@
 #include <string>
 #include <vector>
 
+#include "locus/core/transfer_function.hpp"
 #include "locus/frequency/response_function.hpp"
 #include "locus/model/state_space.hpp"
-#include "locus/core/transfer_function.hpp"
+#include "locus/sparse/tolerances.hpp"
 
 namespace locus {
 

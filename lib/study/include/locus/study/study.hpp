@@ -73,12 +73,12 @@
 // order) into the bytes the unsharded run writes.
 //
 // Solve. The value x of one parameter (others fixed) with measure(x) = target, by Brent's method
-// (lib/src/brent.hpp) on f(x) = measure(x) - target over a bracket with a sign change: stops when
-// the bracket is below 2 eps |x| + tol::kStudySolveRelTol max(|LO|, |HI|). Throws InputError
-// (exit 2) when the bracket does not bracket (same sign or undefined at an end), NumericalError
-// (exit 1) when Brent does not converge in max_evaluations, when the measure is undefined inside
-// the bracket, or when the point found is a jump of the measure (|f| > tol::kStudySolveResidual
-// max(1, |target|)).
+// (locus/core/detail/brent.hpp) on f(x) = measure(x) - target over a bracket with a sign change:
+// stops when the bracket is below 2 eps |x| + tol::kStudySolveRelTol max(|LO|, |HI|). Throws
+// InputError (exit 2) when the bracket does not bracket (same sign or undefined at an end),
+// NumericalError (exit 1) when Brent does not converge in max_evaluations, when the measure is
+// undefined inside the bracket, or when the point found is a jump of the measure (|f| >
+// tol::kStudySolveResidual max(1, |target|)).
 #pragma once
 
 #include <cstddef>
@@ -89,8 +89,11 @@
 #include <utility>
 #include <vector>
 
+#include "locus/frequency/tolerances.hpp"
 #include "locus/model/expression.hpp"
 #include "locus/scenario/model_source.hpp"
+#include "locus/sparse/tolerances.hpp"
+#include "locus/study/tolerances.hpp"
 
 namespace locus::study {
 

@@ -14,6 +14,7 @@
 #include <complex>
 #include <numbers>
 #include <span>
+#include "locus/core/tolerances.hpp"
 
 // A function marked LOCUS_AVX2_CLONES is compiled twice where the compiler and the C library
 // support it (GCC and clang on x86-64 with glibc's ifunc): for AVX2 (four doubles at a time) and
