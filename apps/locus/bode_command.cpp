@@ -13,6 +13,7 @@
 
 #include "command.hpp"
 #include "figures.hpp"
+#include "frequency_command.hpp"
 #include "frequency_inputs.hpp"
 #include "frequency_options.hpp"
 #include "locus/core/error.hpp"
@@ -23,40 +24,14 @@
 #include "locus/io/margins_io.hpp"
 #include "locus/scenario/sparse_model.hpp"
 #include "param_option.hpp"
-#include "sparse_input.hpp"
 #include "staged_outputs.hpp"
 
 namespace locus::cli {
 namespace {
 
-struct State {
-  std::string model;
-  std::vector<std::string> parameters;  ///< -p NAME=VALUE
-  std::string delay;
-  std::string range;
-  std::string points;
-  std::string csv;
-  bool json = false;
-  PlotRequest plot;
-};
-
-// A sparse state-space loop (sparse_input.hpp): the response-based Bode, no plot or Pade.
-int RunSparseBode(const State& st, const ModelSource& model) {
-  if (!st.delay.empty() || st.plot.Requested()) {
-    throw InputError({.input = "MODEL", .text = st.model},
-                     "--delay, --plot and --show are not available for a sparse state-space "
-                     "model (its delay is always exact)");
-  }
-  BodeOptions options;
-  if (!st.range.empty()) {
-    const auto [lo, hi] = ParseRange(st.range);
-    options.omega_min_rad_s = lo;
-    options.omega_max_rad_s = hi;
-  }
-  if (!st.points.empty()) {
-    options.points = ParseCount(st.points, "--points", 2, tol::kBodeMaxPoints);
-  }
-  const BodeData bode = Bode(model, options);
+// A sparse state-space loop: the response-based Bode, no plot or Pade.
+int RunSparseBode(const FrequencyCommandOptions& st, const FrequencyModel& m) {
+  const BodeData bode = Bode(*m.sparse, m.sparse_bode);
   StagedOutputs out;
   if (!st.csv.empty()) out.WriteText(st.csv, io::BodeCsv(bode));
   out.Commit();
@@ -71,13 +46,10 @@ int RunSparseBode(const State& st, const ModelSource& model) {
   return 0;
 }
 
-int RunBode(const State& st) {
-  if (const auto sparse = LoadSparseModel(st.model, ParseParamAssignments(st.parameters))) {
-    return RunSparseBode(st, *sparse);
-  }
-  const FrequencyInputs in =
-      ResolveFrequencyInputs(st.model, st.delay, st.range, st.points, /*uses_points=*/true,
-                             ParseParamAssignments(st.parameters));
+int RunBode(const FrequencyCommandOptions& st) {
+  const FrequencyModel m = ResolveFrequencyModel(st, /*uses_points=*/true, /*accepts_sparse=*/true);
+  if (m.sparse) return RunSparseBode(st, m);
+  const FrequencyInputs& in = m.inputs;
   const BodeData bode = Bode(in.loop, in.bode);
   StagedOutputs out;
   if (!st.csv.empty()) out.WriteText(st.csv, io::BodeCsv(bode));
@@ -111,20 +83,9 @@ int RunBode(const State& st) {
 }
 
 Runner Setup(CLI::App& sub) {
-  auto state = std::make_shared<State>();
-  sub.add_option("MODEL", state->model,
-                 "open loop L(s): an expression, a built-in scenario or a scenario file")
-      ->required();
-  AddParamOption(sub, &state->parameters);
-  sub.add_option("--delay", state->delay,
-                 "exact (default) or pade:N to replace the delay by its [N/N] Pade approximant");
-  sub.add_option("--range", state->range, "WMIN:WMAX in rad/s (default: from the model)");
-  sub.add_option("--points", state->points,
-                 "base log-spaced points (default " + std::to_string(tol::kBodeDefaultPoints) +
-                     "); the adaptive grid adds more");
-  sub.add_option("--csv", state->csv, "write omega_rad_s,magnitude_db,phase_deg to FILE");
-  sub.add_flag("--json", state->json, "print JSON");
-  AddPlotOptions(sub, &state->plot);
+  auto state = std::make_shared<FrequencyCommandOptions>();
+  AddFrequencyOptions(sub, state.get(),
+                      {.csv = "write omega_rad_s,magnitude_db,phase_deg to FILE"});
   return [state] { return RunBode(*state); };
 }
 

@@ -31,16 +31,36 @@ std::string FrequencyInputs::CurveLabel() const {
   return "L(jω)" + DelayWords(*this);
 }
 
+namespace {
+// Options first: a bad option is reported before the model is loaded.
+void CheckOptions(const std::string& delay, const std::string& range, const std::string& points,
+                  bool uses_points) {
+  if (!delay.empty()) (void)ParseDelayModel(delay);
+  if (!range.empty()) (void)ParseRange(range);
+  if (uses_points && !points.empty()) (void)ParseCount(points, "--points", 2, tol::kBodeMaxPoints);
+}
+}  // namespace
+
 FrequencyInputs ResolveFrequencyInputs(const std::string& spec, const std::string& delay,
                                        const std::string& range, const std::string& points,
                                        bool uses_points, const Parameters& parameters,
                                        bool report) {
+  CheckOptions(delay, range, points, uses_points);
+  if (spec.rfind("mass-chain:", 0) == 0) {  // refused by LoadModelInput before it is parsed
+    return ResolveFrequencyInputs(ModelSpec{.kind = ModelSpec::Kind::kMassChain, .text = spec},
+                                  delay, range, points, uses_points, parameters, report);
+  }
+  return ResolveFrequencyInputs(ParseModelSpec(spec), delay, range, points, uses_points, parameters,
+                                report);
+}
+
+FrequencyInputs ResolveFrequencyInputs(const ModelSpec& spec, const std::string& delay,
+                                       const std::string& range, const std::string& points,
+                                       bool uses_points, const Parameters& parameters,
+                                       bool report) {
   FrequencyInputs in;
-  // Options first (a bad option is reported before the model is loaded), then the model, then
-  // the scenario's [analysis] for the options not given.
-  if (!delay.empty()) (void)ParseDelayModel(delay);
-  if (!range.empty()) (void)ParseRange(range);
-  if (uses_points && !points.empty()) (void)ParseCount(points, "--points", 2, tol::kBodeMaxPoints);
+  // Then the model, then the scenario's [analysis] for the options not given.
+  CheckOptions(delay, range, points, uses_points);
   in.input = LoadModelInput(spec, parameters);
   AnalysisChoices choices(in.input.scenario);
   in.pade_order = choices.Delay(delay);

@@ -36,5 +36,10 @@ FrequencyInputs ResolveFrequencyInputs(const std::string& spec, const std::strin
                                        const std::string& range, const std::string& points,
                                        bool uses_points, const Parameters& parameters = {},
                                        bool report = true);
+/// The same for a MODEL already parsed (locus/scenario/resolve.hpp).
+FrequencyInputs ResolveFrequencyInputs(const ModelSpec& spec, const std::string& delay,
+                                       const std::string& range, const std::string& points,
+                                       bool uses_points, const Parameters& parameters = {},
+                                       bool report = true);
 
 }  // namespace locus::cli

@@ -18,6 +18,7 @@
 
 #include "command.hpp"
 #include "figures.hpp"
+#include "frequency_command.hpp"
 #include "frequency_inputs.hpp"
 #include "frequency_options.hpp"
 #include "locus/core/error.hpp"
@@ -26,21 +27,10 @@
 #include "locus/io/margins_io.hpp"
 #include "locus/scenario/sparse_model.hpp"
 #include "param_option.hpp"
-#include "sparse_input.hpp"
 #include "staged_outputs.hpp"
 
 namespace locus::cli {
 namespace {
-
-struct State {
-  std::string model;
-  std::vector<std::string> parameters;  ///< -p NAME=VALUE
-  std::string delay;
-  std::string range;
-  bool json = false;
-  std::string csv;
-  PlotRequest plot;
-};
 
 std::string Cell(double x) {
   if (!std::isfinite(x)) return locus::Format(x);
@@ -74,20 +64,10 @@ BodeData BodeForMargins(const FrequencyInputs& in, const MarginReport& report) {
 }
 #endif
 
-// A sparse state-space loop (sparse_input.hpp): the response-based margins, no plot or Pade.
-int RunSparseMargins(const State& st, const ModelSource& model) {
-  if (!st.delay.empty() || st.plot.Requested()) {
-    throw InputError({.input = "MODEL", .text = st.model},
-                     "--delay, --plot and --show are not available for a sparse state-space "
-                     "model (its delay is always exact)");
-  }
-  MarginOptions options;
-  if (!st.range.empty()) {
-    const auto [lo, hi] = ParseRange(st.range);
-    options.omega_min_rad_s = lo;
-    options.omega_max_rad_s = hi;
-  }
-  const MarginReport report = Margins(model, options);
+// A sparse state-space loop: the response-based margins, no plot or Pade.
+int RunSparseMargins(const FrequencyCommandOptions& st, const FrequencyModel& m) {
+  const ModelSource& model = *m.sparse;
+  const MarginReport report = Margins(model, m.sparse_margins);
   StagedOutputs out;
   if (!st.csv.empty()) out.WriteText(st.csv, MarginsCsv(report));
   out.Commit();
@@ -101,13 +81,11 @@ int RunSparseMargins(const State& st, const ModelSource& model) {
   return 0;
 }
 
-int RunMargins(const State& st) {
-  if (const auto sparse = LoadSparseModel(st.model, ParseParamAssignments(st.parameters))) {
-    return RunSparseMargins(st, *sparse);
-  }
-  const FrequencyInputs in =
-      ResolveFrequencyInputs(st.model, st.delay, st.range, "", /*uses_points=*/false,
-                             ParseParamAssignments(st.parameters));
+int RunMargins(const FrequencyCommandOptions& st) {
+  const FrequencyModel m =
+      ResolveFrequencyModel(st, /*uses_points=*/false, /*accepts_sparse=*/true);
+  if (m.sparse) return RunSparseMargins(st, m);
+  const FrequencyInputs& in = m.inputs;
   const MarginReport report = Margins(in.input.model.loop, in.margins);
   StagedOutputs out;
   if (!st.csv.empty()) out.WriteText(st.csv, MarginsCsv(report));
@@ -131,22 +109,17 @@ int RunMargins(const State& st) {
 }
 
 Runner Setup(CLI::App& sub) {
-  auto state = std::make_shared<State>();
-  sub.add_option("MODEL", state->model,
-                 "open loop L(s): an expression such as \"2*exp(-0.3*s)/(s*(s+1))\", a built-in "
-                 "scenario or a scenario file")
-      ->required();
-  AddParamOption(sub, &state->parameters);
-  sub.add_option("--delay", state->delay,
-                 "exact (default) or pade:N to replace the delay by its [N/N] Pade approximant");
-  sub.add_option("--range", state->range,
-                 "WMIN:WMAX in rad/s for the listed crossovers (default: from the poles, zeros "
-                 "and delay); the stability verdict always covers every frequency");
-  sub.add_flag("--json", state->json, "print JSON instead of a table");
-  sub.add_option("--csv", state->csv,
-                 "write one row per crossover to FILE: kind,omega_rad_s,phase_deg,"
-                 "phase_margin_deg,delay_margin_s,magnitude,gain_margin,gain_margin_db");
-  AddPlotOptions(sub, &state->plot);
+  auto state = std::make_shared<FrequencyCommandOptions>();
+  AddFrequencyOptions(
+      sub, state.get(),
+      {.model = "open loop L(s): an expression such as \"2*exp(-0.3*s)/(s*(s+1))\", a built-in "
+                "scenario or a scenario file",
+       .range = "WMIN:WMAX in rad/s for the listed crossovers (default: from the poles, zeros "
+                "and delay); the stability verdict always covers every frequency",
+       .points = false,
+       .json = "print JSON instead of a table",
+       .csv = "write one row per crossover to FILE: kind,omega_rad_s,phase_deg,"
+              "phase_margin_deg,delay_margin_s,magnitude,gain_margin,gain_margin_db"});
   return [state] { return RunMargins(*state); };
 }
 

@@ -8,11 +8,6 @@
 namespace locus::cli {
 namespace {
 
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 std::string Pair(const std::pair<double, double>& p) {
   return "[" + locus::Format(p.first) + ", " + locus::Format(p.second) + "]";
 }
@@ -40,21 +35,29 @@ int ScenarioDelay(const Scenario& sc) {
 
 }  // namespace
 
-ModelInput LoadModelInput(const std::string& spec, const Parameters& parameters) {
-  ModelInput in;
-  if (EndsWith(spec, ".toml")) {
-    in.scenario = LoadScenarioFile(spec);
-    in.model = in.scenario->Build(parameters);
-    if (in.model.sparse) {
-      // Its transfer function is left zero: analysing that would print G = 0 as if right.
-      throw InputError({.input = spec, .line = in.scenario->model_line, .key = "model"},
-                       "the scenario holds a sparse state-space model (" + in.scenario->model_kind +
-                           "): only `locus bode` and `locus margins` accept one");
-    }
-  } else {
-    in.model = LoadModel(spec, "MODEL", parameters);
+ModelInput LoadModelInput(const ModelSpec& spec, const Parameters& parameters) {
+  if (spec.kind == ModelSpec::Kind::kScenarioFile && spec.IsSparse()) {
+    // Its transfer function is left zero: analysing that would print G = 0 as if right.
+    throw InputError({.input = spec.text, .line = spec.scenario->model_line, .key = "model"},
+                     "the scenario holds a sparse state-space model (" + spec.scenario->model_kind +
+                         "): only `locus bode` and `locus margins` accept one");
   }
+  if (spec.kind == ModelSpec::Kind::kMassChain) {
+    throw InputError({.input = spec.input_name, .position = 0, .text = spec.text},
+                     "a mass-chain model is a sparse state-space model: only `locus bode` and "
+                     "`locus margins` accept one");
+  }
+  ModelInput in;
+  in.model = BuildModel(spec, parameters);
+  in.scenario = spec.scenario;
   return in;
+}
+
+ModelInput LoadModelInput(const std::string& spec, const Parameters& parameters) {
+  if (spec.rfind("mass-chain:", 0) == 0) {  // refused before its spec is parsed, as LoadModel does
+    return LoadModelInput(ModelSpec{.kind = ModelSpec::Kind::kMassChain, .text = spec}, parameters);
+  }
+  return LoadModelInput(ParseModelSpec(spec), parameters);
 }
 
 AnalysisChoices::AnalysisChoices(const std::optional<Scenario>& scenario)

@@ -14,6 +14,7 @@
 
 #include "locus/model/expression.hpp"
 #include "locus/scenario/model_source.hpp"
+#include "locus/scenario/resolve.hpp"
 #include "locus/scenario/scenario.hpp"
 
 namespace locus::cli {
@@ -23,7 +24,11 @@ struct ModelInput {
   std::optional<Scenario> scenario;  ///< set when MODEL is a scenario file
 };
 
-/// LoadModel, keeping the parsed scenario of a scenario file. Throws like LoadModel.
+/// The model of a MODEL already parsed (locus/scenario/resolve.hpp), keeping the parsed scenario
+/// of a scenario file; a sparse model is refused, naming the commands that accept one (bode,
+/// margins). Throws like BuildModel.
+ModelInput LoadModelInput(const ModelSpec& spec, const Parameters& parameters = {});
+/// ParseModelSpec(spec), then the above: MODEL text is parsed once.
 ModelInput LoadModelInput(const std::string& spec, const Parameters& parameters = {});
 
 /// Picks each analysis option: the command line when given, else the scenario's [analysis] key,

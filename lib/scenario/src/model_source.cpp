@@ -8,17 +8,17 @@
 #include "locus/pilot/scenarios.hpp"
 #include "locus/pilot/tolerances.hpp"
 #include "locus/scenario/scenario.hpp"
+#include "model_source_detail.hpp"
 
-namespace locus {
-namespace {
+namespace locus::detail {
 
 // A built-in scenario (locus/pilot/scenarios.hpp) as the outer loop L = Y_de Y_p Y_c at its
 // nominal visual gain. One delay (P1 = 0 or 1, tau1 = 0, or a zero visual term): L with its
 // exact delay. Two delays (0 < P1 < 1 and tau1 > 0): the common delay tau0 stays exact and the
 // relative delay tau1 is replaced by its [N/N] Pade approximant, N =
 // tol::kScenarioRelativeDelayPadeOrder, which the assumptions state with its accurate band.
-ModelSource LoadBuiltin(const pilot::BuiltinScenario& scenario, const std::string& input_name,
-                        const Parameters& parameters) {
+ModelSource BuiltinModel(const pilot::BuiltinScenario& scenario, const std::string& input_name,
+                         const Parameters& parameters) {
   const pilot::PilotVehicleModel model = scenario.Build(parameters, input_name);
   const pilot::StructuralModel& p = model.pilot;
   ModelSource out;
@@ -76,31 +76,9 @@ ModelSource LoadBuiltin(const pilot::BuiltinScenario& scenario, const std::strin
   return out;
 }
 
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-}  // namespace
-
-ModelSource LoadModel(const std::string& spec, const std::string& input_name,
-                      const Parameters& parameters) {
-  if (const pilot::BuiltinScenario* scenario = pilot::FindBuiltinScenario(spec)) {
-    return LoadBuiltin(*scenario, input_name, parameters);
-  }
-  if (EndsWith(spec, ".toml")) {
-    ModelSource out = LoadScenarioFile(spec).Build(parameters);
-    if (out.sparse) {
-      throw InputError({.input = input_name, .text = spec},
-                       "the scenario holds a sparse state-space model: only `locus bode`, "
-                       "`locus margins`, `locus sweep` and `locus solve` accept one");
-    }
-    return out;
-  }
-  if (spec.rfind("mass-chain:", 0) == 0) {
-    throw InputError({.input = input_name, .position = 0, .text = spec},
-                     "a mass-chain model is a sparse state-space model: only `locus bode` and "
-                     "`locus margins` accept one");
-  }
+// An expression as the loop; a name-like text that is no built-in scenario says both readings.
+ModelSource ExpressionModel(const std::string& spec, const std::string& input_name,
+                            const Parameters& parameters) {
   ModelSource out;
   try {
     out.loop = ParseTransferFunction(spec, parameters, input_name);
@@ -123,4 +101,4 @@ ModelSource LoadModel(const std::string& spec, const std::string& input_name,
   return out;
 }
 
-}  // namespace locus
+}  // namespace locus::detail

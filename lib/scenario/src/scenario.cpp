@@ -12,7 +12,9 @@
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/tolerances.hpp"
+#include "locus/pilot/scenarios.hpp"
 #include "locus/scenario/sparse_model.hpp"
+#include "model_source_detail.hpp"
 
 namespace locus {
 
@@ -354,7 +356,11 @@ ModelSource Scenario::Build(const Parameters& overrides) const {
   } else if (model_kind == "state_space" || model_kind == "mass_chain") {
     out = BuildSparseModelSource(sparse, parameters, overrides, file);
   } else {
-    out = LoadModel(builtin, where, values);
+    const pilot::BuiltinScenario* b = pilot::FindBuiltinScenario(builtin);
+    if (b == nullptr)
+      out = LoadModel(builtin, where, values);  // names the bad builtin
+    else
+      out = detail::BuiltinModel(*b, where, values);
   }
   out.kind = "scenario-file";
   out.name = file;

@@ -205,30 +205,22 @@ ModelSource BuildSparseModelSource(const ScenarioSparseModel& r, const Parameter
   return out;
 }
 
-ModelSource LoadAnyModel(const std::string& spec, const std::string& input_name,
-                         const Parameters& parameters) {
-  const std::string prefix = "mass-chain:";
-  if (spec.rfind(prefix, 0) == 0) {
-    std::string pilot;
-    MassChainOptions o = ParseMassChainSpec(spec.substr(prefix.size()), input_name, &pilot);
-    const SplitValues split = SplitOverrides(parameters, true, pilot, {}, input_name);
-    o = ApplyMassChainOverrides(o, split.chain, input_name);
-    ModelSource out;
-    out.kind = "mass-chain";
-    out.name = spec;
-    out.description = "mass chain of " + std::to_string(o.masses) + " masses (" +
-                      std::to_string(2 * o.masses) + " states)";
-    const SparseStateSpace chain = MassChain(o);
-    out.assumptions.push_back(chain.Facts().source);
-    out.sparse = std::make_shared<const SparseLoop>(
-        MakeLoop(chain, "", pilot, {}, split.pilot, input_name, &out.assumptions));
-    for (const auto& [k, v] : parameters) out.assumptions.push_back(k + " = " + locus::Format(v));
-    return out;
-  }
-  if (spec.size() >= 5 && spec.compare(spec.size() - 5, 5, ".toml") == 0) {
-    return LoadScenarioFile(spec).Build(parameters);
-  }
-  return LoadModel(spec, input_name, parameters);
+ModelSource MassChainModel(const std::string& spec, MassChainOptions options,
+                           const std::string& pilot, const Parameters& parameters,
+                           const std::string& input_name) {
+  const SplitValues split = SplitOverrides(parameters, true, pilot, {}, input_name);
+  const MassChainOptions o = ApplyMassChainOverrides(options, split.chain, input_name);
+  ModelSource out;
+  out.kind = "mass-chain";
+  out.name = spec;
+  out.description = "mass chain of " + std::to_string(o.masses) + " masses (" +
+                    std::to_string(2 * o.masses) + " states)";
+  const SparseStateSpace chain = MassChain(o);
+  out.assumptions.push_back(chain.Facts().source);
+  out.sparse = std::make_shared<const SparseLoop>(
+      MakeLoop(chain, "", pilot, {}, split.pilot, input_name, &out.assumptions));
+  for (const auto& [k, v] : parameters) out.assumptions.push_back(k + " = " + locus::Format(v));
+  return out;
 }
 
 BodeData Bode(const ModelSource& model, const BodeOptions& options) {

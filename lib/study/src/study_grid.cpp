@@ -10,6 +10,7 @@
 #include "locus/core/format.hpp"
 #include "locus/delay/tolerances.hpp"
 #include "locus/pilot/scenarios.hpp"
+#include "locus/scenario/resolve.hpp"
 #include "locus/scenario/scenario.hpp"
 #include "locus/scenario/sparse_model.hpp"
 #include "locus/study/study.hpp"
@@ -62,11 +63,6 @@ std::string UnitSuffix(const std::string& description) {
     }
   }
   return "";
-}
-
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 }  // namespace
@@ -313,7 +309,8 @@ struct StudyTarget::Impl {
   std::string spec;
   std::string input_name;
   const pilot::BuiltinScenario* builtin = nullptr;  ///< the built-in (directly or via a file)
-  std::optional<Scenario> file;                     ///< a scenario file
+  ModelSpec model;                                  ///< the MODEL, parsed once
+  const Scenario* file = nullptr;                   ///< model.scenario when a scenario file
   /// A sparse model (mass-chain spec or a state_space / mass_chain scenario file): its
   /// parameters (SparseModelParameters), the chain's options as given and the pilot in series.
   bool sparse = false;
@@ -333,29 +330,17 @@ StudyTarget StudyTarget::Load(const std::string& spec, const std::string& input_
   auto impl = std::make_shared<Impl>();
   impl->spec = spec;
   impl->input_name = input_name;
-  impl->builtin = pilot::FindBuiltinScenario(spec);
-  std::string pilot_name;
-  const std::string chain_prefix = "mass-chain:";
-  if (impl->builtin == nullptr && spec.rfind(chain_prefix, 0) == 0) {
+  impl->model = ParseModelSpec(spec, input_name);  // the one resolver: MODEL parsed once
+  const ModelSpec& m = impl->model;
+  impl->builtin = m.builtin;
+  if (m.scenario) impl->file = &*m.scenario;
+  if (m.IsSparse()) {
     impl->sparse = true;
-    impl->chain = ParseMassChainSpec(spec.substr(chain_prefix.size()), input_name, &pilot_name);
-    impl->sparse_parameters = SparseModelParameters(true, pilot_name, {});
-  } else if (impl->builtin == nullptr && EndsWith(spec, ".toml")) {
-    impl->file = LoadScenarioFile(spec);
-    const Scenario& f = *impl->file;
-    if (f.model_kind == "builtin") {
-      impl->builtin = pilot::FindBuiltinScenario(f.builtin);
-    } else if (f.model_kind == "state_space" || f.model_kind == "mass_chain") {
-      impl->sparse = true;
-      pilot_name = f.sparse.pilot;
-      if (f.model_kind == "mass_chain") {
-        impl->chain = ParseMassChainSpec(f.sparse.mass_chain, spec + ", key 'model.mass_chain'");
-      }
-      impl->sparse_parameters =
-          SparseModelParameters(f.model_kind == "mass_chain", pilot_name, f.parameters);
-    }
+    impl->chain = m.chain;
+    impl->sparse_parameters = SparseModelParameters(
+        m.chain.has_value(), m.sparse_pilot, m.scenario ? m.scenario->parameters : Parameters{});
   }
-  if (!pilot_name.empty()) impl->sparse_pilot = pilot::FindBuiltinScenario(pilot_name);
+  if (!m.sparse_pilot.empty()) impl->sparse_pilot = pilot::FindBuiltinScenario(m.sparse_pilot);
   StudyTarget t;
   t.impl_ = std::move(impl);
   return t;
@@ -516,9 +501,7 @@ std::string StudyTarget::ParameterColumn(const std::string& name) const {
 }
 
 ModelSource StudyTarget::Build(const Parameters& values) const {
-  if (impl_->file) return impl_->file->Build(values);
-  if (impl_->sparse) return LoadAnyModel(impl_->spec, impl_->input_name, values);
-  return LoadModel(impl_->spec, impl_->input_name, values);
+  return BuildModel(impl_->model, values);
 }
 
 Polynomial StudyTarget::InnerCharacteristicPolynomial(const Parameters& values) const {

@@ -22,6 +22,7 @@
 #include "locus/pilot/structural_model.hpp"
 #include "locus/rootlocus/root_locus.hpp"
 #include "locus/scenario/model_source.hpp"
+#include "locus/scenario/resolve.hpp"
 #include "locus/scenario/scenario.hpp"
 #include "locus/scenario/sparse_model.hpp"
 #include "locus/sim/sim.hpp"

@@ -69,8 +69,16 @@ TransferFunction PilotFactor(const std::string& name, const std::string& input_n
                              std::vector<std::string>* assumptions,
                              const Parameters& overrides = {});
 
+/// The mass chain of "mass-chain:..." (`spec`, as given) with `options` as parsed from it and
+/// `pilot` (a built-in scenario whose pilot is in series, "" none), with `parameters` sorted
+/// into the chain's and the pilot's as SparseModelParameters says.
+ModelSource MassChainModel(const std::string& spec, MassChainOptions options,
+                           const std::string& pilot, const Parameters& parameters,
+                           const std::string& input_name);
+
 /// LoadModel (model_source.hpp) plus the sparse forms above (ModelSource::sparse set, loop left
-/// zero). For a sparse model `parameters` are overrides as SparseModelParameters says.
+/// zero): BuildModel(ParseModelSpec(spec)) of locus/scenario/resolve.hpp. For a sparse model
+/// `parameters` are overrides as SparseModelParameters says.
 ModelSource LoadAnyModel(const std::string& spec, const std::string& input_name = "MODEL",
                          const Parameters& parameters = {});
 

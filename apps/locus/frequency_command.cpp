@@ -1,0 +1,80 @@
+#include "frequency_command.hpp"
+
+#include "frequency_options.hpp"
+#include "locus/core/error.hpp"
+#include "locus/frequency/tolerances.hpp"
+#include "locus/scenario/resolve.hpp"
+
+namespace locus::cli {
+
+void AddFrequencyOptions(CLI::App& sub, FrequencyCommandOptions* o,
+                         const FrequencyOptionHelp& help) {
+  sub.add_option("MODEL", o->model, help.model)->required();
+  AddParamOption(sub, &o->parameters);
+  sub.add_option("--delay", o->delay,
+                 "exact (default) or pade:N to replace the delay by its [N/N] Pade approximant");
+  sub.add_option("--range", o->range, help.range);
+  if (help.points) {
+    sub.add_option("--points", o->points,
+                   "base log-spaced points (default " + std::to_string(tol::kBodeDefaultPoints) +
+                       "); the adaptive grid adds more");
+  }
+  sub.add_flag("--json", o->json, help.json);
+  sub.add_option("--csv", o->csv, help.csv);
+  AddPlotOptions(sub, &o->plot);
+}
+
+FrequencyModel ResolveFrequencyModel(const FrequencyCommandOptions& o, bool uses_points,
+                                     bool accepts_sparse) {
+  // Options first: a bad option is reported before the model is loaded.
+  if (!o.delay.empty()) (void)ParseDelayModel(o.delay);
+  std::optional<std::pair<double, double>> range;
+  if (!o.range.empty()) range = ParseRange(o.range);
+  std::optional<int> points;
+  if (uses_points && !o.points.empty()) {
+    points = ParseCount(o.points, "--points", 2, tol::kBodeMaxPoints);
+  }
+  const Parameters parameters = ParseParamAssignments(o.parameters);
+  const ModelSpec spec = o.model.rfind("mass-chain:", 0) == 0 && !accepts_sparse
+                             ? ModelSpec{.kind = ModelSpec::Kind::kMassChain, .text = o.model}
+                             : ParseModelSpec(o.model);
+  FrequencyModel out;
+  if (spec.IsSparse() && accepts_sparse) {
+    if (!o.delay.empty() || o.plot.Requested()) {
+      throw InputError({.input = "MODEL", .text = o.model},
+                       "--delay, --plot and --show are not available for a sparse state-space "
+                       "model (its delay is always exact)");
+    }
+    out.sparse = BuildModel(spec, parameters);
+    if (range) {
+      out.sparse_bode.omega_min_rad_s = out.sparse_margins.omega_min_rad_s = range->first;
+      out.sparse_bode.omega_max_rad_s = out.sparse_margins.omega_max_rad_s = range->second;
+    }
+    if (points) out.sparse_bode.points = *points;
+    return out;
+  }
+  out.inputs = ResolveFrequencyInputs(spec, o.delay, o.range, uses_points ? o.points : "",
+                                      uses_points, parameters);
+  return out;
+}
+
+void PrintCurveSummary(const std::string& what, const FrequencyInputs& in,
+                       const std::vector<double>& omega_rad_s, int base_points, int added_points,
+                       const std::string& range_rule, const std::vector<std::string>& notes,
+                       const FrequencyCommandOptions& options, const std::string& csv_columns) {
+  MarginOptions mo = in.margins;
+  mo.omega_min_rad_s = omega_rad_s.front();
+  mo.omega_max_rad_s = omega_rad_s.back();
+  const MarginReport margins = Margins(in.input.model.loop, mo);
+  std::cout << what << " curve of " << in.input.model.name << " (" << in.DelayModel() << " delay)\n"
+            << "  " << omega_rad_s.size() << " points (" << base_points << " base, " << added_points
+            << " adaptive) from " << locus::Format(omega_rad_s.front()) << " to "
+            << locus::Format(omega_rad_s.back()) << " rad/s (" << range_rule << ")\n";
+  std::cout << io::MarginsTable(margins, in.input.model.name);
+  for (const std::string& a : in.input.model.assumptions) std::cout << "  - assumes: " << a << "\n";
+  for (const std::string& n : notes) std::cout << "  - note: " << n << "\n";
+  if (!options.csv.empty()) std::cout << "wrote " << options.csv << " (" << csv_columns << ")\n";
+  if (!options.plot.path.empty()) std::cout << "wrote " << options.plot.path << "\n";
+}
+
+}  // namespace locus::cli

@@ -1,0 +1,117 @@
+// The model resolver (locus/scenario/resolve.hpp) and the two entry points built on it,
+// LoadModel (model_source.hpp) and LoadAnyModel (sparse_model.hpp).
+#include "locus/scenario/resolve.hpp"
+
+#include <string>
+
+#include "locus/core/error.hpp"
+#include "locus/scenario/sparse_model.hpp"
+#include "model_source_detail.hpp"
+
+namespace locus {
+namespace {
+
+const std::string kChainPrefix = "mass-chain:";
+
+bool StartsWith(const std::string& s, const std::string& prefix) {
+  return s.rfind(prefix, 0) == 0;
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+bool SparseKind(const std::string& model_kind) {
+  return model_kind == "state_space" || model_kind == "mass_chain";
+}
+
+}  // namespace
+
+bool ModelSpec::IsSparse() const {
+  if (kind == Kind::kMassChain) return true;
+  return kind == Kind::kScenarioFile && scenario && SparseKind(scenario->model_kind);
+}
+
+std::string ModelSpec::KindName() const {
+  switch (kind) {
+    case Kind::kBuiltin:
+      return "builtin";
+    case Kind::kScenarioFile:
+      return "scenario-file";
+    case Kind::kMassChain:
+      return "mass-chain";
+    case Kind::kExpression:
+      break;
+  }
+  return "expression";
+}
+
+ModelSpec ParseModelSpec(const std::string& text, const std::string& input_name) {
+  ModelSpec m;
+  m.text = text;
+  m.input_name = input_name;
+  if (const pilot::BuiltinScenario* builtin = pilot::FindBuiltinScenario(text)) {
+    m.kind = ModelSpec::Kind::kBuiltin;
+    m.builtin = builtin;
+    return m;
+  }
+  if (StartsWith(text, kChainPrefix)) {
+    m.kind = ModelSpec::Kind::kMassChain;
+    m.chain = ParseMassChainSpec(text.substr(kChainPrefix.size()), input_name, &m.sparse_pilot);
+    return m;
+  }
+  if (EndsWith(text, ".toml")) {
+    m.kind = ModelSpec::Kind::kScenarioFile;
+    m.scenario = LoadScenarioFile(text);
+    const Scenario& f = *m.scenario;
+    if (f.model_kind == "builtin") m.builtin = pilot::FindBuiltinScenario(f.builtin);
+    if (SparseKind(f.model_kind)) m.sparse_pilot = f.sparse.pilot;
+    if (f.model_kind == "mass_chain") {
+      // A pilot= inside the spec is refused when the model is built ("give the pilot as
+      // [model] pilot"), as ParseScenario leaves it.
+      std::string ignored;
+      m.chain =
+          ParseMassChainSpec(f.sparse.mass_chain, text + ", key 'model.mass_chain'", &ignored);
+    }
+    return m;
+  }
+  return m;  // an expression, parsed when built
+}
+
+ModelSource BuildModel(const ModelSpec& spec, const Parameters& parameters) {
+  switch (spec.kind) {
+    case ModelSpec::Kind::kBuiltin:
+      return detail::BuiltinModel(*spec.builtin, spec.input_name, parameters);
+    case ModelSpec::Kind::kScenarioFile:
+      return spec.scenario->Build(parameters);
+    case ModelSpec::Kind::kMassChain:
+      return MassChainModel(spec.text, *spec.chain, spec.sparse_pilot, parameters, spec.input_name);
+    case ModelSpec::Kind::kExpression:
+      break;
+  }
+  return detail::ExpressionModel(spec.text, spec.input_name, parameters);
+}
+
+ModelSource LoadModel(const std::string& spec, const std::string& input_name,
+                      const Parameters& parameters) {
+  if (StartsWith(spec, kChainPrefix) && pilot::FindBuiltinScenario(spec) == nullptr) {
+    throw InputError({.input = input_name, .position = 0, .text = spec},
+                     "a mass-chain model is a sparse state-space model: only `locus bode` and "
+                     "`locus margins` accept one");
+  }
+  const ModelSpec m = ParseModelSpec(spec, input_name);
+  if (m.IsSparse()) {
+    throw InputError({.input = input_name, .text = spec},
+                     "the scenario holds a sparse state-space model: only `locus bode`, "
+                     "`locus margins`, `locus sweep` and `locus solve` accept one");
+  }
+  return BuildModel(m, parameters);
+}
+
+ModelSource LoadAnyModel(const std::string& spec, const std::string& input_name,
+                         const Parameters& parameters) {
+  return BuildModel(ParseModelSpec(spec, input_name), parameters);
+}
+
+}  // namespace locus
