@@ -21,6 +21,9 @@ function(locus_add_module_tests module)
   target_compile_definitions(locus_${module}_tests PRIVATE
     LOCUS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   locus_set_warnings(locus_${module}_tests)
+  # GoogleTest's headers are parsed once per executable, not once per test file.
+  target_precompile_headers(locus_${module}_tests PRIVATE <gtest/gtest.h> <cmath> <complex>
+                            <string> <vector>)
   gtest_discover_tests(locus_${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 

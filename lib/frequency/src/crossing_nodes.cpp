@@ -140,7 +140,7 @@ LOCUS_AVX2_CLONES void TermSlopeSums(int n, double w, const double* re, const do
 
 NodeStore::NodeStore(const FrequencyEvaluator& ev)
     : ev_(ev),
-      f_(ev.Factors()),
+      f_(detail::FactorsAccess::Of(ev)),
       n_(static_cast<int>(f_.terms.size())),
       log_gain_(std::log(std::abs(f_.gain))) {
   // The terms as arrays (RegularTerms uses them when no term is on the j omega axis).

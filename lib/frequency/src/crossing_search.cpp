@@ -21,7 +21,7 @@ using namespace crossing;  // NOLINT: Kind, Envelope, NodeStore, kPi, kTwoPi
 class Search {
  public:
   Search(const FrequencyEvaluator& ev, const SearchRequest& req)
-      : ev_(ev), f_(ev.Factors()), req_(req), nodes_(ev) {}
+      : ev_(ev), f_(detail::FactorsAccess::Of(ev)), req_(req), nodes_(ev) {}
 
   SearchResult Run();
 

@@ -185,7 +185,7 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
 }  // namespace detail
 
 FrequencyRange DefaultFrequencyRange(const FrequencyEvaluator& loop) {
-  return detail::AnalyseRange(loop.Factors(), 0.0, 0.0).range;
+  return detail::AnalyseRange(detail::FactorsAccess::Of(loop), 0.0, 0.0).range;
 }
 
 bool BodeOptions::IsValid(std::string* why) const {
@@ -213,7 +213,7 @@ BodeData Bode(const TransferFunction& loop, const BodeOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError({.input = "BodeOptions"}, why);
   const FrequencyEvaluator ev(loop);
-  const detail::LoopFactors& f = ev.Factors();
+  const detail::LoopFactors& f = detail::FactorsAccess::Of(ev);
   BodeData out;
   out.range = detail::AnalyseRange(f, options.omega_min_rad_s, options.omega_max_rad_s).range;
   const double lo = out.range.lo_rad_s;

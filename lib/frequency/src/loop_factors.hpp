@@ -150,4 +150,9 @@ struct RangeAnalysis {
 };
 RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_s);
 
+/// The factored model of a FrequencyEvaluator (the public header keeps it opaque).
+struct FactorsAccess {
+  static const LoopFactors& Of(const FrequencyEvaluator& ev) { return *ev.factors_; }
+};
+
 }  // namespace locus::detail

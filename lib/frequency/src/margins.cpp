@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "crossing_search.hpp"
+#include "headline_margins.hpp"
 #include "locus/core/detail/vector_math.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
@@ -203,7 +204,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
     }
   }
   const FrequencyEvaluator ev(loop);
-  const detail::LoopFactors& f = ev.Factors();
+  const detail::LoopFactors& f = detail::FactorsAccess::Of(ev);
   const bool default_range = !(options.omega_min_rad_s > 0.0);
   const detail::RangeAnalysis ranged =
       detail::AnalyseRange(f, options.omega_min_rad_s, options.omega_max_rad_s);
@@ -334,25 +335,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   }
 
   // Headline values, MATLAB margin's choice.
-  for (const auto& p : rep.phase_crossovers) {
-    if (std::isnan(rep.gain_margin_omega_rad_s) ||
-        std::abs(p.gain_margin_db) < std::abs(rep.gain_margin_db)) {
-      rep.gain_margin = p.gain_margin;
-      rep.gain_margin_db = p.gain_margin_db;
-      rep.gain_margin_omega_rad_s = p.omega_rad_s;
-    }
-  }
-  for (const auto& g : rep.gain_crossovers) {
-    if (std::isnan(rep.phase_margin_omega_rad_s) ||
-        std::abs(g.phase_margin_deg) < std::abs(rep.phase_margin_deg)) {
-      rep.phase_margin_deg = g.phase_margin_deg;
-      rep.phase_margin_omega_rad_s = g.omega_rad_s;
-    }
-    if (std::isnan(rep.delay_margin_omega_rad_s) || g.delay_margin_s < rep.delay_margin_s) {
-      rep.delay_margin_s = g.delay_margin_s;
-      rep.delay_margin_omega_rad_s = g.omega_rad_s;
-    }
-  }
+  detail::ChooseHeadlineMargins(&rep);
   for (const auto& [a, b] : found.gain_on_level) {
     Note(&rep, "|L(jw)| = 1 identically on [" + locus::Format(a) + ", " + locus::Format(b) +
                    "] rad/s (an all-pass factor): no single gain crossover can be named there");

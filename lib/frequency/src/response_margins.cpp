@@ -7,6 +7,7 @@
 #include <numbers>
 #include <optional>
 
+#include "headline_margins.hpp"
 #include "locus/core/detail/brent.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
@@ -403,25 +404,7 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
   }
 
   // Headline margins (MATLAB margin's choice).
-  for (const auto& p : rep.phase_crossovers) {
-    if (std::isnan(rep.gain_margin_omega_rad_s) ||
-        std::abs(p.gain_margin_db) < std::abs(rep.gain_margin_db)) {
-      rep.gain_margin = p.gain_margin;
-      rep.gain_margin_db = p.gain_margin_db;
-      rep.gain_margin_omega_rad_s = p.omega_rad_s;
-    }
-  }
-  for (const auto& g : rep.gain_crossovers) {
-    if (std::isnan(rep.phase_margin_omega_rad_s) ||
-        std::abs(g.phase_margin_deg) < std::abs(rep.phase_margin_deg)) {
-      rep.phase_margin_deg = g.phase_margin_deg;
-      rep.phase_margin_omega_rad_s = g.omega_rad_s;
-    }
-    if (std::isnan(rep.delay_margin_omega_rad_s) || g.delay_margin_s < rep.delay_margin_s) {
-      rep.delay_margin_s = g.delay_margin_s;
-      rep.delay_margin_omega_rad_s = g.omega_rad_s;
-    }
-  }
+  detail::ChooseHeadlineMargins(&rep);
   if (rep.gain_crossovers.empty()) {
     note("no gain crossover in the range: the phase and delay margins are infinite");
   }

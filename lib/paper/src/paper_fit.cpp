@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "locus/core/detail/brent.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/paper/paper_study.hpp"
@@ -122,137 +123,6 @@ std::vector<double> LogSpaced(double lo, double hi, int n) {
   return w;
 }
 
-RootResult BrentZero(const std::function<double(double)>& f, double a, double b, double fa,
-                     double fb, double xtol, int max_evaluations) {
-  constexpr double kEps = std::numeric_limits<double>::epsilon();
-  RootResult r;
-  if (fa == 0.0) return {a, 0.0, 0, true};
-  if (fb == 0.0) return {b, 0.0, 0, true};
-  if ((fa > 0.0) == (fb > 0.0)) return {b, fb, 0, false};
-  double c = a, fc = fa, d = b - a, e = d;
-  for (;;) {
-    if ((fb > 0.0) == (fc > 0.0)) {
-      c = a;
-      fc = fa;
-      d = e = b - a;
-    }
-    if (std::abs(fc) < std::abs(fb)) {
-      a = b;
-      b = c;
-      c = a;
-      fa = fb;
-      fb = fc;
-      fc = fa;
-    }
-    const double tol = 2.0 * kEps * std::abs(b) + 0.5 * xtol;
-    const double m = 0.5 * (c - b);
-    if (std::abs(m) <= tol || fb == 0.0) {
-      r.x = b;
-      r.fx = fb;
-      r.converged = true;
-      return r;
-    }
-    if (r.evaluations >= max_evaluations) {
-      r.x = b;
-      r.fx = fb;
-      return r;
-    }
-    if (std::abs(e) < tol || std::abs(fa) <= std::abs(fb)) {
-      d = e = m;  // bisection
-    } else {
-      double p = 0.0, q = 0.0;
-      const double sb = fb / fa;
-      if (a == c) {  // secant
-        p = 2.0 * m * sb;
-        q = 1.0 - sb;
-      } else {  // inverse quadratic interpolation
-        const double qa = fa / fc;
-        const double rb = fb / fc;
-        p = sb * (2.0 * m * qa * (qa - rb) - (b - a) * (rb - 1.0));
-        q = (qa - 1.0) * (rb - 1.0) * (sb - 1.0);
-      }
-      if (p > 0.0) {
-        q = -q;
-      } else {
-        p = -p;
-      }
-      if (2.0 * p < 3.0 * m * q - std::abs(tol * q) && p < std::abs(0.5 * e * q)) {
-        e = d;
-        d = p / q;
-      } else {
-        d = e = m;
-      }
-    }
-    a = b;
-    fa = fb;
-    b += std::abs(d) > tol ? d : (m > 0.0 ? tol : -tol);
-    fb = f(b);
-    ++r.evaluations;
-  }
-}
-
-double GoldenMinimize(const std::function<double(double)>& f, double a, double b, double tol,
-                      int* evaluations) {
-  // Brent's localmin (Algorithms for Minimization without Derivatives, ch. 5): golden section
-  // safeguarding parabolic interpolation.
-  constexpr double kGolden = 0.3819660112501051;  // (3 - sqrt 5)/2
-  double v = a + kGolden * (b - a);
-  double w = v, x = v;
-  double fx = f(x);
-  ++*evaluations;
-  double fv = fx, fw = fx;
-  double d = 0.0, e = 0.0;
-  for (int iter = 0; iter < 200; ++iter) {
-    const double m = 0.5 * (a + b);
-    const double t1 = tol * std::abs(x) + 1e-14;
-    const double t2 = 2.0 * t1;
-    if (std::abs(x - m) <= t2 - 0.5 * (b - a)) break;
-    double p = 0.0, q = 0.0, r = 0.0;
-    if (std::abs(e) > t1) {
-      r = (x - w) * (fx - fv);
-      q = (x - v) * (fx - fw);
-      p = (x - v) * q - (x - w) * r;
-      q = 2.0 * (q - r);
-      if (q > 0.0) p = -p;
-      q = std::abs(q);
-      r = e;
-      e = d;
-    }
-    if (std::abs(p) < std::abs(0.5 * q * r) && p > q * (a - x) && p < q * (b - x)) {
-      d = p / q;
-      const double u = x + d;
-      if (u - a < t2 || b - u < t2) d = x < m ? t1 : -t1;
-    } else {
-      e = (x < m ? b : a) - x;
-      d = kGolden * e;
-    }
-    const double u = x + (std::abs(d) >= t1 ? d : (d > 0.0 ? t1 : -t1));
-    const double fu = f(u);
-    ++*evaluations;
-    if (fu <= fx) {
-      (u < x ? b : a) = x;
-      v = w;
-      fv = fw;
-      w = x;
-      fw = fx;
-      x = u;
-      fx = fu;
-    } else {
-      (u < x ? a : b) = u;
-      if (fu <= fw || w == x) {
-        v = w;
-        fv = fw;
-        w = u;
-        fw = fu;
-      } else if (fu <= fv || v == x || v == w) {
-        v = u;
-        fv = fu;
-      }
-    }
-  }
-  return x;
-}
-
 }  // namespace detail
 
 PilotFormFit FitPilotForm(const DelaySum& y, bool lead, bool lag, double omega_min_rad_s,
@@ -318,15 +188,19 @@ PilotFormFit FitPilotForm(const DelaySum& y, bool lead, bool lag, double omega_m
       const double before = best;
       if (lead) {
         const auto f = [&](double u) { return objective(u, u_lag); };
-        u_lead = detail::GoldenMinimize(f, std::max(u_lo - 4.0 * du, u_lead - window),
-                                        std::min(u_hi + 4.0 * du, u_lead + window),
-                                        tol::kPaperFitRel, &fit.evaluations);
+        const locus::detail::BrentResult m = locus::detail::BrentMinimize(
+            f, std::max(u_lo - 4.0 * du, u_lead - window),
+            std::min(u_hi + 4.0 * du, u_lead + window), tol::kPaperFitRel, tol::kPaperFitAbs);
+        u_lead = m.x;
+        fit.evaluations += m.evaluations;
       }
       if (lag) {
         const auto f = [&](double u) { return objective(u_lead, u); };
-        u_lag = detail::GoldenMinimize(f, std::max(u_lo - 4.0 * du, u_lag - window),
-                                       std::min(u_hi + 4.0 * du, u_lag + window), tol::kPaperFitRel,
-                                       &fit.evaluations);
+        const locus::detail::BrentResult m = locus::detail::BrentMinimize(
+            f, std::max(u_lo - 4.0 * du, u_lag - window), std::min(u_hi + 4.0 * du, u_lag + window),
+            tol::kPaperFitRel, tol::kPaperFitAbs);
+        u_lag = m.x;
+        fit.evaluations += m.evaluations;
       }
       best = objective(u_lead, u_lag);
       if (!(lead && lag) || before - best <= tol::kPaperFitRel * std::max(best, 1e-300)) break;

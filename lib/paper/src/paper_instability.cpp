@@ -5,9 +5,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "locus/core/detail/brent.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/pade.hpp"
+#include "locus/delay/quasi_polynomial.hpp"
 #include "locus/paper/paper_study.hpp"
 #include "locus/paper/tolerances.hpp"
 #include "paper_detail.hpp"
@@ -80,60 +82,24 @@ double GainForOscillation(const TransferFunction& g, double omega, double k_hi,
                          "at " +
                          locus::Format(omega) + " rad/s");
   }
-  const detail::RootResult b =
-      detail::BrentZero(f, lo, k_hi, f_lo, f_hi, tol::kPaperGainSearchRel * k_hi);
+  const locus::detail::BrentResult b =
+      locus::detail::BrentZero(f, lo, k_hi, f_lo, f_hi, tol::kPaperGainSearchRel * k_hi);
   if (!b.converged) throw NumericalError(what + ": the gain search did not converge");
   return b.x;
 }
 
-struct QuasiRoot {
-  Complex s;
-  double gain = 0.0;
-  int iterations = 0;
-  double residual = 0.0;
-};
-
-/// Newton on F(sigma, K) = D(s) + K N(s) exp(-s T) = 0 with s = sigma + j omega fixed in its
-/// imaginary part: two real equations (Re F, Im F) in two real unknowns (sigma, K), with
-///   dF/dsigma = D'(s) + K exp(-s T) (N'(s) - T N(s)),   dF/dK = N(s) exp(-s T).
-QuasiRoot NewtonOnQuasiPolynomial(const TransferFunction& g, double omega, Complex start,
-                                  double gain_start) {
-  const Polynomial& num = g.Num();
-  const Polynomial& den = g.Den();
-  const Polynomial dnum = num.Derivative();
-  const Polynomial dden = den.Derivative();
-  const double delay = g.Delay();
-  QuasiRoot r;
-  double sigma = start.real();
-  double k = gain_start;
-  for (r.iterations = 1; r.iterations <= tol::kPaperNewtonMaxIterations; ++r.iterations) {
-    const Complex s(sigma, omega);
-    const Complex e = std::exp(-s * delay);
-    const Complex n = num.Evaluate(s) * e;
-    const Complex d = den.Evaluate(s);
-    const Complex f = d + k * n;
-    const Complex f_sigma = dden.Evaluate(s) + k * e * (dnum.Evaluate(s) - delay * num.Evaluate(s));
-    const Complex f_k = n;
-    // [Re f_sigma  Re f_k] [ds]   [Re f]
-    // [Im f_sigma  Im f_k] [dk] = -[Im f]
-    const double det = f_sigma.real() * f_k.imag() - f_k.real() * f_sigma.imag();
-    if (det == 0.0 || !std::isfinite(det)) break;
-    const double ds = -(f.real() * f_k.imag() - f_k.real() * f.imag()) / det;
-    const double dk = -(f_sigma.real() * f.imag() - f.real() * f_sigma.imag()) / det;
-    sigma += ds;
-    k += dk;
-    if (std::abs(ds) <= tol::kPaperNewtonStepRel * std::abs(s) &&
-        std::abs(dk) <= tol::kPaperNewtonStepRel * std::abs(k)) {
-      break;
-    }
-  }
-  r.s = Complex(sigma, omega);
-  r.gain = k;
-  const Complex e = std::exp(-r.s * delay);
-  const Complex d = den.Evaluate(r.s);
-  const Complex kn = k * num.Evaluate(r.s) * e;
-  r.residual = std::abs(d + kn) / (std::abs(d) + std::abs(kn));
-  if (!(r.residual <= tol::kPaperQuasiPolynomialResidual)) {
+/// The root of the exact characteristic quasi-polynomial D(s) + K N(s) exp(-s T) of 1 + K g with
+/// Im s = omega, and the gain K there: Newton in (Re s, K) from (Re start, gain_start)
+/// (QuasiPolynomialRootAtFrequency). NumericalError when it does not converge.
+QuasiPolynomialRootResult NewtonOnQuasiPolynomial(const TransferFunction& g, double omega,
+                                                  Complex start, double gain_start) {
+  QuasiPolynomialNewtonOptions o;
+  // The oscillation root is simple and well conditioned, and the report states this stricter
+  // acceptance (tol::kPaperQuasiPolynomialResidual) for the claims checked against the root.
+  o.residual = tol::kPaperQuasiPolynomialResidual;
+  const QuasiPolynomialRootResult r =
+      QuasiPolynomialRootAtFrequency(QuasiPolynomial(g), omega, start.real(), gain_start, o);
+  if (!r.converged) {
     throw NumericalError(
         "Newton on the exact characteristic quasi-polynomial did not converge "
         "(relative residual " +
@@ -165,7 +131,7 @@ CrossoverModelDelay SolveCrossoverModelDelay(double omega_rad_s, double tol_s) {
   double f_hi = f(hi);
   for (int i = 0; i < 20 && f_lo < 0.0; ++i) f_lo = f(lo /= 4.0);
   for (int i = 0; i < 20 && f_hi > 0.0; ++i) f_hi = f(hi *= 4.0);
-  const detail::RootResult b = detail::BrentZero(f, lo, hi, f_lo, f_hi, tol_s);
+  const locus::detail::BrentResult b = locus::detail::BrentZero(f, lo, hi, f_lo, f_hi, tol_s);
   if (!b.converged) throw NumericalError("crossover-model delay: Brent did not converge");
   r.tau_e_s = b.x;
   return r;
@@ -220,7 +186,7 @@ InstabilityStudy StudyInstability(const Fig12Study& fig12, const LoopStudy& fig1
   r.lag_bracket_lo_s = lo;
   r.lag_bracket_hi_s = hi;
   r.lag_tolerance_s = root_tol;
-  const detail::RootResult b = detail::BrentZero(f, lo, hi, f_lo, f_hi, root_tol);
+  const locus::detail::BrentResult b = locus::detail::BrentZero(f, lo, hi, f_lo, f_hi, root_tol);
   if (!b.converged) throw NumericalError("T_lag study: Brent did not converge");
   r.lag_T_s = b.x;
   const JwCrossing at_lag = crossing_at(r.lag_T_s);
@@ -243,7 +209,8 @@ InstabilityStudy StudyInstability(const Fig12Study& fig12, const LoopStudy& fig1
   r.oscillation_pade_pole = s_n;
   r.oscillation_pade_next_order_change = std::abs(s_n1 - s_n) / std::abs(s_n);
 
-  const QuasiRoot exact = NewtonOnQuasiPolynomial(fig12.gain_function, target, s_n, k_n);
+  const QuasiPolynomialRootResult exact =
+      NewtonOnQuasiPolynomial(fig12.gain_function, target, s_n, k_n);
   if (std::abs(exact.s - s_n) >
       tol::kPaperPadeRootMatch * std::abs(s_n) + 4.0 * std::abs(s_n1 - s_n)) {
     throw NumericalError("oscillation study: the exact root " + locus::Format(exact.s) +

@@ -6,6 +6,7 @@
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/pade.hpp"
+#include "locus/delay/quasi_polynomial.hpp"
 #include "locus/frequency/margins.hpp"
 #include "locus/rootlocus/root_locus.hpp"
 #include "locus/study/study.hpp"
@@ -31,40 +32,28 @@ Complex Rightmost(const std::vector<Complex>& poles) {
   return {best.real(), std::abs(best.imag())};
 }
 
-/// Newton on D(s) + N(s) e^(-sT) from s0 (see the tolerances kStudy*).
+/// The root of the exact quasi-polynomial D(s) + N(s) e^(-sT) of 1 + L (L = N/D e^(-sT)) that
+/// Newton in s reaches from the Pade estimate s0 (QuasiPolynomialRoot, the delay module's
+/// default tolerances), the one with Im >= 0 of a pair. NumericalError when Newton does not
+/// converge or reaches another root (farther than tol::kStudyPadePoleMatch |s0| from s0).
 Complex RefineOnQuasiPolynomial(const TransferFunction& loop, Complex s0) {
-  const Polynomial& n = loop.Num();
-  const Polynomial& d = loop.Den();
-  const Polynomial dn = n.Derivative();
-  const Polynomial dd = d.Derivative();
-  const double t = loop.Delay();
-  Complex s = s0;
-  for (int it = 0; it < tol::kStudyNewtonMaxIterations; ++it) {
-    const Complex e = std::exp(-s * t);
-    const Complex f = d.Evaluate(s) + n.Evaluate(s) * e;
-    const Complex df = dd.Evaluate(s) + (dn.Evaluate(s) - t * n.Evaluate(s)) * e;
-    if (df == Complex(0.0, 0.0)) break;
-    const Complex step = f / df;
-    s -= step;
-    if (std::abs(step) <= tol::kStudyNewtonStepRel * std::max(std::abs(s), 1.0)) {
-      const Complex e2 = std::exp(-s * t);
-      const double scale = std::abs(d.Evaluate(s)) + std::abs(n.Evaluate(s) * e2);
-      const double residual = std::abs(d.Evaluate(s) + n.Evaluate(s) * e2);
-      if (residual > tol::kStudyQuasiPolynomialResidual * scale) {
-        throw NumericalError("dominant_pole: Newton on the exact quasi-polynomial stopped at s = " +
-                             locus::Format(s) + " with relative residual " +
-                             locus::Format(residual / scale, 3));
-      }
-      if (std::abs(s - s0) > tol::kStudyPadePoleMatch * std::max(std::abs(s0), 1e-300)) {
-        throw NumericalError("dominant_pole: Newton from the Pade estimate " + locus::Format(s0) +
-                             " converged to another root, " + locus::Format(s));
-      }
-      return {s.real(), std::abs(s.imag())};
-    }
+  const QuasiPolynomialRootResult r = QuasiPolynomialRoot(QuasiPolynomial(loop), 1.0, s0);
+  if (!r.step_converged) {
+    throw NumericalError(
+        "dominant_pole: Newton on the exact quasi-polynomial did not converge from " +
+        locus::Format(s0));
   }
-  throw NumericalError(
-      "dominant_pole: Newton on the exact quasi-polynomial did not converge from " +
-      locus::Format(s0));
+  const Complex s = r.s;
+  if (!r.converged) {
+    throw NumericalError(
+        "dominant_pole: Newton on the exact quasi-polynomial stopped at s = " + locus::Format(s) +
+        " with relative residual " + locus::Format(r.residual, 3));
+  }
+  if (std::abs(s - s0) > tol::kStudyPadePoleMatch * std::max(std::abs(s0), 1e-300)) {
+    throw NumericalError("dominant_pole: Newton from the Pade estimate " + locus::Format(s0) +
+                         " converged to another root, " + locus::Format(s));
+  }
+  return {s.real(), std::abs(s.imag())};
 }
 
 struct Columns {

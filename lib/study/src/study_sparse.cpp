@@ -9,6 +9,7 @@
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/pade.hpp"
+#include "locus/delay/quasi_polynomial.hpp"
 #include "locus/delay/tolerances.hpp"
 #include "locus/frequency/margins.hpp"
 #include "locus/frequency/tolerances.hpp"
@@ -65,18 +66,22 @@ LoopValue EvaluateLoop(const SparseLoop& loop, Complex s) {
   return {fv * gfull, fd * gfull + fv * gfull_d};
 }
 
-/// Newton on 1 + L(s) = 0 with the exact delay from the Pade estimate s0. Stops when the step is
-/// below tol::kStudyNewtonStepRel |s|, or after tol::kStudyNewtonMaxIterations steps at the
-/// iterate with the smallest residual (a sparse LU evaluates L to a few ulps times its
-/// condition, so the step may never get that small); either way the relative residual
-/// |1 + L| / (1 + |L|) must be at most tol::kStudyQuasiPolynomialResidual.
+/// Newton on 1 + L(s) = 0 with the exact delay from the Pade estimate s0: the quasi-polynomial
+/// D + N e^(-sT) divided by D, with L evaluated by a sparse LU rather than from polynomials, so
+/// it is not QuasiPolynomialRoot; it shares that iteration's stop rule (NewtonStepConverged),
+/// its tolerances (QuasiPolynomialNewtonOptions' defaults) and its acceptance (RelativeResidual,
+/// here |1 + L| / (1 + |L|)). Stops when the step is below the stop rule, or after
+/// max_iterations steps at the iterate with the smallest residual (a sparse LU evaluates L to a
+/// few ulps times its condition, so the step may never get that small); either way the relative
+/// residual must be at most the options' residual.
 Complex RefineOnLoop(const SparseLoop& loop, Complex s0) {
+  const QuasiPolynomialNewtonOptions o;
   Complex s = s0;
   Complex best = s0;
   double best_residual = std::numeric_limits<double>::infinity();
-  for (int it = 0; it < tol::kStudyNewtonMaxIterations; ++it) {
+  for (int it = 0; it < o.max_iterations; ++it) {
     const LoopValue v = EvaluateLoop(loop, s);
-    const double residual = std::abs(1.0 + v.l) / (1.0 + std::abs(v.l));
+    const double residual = RelativeResidual(1.0, v.l);
     if (residual < best_residual) {
       best_residual = residual;
       best = s;
@@ -84,9 +89,9 @@ Complex RefineOnLoop(const SparseLoop& loop, Complex s0) {
     if (v.dl == Complex(0.0, 0.0)) break;
     const Complex step = (1.0 + v.l) / v.dl;
     s -= step;
-    if (std::abs(step) <= tol::kStudyNewtonStepRel * std::max(std::abs(s), 1.0)) {
+    if (NewtonStepConverged(step, s, o.step_rel)) {
       const LoopValue w = EvaluateLoop(loop, s);
-      const double r = std::abs(1.0 + w.l) / (1.0 + std::abs(w.l));
+      const double r = RelativeResidual(1.0, w.l);
       if (r < best_residual) {
         best_residual = r;
         best = s;
@@ -94,7 +99,7 @@ Complex RefineOnLoop(const SparseLoop& loop, Complex s0) {
       break;
     }
   }
-  if (!(best_residual <= tol::kStudyQuasiPolynomialResidual)) {
+  if (!(best_residual <= o.residual)) {
     throw NumericalError("dominant_pole: Newton on 1 + L(s) with the exact delay from " +
                          locus::Format(s0) + " reached relative residual " +
                          locus::Format(best_residual, 3) +

@@ -22,6 +22,21 @@ inline constexpr int kPadeMaxOrder = 40;
 /// The edge of the accurate band is located by bisection to this relative width in omega.
 inline constexpr double kPadeBandRelative = 1e-13;
 
+// --- Newton on quasi-polynomials (quasi_polynomial.hpp) ------------------------------------------
+/// Newton on F(s) = D(s) + K N(s) exp(-s T) stops when the step is below this relative to the
+/// iterate (in s: relative to max(|s|, 1); in (Re s, K) at fixed Im s: each step relative to
+/// |s| and to |K|) ...
+inline constexpr double kQuasiPolynomialNewtonStepRel = 1e-14;
+
+/// ... within this many steps (else it did not converge) ...
+inline constexpr int kQuasiPolynomialNewtonMaxIterations = 50;
+
+/// ... and the root is accepted when |F| <= this times (|D| + |K N e^(-sT)|). The roots of the
+/// characteristic quasi-polynomial of an arbitrary loop may be multiple or ill-conditioned, and
+/// their relative residual is then well above eps: this leaves room for that while a root of
+/// the wrong function is still refused.
+inline constexpr double kQuasiPolynomialResidual = 1e-10;
+
 // --- Expressions --------------------------------------------------------------------------------
 /// Two delays of a sum in an expression are one delay when they differ by at most this relative
 /// to the larger (the rounding of delay arithmetic: exp(-0.1*s)*exp(-0.2*s) + exp(-0.3*s));

@@ -47,8 +47,9 @@
 namespace locus {
 
 namespace detail {
-struct LoopFactors;
-}
+struct LoopFactors;    // the factored loop: private to the frequency module (src/loop_factors.hpp)
+struct FactorsAccess;  // its accessor, likewise
+}  // namespace detail
 class ResponseFunction;  // locus/frequency/response_function.hpp
 
 /// A frequency range with the rule that chose it.
@@ -87,10 +88,8 @@ class FrequencyEvaluator {
   /// Non-convergence of the root computations, in words; empty when all is plain.
   const std::string& RootsMessage() const;
 
-  /// The factored model (library-internal).
-  const detail::LoopFactors& Factors() const { return *factors_; }
-
  private:
+  friend struct detail::FactorsAccess;
   TransferFunction loop_;
   std::shared_ptr<const detail::LoopFactors> factors_;
 };

@@ -5,6 +5,8 @@
 // number compares.
 #pragma once
 
+#include "locus/delay/tolerances.hpp"
+
 namespace locus::tol {
 
 // --- The paper study (pilot/paper_study.hpp) ----------------------------------------------------
@@ -28,23 +30,28 @@ inline constexpr double kPaperStudyRootTol = 1e-12;
 /// loop gain is below this relative to the gain.
 inline constexpr double kPaperGainSearchRel = 1e-12;
 
-/// Newton on the exact characteristic quasi-polynomial D(s) + K N(s) exp(-s T) = 0 stops when
-/// both steps (in Re s and in K) are below this relative to |s| and to K; the root is accepted
-/// when |D + K N e^(-sT)| <= kPaperQuasiPolynomialResidual (|D| + |K N e^(-sT)|).
-inline constexpr double kPaperNewtonStepRel = 1e-14;
+/// Newton on the exact characteristic quasi-polynomial D(s) + K N(s) exp(-s T) = 0 in (Re s, K)
+/// (locus/delay/quasi_polynomial.hpp) stops when both steps are below this relative to |s| and
+/// to K: the delay module's default tol::kQuasiPolynomialNewtonStepRel, named here because the
+/// report states it. The root is accepted when |D + K N e^(-sT)| <= kPaperQuasiPolynomialResidual
+/// (|D| + |K N e^(-sT)|), passed to Newton explicitly: stricter than the default
+/// tol::kQuasiPolynomialResidual (for arbitrary loops), as the oscillation root is simple and well
+/// conditioned and the paper's claims are checked against it.
+inline constexpr double kPaperNewtonStepRel = kQuasiPolynomialNewtonStepRel;
 
 inline constexpr double kPaperQuasiPolynomialResidual = 1e-12;
-
-inline constexpr int kPaperNewtonMaxIterations = 50;
 
 /// The Pade estimate of the oscillating pole must match the exact Newton root to this, relative
 /// to |s| (else the Newton root is not the dominant pole the estimate found).
 inline constexpr double kPaperPadeRootMatch = 1e-6;
 
-/// Time-constant search of the pilot-form fits: the golden-section/parabolic minimiser stops when
-/// the bracket in ln T is below this, and the coordinate sweeps stop when the objective improves
-/// by less than this relative.
+/// Time-constant search of the pilot-form fits: Brent's minimiser (detail::BrentMinimize) stops
+/// when the bracket in ln T is below about 4 (this |ln T| + kPaperFitAbs), and the coordinate
+/// sweeps stop when the objective improves by less than this relative.
 inline constexpr double kPaperFitRel = 1e-10;
+
+/// ... the absolute part of that tolerance in ln T (for ln T near 0, i.e. T near 1 s).
+inline constexpr double kPaperFitAbs = 1e-14;
 
 /// A traced Fig. 11 point is on the real axis when |Im s| <= this * max(1, |s|).
 inline constexpr double kPaperRealAxis = 1e-9;

@@ -27,15 +27,15 @@ namespace locus {
 struct ModelSpec {
   enum class Kind { kExpression, kBuiltin, kScenarioFile, kMassChain };
   Kind kind = Kind::kExpression;
-  std::string text;                  ///< the MODEL as given
+  std::string text{};                ///< the MODEL as given
   std::string input_name = "MODEL";  ///< how errors name it
   /// kBuiltin, or a scenario file whose [model] is builtin = "..." (null otherwise).
   const pilot::BuiltinScenario* builtin = nullptr;
-  std::optional<Scenario> scenario;  ///< kScenarioFile
+  std::optional<Scenario> scenario{};  ///< kScenarioFile
   /// kMassChain, or a scenario file's mass_chain: the chain's options as written.
-  std::optional<MassChainOptions> chain;
+  std::optional<MassChainOptions> chain{};
   /// A sparse model's pilot in series: the built-in scenario's name ("" none).
-  std::string sparse_pilot;
+  std::string sparse_pilot{};
 
   /// A sparse state-space model (mass-chain spec, or a state_space / mass_chain scenario file):
   /// BuildModel sets ModelSource::sparse, and only the response-based analyses apply.

@@ -11,19 +11,12 @@ namespace locus::tol {
 /// Most grid points one sweep may have (a larger grid is an InputError: split it into studies).
 inline constexpr double kStudyMaxGridPoints = 1e8;
 
-/// dominant_pole of a loop with delay: the rightmost pole of the Pade-substituted closed loop
-/// is refined by Newton on the exact quasi-polynomial D(s) + N(s) exp(-s T) until the step is
-/// below this relative to max(|s|, 1) ...
-inline constexpr double kStudyNewtonStepRel = 1e-14;
-
-/// ... and accepted when |D + N e^(-sT)| <= this times (|D| + |N e^(-sT)|) ...
-inline constexpr double kStudyQuasiPolynomialResidual = 1e-10;
-
-/// ... after at most this many iterations ...
-inline constexpr int kStudyNewtonMaxIterations = 50;
-
-/// ... and only when the refined root is within this of the Pade estimate, relative to its
-/// modulus (else Newton found another root of the quasi-polynomial, and the point says so).
+/// dominant_pole of a loop with delay: the rightmost pole of the Pade-substituted closed loop is
+/// refined by Newton on the exact quasi-polynomial D(s) + N(s) exp(-s T) (or on 1 + L(s) for a
+/// sparse loop) with the delay module's tolerances (tol::kQuasiPolynomialNewtonStepRel,
+/// kQuasiPolynomialResidual, kQuasiPolynomialNewtonMaxIterations), and the refined root is kept
+/// only when it is within this of the Pade estimate, relative to its modulus (else Newton found
+/// another root of the quasi-polynomial, and the point says so).
 inline constexpr double kStudyPadePoleMatch = 1e-2;
 
 /// inner_real_root: a root of the inner characteristic polynomial is real when |Im r| <= this
