@@ -12,7 +12,7 @@
 #include "command.hpp"
 #include "locus/core/error.hpp"
 #include "locus/io/io.hpp"
-#include "locus/study/study.hpp"
+#include "locus/io/study_io.hpp"
 #include "study_options.hpp"
 
 namespace locus::cli {
@@ -36,7 +36,7 @@ int RunMerge(const State& s) {
     text << in.rdbuf();
     contents.push_back(text.str());
   }
-  const std::string merged = study::MergeSweepOutputs(contents, s.shards);
+  const std::string merged = io::MergeSweepOutputs(contents, s.shards);
   if (s.out.empty()) {
     std::cout << merged;
     return 0;

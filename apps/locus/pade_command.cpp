@@ -9,8 +9,8 @@
 // {"delay_s", "order", "num_order", "num", "den", "poles", "zeros", "band_rad_s",
 //  "phase_error_deg"}, num/den descending, complex numbers {"re", "im"}, band_rad_s null when
 // unbounded (T = 0). The CSV (--csv FILE, atomic): part,power_of_s,coefficient,re_rad_s,im_rad_s
-// with rows num/den (coefficients, descending powers) and pole/zero (roots). Bad T, N, M or DEG
-// exit 2 naming the argument.
+// with rows num/den (coefficients, descending powers) and pole/zero (roots). Both are written by
+// locus/io/pade_io.hpp. Bad T, N, M or DEG exit 2 naming the argument.
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -24,17 +24,10 @@
 #include "locus/delay/pade.hpp"
 #include "locus/delay/tolerances.hpp"
 #include "locus/io/io.hpp"
+#include "locus/io/pade_io.hpp"
 
 namespace locus::cli {
 namespace {
-
-// Shortest text that reads back as the same double ("0.025", not "0.025000000000000001").
-std::string Exact(double x) {
-  if (!std::isfinite(x)) return locus::Format(x);
-  char buf[64];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
-  return ec == std::errc() ? std::string(buf, end) : locus::Format(x, 17);
-}
 
 double ParseDelay(const std::string& text) {
   const char* first = text.data();
@@ -63,7 +56,7 @@ std::string Cell(const std::string& s, std::size_t width) {
 
 std::string List(const std::vector<double>& values) {
   std::string out = "[";
-  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + Exact(values[i]);
+  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + io::Shortest(values[i]);
   return out + "]";
 }
 
@@ -76,7 +69,7 @@ void PrintRoots(const char* title, const std::vector<Complex>& roots) {
   std::cout << "  " << Cell("re", 26) << Cell("im", 26) << Cell("wn_rad_s", 20) << "zeta\n";
   for (const Complex& z : roots) {
     const double wn = std::abs(z);
-    std::cout << "  " << Cell(Exact(z.real()), 26) << Cell(Exact(z.imag()), 26)
+    std::cout << "  " << Cell(io::Shortest(z.real()), 26) << Cell(io::Shortest(z.imag()), 26)
               << Cell(locus::Format(wn, 12), 20) << locus::Format(-z.real() / wn, 10) << "\n";
   }
 }
@@ -89,27 +82,6 @@ struct Arguments {
   bool json = false;
   std::string csv;
 };
-
-// part,power_of_s,coefficient,re_rad_s,im_rad_s: the coefficients of N and D (descending powers),
-// then the poles and zeros.
-std::string PadeCsv(const PadeApproximant& p) {
-  std::string out = "part,power_of_s,coefficient,re_rad_s,im_rad_s\n";
-  const auto coefficients = [&out](const char* part, const Polynomial& poly) {
-    const std::vector<double> d = poly.Descending();
-    for (std::size_t i = 0; i < d.size(); ++i)
-      out +=
-          std::string(part) + "," + std::to_string(d.size() - 1 - i) + "," + Exact(d[i]) + ",,\n";
-  };
-  const auto roots = [&out](const char* part, const std::vector<Complex>& zs) {
-    for (const Complex& z : zs)
-      out += std::string(part) + ",,," + Exact(z.real()) + "," + Exact(z.imag()) + "\n";
-  };
-  coefficients("num", p.num);
-  coefficients("den", p.den);
-  roots("pole", p.poles);
-  roots("zero", p.zeros);
-  return out;
-}
 
 // Pade() names its inputs delay_s / order / den_order / num_order / PadeOptions; the command
 // names them as the user typed them.
@@ -140,29 +112,21 @@ int RunPade(const Arguments& a) {
     RethrowForCommandLine(e, a);
   }
 
-  if (!a.csv.empty()) io::WriteFileAtomic(a.csv, PadeCsv(p));
+  if (!a.csv.empty()) io::WriteFileAtomic(a.csv, io::PadeCsv(p));
   if (a.json) {
-    const nlohmann::json out = {{"delay_s", io::Number(p.delay_s)},
-                                {"order", p.den_order},
-                                {"num_order", p.num_order},
-                                {"num", p.num.Descending()},
-                                {"den", p.den.Descending()},
-                                {"poles", io::ToJson(p.poles)},
-                                {"zeros", io::ToJson(p.zeros)},
-                                {"band_rad_s", io::Number(p.band_rad_s)},
-                                {"phase_error_deg", io::Number(p.phase_error_deg)}};
-    std::cout << out.dump(2) << "\n";
+    std::cout << io::PadeToJson(p).dump(2) << "\n";
     return 0;
   }
   const std::string name = "[" + std::to_string(m) + "/" + std::to_string(n) + "]";
-  std::cout << "Pade approximant " << name << " of exp(-" << Exact(delay_s) << "*s)\n";
+  std::cout << "Pade approximant " << name << " of exp(-" << io::Shortest(delay_s) << "*s)\n";
   if (delay_s == 0.0) {
     std::cout << "T = 0: exp(-0 s) = 1 exactly, and so is the approximant (N = D = 1, no poles,\n"
                  "no zeros, accurate at every frequency)\n";
     return 0;
   }
-  std::cout << "formed in x = s*T, T = " << Exact(delay_s) << " s; poles and zeros certified to "
-            << locus::Format(tol::kPadeRootAccuracy, 3) << " relative\n"
+  std::cout << "formed in x = s*T, T = " << io::Shortest(delay_s)
+            << " s; poles and zeros certified to " << locus::Format(tol::kPadeRootAccuracy, 3)
+            << " relative\n"
             << "\nR(s) = N(s)/D(s), coefficients in DESCENDING powers of s (highest first, "
                "constant last):\n"
             << "num  " << List(p.num.Descending()) << "\n"

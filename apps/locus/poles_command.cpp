@@ -8,10 +8,10 @@
 // by its multiplicity, complex numbers as {"re", "im"}; the CSV (--csv FILE, written
 // atomically) has one row per distinct root: kind,re_1_s,im_rad_s,wn_rad_s,zeta,multiplicity. A bad
 // MODEL exits 2 with the expression and a caret under the offending text on stderr; roots that miss
-// their backward-error test exit 1 (NumericalError).
+// their backward-error test exit 1 (NumericalError). The JSON and the CSV are written by
+// locus/io/poles_io.hpp.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -21,6 +21,7 @@
 #include "locus/core/error.hpp"
 #include "locus/core/polynomial.hpp"
 #include "locus/io/io.hpp"
+#include "locus/io/poles_io.hpp"
 #include "locus/model/expression.hpp"
 #include "locus/scenario/model_source.hpp"
 #include "model_input.hpp"
@@ -87,29 +88,6 @@ void PrintRoots(const char* title, const RootsResult& r) {
   }
 }
 
-std::string Num17(double x) {
-  if (!std::isfinite(x)) return locus::Format(x);
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
-// kind,re_1_s,im_rad_s,wn_rad_s,zeta,multiplicity: one row per distinct root.
-std::string RootsCsv(const RootsResult& poles, const RootsResult& zeros) {
-  std::string out = "kind,re_1_s,im_rad_s,wn_rad_s,zeta,multiplicity\n";
-  const auto rows = [&out](const char* kind, const RootsResult& r) {
-    for (const Root& root : r.roots) {
-      const double wn = std::abs(root.value);
-      out += std::string(kind) + "," + Num17(root.value.real()) + "," + Num17(root.value.imag()) +
-             "," + Num17(wn) + "," + (wn == 0.0 ? std::string() : Num17(-root.value.real() / wn)) +
-             "," + std::to_string(root.multiplicity) + "\n";
-    }
-  };
-  rows("pole", poles);
-  rows("zero", zeros);
-  return out;
-}
-
 int RunPoles(const std::string& spec, bool json, const std::vector<std::string>& assignments,
              const std::string& csv) {
   Parameters parameters;
@@ -130,14 +108,10 @@ int RunPoles(const std::string& spec, bool json, const std::vector<std::string>&
   const TransferFunction& g = model.loop;
   const RootsResult poles = RootsOf(g.Den(), "denominator");
   const RootsResult zeros = RootsOf(g.Num(), "numerator");
-  if (!csv.empty()) io::WriteFileAtomic(csv, RootsCsv(poles, zeros));
+  if (!csv.empty()) io::WriteFileAtomic(csv, io::PolesCsv(poles, zeros));
 
   if (json) {
-    const nlohmann::json out = {{"gain", io::Number(g.ZpkGain())},
-                                {"delay_s", io::Number(g.Delay())},
-                                {"poles", io::ToJson(poles.All())},
-                                {"zeros", io::ToJson(zeros.All())}};
-    std::cout << out.dump(2) << "\n";
+    std::cout << io::PolesToJson(g, poles, zeros).dump(2) << "\n";
     return 0;
   }
   std::cout << "model    " << model.name << "  (" << model.kind << ")\n"

@@ -18,6 +18,7 @@
 // CSV (--csv): one row per traced point, branch,gain,re,im (re in 1/s, im in rad/s). A straight
 // stretch along the real axis is given by its ends and special points (its other traced points
 // are collinear); --all-points keeps every point the tracer accepted.
+// The JSON and the CSV are written by locus/io/root_locus_io.hpp (the full JSON schema is there).
 //
 // --plot FILE / --show draw the locus: branches coloured by branch, open-loop poles x and zeros
 // o, asymptotes, breakaway points, j omega crossings labelled with their gains, the closed-loop
@@ -28,21 +29,20 @@
 // option; no file is written when the command fails.
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "command.hpp"
 #include "figures.hpp"
 #include "locus/core/error.hpp"
+#include "locus/core/format.hpp"
 #include "locus/delay/pade.hpp"
 #include "locus/delay/tolerances.hpp"
-#include "locus/io/io.hpp"
+#include "locus/io/root_locus_io.hpp"
 #include "locus/model/expression.hpp"
 #include "locus/rootlocus/root_locus.hpp"
 #include "locus/scenario/model_source.hpp"
@@ -129,31 +129,7 @@ Complex ParsePoint(const std::string& text) {
           ParseNumber(text.substr(comma + 1), "--at-point", text)};
 }
 
-nlohmann::json CrossingsJson(const std::vector<JwCrossing>& c) {
-  auto out = nlohmann::json::array();
-  for (const JwCrossing& x : c)
-    out.push_back({{"omega_rad_s", io::Number(x.omega_rad_s)}, {"gain", io::Number(x.gain)}});
-  return out;
-}
-
-std::string EndKind(BranchEnd::Kind k) {
-  switch (k) {
-    case BranchEnd::Kind::kZero:
-      return "zero";
-    case BranchEnd::Kind::kAsymptote:
-      return "asymptote";
-    case BranchEnd::Kind::kInfinity:
-      return "infinity";
-    case BranchEnd::Kind::kStationary:
-      return "stationary";
-    case BranchEnd::Kind::kStopped:
-      return "stopped";
-    case BranchEnd::Kind::kOpen:
-      break;
-  }
-  return "open";
-}
-
+// What the table prints (PrintTable).
 struct Report {
   const ModelSource* model = nullptr;
   const TransferFunction* g = nullptr;  // G = L / nominal gain, as traced
@@ -162,96 +138,6 @@ struct Report {
   std::optional<GainAtPoint> point;
   int pade = 0;
 };
-
-nlohmann::json PointsJson(const std::vector<std::vector<LocusPoint>>& branches) {
-  auto out = nlohmann::json::array();
-  for (const auto& b : branches) {
-    auto pts = nlohmann::json::array();
-    for (const LocusPoint& p : b)
-      pts.push_back({{"gain", io::Number(p.gain)},
-                     {"re", io::Number(p.s.real())},
-                     {"im", io::Number(p.s.imag())}});
-    out.push_back(std::move(pts));
-  }
-  return out;
-}
-
-nlohmann::json ToJson(const Report& rep) {
-  const RootLocusResult& r = *rep.r;
-  nlohmann::json j;
-  j["model"] = rep.model->name;
-  j["gain_name"] = rep.model->gain_name;
-  j["nominal_gain"] = io::Number(rep.model->nominal_gain);
-  j["loop"] = rep.g->ToString();
-  j["delay_s"] = io::Number(rep.model->loop.Delay());
-  j["pade_order"] = rep.pade > 0 ? nlohmann::json(rep.pade) : nlohmann::json(nullptr);
-  j["negative"] = r.negative;
-  // An automatic upper end means nothing when the branches were not traced.
-  const bool open_range = !r.diagnostics.traced && r.diagnostics.gain_max_automatic;
-  j["gain_range"] = {
-      {"min", io::Number(r.diagnostics.gain_min)},
-      {"max", open_range ? nlohmann::json(nullptr) : io::Number(r.diagnostics.gain_max)},
-      {"automatic", r.diagnostics.gain_max_automatic}};
-  j["poles"] = io::ToJson(r.poles);
-  j["zeros"] = io::ToJson(r.zeros);
-  j["asymptotes"] = {{"centroid", r.asymptotes.centroid ? io::Number(*r.asymptotes.centroid)
-                                                        : nlohmann::json(nullptr)},
-                     {"angles_deg", r.asymptotes.angles_deg}};
-  j["breakaway"] = nlohmann::json::array();
-  for (const BreakawayPoint& b : r.breakaway)
-    j["breakaway"].push_back(
-        {{"s", io::ToJson(b.s)}, {"gain", io::Number(b.gain)}, {"multiplicity", b.multiplicity}});
-  j["departure"] = nlohmann::json::array();
-  for (const DepartureAngle& d : r.departure)
-    j["departure"].push_back(
-        {{"pole", io::ToJson(d.pole)}, {"angle_deg", io::Number(d.angle_deg)}});
-  j["arrival"] = nlohmann::json::array();
-  for (const ArrivalAngle& a : r.arrival)
-    j["arrival"].push_back({{"zero", io::ToJson(a.zero)}, {"angle_deg", io::Number(a.angle_deg)}});
-  j["jw_crossings"] = CrossingsJson(r.jw_crossings);
-  if (rep.exact) j["exact_delay_jw_crossings"] = CrossingsJson(*rep.exact);
-  j["branches"] = PointsJson(r.branches);
-  j["gain_marks"] = PointsJson(r.gain_marks);
-  j["branch_ends"] = nlohmann::json::array();
-  for (const BranchEnd& e : r.branch_ends) {
-    nlohmann::json end = {{"kind", EndKind(e.kind)}};
-    if (e.kind == BranchEnd::Kind::kZero || e.kind == BranchEnd::Kind::kStationary)
-      end["at"] = io::ToJson(e.target);
-    if (e.kind == BranchEnd::Kind::kAsymptote) end["angle_deg"] = io::Number(e.angle_deg);
-    j["branch_ends"].push_back(end);
-  }
-  j["at_gain"] = r.at_gain ? nlohmann::json{{"gain", io::Number(r.at_gain->gain)},
-                                            {"poles", io::ToJson(r.at_gain->poles)}}
-                           : nlohmann::json(nullptr);
-  if (rep.point) {
-    j["at_point"] = {{"s", io::ToJson(rep.point->s)},
-                     {"gain", io::Number(rep.point->gain)},
-                     {"gain_imag", io::Number(rep.point->gain_imag + 0.0)},
-                     {"on_locus", rep.point->on_locus}};
-  }
-  const RootLocusDiagnostics& d = r.diagnostics;
-  j["diagnostics"] = {{"traced", d.traced},
-                      {"why_not_traced", d.why_not_traced},
-                      {"complete", d.complete},
-                      {"why_incomplete", d.why_incomplete},
-                      {"work", d.work},
-                      {"points", d.points},
-                      {"collinear_dropped", d.collinear_dropped},
-                      {"steps_accepted", d.steps_accepted},
-                      {"steps_rejected", d.steps_rejected},
-                      {"checkpoints", d.checkpoints},
-                      {"certified", d.certified},
-                      {"resolves", d.resolves},
-                      {"jumps_detected", d.jumps_detected},
-                      {"jumps_repaired", d.jumps_repaired},
-                      {"discontinuities", d.discontinuities},
-                      {"max_match_distance", io::Number(d.max_match_distance)},
-                      {"max_residual", io::Number(d.max_residual)},
-                      {"cancelled", io::ToJson(d.cancelled)},
-                      {"notes", d.notes}};
-  j["assumptions"] = rep.model->assumptions;
-  return j;
-}
 
 std::string Join(const std::vector<Complex>& zs) {
   if (zs.empty()) return "none";
@@ -351,20 +237,6 @@ void PrintTable(const Report& rep) {
   for (const std::string& n : d.notes) std::cout << "note          " << n << "\n";
 }
 
-std::string ToCsv(const RootLocusResult& r) {
-  std::ostringstream out;
-  out << "branch,gain,re,im\n";
-  char line[128];
-  for (std::size_t b = 0; b < r.branches.size(); ++b) {
-    for (const LocusPoint& p : r.branches[b]) {
-      std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g\n", b, p.gain, p.s.real(),
-                    p.s.imag());
-      out << line;
-    }
-  }
-  return out.str();
-}
-
 int Run(const State& st) {
   Parameters parameters;
   parameters = ParseParamAssignments(st.parameters);
@@ -418,7 +290,7 @@ int Run(const State& st) {
   rep.r = &r;
   if (point) rep.point = GainForPoint(g, *point, st.negative);
   StagedOutputs out;
-  if (!st.csv.empty()) out.WriteText(st.csv, ToCsv(r));
+  if (!st.csv.empty()) out.WriteText(st.csv, io::RootLocusCsv(r));
 #if LOCUS_HAVE_PLOTS
   if (st.plot.Requested()) {
     if (!r.diagnostics.traced) {
@@ -437,7 +309,8 @@ int Run(const State& st) {
 #endif
   out.Commit();
   if (st.json) {
-    std::cout << ToJson(rep).dump(1) << "\n";
+    std::cout << io::RootLocusToJson(r, model, traced, rep.pade, rep.exact, rep.point).dump(1)
+              << "\n";
   } else {
     PrintTable(rep);
     if (!st.csv.empty()) std::cout << "wrote " << st.csv << "\n";

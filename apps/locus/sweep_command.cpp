@@ -17,7 +17,8 @@
 
 #include "command.hpp"
 #include "frequency_options.hpp"
-#include "locus/io/io.hpp"
+#include "locus/core/format.hpp"
+#include "locus/io/study_io.hpp"
 #include "locus/study/study.hpp"
 #include "plot_option.hpp"
 #include "staged_outputs.hpp"
@@ -125,8 +126,7 @@ int RunSweep(const State& s) {
   }
   const study::SweepResult result = study::RunSweep(target, grid, measures, options);
   bar.reset();
-  const std::string text =
-      format == "json" ? study::SweepToJson(result) : study::SweepToCsv(result);
+  const std::string text = format == "json" ? io::SweepToJson(result) : io::SweepToCsv(result);
   // All or nothing: the output file and the plot are staged and moved into place together.
   StagedOutputs outputs;
 #if LOCUS_HAVE_PLOTS

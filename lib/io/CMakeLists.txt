@@ -1,2 +1,5 @@
-# io: writers (atomic files, JSON helpers, curve and margin tables); numbers are formatted by core.
-locus_add_module(io DEPS core frequency PUBLIC_LIBS nlohmann_json::nlohmann_json)
+# io: every writer (atomic files, JSON helpers; curve, margin, root-locus, Pade, pole and sweep
+# outputs as JSON, CSV and tables, and the merge of sweep shards); numbers are formatted by core.
+# The analyses below it know nothing of files or JSON.
+locus_add_module(io DEPS core delay frequency rootlocus scenario study
+                 PUBLIC_LIBS nlohmann_json::nlohmann_json)

@@ -185,33 +185,47 @@ TEST(StudySweep, IdenticalOutputForAnyJobs) {
   const auto measures = DefaultMeasures(true);
   const SweepResult one = RunSweep(target, grid, measures, Jobs(1));
   const SweepResult four = RunSweep(target, grid, measures, Jobs(4));
-  EXPECT_EQ(SweepToCsv(one), SweepToCsv(four));
-  EXPECT_EQ(SweepToJson(one), SweepToJson(four));
+  ASSERT_EQ(one.rows.size(), four.rows.size());
+  for (std::size_t i = 0; i < one.rows.size(); ++i) {
+    const PointResult& a = one.rows[i];
+    const PointResult& b = four.rows[i];
+    EXPECT_EQ(a.point, b.point);
+    EXPECT_EQ(a.parameters, b.parameters);
+    EXPECT_EQ(a.error, b.error);
+    ASSERT_EQ(a.values.size(), b.values.size());
+    for (std::size_t c = 0; c < a.values.size(); ++c) {
+      // Bit for bit (NaN, an empty cell, equals NaN here).
+      EXPECT_TRUE(a.values[c] == b.values[c] ||
+                  (std::isnan(a.values[c]) && std::isnan(b.values[c])))
+          << "point " << a.point << " column " << one.measure_columns[c];
+    }
+  }
 }
 
-TEST(StudySweep, ShardsMergedEqualTheUnshardedRun) {
+// Shards cover the grid: their rows, in shard order, are the rows of the unsharded run (the
+// merge of their outputs is tested with the writers, tests/io/study_io_test.cpp).
+TEST(StudySweep, ShardsPartitionTheGrid) {
   const StudyTarget target = StudyTarget::Load(kCubic);
   const Grid grid = MakeGrid({ParseParameterAxis("K=0.5:9:10")});
   const std::vector<std::string> measures = {"phase_margin_deg", "closed_loop_stable"};
   const SweepResult all = RunSweep(target, grid, measures, {});
-  std::vector<std::string> csv, json, names;
-  for (int i = 3; i >= 1; --i) {  // any order
+  std::size_t next = 0;
+  for (int i = 1; i <= 3; ++i) {
     SweepOptions o;
     o.shard_index = i;
     o.shard_count = 3;
     const SweepResult part = RunSweep(target, grid, measures, o);
-    csv.push_back(SweepToCsv(part));
-    json.push_back(SweepToJson(part));
-    names.push_back("shard" + std::to_string(i));
+    EXPECT_EQ(part.first_point, next);
+    for (const PointResult& row : part.rows) {
+      ASSERT_LT(next, all.rows.size());
+      EXPECT_EQ(row.point, all.rows[next].point);
+      EXPECT_EQ(row.parameters, all.rows[next].parameters);
+      EXPECT_EQ(row.values, all.rows[next].values);
+      ++next;
+    }
+    EXPECT_EQ(part.end_point, next);
   }
-  EXPECT_EQ(MergeSweepOutputs(csv, names), SweepToCsv(all));
-  EXPECT_EQ(MergeSweepOutputs(json, names), SweepToJson(all));
-  // A missing shard, a repeated shard, mixed formats.
-  EXPECT_THROW(MergeSweepOutputs({csv[0], csv[1]}, {"a", "b"}), InputError);
-  EXPECT_THROW(MergeSweepOutputs({json[0], json[1]}, {"a", "b"}), InputError);
-  EXPECT_THROW(MergeSweepOutputs({csv[0], csv[1], csv[2], csv[2]}, {"a", "b", "c", "d"}),
-               InputError);
-  EXPECT_THROW(MergeSweepOutputs({csv[0], json[1]}, {"a", "b"}), InputError);
+  EXPECT_EQ(next, grid.Size());
 }
 
 TEST(StudySweep, FailingPointIsARowWithItsError) {
@@ -223,7 +237,8 @@ TEST(StudySweep, FailingPointIsARowWithItsError) {
   EXPECT_FALSE(r.rows[1].error.empty());  // T1 = 0
   EXPECT_TRUE(r.rows[2].error.empty()) << r.rows[2].error;
   EXPECT_TRUE(std::isfinite(r.rows[2].values[0]));
-  EXPECT_NE(SweepToCsv(r).find("\n-1,,0,"), std::string::npos);
+  EXPECT_EQ(r.rows[0].parameters, std::vector<double>{-1.0});
+  EXPECT_EQ(r.rows[0].point, 0u);
 }
 
 TEST(StudySweep, NamesThatAreNotParametersAreInputErrors) {

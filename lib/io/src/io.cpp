@@ -1,5 +1,6 @@
 #include "locus/io/io.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -47,6 +48,13 @@ nlohmann::json ToJson(const std::vector<std::complex<double>>& zs) {
 nlohmann::json Number(double x) {
   if (!std::isfinite(x)) return nullptr;
   return x;
+}
+
+std::string Shortest(double x) {
+  if (!std::isfinite(x)) return Format(x);
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
+  return ec == std::errc() ? std::string(buf, end) : Format(x, 17);
 }
 
 }  // namespace locus::io

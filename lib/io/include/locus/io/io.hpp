@@ -21,5 +21,8 @@ nlohmann::json ToJson(std::complex<double> z);
 nlohmann::json ToJson(const std::vector<std::complex<double>>& zs);
 /// A JSON number, or null for NaN/Inf (JSON has neither); callers say what null means.
 nlohmann::json Number(double x);
+/// The shortest text that reads back as the same double ("0.025", not "0.025000000000000001");
+/// "inf", "-inf" or "nan" for a non-finite value.
+std::string Shortest(double x);
 
 }  // namespace locus::io

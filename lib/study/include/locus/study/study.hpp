@@ -26,7 +26,7 @@
 //     pole lies further right; a row error when there is no gain crossover or when the Nyquist
 //     count says unstable and none of them is in the right half-plane. With a delay, each is
 //     refined by Newton on 1 + L(s) = 0 with the exact delay (L(s) by a sparse complex LU at s;
-//     tol::kStudyNewtonStepRel, kStudyQuasiPolynomialResidual on |1 + L| / (1 + |L|),
+//     tol::kQuasiPolynomialNewtonStepRel, kQuasiPolynomialResidual on |1 + L| / (1 + |L|),
 //     kStudyPadePoleMatch);
 //   jw_crossing: the lowest phase crossover (arg L = -180 deg mod 360) with w > 0 of the
 //     margins search, jw_crossing_gain = 1 / |L| there (the root-locus gain multiplying L);
@@ -50,7 +50,7 @@
 //     rightmost closed-loop pole of 1 + L (the one with Im >= 0 of a pair), zeta = -Re s/|s|.
 //     Rational loop: the roots of D + N. With a delay: the rightmost root of the Pade-substituted
 //     closed loop of Margins' second opinion, refined by Newton on the exact quasi-polynomial
-//     D(s) + N(s) e^(-sT) (tol::kStudyNewtonStepRel, kStudyQuasiPolynomialResidual,
+//     D(s) + N(s) e^(-sT) (tol::kQuasiPolynomialNewtonStepRel, kQuasiPolynomialResidual,
 //     kStudyPadePoleMatch);
 //   jw_crossing (jw_crossing_rad_s, jw_crossing_gain): the lowest crossing with omega > 0 of the
 //     root locus 1 + K G = 0, G = L / nominal gain, and the value K of the model's gain variable
@@ -69,8 +69,8 @@
 // whatever `jobs` is (every point is computed the same way by whichever thread takes it).
 //
 // Shards. Shard I of N (1 <= I <= N) holds the points [floor((I-1) P / N), floor(I P / N)) of
-// the P grid points. MergeSweepOutputs joins the outputs of all N shards (CSV or JSON, any
-// order) into the bytes the unsharded run writes.
+// the P grid points. io::MergeSweepOutputs (locus/io/study_io.hpp) joins the outputs of all N
+// shards (CSV or JSON, any order) into the bytes the unsharded run writes.
 //
 // Solve. The value x of one parameter (others fixed) with measure(x) = target, by Brent's method
 // (locus/core/detail/brent.hpp) on f(x) = measure(x) - target over a bracket with a sign change:
@@ -244,23 +244,8 @@ struct SweepResult {
 SweepResult RunSweep(const StudyTarget& target, const Grid& grid,
                      const std::vector<std::string>& measures, const SweepOptions& options = {});
 
-/// CSV: a header of the parameter columns, the measure columns, `point` and `error`, then one
-/// line per point. Numbers as %.17g (round-trip), "inf"/"-inf", empty for NaN; booleans
-/// true/false; the error quoted when it holds a comma or a quote (newlines become spaces).
-std::string SweepToCsv(const SweepResult& result);
-/// JSON (2-space indent): {"scenario", "delay_model", "fixed": {name: value}, "parameters": [axes],
-/// "measures", "columns", "grid_points", "shard": {"index", "count", "first_point", "end_point"},
-/// "rows":
-/// [{"point", "parameters": {column: value}, "values": {column: value}, "error"}]}. A
-/// non-finite number (an infinite margin, a missing value) is null, as in margins JSON.
-std::string SweepToJson(const SweepResult& result);
-
-/// Joins shard outputs (all CSV or all JSON, as SweepToCsv/SweepToJson wrote them) into the
-/// output of the unsharded run: identical headers (CSV) or metadata (JSON), rows ordered by
-/// point, no point twice, no gap (JSON: every one of grid_points; CSV: 0 .. the largest point).
-/// `names` name the inputs in messages. Throws InputError.
-std::string MergeSweepOutputs(const std::vector<std::string>& contents,
-                              const std::vector<std::string>& names);
+// The sweep's outputs (CSV, JSON) and the merge of shard outputs are written by io:
+// locus/io/study_io.hpp (io::SweepToCsv, io::SweepToJson, io::MergeSweepOutputs).
 
 // --- Solve -----------------------------------------------------------------------------------
 

@@ -1,0 +1,289 @@
+#include "locus/io/study_io.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include "locus/core/error.hpp"
+
+namespace locus::io {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+std::string CsvNumber(double x) {
+  if (std::isnan(x)) return "";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+std::string CsvText(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  if (text.find_first_of(",\"") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+Json JsonNumber(double x) {
+  if (!std::isfinite(x)) return nullptr;
+  return x;
+}
+
+/// Splits one CSV line into fields (quotes as CsvText writes them).
+std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+std::size_t ParseIndex(const std::string& text, const std::string& name, std::size_t line) {
+  const bool ok = !text.empty() && text.size() <= 12 &&
+                  text.find_first_not_of("0123456789") == std::string::npos;
+  if (!ok) {
+    throw InputError({.input = name, .line = line, .key = "point", .text = text},
+                     "the 'point' field is not a point index");
+  }
+  return static_cast<std::size_t>(std::stoull(text));
+}
+
+std::string MergeCsv(const std::vector<std::string>& contents,
+                     const std::vector<std::string>& names) {
+  std::string header;
+  std::map<std::size_t, std::string> rows;
+  std::map<std::size_t, std::string> from;
+  for (std::size_t f = 0; f < contents.size(); ++f) {
+    std::istringstream in(contents[f]);
+    std::string line;
+    std::size_t number = 0;
+    std::size_t point_column = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      if (number == 1) {
+        if (f == 0) {
+          header = line;
+        } else if (line != header) {
+          throw InputError(
+              {.input = names[f], .line = 1},
+              "its header differs from that of '" + names[0] + "': not a shard of the same sweep");
+        }
+        const auto cols = CsvFields(line);
+        const auto it = std::find(cols.begin(), cols.end(), "point");
+        if (it == cols.end()) {
+          throw InputError({.input = names[f], .line = 1},
+                           "no 'point' column: not a CSV written by locus sweep");
+        }
+        point_column = static_cast<std::size_t>(it - cols.begin());
+        continue;
+      }
+      if (line.empty()) continue;
+      const auto fields = CsvFields(line);
+      if (fields.size() <= point_column) {
+        throw InputError({.input = names[f], .line = number}, "the row has too few fields");
+      }
+      const std::size_t p = ParseIndex(fields[point_column], names[f], number);
+      if (!rows.emplace(p, line).second) {
+        throw InputError(
+            {.input = names[f], .line = number},
+            "point " + std::to_string(p) + " is also in '" + from[p] + "': the shards overlap");
+      }
+      from[p] = names[f];
+    }
+    if (number == 0) throw InputError({.input = names[f]}, "the file is empty");
+  }
+  std::size_t expect = 0;
+  for (const auto& [p, line] : rows) {
+    if (p != expect) {
+      throw InputError({.input = "shards"},
+                       "point " + std::to_string(expect) + " is in no shard: a shard is missing");
+    }
+    ++expect;
+  }
+  std::string out = header + "\n";
+  for (const auto& [p, line] : rows) out += line + "\n";
+  return out;
+}
+
+std::string MergeJson(const std::vector<std::string>& contents,
+                      const std::vector<std::string>& names) {
+  Json meta;
+  std::vector<std::pair<std::size_t, Json>> rows;
+  std::size_t total = 0;
+  for (std::size_t f = 0; f < contents.size(); ++f) {
+    Json j;
+    try {
+      j = Json::parse(contents[f]);
+    } catch (const std::exception& e) {
+      throw InputError({.input = names[f]}, std::string("not JSON: ") + e.what());
+    }
+    if (!j.is_object() || !j.contains("rows") || !j.contains("grid_points") ||
+        !j.contains("shard")) {
+      throw InputError({.input = names[f]}, "not a JSON output of locus sweep");
+    }
+    Json m = j;
+    m.erase("rows");
+    m.erase("shard");
+    if (f == 0) {
+      meta = m;
+      total = j["grid_points"].get<std::size_t>();
+    } else if (m != meta) {
+      throw InputError({.input = names[f]},
+                       "its scenario, grid or measures differ from those of '" + names[0] +
+                           "': not a shard of the same sweep");
+    }
+    for (auto& row : j["rows"]) rows.emplace_back(row["point"].get<std::size_t>(), row);
+  }
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (i > 0 && rows[i].first == rows[i - 1].first) {
+      throw InputError({.input = "shards"},
+                       "point " + std::to_string(rows[i].first) + " is in two shards");
+    }
+  }
+  for (std::size_t i = 0; i < total; ++i) {
+    if (i >= rows.size() || rows[i].first != i) {
+      throw InputError({.input = "shards"}, "point " + std::to_string(i) + " of " +
+                                                std::to_string(total) +
+                                                " is in no shard: a shard is missing");
+    }
+  }
+  if (rows.size() != total) {
+    throw InputError({.input = "shards"}, "more rows than grid points");
+  }
+  Json out;
+  for (auto it = meta.begin(); it != meta.end(); ++it) {
+    if (it.key() == "grid_points") {
+      out["grid_points"] = total;
+      out["shard"] = {{"index", 1}, {"count", 1}, {"first_point", 0}, {"end_point", total}};
+    } else {
+      out[it.key()] = it.value();
+    }
+  }
+  Json all = Json::array();
+  for (auto& [p, row] : rows) all.push_back(std::move(row));
+  out["rows"] = std::move(all);
+  return out.dump(2) + "\n";
+}
+
+}  // namespace
+
+std::string SweepToCsv(const study::SweepResult& r) {
+  std::string out;
+  for (const auto& c : r.parameter_columns) out += c + ",";
+  for (const auto& c : r.measure_columns) out += c + ",";
+  out += "point,error\n";
+  for (const auto& row : r.rows) {
+    for (double v : row.parameters) out += CsvNumber(v) + ",";
+    for (std::size_t c = 0; c < row.values.size(); ++c) {
+      const double v = row.values[c];
+      if (study::IsBooleanColumn(r.measure_columns[c]) && !std::isnan(v)) {
+        out += v != 0.0 ? "true" : "false";
+      } else {
+        out += CsvNumber(v);
+      }
+      out += ",";
+    }
+    out += std::to_string(row.point) + "," + CsvText(row.error) + "\n";
+  }
+  return out;
+}
+
+std::string SweepToJson(const study::SweepResult& r) {
+  Json j;
+  j["scenario"] = r.scenario;
+  j["delay_model"] = r.delay_model;
+  Json fixed = Json::object();
+  for (const auto& [k, v] : r.fixed) fixed[k] = v;
+  j["fixed"] = fixed;
+  Json axes = Json::array();
+  for (std::size_t a = 0; a < r.grid.axes.size(); ++a) {
+    const auto& ax = r.grid.axes[a];
+    axes.push_back({{"name", ax.name},
+                    {"column", r.parameter_columns[a]},
+                    {"start", ax.start},
+                    {"stop", ax.stop},
+                    {"count", ax.count},
+                    {"spacing", ax.log ? "log" : "lin"}});
+  }
+  j["parameters"] = axes;
+  j["measures"] = r.measures;
+  j["columns"] = r.measure_columns;
+  j["grid_points"] = r.grid.Size();
+  j["shard"] = {{"index", r.shard_index},
+                {"count", r.shard_count},
+                {"first_point", r.first_point},
+                {"end_point", r.end_point}};
+  Json rows = Json::array();
+  for (const auto& row : r.rows) {
+    Json p = Json::object();
+    for (std::size_t a = 0; a < row.parameters.size(); ++a) {
+      p[r.parameter_columns[a]] = JsonNumber(row.parameters[a]);
+    }
+    Json v = Json::object();
+    for (std::size_t c = 0; c < row.values.size(); ++c) {
+      const double x = row.values[c];
+      if (study::IsBooleanColumn(r.measure_columns[c]) && !std::isnan(x)) {
+        v[r.measure_columns[c]] = x != 0.0;
+      } else {
+        v[r.measure_columns[c]] = JsonNumber(x);
+      }
+    }
+    Json e = row.error.empty() ? Json(nullptr) : Json(row.error);
+    rows.push_back({{"point", row.point}, {"parameters", p}, {"values", v}, {"error", e}});
+  }
+  j["rows"] = std::move(rows);
+  return j.dump(2) + "\n";
+}
+
+std::string MergeSweepOutputs(const std::vector<std::string>& contents,
+                              const std::vector<std::string>& names) {
+  LOCUS_ASSERT(contents.size() == names.size(), "one name per input");
+  if (contents.empty()) throw InputError({.input = "SHARDS"}, "no shard files given");
+  const auto is_json = [](const std::string& s) {
+    const auto at = s.find_first_not_of(" \t\r\n");
+    return at != std::string::npos && s[at] == '{';
+  };
+  const bool json = is_json(contents[0]);
+  for (std::size_t f = 1; f < contents.size(); ++f) {
+    if (is_json(contents[f]) != json) {
+      throw InputError({.input = names[f]}, std::string("is ") + (json ? "not JSON" : "JSON") +
+                                                " while '" + names[0] + "' is " +
+                                                (json ? "JSON" : "CSV") + ": merge one format");
+    }
+  }
+  return json ? MergeJson(contents, names) : MergeCsv(contents, names);
+}
+
+}  // namespace locus::io
