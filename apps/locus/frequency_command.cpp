@@ -35,9 +35,7 @@ FrequencyModel ResolveFrequencyModel(const FrequencyCommandOptions& o, bool uses
     points = ParseCount(o.points, "--points", 2, tol::kBodeMaxPoints);
   }
   const Parameters parameters = ParseParamAssignments(o.parameters);
-  const ModelSpec spec = o.model.rfind("mass-chain:", 0) == 0 && !accepts_sparse
-                             ? ModelSpec{.kind = ModelSpec::Kind::kMassChain, .text = o.model}
-                             : ParseModelSpec(o.model);
+  const ModelSpec spec = accepts_sparse ? ParseModelSpec(o.model) : ParseDenseModelSpec(o.model);
   FrequencyModel out;
   if (spec.IsSparse() && accepts_sparse) {
     if (!o.delay.empty() || o.plot.Requested()) {

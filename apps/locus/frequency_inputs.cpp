@@ -46,12 +46,8 @@ FrequencyInputs ResolveFrequencyInputs(const std::string& spec, const std::strin
                                        bool uses_points, const Parameters& parameters,
                                        bool report) {
   CheckOptions(delay, range, points, uses_points);
-  if (spec.rfind("mass-chain:", 0) == 0) {  // refused by LoadModelInput before it is parsed
-    return ResolveFrequencyInputs(ModelSpec{.kind = ModelSpec::Kind::kMassChain, .text = spec},
-                                  delay, range, points, uses_points, parameters, report);
-  }
-  return ResolveFrequencyInputs(ParseModelSpec(spec), delay, range, points, uses_points, parameters,
-                                report);
+  return ResolveFrequencyInputs(ParseDenseModelSpec(spec), delay, range, points, uses_points,
+                                parameters, report);
 }
 
 FrequencyInputs ResolveFrequencyInputs(const ModelSpec& spec, const std::string& delay,
@@ -59,8 +55,8 @@ FrequencyInputs ResolveFrequencyInputs(const ModelSpec& spec, const std::string&
                                        bool uses_points, const Parameters& parameters,
                                        bool report) {
   FrequencyInputs in;
-  // Then the model, then the scenario's [analysis] for the options not given.
-  CheckOptions(delay, range, points, uses_points);
+  // The options were checked before MODEL was parsed; now the model, then the scenario's
+  // [analysis] for the options not given.
   in.input = LoadModelInput(spec, parameters);
   AnalysisChoices choices(in.input.scenario);
   in.pade_order = choices.Delay(delay);

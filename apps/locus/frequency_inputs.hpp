@@ -36,7 +36,8 @@ FrequencyInputs ResolveFrequencyInputs(const std::string& spec, const std::strin
                                        const std::string& range, const std::string& points,
                                        bool uses_points, const Parameters& parameters = {},
                                        bool report = true);
-/// The same for a MODEL already parsed (locus/scenario/resolve.hpp).
+/// The same for a MODEL already parsed (locus/scenario/resolve.hpp), after the caller has
+/// checked the options (ResolveFrequencyModel does).
 FrequencyInputs ResolveFrequencyInputs(const ModelSpec& spec, const std::string& delay,
                                        const std::string& range, const std::string& points,
                                        bool uses_points, const Parameters& parameters = {},

@@ -43,9 +43,7 @@ ModelInput LoadModelInput(const ModelSpec& spec, const Parameters& parameters) {
                          "): only `locus bode` and `locus margins` accept one");
   }
   if (spec.kind == ModelSpec::Kind::kMassChain) {
-    throw InputError({.input = spec.input_name, .position = 0, .text = spec.text},
-                     "a mass-chain model is a sparse state-space model: only `locus bode` and "
-                     "`locus margins` accept one");
+    (void)ParseDenseModelSpec(spec.text, spec.input_name);  // throws: the one wording
   }
   ModelInput in;
   in.model = BuildModel(spec, parameters);
@@ -54,10 +52,7 @@ ModelInput LoadModelInput(const ModelSpec& spec, const Parameters& parameters) {
 }
 
 ModelInput LoadModelInput(const std::string& spec, const Parameters& parameters) {
-  if (spec.rfind("mass-chain:", 0) == 0) {  // refused before its spec is parsed, as LoadModel does
-    return LoadModelInput(ModelSpec{.kind = ModelSpec::Kind::kMassChain, .text = spec}, parameters);
-  }
-  return LoadModelInput(ParseModelSpec(spec), parameters);
+  return LoadModelInput(ParseDenseModelSpec(spec), parameters);
 }
 
 AnalysisChoices::AnalysisChoices(const std::optional<Scenario>& scenario)

@@ -79,6 +79,15 @@ ModelSpec ParseModelSpec(const std::string& text, const std::string& input_name)
   return m;  // an expression, parsed when built
 }
 
+ModelSpec ParseDenseModelSpec(const std::string& text, const std::string& input_name) {
+  if (StartsWith(text, kChainPrefix) && pilot::FindBuiltinScenario(text) == nullptr) {
+    throw InputError({.input = input_name, .position = 0, .text = text},
+                     "a mass-chain model is a sparse state-space model: only `locus bode` and "
+                     "`locus margins` accept one");
+  }
+  return ParseModelSpec(text, input_name);
+}
+
 ModelSource BuildModel(const ModelSpec& spec, const Parameters& parameters) {
   switch (spec.kind) {
     case ModelSpec::Kind::kBuiltin:
@@ -95,12 +104,7 @@ ModelSource BuildModel(const ModelSpec& spec, const Parameters& parameters) {
 
 ModelSource LoadModel(const std::string& spec, const std::string& input_name,
                       const Parameters& parameters) {
-  if (StartsWith(spec, kChainPrefix) && pilot::FindBuiltinScenario(spec) == nullptr) {
-    throw InputError({.input = input_name, .position = 0, .text = spec},
-                     "a mass-chain model is a sparse state-space model: only `locus bode` and "
-                     "`locus margins` accept one");
-  }
-  const ModelSpec m = ParseModelSpec(spec, input_name);
+  const ModelSpec m = ParseDenseModelSpec(spec, input_name);
   if (m.IsSparse()) {
     throw InputError({.input = input_name, .text = spec},
                      "the scenario holds a sparse state-space model: only `locus bode`, "

@@ -49,6 +49,12 @@ struct ModelSpec {
 /// kept; BuildModel parses it). Throws InputError naming `input_name`, the file, line and key.
 ModelSpec ParseModelSpec(const std::string& text, const std::string& input_name = "MODEL");
 
+/// ParseModelSpec for the commands that take no sparse model: a mass-chain spec is refused
+/// before its keys are parsed (InputError naming `input_name` at position 0 and the commands
+/// that accept one). A scenario file holding a sparse model is returned; callers refuse it
+/// with their own wording.
+ModelSpec ParseDenseModelSpec(const std::string& text, const std::string& input_name = "MODEL");
+
 /// The model of `spec` with `parameters` applied: overrides of a built-in scenario's or a
 /// scenario file's parameters, the names of an expression, or a sparse model's parameters as
 /// SparseModelParameters says. Throws InputError for an unknown name or a model that does not
