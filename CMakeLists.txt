@@ -15,6 +15,7 @@ option(LOCUS_WERROR "Treat warnings as errors" OFF)
 option(LOCUS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LOCUS_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 option(LOCUS_FUZZ_SMOKE "Add the fuzz.smoke CTest test (builds tests/fuzz with clang, runs each)" OFF)
+option(LOCUS_UNITY_BUILD "Compile the locus command in unity batches (faster builds)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -44,12 +45,50 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+# The Python package `locus` (python/, pybind11 + NumPy): on by default in a new build folder when
+# pybind11 and the development files of Debian's Python 3 (/usr/bin/python3, which sees the
+# Debian packages) are found, quietly off otherwise. With it the libraries are position-independent
+# (the extension module links them), so turning it on in a build folder rebuilds them: a folder
+# configured before the package existed is switched off once, -DLOCUS_BUILD_PYTHON=ON turns it on.
+set(_locus_python_default OFF)
+if(NOT DEFINED CACHE{_LOCUS_PYTHON_DEFAULT_SET})
+  # A folder configured before (Python found by tests/, or the package's first version): keep
+  # its non-PIC objects.
+  if(DEFINED CACHE{_Python3_EXECUTABLE} OR DEFINED CACHE{LOCUS_PYTHON_INSTALL_DIR})
+    set(LOCUS_BUILD_PYTHON OFF CACHE BOOL "Build the Python package locus (pybind11, NumPy)" FORCE)
+  endif()
+  set(_LOCUS_PYTHON_DEFAULT_SET ON CACHE INTERNAL "LOCUS_BUILD_PYTHON's default was decided")
+endif()
+if(NOT DEFINED LOCUS_BUILD_PYTHON OR LOCUS_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 interpreter")
+  endif()
+  find_package(Python3 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python3_Development.Module_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(Python3_Development.Module_FOUND AND pybind11_FOUND)
+    set(_locus_python_default ${_locus_top})
+  endif()
+endif()
+option(LOCUS_BUILD_PYTHON "Build the Python package locus (pybind11, NumPy)" ${_locus_python_default})
+if(LOCUS_BUILD_PYTHON)
+  if(NOT pybind11_FOUND OR NOT Python3_Development.Module_FOUND)
+    message(FATAL_ERROR "LOCUS_BUILD_PYTHON needs pybind11 and the Python 3 development files "
+                        "(bash cmake/install-deps.sh installs pybind11-dev and python3-pybind11)")
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 add_subdirectory(lib)
 if(LOCUS_BUILD_PLOTS)
   add_subdirectory(plots)
 endif()
 if(LOCUS_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+if(LOCUS_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(LOCUS_BUILD_TESTS)
   enable_testing()

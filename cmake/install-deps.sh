@@ -2,7 +2,9 @@
 # Installs every Debian package locus needs, as root, on Debian 12 (bookworm).
 #
 #   bash cmake/install-deps.sh            build, run and test dependencies
-#   bash cmake/install-deps.sh --peers    also the peer tools the benchmarks compare with (Octave)
+#   bash cmake/install-deps.sh --peers    also the peer tools the benchmarks compare with (Octave;
+#                                         SciPy and Matplotlib for the python-control snapshot
+#                                         in ../shared/peers)
 #   bash cmake/install-deps.sh --fuzz     also clang and its libFuzzer runtime
 #
 # Packages already present are left alone; apt-get is only called when one is missing.
@@ -12,8 +14,9 @@ build=(g++ cmake ninja-build pkg-config git)
 libs=(libeigen3-dev libsuitesparse-dev libspectra-dev libcli11-dev libtomlplusplus-dev
       nlohmann-json3-dev libgnuplot-iostream-dev libboost-iostreams-dev libboost-system-dev
       libboost-filesystem-dev gnuplot-nox)
-tests=(libgtest-dev libgmock-dev googletest libbenchmark-dev python3 python3-mpmath)
-peers=(octave octave-control)
+tests=(libgtest-dev libgmock-dev googletest libbenchmark-dev python3 python3-mpmath
+       pybind11-dev python3-pybind11 python3-numpy python3-pytest)
+peers=(octave octave-control python3-scipy python3-matplotlib)
 fuzz=(clang libclang-rt-14-dev)
 
 want=("${build[@]}" "${libs[@]}" "${tests[@]}")

@@ -4,7 +4,8 @@
 #   core < delay < model < pilot < sim
 #                  frequency (core, delay) < rootlocus (core) ... sparse (frequency, model)
 #   scenario (sparse, pilot: the model resolver) < study (scenario, rootlocus); paper
-#   io (frequency, rootlocus, study results) < plots: every writer, above the results it writes.
+#   io (frequency, rootlocus, study and paper results) < plots: every writer, above the results it
+#   writes.
 #
 # The graph is the DEPS of each add_subdirectory below; tests/tools/check_includes.py reads it
 # back and fails on an include that it does not allow.
@@ -20,8 +21,8 @@ add_subdirectory(sparse)
 add_subdirectory(sim)
 add_subdirectory(scenario)
 add_subdirectory(study)
-add_subdirectory(io)
 add_subdirectory(paper)
+add_subdirectory(io)
 
 # The umbrella: every module, and locus/locus.hpp including every public header.
 add_library(locus INTERFACE)

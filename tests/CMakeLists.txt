@@ -54,6 +54,32 @@ if(TARGET locus_cli)
   endforeach()
 endif()
 
+# The Python package (python/): pytest over tests/python/test_*.py, the build tree's package on
+# PYTHONPATH, the built command for the comparisons with its JSON, and the python-control snapshot
+# of ../shared/peers when it is there (those tests skip otherwise). A sanitized extension needs
+# the ASan and UBSan runtimes preloaded into the uninstrumented interpreter; leak detection is
+# off there (the interpreter keeps allocations until exit by design).
+if(TARGET locus_python)
+  set(_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1"
+              "LOCUS_PYTHON_CONTROL=${PROJECT_SOURCE_DIR}/../shared/peers/python-control")
+  if(TARGET locus_cli)
+    list(APPEND _py_env "LOCUS_CLI=$<TARGET_FILE:locus_cli>")
+  endif()
+  if(LOCUS_SANITIZE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE _asan_rt OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so
+                    OUTPUT_VARIABLE _ubsan_rt OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _py_env "LD_PRELOAD=${_asan_rt}:${_ubsan_rt}"
+                        "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+  add_test(NAME python.pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python.pytest PROPERTIES TIMEOUT 900 ENVIRONMENT "${_py_env}")
+endif()
+
 # Fuzzing smoke test (the ci preset): builds tests/fuzz with clang in build/<preset>-fuzz and runs
 # every fuzzer on its regression inputs and for a short while on its seed corpus: 20 s each of
 # the expression parser, the scenario loader and the Matrix Market reader (60 s in all).
@@ -61,7 +87,8 @@ if(LOCUS_FUZZ_SMOKE)
   add_test(NAME fuzz.smoke
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 20 ${CMAKE_BINARY_DIR}-fuzz
                    expression scenario mtx)
-  set_tests_properties(fuzz.smoke PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)
+  # Longest test: scheduled first (COST) and run beside the others, not alone.
+  set_tests_properties(fuzz.smoke PROPERTIES TIMEOUT 1800 COST 10000)
 endif()
 
 # The module layout's include rules (tests/tools/check_includes.py): no upward or cyclic include,
@@ -89,6 +116,10 @@ if(TARGET locus_cli)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/deb-work)
   set_tests_properties(package.consumer package.deb PROPERTIES TIMEOUT 900 RESOURCE_LOCK install)
+  if(TARGET locus_python AND LOCUS_SANITIZE)
+    set_tests_properties(package.deb PROPERTIES
+                         ENVIRONMENT "LOCUS_PYTHON_PRELOAD=${_asan_rt}:${_ubsan_rt}")
+  endif()
 endif()
 
 # The README cannot drift: every `$ locus ...` example with printed output is run and compared

@@ -9,6 +9,8 @@
 #include <utility>
 
 #include "locus/core/error.hpp"
+#include "locus/core/format.hpp"
+#include "locus/core/limits.hpp"
 #include "locus/delay/tolerances.hpp"
 
 namespace locus::cli {
@@ -45,6 +47,12 @@ inline std::pair<double, double> ParseRange(const std::string& text) {
   }
   if (!(lo < hi)) {
     throw InputError({.input = option, .text = text}, "WMIN must be below WMAX");
+  }
+  if (!limits::FrequencyInLimits(lo) || !limits::FrequencyInLimits(hi)) {
+    throw InputError({.input = option, .text = text},
+                     "both ends must be from " + locus::Format(limits::kMinFrequency_rad_s) +
+                         " to " + locus::Format(limits::kMaxFrequency_rad_s) +
+                         " rad/s, the limits of frequencies");
   }
   return {lo, hi};
 }

@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "locus/core/error.hpp"
+#include "vocabulary.hpp"
 
 #ifndef LOCUS_VERSION
 #define LOCUS_VERSION "unknown"
@@ -25,13 +26,31 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
 
+  app.formatter(MakeHelpFormatter());  // inherited by every subcommand added below
+
   auto commands = Registry();
   std::stable_sort(commands.begin(), commands.end(),
                    [](const Command& a, const Command& b) { return a.order < b.order; });
   std::vector<std::pair<CLI::App*, Runner>> runners;
+  std::vector<std::string> names;
   for (const auto& c : commands) {
     CLI::App* sub = app.add_subcommand(c.name, c.description);
+    names.push_back(c.name);
+    for (const auto& alias : CommandAliases(c.name)) {
+      sub->alias(alias);
+      names.push_back(alias);
+    }
     runners.emplace_back(sub, c.setup(*sub));
+  }
+
+  // A first word that is neither an option nor a subcommand: name it and suggest the nearest.
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+    std::cerr << "locus: error: unknown command '" << argv[1] << "'";
+    const std::string nearest = NearestName(argv[1], names);
+    if (!nearest.empty()) std::cerr << "; did you mean '" << nearest << "'?";
+    std::cerr << " (locus --help lists the commands)\n";
+    return 2;
   }
 
   try {

@@ -17,20 +17,49 @@
 #include <vector>
 
 #include "command.hpp"
+#include "disk_margin_options.hpp"
 #include "figures.hpp"
 #include "frequency_command.hpp"
 #include "frequency_inputs.hpp"
 #include "frequency_options.hpp"
 #include "locus/core/error.hpp"
+#include "locus/frequency/closed_loop.hpp"
+#include "locus/frequency/disk_margins.hpp"
 #include "locus/frequency/margins.hpp"
+#include "locus/io/closed_loop_io.hpp"
 #include "locus/io/io.hpp"
 #include "locus/io/margins_io.hpp"
 #include "locus/scenario/sparse_model.hpp"
+#include "locus/sparse/sparse_loop.hpp"
 #include "param_option.hpp"
 #include "staged_outputs.hpp"
 
-namespace locus::cli {
+namespace locus::cli::margins_command {
 namespace {
+
+struct MarginsState {
+  FrequencyCommandOptions frequency;
+  std::string skew;  ///< --skew S, "" = 0
+};
+
+// The closed-loop quantities and the disk margin of `loop` (a TransferFunction or a
+// ResponseFunction) over the command's range, read with the margins' stability verdict.
+template <class Loop>
+std::pair<ClosedLoopFrequencyReport, DiskMarginReport> ClosedLoopOf(const Loop& loop,
+                                                                    const MarginOptions& mo,
+                                                                    const MarginReport& report,
+                                                                    double skew) {
+  ClosedLoopOptions co;
+  co.omega_min_rad_s = mo.omega_min_rad_s;
+  co.omega_max_rad_s = mo.omega_max_rad_s;
+  co.closed_loop_stable = report.closed_loop_stable;
+  DiskMarginOptions dopt;
+  dopt.skew = skew;
+  dopt.omega_min_rad_s = mo.omega_min_rad_s;
+  dopt.omega_max_rad_s = mo.omega_max_rad_s;
+  dopt.closed_loop_stable = report.closed_loop_stable;
+  return {ClosedLoopFrequency(loop, co), DiskMargins(loop, dopt)};
+}
 
 std::string Cell(double x) {
   if (!std::isfinite(x)) return locus::Format(x);
@@ -65,28 +94,34 @@ BodeData BodeForMargins(const FrequencyInputs& in, const MarginReport& report) {
 #endif
 
 // A sparse state-space loop: the response-based margins, no plot or Pade.
-int RunSparseMargins(const FrequencyCommandOptions& st, const FrequencyModel& m) {
+int RunSparseMargins(const FrequencyCommandOptions& st, const FrequencyModel& m, double skew) {
   const ModelSource& model = *m.sparse;
   const MarginReport report = Margins(model, m.sparse_margins);
+  const auto [closed, disk] = ClosedLoopOf(*model.sparse, m.sparse_margins, report, skew);
   StagedOutputs out;
   if (!st.csv.empty()) out.WriteText(st.csv, MarginsCsv(report));
   out.Commit();
   if (st.json) {
-    std::cout << io::MarginsToJson(report).dump(2) << "\n";
+    nlohmann::ordered_json j = io::MarginsToJson(report);
+    io::AppendClosedLoopJson(closed, disk, &j);
+    std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << io::MarginsTable(report, model.name);
+    std::cout << io::MarginsTable(report, model.name) << io::ClosedLoopTable(closed, disk);
     for (const std::string& a : model.assumptions) std::cout << "  - assumes: " << a << "\n";
     if (!st.csv.empty()) std::cout << "wrote " << st.csv << "\n";
   }
   return 0;
 }
 
-int RunMargins(const FrequencyCommandOptions& st) {
+int RunMargins(const MarginsState& state) {
+  const FrequencyCommandOptions& st = state.frequency;
+  const double skew = ParseSkew(state.skew);
   const FrequencyModel m =
       ResolveFrequencyModel(st, /*uses_points=*/false, /*accepts_sparse=*/true);
-  if (m.sparse) return RunSparseMargins(st, m);
+  if (m.sparse) return RunSparseMargins(st, m, skew);
   const FrequencyInputs& in = m.inputs;
   const MarginReport report = Margins(in.input.model.loop, in.margins);
+  const auto [closed, disk] = ClosedLoopOf(in.loop, in.margins, report, skew);
   StagedOutputs out;
   if (!st.csv.empty()) out.WriteText(st.csv, MarginsCsv(report));
 #if LOCUS_HAVE_PLOTS
@@ -97,9 +132,11 @@ int RunMargins(const FrequencyCommandOptions& st) {
 #endif
   out.Commit();
   if (st.json) {
-    std::cout << io::MarginsToJson(report).dump(2) << "\n";
+    nlohmann::ordered_json j = io::MarginsToJson(report);
+    io::AppendClosedLoopJson(closed, disk, &j);
+    std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << io::MarginsTable(report, in.input.model.name);
+    std::cout << io::MarginsTable(report, in.input.model.name) << io::ClosedLoopTable(closed, disk);
     for (const std::string& a : in.input.model.assumptions)
       std::cout << "  - assumes: " << a << "\n";
     if (!st.csv.empty()) std::cout << "wrote " << st.csv << "\n";
@@ -109,9 +146,9 @@ int RunMargins(const FrequencyCommandOptions& st) {
 }
 
 Runner Setup(CLI::App& sub) {
-  auto state = std::make_shared<FrequencyCommandOptions>();
+  auto state = std::make_shared<MarginsState>();
   AddFrequencyOptions(
-      sub, state.get(),
+      sub, &state->frequency,
       {.model = "open loop L(s): an expression such as \"2*exp(-0.3*s)/(s*(s+1))\", a built-in "
                 "scenario or a scenario file",
        .range = "WMIN:WMAX in rad/s for the listed crossovers (default: from the poles, zeros "
@@ -120,6 +157,8 @@ Runner Setup(CLI::App& sub) {
        .json = "print JSON instead of a table",
        .csv = "write one row per crossover to FILE: kind,omega_rad_s,phase_deg,"
               "phase_margin_deg,delay_margin_s,magnitude,gain_margin,gain_margin_db"});
+  sub.add_option("--skew", state->skew,
+                 "skew sigma of the disk margin (default 0, balanced; 1: S-based, -1: T-based)");
   return [state] { return RunMargins(*state); };
 }
 
@@ -131,4 +170,4 @@ LOCUS_COMMAND(Command{.name = "margins",
                       .setup = Setup,
                       .order = 30});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::margins_command

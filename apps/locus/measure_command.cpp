@@ -16,7 +16,7 @@
 #include "sim_cli.hpp"
 #include "staged_outputs.hpp"
 
-namespace locus::cli {
+namespace locus::cli::measure_command {
 namespace {
 
 double Db(Complex z) {
@@ -183,4 +183,4 @@ LOCUS_COMMAND(Command{.name = "measure",
                       .setup = Setup,
                       .order = 61});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::measure_command

@@ -11,11 +11,12 @@
 
 #include "command.hpp"
 #include "locus/core/error.hpp"
+#include "locus/core/read_file.hpp"
 #include "locus/io/io.hpp"
 #include "locus/io/study_io.hpp"
 #include "study_options.hpp"
 
-namespace locus::cli {
+namespace locus::cli::merge_command {
 namespace {
 
 struct State {
@@ -26,15 +27,7 @@ struct State {
 int RunMerge(const State& s) {
   std::vector<std::string> contents;
   for (const auto& path : s.shards) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-      throw InputError({.input = path}, "is a folder, not a shard file");
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError({.input = path}, "cannot open the shard file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    contents.push_back(text.str());
+    contents.push_back(ReadRegularFile(path, "shard file"));
   }
   const std::string merged = io::MergeSweepOutputs(contents, s.shards);
   if (s.out.empty()) {
@@ -68,4 +61,4 @@ LOCUS_COMMAND(Command{.name = "merge",
                       .setup = Setup,
                       .order = 61});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::merge_command

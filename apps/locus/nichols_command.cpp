@@ -16,7 +16,7 @@
 #include "locus/frequency/frequency_curves.hpp"
 #include "locus/io/curves_io.hpp"
 
-namespace locus::cli {
+namespace locus::cli::nichols_command {
 namespace {
 
 const CurveCommand<BodeData> kNichols {
@@ -46,4 +46,4 @@ LOCUS_COMMAND(Command{.name = "nichols",
                       .setup = Setup,
                       .order = 33});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::nichols_command

@@ -16,7 +16,7 @@
 #include "locus/frequency/frequency_curves.hpp"
 #include "locus/io/curves_io.hpp"
 
-namespace locus::cli {
+namespace locus::cli::nyquist_command {
 namespace {
 
 const CurveCommand<NyquistData> kNyquist {
@@ -46,4 +46,4 @@ LOCUS_COMMAND(Command{.name = "nyquist",
                       .setup = Setup,
                       .order = 32});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::nyquist_command

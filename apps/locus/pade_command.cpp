@@ -26,7 +26,7 @@
 #include "locus/io/io.hpp"
 #include "locus/io/pade_io.hpp"
 
-namespace locus::cli {
+namespace locus::cli::pade_command {
 namespace {
 
 double ParseDelay(const std::string& text) {
@@ -176,4 +176,4 @@ LOCUS_COMMAND(Command{.name = "pade",
                       .setup = Setup,
                       .order = 10});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::pade_command

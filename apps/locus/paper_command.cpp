@@ -31,7 +31,7 @@
 #include "locus/plots/render.hpp"
 #endif
 
-namespace locus::cli {
+namespace locus::cli::paper_command {
 namespace {
 
 namespace fs = std::filesystem;
@@ -243,4 +243,4 @@ LOCUS_COMMAND(Command{
     .order = 10,
 });
 
-}  // namespace locus::cli
+}  // namespace locus::cli::paper_command

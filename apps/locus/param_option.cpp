@@ -23,6 +23,10 @@ Parameters ParseParamAssignments(const std::vector<std::string>& assignments) {
       throw InputError({.input = input, .text = assignment.substr(eq + 1)},
                        "a parameter value must be a constant (no s, no exp)");
     }
+    if (parameters.contains(name)) {
+      throw InputError({.input = "--param", .key = name, .text = assignment},
+                       "'" + name + "' is given twice: give each parameter once");
+    }
     parameters[name] = value.Num().IsZero() ? 0.0 : value.Num()[0] / value.Den()[0];
   }
   return parameters;

@@ -15,6 +15,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "command.hpp"
@@ -22,12 +23,13 @@
 #include "locus/core/polynomial.hpp"
 #include "locus/io/io.hpp"
 #include "locus/io/poles_io.hpp"
+#include "locus/io/roots_accuracy_io.hpp"
 #include "locus/model/expression.hpp"
 #include "locus/scenario/model_source.hpp"
 #include "model_input.hpp"
 #include "param_option.hpp"
 
-namespace locus::cli {
+namespace locus::cli::poles_command {
 namespace {
 
 // The roots of p (none for a constant or the zero polynomial); NumericalError if any root
@@ -108,10 +110,21 @@ int RunPoles(const std::string& spec, bool json, const std::vector<std::string>&
   const TransferFunction& g = model.loop;
   const RootsResult poles = RootsOf(g.Den(), "denominator");
   const RootsResult zeros = RootsOf(g.Num(), "numerator");
+  // What the roots achieved, against what they state (a note and a JSON flag when short).
+  const RootsVerification poles_check = VerifyRoots(g.Den(), poles);
+  const RootsVerification zeros_check = VerifyRoots(g.Num(), zeros);
+  for (const auto& [what, r, v] : {std::tuple{"denominator", &poles, &poles_check},
+                                   std::tuple{"numerator", &zeros, &zeros_check}}) {
+    const std::string note = io::RootsAccuracyNote(*r, *v);
+    if (!note.empty()) std::cerr << "locus: note: " << what << ": " << note << "\n";
+  }
   if (!csv.empty()) io::WriteFileAtomic(csv, io::PolesCsv(poles, zeros));
 
   if (json) {
-    std::cout << io::PolesToJson(g, poles, zeros).dump(2) << "\n";
+    nlohmann::json j = io::PolesToJson(g, poles, zeros);
+    j["accuracy"] = {{"poles", io::RootsAccuracyToJson(poles, poles_check)},
+                     {"zeros", io::RootsAccuracyToJson(zeros, zeros_check)}};
+    std::cout << j.dump(2) << "\n";
     return 0;
   }
   std::cout << "model    " << model.name << "  (" << model.kind << ")\n"
@@ -157,4 +170,4 @@ LOCUS_COMMAND(Command{.name = "poles",
                       .setup = Setup,
                       .order = 20});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::poles_command

@@ -1,13 +1,16 @@
-// `locus rlocus MODEL [--pade N] [--gains KMIN:KMAX] [--negative] [--at-gain K]
+// `locus rlocus MODEL [--delay exact|pade:N] [--pade N] [--window RE_MIN:RE_MAX,IM_MIN:IM_MAX]
+//  [--compare-pade N] [--gains KMIN:KMAX] [--negative] [--at-gain K]
 //  [--at-point RE,IM] [--json] [--csv FILE] [-p NAME=VALUE]... [--plot FILE] [--show]
 //  [--zeta Z,...] [--wn W,...] [--no-gain-ticks] [--all-points]`: the root locus of 1 + K G = 0.
 //
 // The model's loop L is taken at its nominal gain: G = L / nominal_gain, K is the model's gain
 // variable (K for an expression, the visual gain of a scenario), and the closed-loop poles at the
-// nominal gain are reported (or at --at-gain). A loop with an exact delay is not traced without
-// --pade N (a quasi-polynomial has infinitely many branches); its exact j omega crossings are
-// still reported. With --pade N the delay is replaced by the [N/N] approximant and traced; the
-// exact crossings are reported beside those of the approximant.
+// nominal gain are reported (or at --at-gain). A loop with a delay is traced with the exact delay
+// by default: the branches of the quasi-polynomial inside a window of the s-plane (--window, by
+// default the dominant region; rlocus_exact.cpp, locus/rootlocus/delay_root_locus.hpp), with
+// every closed-loop pole inside the window at --at-gain; --compare-pade N traces the Pade model
+// beside it. With --delay pade:N (or --pade N) the delay is replaced by the [N/N] approximant
+// and traced; the exact crossings are reported beside those of the approximant.
 //
 // JSON: {"poles", "zeros", "asymptotes": {"centroid", "angles_deg"}, "breakaway": [{"s", "gain",
 // "multiplicity"}], "departure": [{"pole", "angle_deg"}], "arrival": [{"zero", "angle_deg"}],
@@ -23,10 +26,10 @@
 // --plot FILE / --show draw the locus: branches coloured by branch, open-loop poles x and zeros
 // o, asymptotes, breakaway points, j omega crossings labelled with their gains, the closed-loop
 // poles at --at-gain (default the nominal gain), gain ticks at K = 10^n (--no-gain-ticks: none),
-// constant-damping lines (--zeta 0.2,0.5,0.7) and constant-omega_n circles (--wn 1,2). A delay
-// loop is drawn only with --pade N (nothing else is traced). A scenario file's [analysis] delay
-// (pade:N as --pade N), gains and at_gain apply unless given here. Bad options exit 2 naming the
-// option; no file is written when the command fails.
+// constant-damping lines (--zeta 0.2,0.5,0.7) and constant-omega_n circles (--wn 1,2). An
+// exact-delay locus is drawn in its window. A scenario file's [analysis] delay (pade:N as --pade
+// N), gains and at_gain apply unless given here. Bad options exit 2 naming the option; no file is
+// written when the command fails.
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -40,6 +43,7 @@
 #include "figures.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/core/limits.hpp"
 #include "locus/delay/pade.hpp"
 #include "locus/delay/tolerances.hpp"
 #include "locus/io/root_locus_io.hpp"
@@ -48,14 +52,18 @@
 #include "locus/scenario/model_source.hpp"
 #include "model_input.hpp"
 #include "param_option.hpp"
+#include "rlocus_exact.hpp"
 #include "staged_outputs.hpp"
 
-namespace locus::cli {
+namespace locus::cli::rlocus_command {
 namespace {
 
 struct State {
   std::string model;
   std::optional<int> pade;
+  std::string delay;  // --delay exact|pade:N
+  std::string window;
+  std::optional<int> compare_pade;
   std::string gains;
   bool negative = false;
   std::optional<double> at_gain;
@@ -94,6 +102,11 @@ void ParseGains(const std::string& text, RootLocusOptions* o) {
   if (lo < 0.0 || hi <= lo) {
     throw InputError({.input = "--gains", .text = text},
                      "needs 0 <= KMIN < KMAX (magnitudes of K; --negative gives the K <= 0 locus)");
+  }
+  if (!limits::GainInLimits(lo) || !limits::GainInLimits(hi)) {
+    throw InputError({.input = "--gains", .text = text},
+                     "KMIN and KMAX must be 0 or from " + locus::Format(limits::kMinGain) + " to " +
+                         locus::Format(limits::kMaxGain) + ", the limits of gains");
   }
   o->gain_min = lo;
   o->gain_max = hi;
@@ -250,6 +263,14 @@ int Run(const State& st) {
     throw InputError({.input = "--pade", .text = std::to_string(*st.pade)},
                      "the Pade order must be in 1.." + std::to_string(tol::kPadeMaxOrder));
   }
+  if (st.compare_pade && (*st.compare_pade < 1 || *st.compare_pade > tol::kPadeMaxOrder)) {
+    throw InputError({.input = "--compare-pade", .text = std::to_string(*st.compare_pade)},
+                     "the Pade order must be in 1.." + std::to_string(tol::kPadeMaxOrder));
+  }
+  if (st.pade && !st.delay.empty()) {
+    throw InputError({.input = "--pade", .text = std::to_string(*st.pade)},
+                     "give either --delay " + st.delay + " or --pade N (its alias), not both");
+  }
   LocusFigureExtras extras;
   if (!st.zeta.empty())
     extras.damping_ratios = ParseList(
@@ -262,7 +283,13 @@ int Run(const State& st) {
   const ModelInput input = LoadModelInput(st.model, parameters);
   const ModelSource& model = input.model;
   AnalysisChoices choices(input.scenario);
-  const std::optional<int> pade = choices.PadeOrder(st.pade);
+  std::optional<int> pade;
+  if (!st.delay.empty()) {
+    const int order = choices.Delay(st.delay);
+    if (order > 0) pade = order;
+  } else {
+    pade = choices.PadeOrder(st.pade);
+  }
   if (const auto g = choices.Gains(!st.gains.empty())) {
     options.gain_min = g->first;
     options.gain_max = g->second;
@@ -273,6 +300,32 @@ int Run(const State& st) {
   options.negative = st.negative;
   options.keep_all_points = st.all_points;
   options.at_gain = at_gain ? *at_gain : model.nominal_gain;
+  if (g.HasDelay() && !pade) {
+    ExactLocusRequest rq;
+    rq.input = &input;
+    rq.g = g;
+    rq.options = options;
+    rq.window = st.window;
+    rq.compare_pade = st.compare_pade;
+    rq.point = point;
+    rq.json = st.json;
+    rq.csv = st.csv;
+    rq.plot = st.plot;
+#if LOCUS_HAVE_PLOTS
+    rq.extras = extras;
+#endif
+    return RunExactDelayLocus(rq);
+  }
+  if (!st.window.empty()) {
+    throw InputError({.input = "--window", .text = st.window},
+                     "a window is for the exact-delay locus (a loop with a delay, without "
+                     "--delay pade:N)");
+  }
+  if (st.compare_pade) {
+    throw InputError({.input = "--compare-pade", .text = std::to_string(*st.compare_pade)},
+                     "compares the exact-delay locus with a Pade one: needs a loop with a delay "
+                     "traced exactly (no --delay pade:N)");
+  }
   Report rep;
   rep.model = &model;
   TransferFunction traced = g;
@@ -325,9 +378,18 @@ Runner Setup(CLI::App& sub) {
                  "transfer function of s (\"1/(s*(s+1)*(s+2))\"), built-in scenario or scenario "
                  "file; the locus is in its gain variable (K for an expression)")
       ->required();
-  sub.add_option("--pade", state->pade,
-                 "replace the delay by its [N/N] Pade approximant and trace the branches "
-                 "(without it a delay loop gets its exact j omega crossings only)");
+  sub.add_option("--delay", state->delay,
+                 "exact|pade:N: a delay loop's locus with the exact delay (default: the branches "
+                 "of the quasi-polynomial inside a window) or with the delay replaced by its [N/N] "
+                 "Pade approximant");
+  sub.add_option("--pade", state->pade, "N: the same as --delay pade:N");
+  sub.add_option("--window", state->window,
+                 "RE_MIN:RE_MAX,IM_MIN:IM_MAX: the s-plane window of the exact-delay locus "
+                 "(default: the dominant region: crossings, breakaway points, nearby poles and "
+                 "zeros, the closed-loop poles at the nominal gain)");
+  sub.add_option("--compare-pade", state->compare_pade,
+                 "N: trace the [N/N] Pade model beside the exact-delay locus and list its "
+                 "crossings too");
   sub.add_option("--gains", state->gains,
                  "KMIN:KMAX, the |K| range (default: from 0 until every branch is at its zero or "
                  "asymptote)");
@@ -360,4 +422,4 @@ LOCUS_COMMAND(Command{.name = "rlocus",
                       .setup = Setup,
                       .order = 40});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::rlocus_command

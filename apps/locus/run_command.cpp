@@ -30,7 +30,7 @@
 #include "param_option.hpp"
 #include "staged_outputs.hpp"
 
-namespace locus::cli {
+namespace locus::cli::run_command {
 namespace {
 
 struct State {
@@ -172,4 +172,4 @@ LOCUS_COMMAND(Command{.name = "run",
                       .setup = Setup,
                       .order = 20});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::run_command

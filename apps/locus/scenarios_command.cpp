@@ -8,7 +8,7 @@
 #include "locus/io/io.hpp"
 #include "locus/pilot/scenarios.hpp"
 
-namespace locus::cli {
+namespace locus::cli::scenarios_command {
 namespace {
 
 constexpr std::size_t kLineWidth = 100;
@@ -103,4 +103,4 @@ LOCUS_COMMAND(Command{
     .order = 90,
 });
 
-}  // namespace locus::cli
+}  // namespace locus::cli::scenarios_command

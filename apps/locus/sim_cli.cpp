@@ -55,7 +55,21 @@ void AddSimOptions(CLI::App& sub, SimCliState* s, const std::string& csv_help,
                      "); the sines have integer periods in the rest");
   sub.add_option("--step", s->step_s,
                  "fixed step DT in s (default " + locus::Format(d.step_s) + ")");
-  sub.add_option("--seed", s->seed, "seed of the random switch and remnant (default 1)");
+  sub.add_option("--seed", s->seed, "seed of the random switch and remnant (default 1)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            // Checked as written: the conversion to an unsigned integer would wrap "-1" and
+            // saturate values beyond 2^64 - 1.
+            const bool digits = !text.empty() && text.size() <= 20 &&
+                                text.find_first_not_of("0123456789") == std::string::npos;
+            errno = 0;
+            if (digits) (void)std::strtoull(text.c_str(), nullptr, 10);
+            if (!digits || errno == ERANGE) {
+              return "--seed: '" + text + "' is not an integer from 0 to 18446744073709551615";
+            }
+            return std::string();
+          },
+          "SEED", "seed"));
   sub.add_option("--csv", s->csv, csv_help);
   AddPlotOptions(sub, &s->plot);
   sub.add_option("-p,--param", s->parameters,
@@ -161,7 +175,7 @@ sim::Forcing MakeForcing(const SimCliState& s, const sim::SimulationOptions& o) 
   std::string why;
   if (!design.IsValid(&why)) {
     const char* option = why.rfind("shelf", 0) == 0 ? "--shelf" : "--band";
-    if (s.components && *s.components < 1) option = "--components";
+    if (why.rfind("components", 0) == 0) option = "--components";
     throw InputError({.input = option}, why);
   }
   sim::Forcing f;
@@ -169,7 +183,13 @@ sim::Forcing MakeForcing(const SimCliState& s, const sim::SimulationOptions& o) 
   const double window = static_cast<double>(std::llround(o.duration_s / o.step_s) -
                                             std::llround(o.warmup_s / o.step_s)) *
                         o.step_s;
-  f.sines = sim::DesignSumOfSines(design, window);
+  try {
+    f.sines = sim::DesignSumOfSines(design, window);
+  } catch (const InputError& e) {
+    if (e.message().rfind("components:", 0) != 0) throw;
+    throw InputError({.input = "--components", .text = std::to_string(design.components)},
+                     e.message().substr(12));
+  }
   f.description = std::to_string(design.components) + " sines, " +
                   locus::Format(design.omega_min_rad_s) + " to " +
                   locus::Format(design.omega_max_rad_s) + " rad/s (prime cycle counts), shelf at " +

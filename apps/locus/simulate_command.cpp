@@ -15,7 +15,7 @@
 #include "sim_cli.hpp"
 #include "staged_outputs.hpp"
 
-namespace locus::cli {
+namespace locus::cli::simulate_command {
 namespace {
 
 double Rms(const std::vector<double>& x, std::size_t from) {
@@ -115,4 +115,4 @@ LOCUS_COMMAND(Command{.name = "simulate",
                       .setup = Setup,
                       .order = 60});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::simulate_command

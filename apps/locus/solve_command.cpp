@@ -4,6 +4,7 @@
 // residual, the tolerance and the number of evaluations. A bracket without a sign change exits 2;
 // no convergence (or a jump of the measure instead of a root) exits 1.
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -16,7 +17,7 @@
 #include "locus/study/study.hpp"
 #include "study_options.hpp"
 
-namespace locus::cli {
+namespace locus::cli::solve_command {
 namespace {
 
 struct State {
@@ -57,6 +58,11 @@ int RunSolve(const State& s) {
   if (!std::isfinite(s.rel_tol) || s.rel_tol >= 1e-2) {
     throw InputError({.input = "--rel-tol", .text = locus::Format(s.rel_tol)},
                      "the relative tolerance must be finite and below 1e-2 (<= 0: the default)");
+  }
+  if (s.rel_tol > 0.0 && s.rel_tol < 4.0 * std::numeric_limits<double>::epsilon()) {
+    throw InputError({.input = "--rel-tol", .text = locus::Format(s.rel_tol)},
+                     "a relative tolerance below 4 eps (8.9e-16) cannot be met in double "
+                     "precision: the bracket's points are 2.2e-16 apart relative to their size");
   }
   study::SolveOptions options;
   options.measure.pade_order = ParseDelayModel(s.delay);
@@ -137,4 +143,4 @@ LOCUS_COMMAND(Command{.name = "solve",
                       .setup = Setup,
                       .order = 62});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::solve_command

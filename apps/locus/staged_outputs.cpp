@@ -18,7 +18,41 @@ StagedOutputs::~StagedOutputs() {
   }
 }
 
+namespace {
+
+// The path as the file system resolves it (links, '.', '..'), for comparing two outputs.
+std::string Resolved(const std::string& path) {
+  std::error_code ec;
+  const fs::path r = fs::weakly_canonical(fs::absolute(fs::path(path), ec), ec);
+  return ec ? fs::path(path).lexically_normal().string() : r.string();
+}
+
+}  // namespace
+
 std::string StagedOutputs::TemporaryFor(const std::string& path) {
+  // Refused before anything is written: two outputs on one file, or an output that is a
+  // directory (its rename at Commit would fail after the other outputs had been moved).
+  const std::string resolved = Resolved(path);
+  for (const auto& [tmp, other] : staged_) {
+    if (Resolved(other) == resolved) {
+      throw InputError({.input = path},
+                       other == path ? "two outputs of this command name this one file: give "
+                                       "each output its own file"
+                                     : "two outputs of this command name one file ('" + other +
+                                           "' and this one): give each output its own file");
+    }
+  }
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw InputError({.input = path}, "is a directory: an output must name a file");
+  }
+  // A device or FIFO is never replaced: the finished file is moved into place by a rename,
+  // which would put a regular file where /dev/null was.
+  if (fs::exists(path, ec) && !fs::is_regular_file(path, ec)) {
+    throw InputError({.input = path},
+                     "is a device, FIFO or socket, not a regular file: an output must name a "
+                     "regular file");
+  }
   const fs::path target(path);
   std::random_device rd;
   const std::string name = ".locus-staged-" + std::to_string(rd() % 100000000) + "-" +
@@ -76,13 +110,50 @@ void StagedOutputs::LinePlot(const std::string& path, const plots::LinePlot& plo
 void StagedOutputs::Commit() {
   std::vector<std::pair<std::string, std::string>> pending = std::move(staged_);
   staged_.clear();
-  for (std::size_t i = 0; i < pending.size(); ++i) {
+  // Every output is checked first: an output that became a directory since it was staged is
+  // refused before any file moves.
+  for (const auto& [tmp, path] : pending) {
     std::error_code ec;
-    fs::rename(pending[i].first, pending[i].second, ec);
-    if (ec) {
-      for (std::size_t j = i; j < pending.size(); ++j) fs::remove(pending[j].first, ec);
-      throw InputError({.input = pending[i].second}, "cannot move the finished file into place");
+    if (fs::is_directory(path, ec)) {
+      for (const auto& p : pending) fs::remove(p.first, ec);
+      throw InputError({.input = path}, "is a directory: an output must name a file");
     }
+  }
+  // An existing file at a final path is kept under a hidden name until every rename has
+  // succeeded, so a failed rename can put back what was there: all or nothing.
+  std::vector<std::string> backups(pending.size());
+  std::size_t moved = 0;
+  std::string failed;
+  for (; moved < pending.size(); ++moved) {
+    const auto& [tmp, path] = pending[moved];
+    std::error_code ec;
+    if (fs::is_regular_file(path, ec)) {
+      backups[moved] = tmp + ".previous";
+      fs::rename(path, backups[moved], ec);
+      if (ec) {
+        backups[moved].clear();
+        failed = path;
+        break;
+      }
+    }
+    fs::rename(tmp, path, ec);
+    if (ec) {
+      failed = path;
+      break;
+    }
+  }
+  std::error_code ec;
+  if (!failed.empty()) {
+    for (std::size_t j = 0; j < pending.size(); ++j) {
+      if (j < moved) fs::remove(pending[j].second, ec);  // the new file that was moved
+      fs::remove(pending[j].first, ec);                  // the temporaries not moved
+      if (j <= moved && !backups[j].empty()) fs::rename(backups[j], pending[j].second, ec);
+    }
+    throw InputError({.input = failed},
+                     "cannot move the finished file into place (no output was written)");
+  }
+  for (const std::string& b : backups) {
+    if (!b.empty()) fs::remove(b, ec);
   }
 #if LOCUS_HAVE_PLOTS
   for (const plots::Figure& f : windows_) {

@@ -36,7 +36,10 @@ class StagedOutputs {
   void LinePlot(const std::string& path, const plots::LinePlot& plot);
 #endif
   /// Moves every staged file into place, then opens the windows asked for with --show. Throws
-  /// InputError when a rename fails (the files already moved stay; the others are removed).
+  /// InputError when a rename fails; then no output is written: the files already moved are
+  /// removed again and the files they replaced put back.
+  /// Staging refuses (InputError naming the path, exit 2) an output that is a directory, and two
+  /// outputs naming one file (compared after resolving links, '.' and '..').
   void Commit();
 
   /// The final paths staged so far, in order.

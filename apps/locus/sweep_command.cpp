@@ -27,7 +27,7 @@
 #include "locus/plots/line_plot.hpp"
 #endif
 
-namespace locus::cli {
+namespace locus::cli::sweep_command {
 namespace {
 
 struct State {
@@ -182,4 +182,4 @@ LOCUS_COMMAND(Command{.name = "sweep",
                       .setup = Setup,
                       .order = 60});
 
-}  // namespace locus::cli
+}  // namespace locus::cli::sweep_command

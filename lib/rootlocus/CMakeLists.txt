@@ -1,5 +1,6 @@
-# rootlocus: the continuation tracer of the root locus and its exact special points.
-locus_add_module(rootlocus DEPS core)
+# rootlocus: the continuation tracer of the root locus and its exact special points, and the
+# exact-delay locus in a window (on the quasi-polynomial of delay).
+locus_add_module(rootlocus DEPS core delay)
 
 # The root-locus units' complex arithmetic: division with Smith's range reduction but without the
 # C99 Annex G recovery of infinite and NaN results (no __divdc3/__muldc3 calls in the tracer's

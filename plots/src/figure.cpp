@@ -143,7 +143,11 @@ bool NicholsPlot::IsValid(std::string* why) const {
 }
 
 bool RootLocusPlot::IsValid(std::string* why) const {
-  if (branches.empty()) return Fail(why, "the root locus has no branches");
+  // No branches is a pole-zero map (locus pzmap): it needs a marker to draw.
+  if (branches.empty() && open_loop_poles.empty() && open_loop_zeros.empty() &&
+      closed_loop_poles.empty()) {
+    return Fail(why, "the root locus has no branches and no poles or zeros");
+  }
   for (std::size_t b = 0; b < branches.size(); ++b) {
     const auto& br = branches[b];
     const std::string name = "branch " + std::to_string(b + 1);

@@ -7,12 +7,12 @@
 #     is on stdout, and nothing is left in $OUT (no csv/json/png, not even a temporary file);
 #   * exit 0: every expected text is in what the command wrote ($OUT files and stdout);
 # and that every subcommand of `locus --help` has at least one case.
-# Usage: bad_inputs.sh path/to/locus
+# Usage: bad_inputs.sh path/to/locus [MANIFEST]
 set -u
 locus="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 DATA="${LOCUS_TEST_DATA_DIR:-$root/tests/data}/bad"
-manifest="$DATA/cases.tsv"
+manifest="${2:-$DATA/cases.tsv}"  # a second argument: another manifest (e.g. cases being written)
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 failures=0
@@ -70,7 +70,7 @@ while IFS=$'\t' read -r id want args expects; do
 done <"$manifest"
 
 # Every subcommand listed by `locus --help` has cases.
-commands="$("$locus" --help | sed -n '/^Subcommands:/,$p' | awk 'NR > 1 && NF {print $1}')"
+commands="$("$locus" --help | sed -n '/^Subcommands:/,$p' | awk 'NR > 1 && NF {sub(",", "", $1); print $1}')"
 [[ -n "$commands" ]] || fail "no subcommands in locus --help"
 for c in $commands; do
   [[ -n "${covered[$c]:-}" ]] || fail "subcommand '$c' has no case in cases.tsv"

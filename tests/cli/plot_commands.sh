@@ -155,8 +155,8 @@ nofile bad_ext "$tmp/fail/a.pdf" "$locus" margins "1/s" --plot "$tmp/fail/a.pdf"
 nofile bad_dir "$tmp/nodir/a.svg" "$locus" margins "1/s" --plot "$tmp/nodir/a.svg"
 nofile bad_range "$tmp/fail/b.svg" "$locus" nyquist "1/s" --range 10:1 --plot "$tmp/fail/b.svg"
 nofile bad_zeta "$tmp/fail/c.svg" "$locus" rlocus "1/(s*(s+1))" --zeta 0.5,1.5 --plot "$tmp/fail/c.svg"
-# the locus of a delay loop is not traced without --pade: nothing to draw
-nofile delay_locus "$tmp/fail/d.svg" "$locus" rlocus "exp(-0.1*s)/(s*(s+1))" --plot "$tmp/fail/d.svg"
+# the exact-delay locus with a window through a pole: refused, nothing drawn
+nofile delay_locus "$tmp/fail/d.svg" "$locus" rlocus "exp(-0.1*s)/(s*(s+1))" --window -1:1,-2:2 --plot "$tmp/fail/d.svg"
 # the plot would succeed but the CSV cannot be written: neither file is made
 nofile csv_fails "$tmp/fail/e.svg" "$locus" bode "1/(s+1)" --csv "$tmp/nodir/e.csv" --plot "$tmp/fail/e.svg"
 # an existing plot file is kept as it was when the command fails

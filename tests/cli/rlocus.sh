@@ -24,7 +24,7 @@ run() {
     return
   fi
   if ! python3 - "$tmp/out.json" <<PY
-import json, math, sys
+import cmath, json, math, sys
 d = json.load(open(sys.argv[1]))
 def near(a, b, tol): assert abs(a - b) <= tol, (a, b, tol)
 $check
@@ -108,17 +108,32 @@ near(c["gain"], 64 / 27, 4e-15)
 assert sorted(round(x["angle_deg"], 9) for x in d["departure"]) == [-150, -90, -30, 30, 90, 150]
 ' "1/(s+1)^6"
 
-run "exact delay: crossings, no branches" '
-assert d["diagnostics"]["traced"] is False and d["diagnostics"]["why_not_traced"]
-assert d["branches"] == [] and d["gain_range"]["max"] is None
-for l, c in enumerate(d["jw_crossings"][:5]):
-    w = (math.pi / 2 + 2 * math.pi * l) / 0.5
-    near(c["omega_rad_s"], w, 4e-15 * w)
-    near(c["gain"], w, 4e-15 * w)
-assert d["exact_delay_jw_crossings"] == d["jw_crossings"]
+run "exact delay: the branches in the default window" '
+dg = d["diagnostics"]
+assert dg["traced"] and dg["complete"] and d["delay_model"] == "exact" and d["pade_order"] is None
+assert dg["checkpoints"] > 0 and dg["certified"] == dg["checkpoints"], dg
+w = d["window"]
+assert w["automatic"] and w["re_min"] < -2 < 0 < w["re_max"] and w["im_max"] > math.pi, w
+# the crossings inside the window: w = (pi/2 + 2 pi l)/0.5 with K = w
+assert d["jw_crossings"], d["jw_crossings"]
+for l, c in enumerate(d["jw_crossings"]):
+    x = (math.pi / 2 + 2 * math.pi * l) / 0.5
+    near(c["omega_rad_s"], x, 4e-15 * x)
+    near(c["gain"], x, 4e-15 * x)
+    assert x <= w["im_max"]
 (b,) = d["breakaway"]
 near(b["s"]["re"], -2.0, 1e-15)
 near(b["gain"], 2 * math.exp(-1), 1e-15)
+# every branch point is a root of s + K exp(-0.5 s) and inside the window
+for br in d["branches"]:
+    for p in br:
+        s = complex(p["re"], p["im"])
+        assert abs(s + p["gain"] * cmath.exp(-0.5 * s)) <= 1e-9 * (abs(s) + abs(p["gain"] * cmath.exp(-0.5 * s))), p
+        assert w["re_min"] - 1e-12 <= s.real <= w["re_max"] + 1e-12 and w["im_min"] - 1e-12 <= s.imag <= w["im_max"] + 1e-12
+ends = [e for e in d["branch_ends"] if e["kind"] == "boundary"]
+assert ends and all(e["boundary"]["edge"] in ("bottom", "right", "top", "left") for e in ends)
+assert len(d["branch_starts"]) == len(d["branches"])
+assert d["at_gain"]["certified"] and len(d["at_gain"]["poles"]) >= 1
 ' "exp(-0.5*s)/s"
 
 run "pade trace converges to the exact crossing" '

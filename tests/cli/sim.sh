@@ -37,13 +37,13 @@ bad() {
 }
 
 # --- simulate: CSV, reproducibility -----------------------------------------------------------
-run="simulate hess-row1 --time 6 --warmup 1 --step 0.002 --remnant-rms 0.2"
+run="simulate hess-row1 --time 6 --warmup 1 --step 0.002 --remnant-rms 0.2 --components 5"
 if "$locus" $run --seed 5 --csv "$tmp/a.csv" >"$tmp/out" 2>"$tmp/err"; then
   head -1 "$tmp/a.csv" | grep -qx \
     'time_s,command,error,displayed_error,switch_position,pilot_command,remnant,pilot_output,vehicle_input,output' ||
     fail "CSV header: $(head -1 "$tmp/a.csv")"
   rows=$(($(wc -l <"$tmp/a.csv") - 1))
-  [[ $rows -eq 3000 ]] || fail "CSV rows: $rows, expected 3000 (6 s / 2 ms)"
+  [[ $rows -eq 3000 ]] || fail "CSV rows: $rows, expected 3000 (6 s / 2 ms; 5 sines: a 5 s window holds 5 prime cycle counts in the default band)"
   [[ -s "$tmp/err" ]] && fail "stderr is not a terminal, yet: $(cat "$tmp/err")"
   grep -q 'delay line     tau0 0.14 s = 70 steps' "$tmp/out" || fail "delay line: $(cat "$tmp/out")"
   grep -q 'step check' "$tmp/out" || fail "no step check line"

@@ -29,7 +29,8 @@ command -v clang++ >/dev/null || {
 }
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
   cmake -S "$src" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLOCUS_BUILD_FUZZ=ON -DLOCUS_BUILD_APPS=OFF \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+    -DLOCUS_BUILD_FUZZ=ON -DLOCUS_BUILD_APPS=OFF \
     -DLOCUS_BUILD_PLOTS=OFF -DLOCUS_BUILD_TESTS=OFF -DLOCUS_BUILD_BENCH=OFF >/dev/null
 fi
 # Only the fuzzers and the modules they link (not every module of the library).

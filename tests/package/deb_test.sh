@@ -28,4 +28,21 @@ first="$(head -n 1 <<<"$out")"
   echo "deb: unexpected output of the unpacked locus: $first" >&2; exit 1; }
 [[ "$("$work/root/usr/bin/locus" --version)" == *"$version"* ]] || {
   echo "deb: locus --version does not say $version" >&2; exit 1; }
-echo "deb: $(basename "$deb") ($(du -h "$deb" | cut -f1)): unpacked, /usr/bin/locus ran: $first"
+# The Python package, when the build has it: in Debian's dist-packages, importable from there
+# (LOCUS_PYTHON_PRELOAD: the sanitizer runtimes a sanitized extension needs in the interpreter).
+python_note=""
+if grep -q "^LOCUS_BUILD_PYTHON:BOOL=ON" "$build/CMakeCache.txt" && [[ -d "$build/python/locus" ]]; then
+  site="$work/root/usr/lib/python3/dist-packages"
+  for f in locus/__init__.py locus/_models.py locus/_version.py; do
+    [[ -e "$site/$f" ]] || { echo "deb: the package has no /usr/lib/python3/dist-packages/$f" >&2; exit 1; }
+  done
+  ext=("$site"/locus/_locus*.so)
+  [[ -f "${ext[0]}" ]] || { echo "deb: the package has no compiled locus/_locus*.so" >&2; exit 1; }
+  py="$(cd "$work" && env PYTHONPATH="$site" PYTHONDONTWRITEBYTECODE=1 \
+        ${LOCUS_PYTHON_PRELOAD:+LD_PRELOAD="$LOCUS_PYTHON_PRELOAD" ASAN_OPTIONS=detect_leaks=0} \
+        /usr/bin/python3 -c 'import locus; print(locus.__file__, locus.__version__, round(locus.margin(locus.tf([2], [1, 3, 3, 1]))[0], 9))')"
+  [[ "$py" == "$site/locus/__init__.py $version 4.0"* ]] || {
+    echo "deb: the unpacked Python package printed: $py" >&2; exit 1; }
+  python_note="; import locus from dist-packages: gm = ${py##* }"
+fi
+echo "deb: $(basename "$deb") ($(du -h "$deb" | cut -f1)): unpacked, /usr/bin/locus ran: $first$python_note"

@@ -13,8 +13,8 @@ locus_add_module_tests(<m> [EXTRA x ...]). The rules:
      and of the modules below it (the transitive DEPS), never the umbrella "locus/locus.hpp";
   3. a private include ("name.hpp") of lib/<m>/ names a file of lib/<m>/src/ (or of the
      including file's folder); no relative path leaves the module ("../");
-  4. apps/, plots/, examples/, tests/ include only public headers that exist, never a library's
-     private folder by a relative path; tests/<m>/ uses only what locus_<m>_tests links (<m>,
+  4. apps/, plots/, examples/, tests/, python/ include only public headers that exist, never a
+     library's private folder by a relative path; tests/<m>/ uses only what locus_<m>_tests links (<m>,
      the modules below it and its EXTRA modules) and the private headers of <m>;
   5. the header include graph has no cycle.
 
@@ -200,7 +200,7 @@ def check(root):
 
     # Rule 4: the users of the library.
     extras = read_test_extras(root)
-    for top in ('apps', 'plots', 'examples', 'tests'):
+    for top in ('apps', 'plots', 'examples', 'tests', 'python'):
         for f in walk(os.path.join(root, top)):
             parts = os.path.relpath(f, root).split(os.sep)
             test_module = parts[1] if top == 'tests' and len(parts) > 2 and parts[1] in extras else None

@@ -8,6 +8,7 @@
 #include "locus/core/detail/vector_math.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/core/limits.hpp"
 #include "locus/core/tolerances.hpp"
 
 namespace locus {
@@ -18,6 +19,9 @@ void RequireDelay(double delay_s, const char* what) {
   if (!std::isfinite(delay_s) || delay_s < 0.0) {
     throw InputError({.input = what, .text = locus::Format(delay_s)},
                      "a delay must be a finite number of seconds >= 0");
+  }
+  if (!limits::DelayInLimits(delay_s)) {
+    throw InputError({.input = what, .text = locus::Format(delay_s)}, limits::DelayLimitMessage());
   }
 }
 

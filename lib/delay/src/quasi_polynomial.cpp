@@ -142,4 +142,37 @@ QuasiPolynomialRootResult QuasiPolynomialRootAtFrequency(
   return r;
 }
 
+QuasiPolynomialRootResult QuasiPolynomialRootAtAbscissa(
+    const QuasiPolynomial& q, double sigma, double omega_start, double gain_start,
+    const QuasiPolynomialNewtonOptions& options) {
+  const QuasiPolynomialNewtonOptions o = Resolve(options);
+  QuasiPolynomialRootResult r;
+  double omega = omega_start;
+  double k = gain_start;
+  if (std::isfinite(omega) && std::isfinite(sigma) && std::isfinite(k)) {
+    for (int it = 1; it <= o.max_iterations; ++it) {
+      const Complex s(sigma, omega);
+      const QuasiPolynomialValue v = q.Evaluate(s, k);
+      const Complex f_w = Complex(0.0, 1.0) * v.f_s;  // dF/domega
+      const double det = f_w.real() * v.f_k.imag() - v.f_k.real() * f_w.imag();
+      if (det == 0.0 || !std::isfinite(det)) break;
+      const double dw = -(v.f.real() * v.f_k.imag() - v.f_k.real() * v.f.imag()) / det;
+      const double dk = -(f_w.real() * v.f.imag() - v.f.real() * f_w.imag()) / det;
+      if (!std::isfinite(dw) || !std::isfinite(dk)) break;
+      omega += dw;
+      k += dk;
+      r.iterations = it;
+      if (std::abs(dw) <= o.step_rel * std::max(std::abs(s), 1.0) &&
+          std::abs(dk) <= o.step_rel * std::abs(k)) {
+        r.step_converged = true;
+        break;
+      }
+    }
+  }
+  r.s = Complex(sigma, omega);
+  r.gain = k;
+  Finish(q, o, &r);
+  return r;
+}
+
 }  // namespace locus

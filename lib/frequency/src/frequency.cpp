@@ -255,6 +255,17 @@ BodeData Bode(const TransferFunction& loop, const BodeOptions& options) {
   std::erase_if(w, [&](double x) { return !(x >= lo && x <= hi) || on_axis(x); });
   std::sort(w.begin(), w.end());
   w.erase(std::unique(w.begin(), w.end()), w.end());
+  // An end of the range on a j omega axis pole has no finite point: say so, with the ends the
+  // curve actually has, instead of starting silently elsewhere.
+  for (const double end : {lo, hi}) {
+    if (on_axis(end) && !w.empty()) {
+      out.notes.push_back("the range's " + std::string(end == lo ? "lower" : "upper") + " end " +
+                          locus::Format(end) +
+                          " rad/s is a pole on the j omega axis (|L| is infinite there): the "
+                          "curve runs from " +
+                          locus::Format(w.front()) + " to " + locus::Format(w.back()) + " rad/s");
+    }
+  }
   std::vector<double> mag(w.size());
   std::vector<double> ph(w.size());
   for (std::size_t i = 0; i < w.size(); ++i) {

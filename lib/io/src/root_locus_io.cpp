@@ -19,6 +19,8 @@ std::string EndKind(BranchEnd::Kind k) {
       return "stationary";
     case BranchEnd::Kind::kStopped:
       return "stopped";
+    case BranchEnd::Kind::kBoundary:
+      return "boundary";
     case BranchEnd::Kind::kOpen:
       break;
   }

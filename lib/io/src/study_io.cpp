@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <sstream>
 #include <utility>
 
 #include "locus/core/error.hpp"
+#include "locus/study/study.hpp"
+#include "locus/study/tolerances.hpp"
 
 namespace locus::io {
 namespace {
@@ -88,6 +91,7 @@ std::string MergeCsv(const std::vector<std::string>& contents,
     std::string line;
     std::size_t number = 0;
     std::size_t point_column = 0;
+    std::size_t header_fields = 0;
     while (std::getline(in, line)) {
       ++number;
       if (number == 1) {
@@ -105,12 +109,15 @@ std::string MergeCsv(const std::vector<std::string>& contents,
                            "no 'point' column: not a CSV written by locus sweep");
         }
         point_column = static_cast<std::size_t>(it - cols.begin());
+        header_fields = cols.size();
         continue;
       }
       if (line.empty()) continue;
       const auto fields = CsvFields(line);
-      if (fields.size() <= point_column) {
-        throw InputError({.input = names[f], .line = number}, "the row has too few fields");
+      if (fields.size() != header_fields) {
+        throw InputError({.input = names[f], .line = number},
+                         "the row has " + std::to_string(fields.size()) + " fields, the header " +
+                             std::to_string(header_fields) + ": not a row written by locus sweep");
       }
       const std::size_t p = ParseIndex(fields[point_column], names[f], number);
       if (!rows.emplace(p, line).second) {
@@ -135,11 +142,87 @@ std::string MergeCsv(const std::vector<std::string>& contents,
   return out;
 }
 
+[[noreturn]] void FailShard(const std::string& name, const std::string& key,
+                            const std::string& message) {
+  throw InputError({.input = name, .key = key}, message + ": not a shard written by locus sweep");
+}
+
+/// The grid a JSON shard's header describes ("parameters": the axes, "grid_points": their
+/// product); returns grid_points.
+std::size_t CheckedGrid(const Json& meta, const std::string& name, study::Grid* grid) {
+  const Json& points = meta["grid_points"];
+  if (!points.is_number_unsigned()) FailShard(name, "grid_points", "not a count");
+  if (!meta.contains("parameters") || !meta["parameters"].is_array()) {
+    FailShard(name, "parameters", "no array of parameter axes");
+  }
+  double size = 1.0;
+  for (const Json& a : meta["parameters"]) {
+    if (!a.is_object() || !a.contains("start") || !a.contains("stop") || !a.contains("count") ||
+        !a["start"].is_number() || !a["stop"].is_number() || !a["count"].is_number_unsigned() ||
+        !a.contains("column") || !a["column"].is_string() || !a.contains("spacing") ||
+        !a["spacing"].is_string()) {
+      FailShard(name, "parameters", "an axis lacks column, start, stop, count or spacing");
+    }
+    study::ParameterAxis axis;
+    axis.name = a["column"].get<std::string>();
+    axis.start = a["start"].get<double>();
+    axis.stop = a["stop"].get<double>();
+    const auto count = a["count"].get<std::uint64_t>();
+    if (count < 1 || count > 100000000)
+      FailShard(name, "parameters", "an axis count is out of range");
+    axis.count = static_cast<int>(count);
+    axis.log = a["spacing"].get<std::string>() == "log";
+    size *= static_cast<double>(axis.count);
+    if (size > tol::kStudyMaxGridPoints) {
+      FailShard(name, "parameters", "the grid is larger than a sweep makes");
+    }
+    grid->axes.push_back(axis);
+  }
+  const auto total = points.get<std::uint64_t>();
+  if (grid->axes.empty() || size != static_cast<double>(total)) {
+    FailShard(name, "grid_points",
+              "grid_points " + std::to_string(total) + " is not the product of the axis counts");
+  }
+  for (const auto& axis : grid->axes) grid->values.push_back(axis.Values());
+  return static_cast<std::size_t>(total);
+}
+
+/// A row's point index, checked against the grid: inside it, with the grid's parameter values.
+std::size_t CheckedRow(const Json& row, const study::Grid& grid, std::size_t total,
+                       const std::string& name) {
+  if (!row.is_object() || !row.contains("point") || !row["point"].is_number_unsigned()) {
+    FailShard(name, "rows", "a row has no point index");
+  }
+  const auto p = row["point"].get<std::uint64_t>();
+  if (p >= total) {
+    FailShard(name, "rows",
+              "point " + std::to_string(p) + " is outside the grid of " + std::to_string(total));
+  }
+  if (!row.contains("parameters") || !row["parameters"].is_object()) {
+    FailShard(name, "rows", "point " + std::to_string(p) + " has no parameters");
+  }
+  const std::vector<double> want = grid.Point(static_cast<std::size_t>(p));
+  for (std::size_t a = 0; a < grid.axes.size(); ++a) {
+    const std::string& column = grid.axes[a].name;
+    const Json& parameters = row["parameters"];
+    const bool ok =
+        parameters.contains(column) && parameters[column].is_number() &&
+        std::abs(parameters[column].get<double>() - want[a]) <= 1e-12 * std::abs(want[a]);
+    if (!ok) {
+      FailShard(name, "rows",
+                "point " + std::to_string(p) + " does not have the grid's value " +
+                    std::to_string(want[a]) + " of " + column);
+    }
+  }
+  return static_cast<std::size_t>(p);
+}
+
 std::string MergeJson(const std::vector<std::string>& contents,
                       const std::vector<std::string>& names) {
   Json meta;
   std::vector<std::pair<std::size_t, Json>> rows;
   std::size_t total = 0;
+  study::Grid grid;
   for (std::size_t f = 0; f < contents.size(); ++f) {
     Json j;
     try {
@@ -156,13 +239,18 @@ std::string MergeJson(const std::vector<std::string>& contents,
     m.erase("shard");
     if (f == 0) {
       meta = m;
-      total = j["grid_points"].get<std::size_t>();
+      total = CheckedGrid(meta, names[f], &grid);
     } else if (m != meta) {
       throw InputError({.input = names[f]},
                        "its scenario, grid or measures differ from those of '" + names[0] +
                            "': not a shard of the same sweep");
     }
-    for (auto& row : j["rows"]) rows.emplace_back(row["point"].get<std::size_t>(), row);
+    if (!j["rows"].is_array()) {
+      throw InputError({.input = names[f], .key = "rows"}, "'rows' is not an array");
+    }
+    for (auto& row : j["rows"]) {
+      rows.emplace_back(CheckedRow(row, grid, total, names[f]), row);
+    }
   }
   std::stable_sort(rows.begin(), rows.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -13,7 +13,9 @@
 //   (N/D)^k = N^k / D^k, (N/D)^-k = D^k / N^k,      delay times k (k < 0 needs no delay)
 //
 // Limits: |k| <= kMaxExponent, and no numerator or denominator may exceed degree kMaxDegree;
-// every coefficient must stay finite and no denominator may underflow to zero.
+// every coefficient must stay finite and no denominator may underflow to zero; parentheses,
+// exp(...) and unary signs nest at most kMaxNesting deep (the parser is the only recursive walk
+// of an expression: it evaluates as it goes and builds no tree).
 #include "locus/model/expression.hpp"
 
 #include <algorithm>
@@ -25,6 +27,7 @@
 
 #include "expression_lexer.hpp"
 #include "locus/core/error.hpp"
+#include "locus/core/limits.hpp"
 #include "locus/delay/tolerances.hpp"
 
 namespace locus {
@@ -38,6 +41,10 @@ using detail::TokenKind;
 constexpr long long kMaxExponent = 1000;
 /// Largest degree of any numerator or denominator, intermediate or final.
 constexpr int kMaxDegree = 1000;
+/// Deepest nesting of parentheses, exp(...) and unary signs: the parser recurses once per level
+/// (a few hundred bytes of stack each, several times that under sanitizers), so the limit keeps
+/// hostile input from overflowing the stack. No transfer function needs more than a few dozen.
+constexpr int kMaxNesting = 200;
 
 /// A sub-expression: N/D exp(-delay s), and the span of input it came from.
 struct Value {
@@ -118,6 +125,25 @@ class Parser {
     }
   }
 
+  // One level of nesting, opened at `t` (a '(', an exp or a sign) for the lifetime of the guard.
+  class Nest {
+   public:
+    Nest(Parser& p, const Token& t) : p_(p) {
+      if (++p_.depth_ > kMaxNesting) {
+        p_.Fail(t.position, t.text,
+                "nesting deeper than " + std::to_string(kMaxNesting) + " levels at column " +
+                    std::to_string(t.position + 1) +
+                    " (parentheses, exp(...) and signs): simplify the expression");
+      }
+    }
+    ~Nest() { --p_.depth_; }
+    Nest(const Nest&) = delete;
+    Nest& operator=(const Nest&) = delete;
+
+   private:
+    Parser& p_;
+  };
+
   Token Consume() {
     last_ = lexer_.Next();
     has_last_ = true;
@@ -189,6 +215,11 @@ class Parser {
     }
     if (!std::isfinite(v.delay_s)) {
       Fail(op.position, op.text, "the delay overflows double precision here");
+    }
+    if (v.delay_s > 0.0 && !limits::DelayInLimits(v.delay_s)) {
+      Fail(op.position, op.text,
+           "the delay here, " + Shortest(v.delay_s) +
+               " s, is refused: " + limits::DelayLimitMessage());
     }
   }
 
@@ -274,6 +305,7 @@ class Parser {
     const TokenKind k = lexer_.Peek().kind;
     if (k == TokenKind::kPlus || k == TokenKind::kMinus) {
       const Token op = Consume();
+      const Nest nest(*this, op);
       Value v = ParseUnary();
       if (k == TokenKind::kMinus) v.num = -v.num;
       v.begin = op.position;
@@ -363,6 +395,7 @@ class Parser {
     }
     if (peek.kind == TokenKind::kOpen) {
       const Token open = Consume();
+      const Nest nest(*this, open);
       if (lexer_.Peek().kind == TokenKind::kClose) FailMissingOperand(lexer_.Peek());
       Value v = ParseSum();
       ExpectAfterOperand(TokenKind::kClose, &open);
@@ -435,6 +468,7 @@ class Parser {
       Fail(t.position, t.text, "expected '(' after exp: write exp(-T*s)");
     }
     const Token open = Consume();
+    const Nest nest(*this, name);
     if (lexer_.Peek().kind == TokenKind::kClose) FailMissingOperand(lexer_.Peek());
     const Value arg = ParseSum();
     ExpectAfterOperand(TokenKind::kClose, &open);
@@ -454,6 +488,9 @@ class Parser {
     }
     const double delay_s = -(arg.num[1] / arg.den[0]);
     if (!std::isfinite(delay_s)) Fail(arg, form + ": T overflows double precision");
+    if (delay_s > 0.0 && !limits::DelayInLimits(delay_s)) {
+      Fail(arg, "the delay " + Shortest(delay_s) + " s is refused: " + limits::DelayLimitMessage());
+    }
     if (delay_s < 0.0) {
       Fail(arg, form + ": this argument is +" + Shortest(-delay_s) +
                     "*s, a time advance (non-causal), not a delay");
@@ -471,6 +508,7 @@ class Parser {
   const std::string& input_name_;
   Token last_;
   bool has_last_ = false;
+  int depth_ = 0;  ///< levels of nesting open now (Nest)
 };
 
 }  // namespace

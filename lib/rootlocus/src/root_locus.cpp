@@ -7,6 +7,7 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/core/limits.hpp"
 #include "locus/core/tolerances.hpp"
 #include "locus/rootlocus/tolerances.hpp"
 #include "root_locus_detail.hpp"
@@ -124,6 +125,10 @@ bool RootLocusOptions::IsValid(std::string* why) const {
     return fail("gain_min must be finite and >= 0");
   if (std::isnan(gain_max) || !std::isfinite(gain_max)) return fail("gain_max must be finite");
   if (gain_max > 0.0 && !(gain_max > gain_min)) return fail("gain_max must exceed gain_min");
+  if (!limits::GainInLimits(gain_min) || !limits::GainInLimits(gain_max)) {
+    return fail("gain_min and gain_max must be 0 or from " + locus::Format(limits::kMinGain) +
+                " to " + locus::Format(limits::kMaxGain) + ", the limits of gains");
+  }
   if (at_gain && !std::isfinite(*at_gain)) return fail("at_gain must be finite");
   if (std::isnan(chord_tolerance) || chord_tolerance >= 0.5)
     return fail("chord_tolerance must be below 0.5");
@@ -153,6 +158,8 @@ std::string BranchEnd::Describe() const {
       return "stationary at the cancelled pair " + locus::Format(target);
     case Kind::kStopped:
       return "stopped before its end (diagnostics.why_incomplete says why)";
+    case Kind::kBoundary:
+      return "window boundary at " + locus::Format(target);
     case Kind::kOpen:
       break;
   }

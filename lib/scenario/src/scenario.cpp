@@ -9,8 +9,11 @@
 #include <set>
 #include <sstream>
 
+#include "dense_state_space_toml.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/core/limits.hpp"
+#include "locus/core/read_file.hpp"
 #include "locus/delay/tolerances.hpp"
 #include "locus/pilot/scenarios.hpp"
 #include "locus/scenario/sparse_model.hpp"
@@ -80,6 +83,22 @@ std::pair<double, double> Range(const Context& ctx, const toml::node& node, cons
   const double hi = Number(ctx, *arr->get(1), key + "[1]");
   if (positive && !(lo > 0.0)) ctx.Fail(*arr->get(0), key + "[0]", "must be > 0");
   if (!(hi > lo)) ctx.Fail(node, key, "needs low < high");
+  if (positive) {
+    // The same limits as the command-line options (--range, --gains): every grid and decade
+    // derived from the ends stays a normal, finite double.
+    const bool gains = key.find("gain") != std::string::npos;
+    const double min = gains ? limits::kMinGain : limits::kMinFrequency_rad_s;
+    const double max = gains ? limits::kMaxGain : limits::kMaxFrequency_rad_s;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const double v = i == 0 ? lo : hi;
+      if (v < min || v > max) {
+        ctx.Fail(*arr->get(i), key + "[" + std::to_string(i) + "]",
+                 locus::Format(v) + " is outside " + locus::Format(min) + " to " +
+                     locus::Format(max) + ", the limits of " +
+                     (gains ? "gains" : "frequencies (rad/s)"));
+      }
+    }
+  }
   return {lo, hi};
 }
 
@@ -120,6 +139,24 @@ void ParseSparseModel(const Context& ctx, const toml::table& model, const std::s
     const auto* t = node->as_table();
     if (t == nullptr)
       ctx.Fail(*node, "model.state_space", "expected a table { a = \"A.mtx\", ... }");
+    if (detail::IsDenseStateSpace(*t)) {  // inline A, B, C, D: a transfer function (zpk)
+      for (const char* key : {"series", "pilot"}) {
+        if (const auto* n = model.get(key)) {
+          ctx.Fail(*n, std::string("model.") + key,
+                   "not with an inline state space (a = [[...]]): only with Matrix Market files "
+                   "or mass_chain");
+        }
+      }
+      const detail::TomlFail fail = [&ctx](const toml::node& n, const std::string& k,
+                                           const std::string& m) { ctx.Fail(n, k, m); };
+      const Zpk zpk = detail::ParseDenseStateSpace(*t, fail).ToZpk();
+      sc.model_kind = "zpk";
+      sc.zeros = zpk.zeros;
+      sc.poles = zpk.poles;
+      sc.gain = zpk.gain;
+      sc.delay_s = zpk.delay_s;
+      return;
+    }
     RejectUnknownKeys(ctx, *t, "model.state_space.",
                       {"a", "b", "c", "d", "e", "delay_s", "open_loop_rhp_poles"});
     for (const char* key : {"a", "b", "c"}) {
@@ -140,6 +177,9 @@ void ParseSparseModel(const Context& ctx, const toml::table& model, const std::s
       sp.delay_s = Number(ctx, *n, "model.state_space.delay_s");
       if (!(sp.delay_s >= 0.0) || !std::isfinite(sp.delay_s)) {
         ctx.Fail(*n, "model.state_space.delay_s", "a delay must be finite and >= 0");
+      }
+      if (!limits::DelayInLimits(sp.delay_s)) {
+        ctx.Fail(*n, "model.state_space.delay_s", limits::DelayLimitMessage());
       }
     }
     if (const auto* n = t->get("open_loop_rhp_poles")) {
@@ -202,6 +242,8 @@ void ParseModel(const Context& ctx, const toml::table& model, const std::string&
       sc.delay_s = Number(ctx, *model.get("delay_s"), "model.delay_s");
       if (sc.delay_s < 0.0)
         ctx.Fail(*model.get("delay_s"), "model.delay_s", "a delay must be >= 0");
+      if (!limits::DelayInLimits(sc.delay_s))
+        ctx.Fail(*model.get("delay_s"), "model.delay_s", limits::DelayLimitMessage());
     }
   } else {
     sc.model_kind = "builtin";
@@ -325,12 +367,9 @@ Scenario ParseScenario(const std::string& text, const std::string& name,
 }
 
 Scenario LoadScenarioFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({.input = path}, "cannot open the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = ReadRegularFile(path, "scenario file");
   const std::string base = std::filesystem::path(path).parent_path().string();
-  return ParseScenario(text.str(), path, base.empty() ? "." : base);
+  return ParseScenario(text, path, base.empty() ? "." : base);
 }
 
 ModelSource Scenario::Build(const Parameters& overrides) const {

@@ -10,6 +10,7 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/core/read_file.hpp"
 #include "locus/sim/sim.hpp"
 
 namespace locus::sim {
@@ -23,12 +24,23 @@ bool IsPrime(int n) {
   return true;
 }
 
-/// The prime nearest to `target` that is not in `used` (ties: the smaller).
-int NearestUnusedPrime(int target, const std::set<int>& used) {
-  for (int d = 0;; ++d) {
-    if (target - d >= 2 && IsPrime(target - d) && !used.contains(target - d)) return target - d;
-    if (IsPrime(target + d) && !used.contains(target + d)) return target + d;
+/// The prime in [lo, hi] nearest to `target` that is not in `used` (ties: the smaller); 0 when
+/// there is none.
+int NearestUnusedPrime(int target, int lo, int hi, const std::set<int>& used) {
+  for (int d = 0; target - d >= lo || target + d <= hi; ++d) {
+    const int below = target - d;
+    const int above = target + d;
+    if (below >= lo && below <= hi && IsPrime(below) && !used.contains(below)) return below;
+    if (above >= lo && above <= hi && IsPrime(above) && !used.contains(above)) return above;
   }
+  return 0;
+}
+
+/// How many primes lie in [lo, hi], counting no further than `enough`.
+int CountPrimes(int lo, int hi, int enough) {
+  int n = 0;
+  for (int c = std::max(lo, 2); c <= hi && n < enough; ++c) n += IsPrime(c) ? 1 : 0;
+  return n;
 }
 
 bool ParseDouble(const std::string& text, double* out) {
@@ -50,6 +62,9 @@ bool SumOfSinesDesign::IsValid(std::string* why) const {
     return false;
   };
   if (components < 1) return fail("components must be >= 1");
+  if (components > kMaxSumOfSinesComponents) {
+    return fail("components must be at most " + std::to_string(kMaxSumOfSinesComponents));
+  }
   if (!(std::isfinite(omega_min_rad_s) && omega_min_rad_s > 0.0)) {
     return fail("omega_min_rad_s must be finite and > 0");
   }
@@ -75,19 +90,39 @@ std::vector<SineComponent> DesignSumOfSines(const SumOfSinesDesign& design, doub
                      "the measurement window must be > 0 s");
   }
   const double base = 2.0 * std::numbers::pi / window_s;  // rad/s per cycle in the window
+  // The cycle counts of the frequency bins (width `base`) that the band covers, from the bin
+  // of omega_min to the bin of omega_max: every component is one of their primes, so the sines
+  // stay inside the band they were given, to within half a bin at its ends.
+  const double lo_cycles = std::round(design.omega_min_rad_s / base);
+  const double hi_cycles = std::round(design.omega_max_rad_s / base);
+  if (hi_cycles > 1e8) {
+    throw InputError({.input = "sum of sines", .text = locus::Format(design.omega_max_rad_s)},
+                     "too many cycles in the window for a component");
+  }
+  const int lo = static_cast<int>(std::max(lo_cycles, 2.0));
+  const int hi = static_cast<int>(hi_cycles);
+  const int n = design.components;
+  const int available = CountPrimes(lo, hi, n);
+  if (available < n) {
+    throw InputError({.input = "sum of sines", .text = std::to_string(n)},
+                     "components: " + std::to_string(n) +
+                         " sines need as many distinct prime cycle counts in the band " +
+                         locus::Format(design.omega_min_rad_s) + " to " +
+                         locus::Format(design.omega_max_rad_s) + " rad/s, but a window of " +
+                         locus::Format(window_s) + " s (frequency bins of " + locus::Format(base) +
+                         " rad/s) holds only " + std::to_string(available) +
+                         ": fewer components, a longer window (--time) or a wider band");
+  }
   std::vector<SineComponent> out;
   std::set<int> used;
-  const int n = design.components;
   for (int i = 0; i < n; ++i) {
     const double f = n == 1 ? 0.0 : static_cast<double>(i) / (n - 1);
     const double omega =
         design.omega_min_rad_s * std::pow(design.omega_max_rad_s / design.omega_min_rad_s, f);
-    const double target = std::round(omega / base);
-    if (target > 1e8) {
-      throw InputError({.input = "sum of sines", .text = locus::Format(omega)},
-                       "too many cycles in the window for a component");
-    }
-    const int cycles = NearestUnusedPrime(static_cast<int>(target), used);
+    const double target =
+        std::clamp(std::round(omega / base), static_cast<double>(lo), static_cast<double>(hi));
+    const int cycles = NearestUnusedPrime(static_cast<int>(target), lo, hi, used);
+    LOCUS_ASSERT(cycles != 0, "the band holds as many unused primes as components remain");
     used.insert(cycles);
     const double w = cycles * base;
     const double amp =
@@ -133,11 +168,7 @@ Forcing ParseForcingCsv(const std::string& text, const std::string& name) {
 }
 
 Forcing LoadForcingCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({.input = path}, "cannot read the forcing file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return ParseForcingCsv(s.str(), path);
+  return ParseForcingCsv(ReadRegularFile(path, "forcing file"), path);
 }
 
 }  // namespace locus::sim

@@ -114,13 +114,22 @@ bool SimulationOptions::IsValid(std::string* why) const {
   if ((duration_s - warmup_s) / step_s < 2.0) {
     return fail("the measurement window (duration_s - warmup_s) must hold at least two steps");
   }
-  if (duration_s / step_s > 2e9) return fail("too many steps (duration_s / step_s > 2e9)");
+  // The run keeps its time history in memory, about 90 bytes a step (ten signals and the switch
+  // position): refused before anything is allocated beyond 2e7 steps (1.8 GB).
+  if (duration_s / step_s > 2e7) {
+    return fail("too many steps: duration_s / step_s = " + Num(duration_s / step_s) +
+                ", above the 2e7 steps a run keeps in memory (about 90 bytes a step); shorten "
+                "the run or lengthen the step");
+  }
   if (!(std::isfinite(switch_dwell_s) && switch_dwell_s > 0.0)) {
     return fail("switch_dwell_s must be finite and > 0");
   }
   if (!(std::isfinite(remnant.rms) && remnant.rms >= 0.0)) {
     return fail("remnant.rms must be finite and >= 0");
   }
+  // The signals' squares are summed over up to 2e7 steps (the rms and spectra measured): with
+  // rms <= 1e100 they stay far inside double precision.
+  if (remnant.rms > 1e100) return fail("remnant.rms must be at most 1e100");
   if (!(limits.saturation > 0.0)) return fail("limits.saturation must be > 0 (inf: none)");
   if (!(limits.rate_limit_per_s > 0.0)) {
     return fail("limits.rate_limit_per_s must be > 0 (inf: none)");

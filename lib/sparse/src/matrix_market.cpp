@@ -18,6 +18,7 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/core/read_file.hpp"
 #include "locus/sparse/tolerances.hpp"
 
 namespace locus {
@@ -262,16 +263,7 @@ SparseMatrixD ParseMatrixMarket(const std::string& text, const std::string& name
 }
 
 SparseMatrixD ReadMatrixMarket(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw InputError({.input = path}, "is a folder, not a Matrix Market file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({.input = path}, "cannot open the Matrix Market file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError({.input = path}, "cannot read the Matrix Market file");
-  return ParseMatrixMarket(text.str(), path);
+  return ParseMatrixMarket(ReadRegularFile(path, "Matrix Market file"), path);
 }
 
 }  // namespace locus

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -76,10 +77,18 @@ std::vector<double> ParameterAxis::Values() const {
     return v;
   }
   const double n = static_cast<double>(count - 1);
+  const double span = stop - start;
+  const double ratio = stop / start;
   for (int i = 0; i < count; ++i) {
     const double t = static_cast<double>(i) / n;
-    v[static_cast<std::size_t>(i)] =
-        log ? start * std::pow(stop / start, t) : start + (stop - start) * t;
+    // The plain forms, unless stop - start or stop / start overflows (1e308 to -1e308 is
+    // 2e308, 1e300 to 1e-300 a ratio of 1e600): then blends, which cannot.
+    double x = log ? start * std::pow(ratio, t) : start + span * t;
+    if (!std::isfinite(x) || (log && !(ratio > 0.0 && std::isfinite(ratio)))) {
+      x = log ? std::exp((1.0 - t) * std::log(start) + t * std::log(stop))
+              : (1.0 - t) * start + t * stop;
+    }
+    v[static_cast<std::size_t>(i)] = x;
   }
   v.back() = stop;
   return v;
@@ -138,6 +147,17 @@ ParameterAxis ParseParameterAxis(const std::string& spec, const std::string& inp
   }
   if (axis.count > 1 && axis.start == axis.stop) {
     fail(starts[0], "START equals STOP with COUNT > 1: every value would be the same");
+  }
+  if (axis.count > 1) {
+    // The step, computed so that it cannot overflow, must be resolvable next to the values.
+    const double n = static_cast<double>(axis.count - 1);
+    const double step = axis.log ? (std::log(axis.stop) - std::log(axis.start)) / n
+                                 : (0.5 * axis.stop - 0.5 * axis.start) / n * 2.0;
+    const double scale = axis.log ? 1.0 : std::max(std::abs(axis.start), std::abs(axis.stop));
+    if (!(std::abs(step) > 4.0 * std::numeric_limits<double>::epsilon() * scale)) {
+      fail(starts[2], "COUNT " + c + " makes the step " + std::string(axis.log ? "ratio" : "") +
+                          " smaller than double precision resolves between START and STOP");
+    }
   }
   return axis;
 }

@@ -11,6 +11,14 @@
 namespace locus::study {
 
 bool SolveOptions::IsValid(std::string* why) const {
+  // A relative tolerance below a few ulps cannot be met in double precision: the bracket's
+  // points are 2.2e-16 apart relative to their size.
+  const double floor = 4.0 * std::numeric_limits<double>::epsilon();
+  if ((relative_tolerance > 0.0 && relative_tolerance < floor) ||
+      (residual_tolerance > 0.0 && residual_tolerance < floor)) {
+    if (why) *why = "a relative tolerance below 4 eps (8.9e-16) cannot be met in double precision";
+    return false;
+  }
   if (!(relative_tolerance < 1e-2) || !(residual_tolerance < 1.0)) {
     if (why) *why = "relative_tolerance must be < 1e-2 and residual_tolerance < 1";
     return false;

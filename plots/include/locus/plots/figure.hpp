@@ -169,6 +169,7 @@ struct ClosedLoopPoleSet {
 /// quarter of their extent, widened to the plotting area's aspect ratio. Labels (crossing
 /// gains, gain ticks, ζ and ωn) are placed where they overlap no marker and no other label;
 /// one that finds no such place is left out (gain ticks right on a marker too).
+/// Without branches it is a pole-zero map (poles x, zeros o, closed-loop poles squares).
 struct RootLocusPlot {
   std::vector<RootLocusBranch> branches;
   std::vector<std::complex<double>> open_loop_poles;  ///< drawn as x

@@ -104,6 +104,14 @@ QuasiPolynomialRootResult QuasiPolynomialRootAtFrequency(
     const QuasiPolynomial& q, double omega, double sigma_start, double gain_start,
     const QuasiPolynomialNewtonOptions& options = {});
 
+/// Newton in (omega, K) on F(sigma + j omega, K) = 0 at the fixed sigma from (omega_start,
+/// gain_start): the gain at which a root crosses the vertical line Re s = sigma, and where. As
+/// QuasiPolynomialRootAtFrequency with the roles of the coordinates exchanged (dF/domega = j F_s);
+/// it stops when |d omega| <= step_rel max(|s|, 1) and |dK| <= step_rel |K|.
+QuasiPolynomialRootResult QuasiPolynomialRootAtAbscissa(
+    const QuasiPolynomial& q, double sigma, double omega_start, double gain_start,
+    const QuasiPolynomialNewtonOptions& options = {});
+
 /// The stop rule of Newton in s: |step| <= step_rel max(|s|, 1), s the iterate after the step.
 /// For callers that iterate on their own characteristic function (1 + L(s) of a sparse loop).
 bool NewtonStepConverged(Complex step, Complex s, double step_rel);

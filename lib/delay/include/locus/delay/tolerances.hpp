@@ -37,6 +37,26 @@ inline constexpr int kQuasiPolynomialNewtonMaxIterations = 50;
 /// the wrong function is still refused.
 inline constexpr double kQuasiPolynomialResidual = 1e-10;
 
+// --- Roots of quasi-polynomials in a window (quasi_polynomial_window.hpp) ------------------------
+/// The boundary walk of the argument principle stops (no count) after this many evaluations of F.
+inline constexpr long kWindowMaxEvaluations = 4000000;
+
+/// The walk stops at a point where |F| <= this times eps times the scale of its terms
+/// (|D| + |K N e^(-sT)|): a root on the boundary, within rounding.
+inline constexpr double kWindowBoundaryRoot = 1e3;
+
+/// The root search grid starts with this many cells along the longer side ...
+inline constexpr int kWindowGridCells = 64;
+
+/// ... and is halved at most this many times until the roots found add up to the count.
+inline constexpr int kWindowGridRefinements = 4;
+
+/// Two roots closer than this (relative to max(|s|, window size)) are one root.
+inline constexpr double kWindowDistinct = 1e-8;
+
+/// Boundary crossings: the phase of -D e^(sT)/N moves by at most this many radians per step.
+inline constexpr double kWindowPhaseStep = 0.25;
+
 // --- Expressions --------------------------------------------------------------------------------
 /// Two delays of a sum in an expression are one delay when they differ by at most this relative
 /// to the larger (the rounding of delay arithmetic: exp(-0.1*s)*exp(-0.2*s) + exp(-0.3*s));

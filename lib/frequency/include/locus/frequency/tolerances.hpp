@@ -135,4 +135,31 @@ inline constexpr double kResonanceScreenMagnitude = 0.1;
 /// this of an integer, else the Nyquist count is undecided.
 inline constexpr double kResponseOriginSlope = 0.05;
 
+// --- Closed-loop frequency quantities and disk margins (closed_loop.hpp, disk_margins.hpp) -------
+/// The search grid of |S|, |T| and the disk margin is the Bode grid of L, then bisected (in ln w)
+/// while the principal phase step of 1 + L exceeds this many degrees ...
+inline constexpr double kClosedLoopMaxPhaseStepDeg = 10.0;
+
+/// ... or the step of |1 + L| exceeds this many dB ...
+inline constexpr double kClosedLoopMaxMagnitudeStepDb = 1.0;
+
+/// ... until an interval is narrower than this relative (w_b / w_a - 1), or the grid has
+/// kClosedLoopMaxPoints points (said in notes).
+inline constexpr double kClosedLoopMinRelWidth = 1e-12;
+inline constexpr int kClosedLoopMaxPoints = 40000;
+
+/// A peak (of |S|, |T|, |S + (skew - 1)/2|) is a zero of d ln|F| / d ln w, refined by Brent's zero
+/// to this absolute step in ln w (relative step in w).
+inline constexpr double kPeakLogFrequencyTol = 1e-13;
+
+/// Every local maximum on the grid within this factor of the largest grid value is refined.
+inline constexpr double kPeakCandidateRatio = 0.5;
+
+/// Response functions have no derivative: dL/dw by a central difference with this relative step.
+inline constexpr double kResponseDerivativeStep = 1e-5;
+
+/// The closed-loop bandwidth is searched up to this many decades above the range when |T| is
+/// still above its -3 dB level at the top of the range.
+inline constexpr double kBandwidthExtraDecades = 12.0;
+
 }  // namespace locus::tol

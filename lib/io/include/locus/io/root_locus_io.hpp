@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "locus/core/transfer_function.hpp"
+#include "locus/rootlocus/delay_root_locus.hpp"
 #include "locus/rootlocus/root_locus.hpp"
 #include "locus/scenario/model_source.hpp"
 
@@ -52,5 +53,21 @@ nlohmann::json RootLocusToJson(
 
 /// The CSV above.
 std::string RootLocusCsv(const RootLocusResult& result);
+
+/// The exact-delay locus (locus/rootlocus/delay_root_locus.hpp): the JSON above of
+/// result.locus (with "pade_order" null), plus "delay_model": "exact", "window": {"re_min",
+/// "re_max", "im_min", "im_max", "automatic"}, "boundary_crossings": [{"s", "gain", "edge",
+/// "entering"}] (every crossing of the boundary in the range), per branch "branch_starts":
+/// [{"kind": "pole" | "boundary" | "gain_min", "s", "gain", "edge" (boundary)}] and, in each
+/// "branch_ends" entry of kind "boundary", "boundary": {"s", "gain", "edge"} where it leaves the
+/// window ("edge": "bottom" | "right" | "top" | "left"); "at_gain" gains "certified" (the list is
+/// every root in the window, by the boundary count). `pade` (with its order), when given, is the
+/// Pade locus traced beside it: "compare_pade": {"pade_order", "loop", "jw_crossings",
+/// "branches", "branch_ends"}.
+nlohmann::json DelayRootLocusToJson(const DelayRootLocusResult& result, const ModelSource& model,
+                                    const TransferFunction& traced,
+                                    const std::optional<GainAtPoint>& at_point = std::nullopt,
+                                    const RootLocusResult* pade = nullptr, int pade_order = 0,
+                                    const TransferFunction* pade_traced = nullptr);
 
 }  // namespace locus::io

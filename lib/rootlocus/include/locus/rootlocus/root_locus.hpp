@@ -182,9 +182,11 @@ struct ClosedLoopPolesAtGain {
 
 /// How a traced branch ends at the last gain.
 struct BranchEnd {
-  enum class Kind { kZero, kAsymptote, kInfinity, kStationary, kOpen, kStopped };
+  /// kBoundary: the branch left the window of an exact-delay locus (delay_root_locus.hpp).
+  enum class Kind { kZero, kAsymptote, kInfinity, kStationary, kOpen, kStopped, kBoundary };
   Kind kind = Kind::kOpen;
-  Complex target;          ///< the zero (kZero) or the cancelled root (kStationary)
+  /// The zero (kZero), the cancelled root (kStationary) or the exit point (kBoundary).
+  Complex target;
   double angle_deg = 0.0;  ///< the asymptote (kAsymptote)
   std::string Describe() const;
 };

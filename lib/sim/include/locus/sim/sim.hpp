@@ -87,6 +87,9 @@ struct SineComponent {
 /// cycles in the window (no component is a harmonic of another), amplitude `amplitude` up to
 /// `shelf_rad_s` and amplitude * high_ratio above (a "shelf" spectrum), Schroeder phases
 /// phase_i = -pi i (i - 1) / components (a low crest factor).
+/// Most components of a sum of sines (each is placed among the primes of its band).
+inline constexpr int kMaxSumOfSinesComponents = 1000;
+
 struct SumOfSinesDesign {
   int components = 10;
   double omega_min_rad_s = 0.3;
@@ -97,8 +100,11 @@ struct SumOfSinesDesign {
   bool IsValid(std::string* why) const;
 };
 
-/// The components of `design` for a window of window_s seconds. Throws InputError when the
-/// design is invalid or the window too short to hold distinct components in the band.
+/// The components of `design` for a window of window_s seconds, every one at a prime number of
+/// cycles whose frequency bin (2 pi / window_s wide) lies in the bins of [omega_min_rad_s,
+/// omega_max_rad_s]: inside the band to within half a bin at its ends. Throws InputError when the
+/// design is invalid or the band holds fewer distinct prime cycle counts in the window than
+/// `components` (the message starts "components:").
 std::vector<SineComponent> DesignSumOfSines(const SumOfSinesDesign& design, double window_s);
 
 /// The command r(t): a sum of sines, or a sampled signal (linearly interpolated between its

@@ -1,0 +1,463 @@
+// Analyses: stability margins (every crossover), Bode, Nyquist and Nichols data, the root locus
+// with its special points, closed-loop poles and j omega crossings. Each call runs in C++ with the
+// GIL released; results are bound structs whose vectors are NumPy arrays.
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "locus/core/error.hpp"
+#include "locus/core/transfer_function.hpp"
+#include "locus/frequency/frequency.hpp"
+#include "locus/frequency/frequency_curves.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/io/margins_io.hpp"
+#include "locus/rootlocus/root_locus.hpp"
+
+namespace locus::python {
+namespace {
+
+using TF = TransferFunction;
+using Values = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+MarginOptions MakeMarginOptions(int pade_order, double omega_min, double omega_max,
+                                bool closed_loop_poles) {
+  MarginOptions o;
+  o.pade_order = pade_order;
+  o.omega_min_rad_s = omega_min;
+  o.omega_max_rad_s = omega_max;
+  o.closed_loop_poles = closed_loop_poles;
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError({.input = "margin options"}, why);
+  return o;
+}
+
+BodeOptions MakeBodeOptions(double omega_min, double omega_max, int points, bool adaptive) {
+  BodeOptions o;
+  o.omega_min_rad_s = omega_min;
+  o.omega_max_rad_s = omega_max;
+  o.points = points;
+  o.adaptive = adaptive;
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError({.input = "frequency options"}, why);
+  return o;
+}
+
+/// Frequencies given by the caller: finite and > 0.
+std::vector<double> CheckedOmega(const Values& omega) {
+  std::vector<double> w = ToVector(omega, "omega");
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (!(std::isfinite(w[i]) && w[i] > 0.0)) {
+      throw InputError({.input = "omega", .position = i, .text = py::repr(py::float_(w[i]))},
+                       "every frequency must be finite and > 0 (rad/s)");
+    }
+  }
+  return w;
+}
+
+/// Magnitude (dB) and unwrapped phase (deg) at the caller's frequencies.
+BodeData BodeAt(const TF& loop, const std::vector<double>& omega) {
+  const FrequencyEvaluator ev(loop);
+  BodeData b;
+  b.omega_rad_s = omega;
+  b.magnitude_db.reserve(omega.size());
+  b.phase_deg.reserve(omega.size());
+  for (double w : omega) {
+    b.magnitude_db.push_back(ev.MagnitudeDb(w));
+    b.phase_deg.push_back(ev.PhaseDeg(w));
+  }
+  b.range.lo_rad_s = omega.empty() ? 0.0 : omega.front();
+  b.range.hi_rad_s = omega.empty() ? 0.0 : omega.back();
+  b.range.rule = "the frequencies given";
+  b.base_points = static_cast<int>(omega.size());
+  return b;
+}
+
+NyquistData NyquistAt(const TF& loop, const std::vector<double>& omega) {
+  const FrequencyEvaluator ev(loop);
+  NyquistData n;
+  n.omega_rad_s = omega;
+  for (double w : omega) {
+    const Complex l = ev.Response(w);
+    n.real.push_back(l.real());
+    n.imag.push_back(l.imag());
+  }
+  n.range.lo_rad_s = omega.empty() ? 0.0 : omega.front();
+  n.range.hi_rad_s = omega.empty() ? 0.0 : omega.back();
+  n.range.rule = "the frequencies given";
+  n.base_points = static_cast<int>(omega.size());
+  return n;
+}
+
+template <class T, class F>
+py::array_t<double> Column(const std::vector<T>& items, F field) {
+  std::vector<double> v;
+  v.reserve(items.size());
+  for (const auto& x : items) v.push_back(field(x));
+  return ToArray(v);
+}
+
+const char* EndKindName(BranchEnd::Kind k) {
+  switch (k) {
+    case BranchEnd::Kind::kZero:
+      return "zero";
+    case BranchEnd::Kind::kAsymptote:
+      return "asymptote";
+    case BranchEnd::Kind::kInfinity:
+      return "infinity";
+    case BranchEnd::Kind::kStationary:
+      return "stationary";
+    case BranchEnd::Kind::kOpen:
+      return "open";
+    case BranchEnd::Kind::kStopped:
+      return "stopped";
+    case BranchEnd::Kind::kBoundary:
+      return "boundary";
+  }
+  return "open";
+}
+
+void BindMarginTypes(py::module_& m) {
+  py::class_<FrequencyRange>(m, "FrequencyRange", "A frequency interval, rad/s, and its rule.")
+      .def_readonly("lo_rad_s", &FrequencyRange::lo_rad_s)
+      .def_readonly("hi_rad_s", &FrequencyRange::hi_rad_s)
+      .def_readonly("rule", &FrequencyRange::rule)
+      .def_readonly("certified", &FrequencyRange::certified);
+  py::class_<GainCrossover>(m, "GainCrossover", "|L(j omega)| = 1.")
+      .def_readonly("omega_rad_s", &GainCrossover::omega_rad_s)
+      .def_readonly("phase_deg", &GainCrossover::phase_deg, "unwrapped phase of L there, deg")
+      .def_readonly("phase_margin_deg", &GainCrossover::phase_margin_deg, "in (-180, 180]")
+      .def_readonly("delay_margin_s", &GainCrossover::delay_margin_s, ">= 0, s")
+      .def_readonly("direction", &GainCrossover::direction, "sign of d|L|/d omega")
+      .def_readonly("converged", &GainCrossover::converged)
+      .def("__repr__", [](const GainCrossover& g) {
+        return "GainCrossover(omega_rad_s=" +
+               py::repr(py::float_(g.omega_rad_s)).cast<std::string>() + ", phase_margin_deg=" +
+               py::repr(py::float_(g.phase_margin_deg)).cast<std::string>() + ")";
+      });
+  py::class_<PhaseCrossover>(m, "PhaseCrossover", "arg L(j omega) = -180 - 360 k deg.")
+      .def_readonly("omega_rad_s", &PhaseCrossover::omega_rad_s)
+      .def_readonly("magnitude", &PhaseCrossover::magnitude, "|L(j omega)|")
+      .def_readonly("gain_margin", &PhaseCrossover::gain_margin, "1/|L| (ratio)")
+      .def_readonly("gain_margin_db", &PhaseCrossover::gain_margin_db, "-20 log10 |L|")
+      .def_readonly("phase_deg", &PhaseCrossover::phase_deg, "the level crossed, deg")
+      .def_readonly("direction", &PhaseCrossover::direction)
+      .def_readonly("converged", &PhaseCrossover::converged)
+      .def("__repr__", [](const PhaseCrossover& p) {
+        return "PhaseCrossover(omega_rad_s=" +
+               py::repr(py::float_(p.omega_rad_s)).cast<std::string>() +
+               ", gain_margin=" + py::repr(py::float_(p.gain_margin)).cast<std::string>() + ")";
+      });
+  py::class_<NyquistCount>(m, "NyquistCount", "Z = N + P (Nyquist's criterion).")
+      .def_readonly("applied", &NyquistCount::applied)
+      .def_readonly("open_loop_rhp_poles", &NyquistCount::open_loop_rhp_poles)
+      .def_readonly("clockwise_encirclements", &NyquistCount::clockwise_encirclements)
+      .def_readonly("closed_loop_rhp_poles", &NyquistCount::closed_loop_rhp_poles)
+      .def_readonly("stable", &NyquistCount::stable)
+      .def_readonly("detail", &NyquistCount::detail)
+      .def_readonly("reason", &NyquistCount::reason);
+  py::class_<ClosedLoopPoleCheck>(m, "ClosedLoopPoleCheck", "The closed-loop-pole second opinion.")
+      .def_readonly("computed", &ClosedLoopPoleCheck::computed)
+      .def_readonly("model", &ClosedLoopPoleCheck::model)
+      .def_property_readonly("poles", [](const ClosedLoopPoleCheck& c) { return ToArray(c.poles); })
+      .def_readonly("rhp", &ClosedLoopPoleCheck::rhp)
+      .def_readonly("on_axis", &ClosedLoopPoleCheck::on_axis)
+      .def_readonly("stable", &ClosedLoopPoleCheck::stable)
+      .def_readonly("pade_band_rad_s", &ClosedLoopPoleCheck::pade_band_rad_s)
+      .def_readonly("reason", &ClosedLoopPoleCheck::reason);
+  using R = MarginReport;
+  py::class_<R>(m, "StabilityMargins", R"doc(
+Every crossover of the unity negative-feedback loop around L, its margins and its stability
+(locus.stability_margins). The attributes mirror ``locus margins --json`` (to_dict() gives
+that JSON exactly, null as None); margins are inf and their frequencies nan when there is no
+crossover of that kind.
+)doc")
+      .def_readonly("delay_model", &R::delay_model, "'exact' or 'pade:N'")
+      .def_readonly("delay_s", &R::delay_s)
+      .def_readonly("range", &R::range, "the range of the reported crossovers")
+      .def_readonly("gain_crossovers", &R::gain_crossovers, "list of GainCrossover, ascending")
+      .def_readonly("phase_crossovers", &R::phase_crossovers, "list of PhaseCrossover, ascending")
+      .def_readonly("gain_margin", &R::gain_margin, "headline (smallest |dB|), ratio")
+      .def_readonly("gain_margin_db", &R::gain_margin_db)
+      .def_readonly("gain_margin_omega_rad_s", &R::gain_margin_omega_rad_s)
+      .def_readonly("phase_margin_deg", &R::phase_margin_deg, "headline (smallest |PM|)")
+      .def_readonly("phase_margin_omega_rad_s", &R::phase_margin_omega_rad_s)
+      .def_readonly("delay_margin_s", &R::delay_margin_s, "the smallest delay margin, s")
+      .def_readonly("delay_margin_omega_rad_s", &R::delay_margin_omega_rad_s)
+      .def_readonly("closed_loop_stable", &R::closed_loop_stable, "True, False or None")
+      .def_readonly("nyquist", &R::nyquist)
+      .def_readonly("closed_loop_poles", &R::closed_loop_poles)
+      .def_readonly("search_lo_rad_s", &R::search_lo_rad_s)
+      .def_readonly("search_hi_rad_s", &R::search_hi_rad_s)
+      .def_readonly("notes", &R::notes)
+      .def_property_readonly("gain_crossover_frequencies",
+                             [](const R& r) {
+                               return Column(r.gain_crossovers,
+                                             [](const GainCrossover& g) { return g.omega_rad_s; });
+                             })
+      .def_property_readonly("phase_margins_deg",
+                             [](const R& r) {
+                               return Column(r.gain_crossovers, [](const GainCrossover& g) {
+                                 return g.phase_margin_deg;
+                               });
+                             })
+      .def_property_readonly("delay_margins_s",
+                             [](const R& r) {
+                               return Column(r.gain_crossovers, [](const GainCrossover& g) {
+                                 return g.delay_margin_s;
+                               });
+                             })
+      .def_property_readonly("phase_crossover_frequencies",
+                             [](const R& r) {
+                               return Column(r.phase_crossovers,
+                                             [](const PhaseCrossover& p) { return p.omega_rad_s; });
+                             })
+      .def_property_readonly("gain_margins",
+                             [](const R& r) {
+                               return Column(r.phase_crossovers,
+                                             [](const PhaseCrossover& p) { return p.gain_margin; });
+                             })
+      .def(
+          "to_dict", [](const R& r) { return JsonToPython(io::MarginsToJson(r)); },
+          "The JSON of `locus margins --json` as a dict.");
+}
+
+void BindCurveTypes(py::module_& m) {
+  py::class_<BodeData>(m, "FrequencyData",
+                       "Bode or Nichols data: omega (rad/s), magnitude_db, phase_deg (unwrapped).")
+      .def_property_readonly("omega", [](const BodeData& b) { return ToArray(b.omega_rad_s); })
+      .def_property_readonly("magnitude_db",
+                             [](const BodeData& b) { return ToArray(b.magnitude_db); })
+      .def_property_readonly("phase_deg", [](const BodeData& b) { return ToArray(b.phase_deg); })
+      .def_readonly("range", &BodeData::range)
+      .def_readonly("base_points", &BodeData::base_points)
+      .def_readonly("added_points", &BodeData::added_points)
+      .def_readonly("notes", &BodeData::notes);
+  py::class_<NyquistData>(m, "NyquistData", "L(j omega) for omega > 0: omega, real, imag.")
+      .def_property_readonly("omega", [](const NyquistData& n) { return ToArray(n.omega_rad_s); })
+      .def_property_readonly("real", [](const NyquistData& n) { return ToArray(n.real); })
+      .def_property_readonly("imag", [](const NyquistData& n) { return ToArray(n.imag); })
+      .def_readonly("range", &NyquistData::range)
+      .def_readonly("notes", &NyquistData::notes);
+}
+
+void BindLocusTypes(py::module_& m) {
+  py::class_<BreakawayPoint>(m, "BreakawayPoint")
+      .def_readonly("s", &BreakawayPoint::s)
+      .def_readonly("gain", &BreakawayPoint::gain)
+      .def_readonly("multiplicity", &BreakawayPoint::multiplicity);
+  py::class_<DepartureAngle>(m, "DepartureAngle")
+      .def_readonly("pole", &DepartureAngle::pole)
+      .def_readonly("angle_deg", &DepartureAngle::angle_deg)
+      .def_readonly("multiplicity", &DepartureAngle::multiplicity);
+  py::class_<ArrivalAngle>(m, "ArrivalAngle")
+      .def_readonly("zero", &ArrivalAngle::zero)
+      .def_readonly("angle_deg", &ArrivalAngle::angle_deg)
+      .def_readonly("multiplicity", &ArrivalAngle::multiplicity);
+  py::class_<JwCrossing>(m, "JwCrossing", "A j omega axis crossing: omega_rad_s >= 0, gain K.")
+      .def_readonly("omega_rad_s", &JwCrossing::omega_rad_s)
+      .def_readonly("gain", &JwCrossing::gain)
+      .def("__repr__", [](const JwCrossing& c) {
+        return "JwCrossing(omega_rad_s=" + py::repr(py::float_(c.omega_rad_s)).cast<std::string>() +
+               ", gain=" + py::repr(py::float_(c.gain)).cast<std::string>() + ")";
+      });
+  py::class_<ClosedLoopPolesAtGain>(m, "ClosedLoopPolesAtGain")
+      .def_readonly("gain", &ClosedLoopPolesAtGain::gain)
+      .def_property_readonly("poles",
+                             [](const ClosedLoopPolesAtGain& c) { return ToArray(c.poles); })
+      .def_readonly("converged", &ClosedLoopPolesAtGain::converged)
+      .def_readonly("message", &ClosedLoopPolesAtGain::message);
+  py::class_<BranchEnd>(m, "BranchEnd")
+      .def_property_readonly("kind", [](const BranchEnd& e) { return EndKindName(e.kind); })
+      .def_readonly("target", &BranchEnd::target)
+      .def_readonly("angle_deg", &BranchEnd::angle_deg)
+      .def("__str__", &BranchEnd::Describe);
+  using D = RootLocusDiagnostics;
+  py::class_<D>(m, "RootLocusDiagnostics")
+      .def_readonly("traced", &D::traced)
+      .def_readonly("why_not_traced", &D::why_not_traced)
+      .def_readonly("gain_min", &D::gain_min)
+      .def_readonly("gain_max", &D::gain_max)
+      .def_readonly("gain_max_automatic", &D::gain_max_automatic)
+      .def_readonly("points", &D::points)
+      .def_readonly("checkpoints", &D::checkpoints)
+      .def_readonly("certified", &D::certified)
+      .def_readonly("resolves", &D::resolves)
+      .def_readonly("jumps_detected", &D::jumps_detected)
+      .def_readonly("discontinuities", &D::discontinuities)
+      .def_readonly("complete", &D::complete)
+      .def_readonly("why_incomplete", &D::why_incomplete)
+      .def_readonly("max_match_distance", &D::max_match_distance)
+      .def_readonly("max_residual", &D::max_residual)
+      .def_property_readonly("cancelled", [](const D& d) { return ToArray(d.cancelled); })
+      .def_readonly("notes", &D::notes);
+  using R = RootLocusResult;
+  const auto points_s = [](const std::vector<std::vector<LocusPoint>>& bs) {
+    py::list out;
+    for (const auto& b : bs) {
+      std::vector<Complex> s;
+      s.reserve(b.size());
+      for (const auto& p : b) s.push_back(p.s);
+      out.append(ToArray(s));
+    }
+    return out;
+  };
+  const auto points_k = [](const std::vector<std::vector<LocusPoint>>& bs) {
+    py::list out;
+    for (const auto& b : bs) out.append(Column(b, [](const LocusPoint& p) { return p.gain; }));
+    return out;
+  };
+  py::class_<R>(m, "RootLocus", py::dynamic_attr(), R"doc(
+The root locus of 1 + K G(s) = 0 (locus.root_locus): continuous branches and exact special points.
+branches[i] (complex128, s in 1/s + j rad/s) and branch_gains[i] (float64, the signed K of each
+point) have equal lengths; each branch starts at an open-loop pole (K = 0).
+)doc")
+      .def_property_readonly("poles", [](const R& r) { return ToArray(r.poles); })
+      .def_property_readonly("zeros", [](const R& r) { return ToArray(r.zeros); })
+      .def_readonly("delay", &R::delay_s)
+      .def_readonly("negative", &R::negative)
+      .def_property_readonly("asymptote_centroid", [](const R& r) { return r.asymptotes.centroid; })
+      .def_property_readonly("asymptote_angles_deg",
+                             [](const R& r) { return ToArray(r.asymptotes.angles_deg); })
+      .def_readonly("breakaway", &R::breakaway)
+      .def_readonly("departure", &R::departure)
+      .def_readonly("arrival", &R::arrival)
+      .def_readonly("jw_crossings", &R::jw_crossings)
+      .def_property_readonly("branches", [points_s](const R& r) { return points_s(r.branches); })
+      .def_property_readonly("branch_gains",
+                             [points_k](const R& r) { return points_k(r.branches); })
+      .def_readonly("branch_ends", &R::branch_ends)
+      .def_property_readonly("gain_marks",
+                             [points_s](const R& r) { return points_s(r.gain_marks); })
+      .def_property_readonly("gain_mark_gains",
+                             [points_k](const R& r) { return points_k(r.gain_marks); })
+      .def_readonly("at_gain", &R::at_gain)
+      .def_readonly("diagnostics", &R::diagnostics);
+}
+
+}  // namespace
+
+void BindAnalyses(py::module_& m) {
+  BindMarginTypes(m);
+  BindCurveTypes(m);
+  BindLocusTypes(m);
+
+  m.def(
+      "stability_margins",
+      [](const TF& loop, int pade_order, double omega_min, double omega_max,
+         bool closed_loop_poles) {
+        const MarginOptions o =
+            MakeMarginOptions(pade_order, omega_min, omega_max, closed_loop_poles);
+        py::gil_scoped_release unlocked;
+        return Margins(loop, o);
+      },
+      py::arg("loop"), py::arg("pade_order") = 0, py::arg("omega_min") = 0.0,
+      py::arg("omega_max") = 0.0, py::arg("closed_loop_poles") = true);
+  m.def(
+      "margin",
+      [](const TF& loop) {
+        MarginReport r;
+        {
+          py::gil_scoped_release unlocked;
+          MarginOptions o;
+          o.closed_loop_poles = false;
+          r = Margins(loop, o);
+        }
+        return py::make_tuple(r.gain_margin, r.phase_margin_deg, r.gain_margin_omega_rad_s,
+                              r.phase_margin_omega_rad_s);
+      },
+      py::arg("loop"));
+  m.def(
+      "bode",
+      [](const TF& loop, double omega_min, double omega_max, int points, bool adaptive) {
+        const BodeOptions o = MakeBodeOptions(omega_min, omega_max, points, adaptive);
+        py::gil_scoped_release unlocked;
+        return Bode(loop, o);
+      },
+      py::arg("loop"), py::arg("omega_min") = 0.0, py::arg("omega_max") = 0.0,
+      py::arg("points") = 0, py::arg("adaptive") = true);
+  m.def(
+      "bode_at",
+      [](const TF& loop, const Values& omega) {
+        const std::vector<double> w = CheckedOmega(omega);
+        py::gil_scoped_release unlocked;
+        return BodeAt(loop, w);
+      },
+      py::arg("loop"), py::arg("omega"));
+  m.def(
+      "nyquist",
+      [](const TF& loop, double omega_min, double omega_max, int points, bool adaptive) {
+        const BodeOptions o = MakeBodeOptions(omega_min, omega_max, points, adaptive);
+        py::gil_scoped_release unlocked;
+        return NyquistCurve(loop, o);
+      },
+      py::arg("loop"), py::arg("omega_min") = 0.0, py::arg("omega_max") = 0.0,
+      py::arg("points") = 0, py::arg("adaptive") = true);
+  m.def(
+      "nyquist_at",
+      [](const TF& loop, const Values& omega) {
+        const std::vector<double> w = CheckedOmega(omega);
+        py::gil_scoped_release unlocked;
+        return NyquistAt(loop, w);
+      },
+      py::arg("loop"), py::arg("omega"));
+  m.def(
+      "nichols",
+      [](const TF& loop, double omega_min, double omega_max, int points, bool adaptive) {
+        const BodeOptions o = MakeBodeOptions(omega_min, omega_max, points, adaptive);
+        py::gil_scoped_release unlocked;
+        return NicholsCurve(loop, o);
+      },
+      py::arg("loop"), py::arg("omega_min") = 0.0, py::arg("omega_max") = 0.0,
+      py::arg("points") = 0, py::arg("adaptive") = true);
+  m.def(
+      "root_locus",
+      [](const TF& g, double gain_min, double gain_max, bool negative,
+         std::optional<double> at_gain, bool keep_all_points) {
+        RootLocusOptions o;
+        o.gain_min = gain_min;
+        o.gain_max = gain_max;
+        o.negative = negative;
+        o.at_gain = at_gain;
+        o.keep_all_points = keep_all_points;
+        py::gil_scoped_release unlocked;
+        return RootLocus(g, o);
+      },
+      py::arg("g"), py::arg("gain_min") = 0.0, py::arg("gain_max") = 0.0,
+      py::arg("negative") = false, py::arg("at_gain") = std::nullopt,
+      py::arg("keep_all_points") = false);
+  m.def(
+      "closed_loop_poles",
+      [](const TF& g, const Values& gains) {
+        const std::vector<double> k = ToVector(gains, "K");
+        std::vector<std::vector<Complex>> rows;
+        {
+          py::gil_scoped_release unlocked;
+          for (double x : k) rows.push_back(ClosedLoopPoles(g, x).poles);
+        }
+        const std::size_t n = rows.empty() ? 0 : rows.front().size();
+        py::array_t<std::complex<double>> out(
+            {static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(n)});
+        auto o = out.mutable_unchecked<2>();
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          for (std::size_t j = 0; j < n; ++j) {
+            o(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(j)) = rows[i][j];
+          }
+        }
+        return out;
+      },
+      py::arg("g"), py::arg("gains"));
+  m.def(
+      "jw_crossings",
+      [](const TF& g, double gain_max, bool negative) {
+        RootLocusOptions o;
+        o.gain_max = gain_max;
+        o.negative = negative;
+        py::gil_scoped_release unlocked;
+        return JwCrossings(g, o);
+      },
+      py::arg("g"), py::arg("gain_max") = 0.0, py::arg("negative") = false);
+}
+
+}  // namespace locus::python
