@@ -9,9 +9,12 @@
 #include "bindings.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/frequency/closed_loop.hpp"
+#include "locus/frequency/disk_margins.hpp"
 #include "locus/frequency/frequency.hpp"
 #include "locus/frequency/frequency_curves.hpp"
 #include "locus/frequency/margins.hpp"
+#include "locus/io/closed_loop_io.hpp"
 #include "locus/io/margins_io.hpp"
 #include "locus/rootlocus/root_locus.hpp"
 
@@ -118,6 +121,29 @@ const char* EndKindName(BranchEnd::Kind k) {
   return "open";
 }
 
+// What `locus margins` reports: the margins, then the closed-loop frequency quantities and the
+// balanced disk margin over the same range, read with the margins' stability verdict.
+struct StabilityMarginsResult : MarginReport {
+  ClosedLoopFrequencyReport closed_loop;
+  DiskMarginReport disk;
+};
+
+StabilityMarginsResult StabilityMarginsOf(const TF& loop, const MarginOptions& o) {
+  StabilityMarginsResult r;
+  static_cast<MarginReport&>(r) = Margins(loop, o);
+  ClosedLoopOptions co;
+  co.omega_min_rad_s = o.omega_min_rad_s;
+  co.omega_max_rad_s = o.omega_max_rad_s;
+  co.closed_loop_stable = r.closed_loop_stable;
+  DiskMarginOptions dopt;
+  dopt.omega_min_rad_s = o.omega_min_rad_s;
+  dopt.omega_max_rad_s = o.omega_max_rad_s;
+  dopt.closed_loop_stable = r.closed_loop_stable;
+  r.closed_loop = ClosedLoopFrequency(loop, co);
+  r.disk = DiskMargins(loop, dopt);
+  return r;
+}
+
 void BindMarginTypes(py::module_& m) {
   py::class_<FrequencyRange>(m, "FrequencyRange", "A frequency interval, rad/s, and its rule.")
       .def_readonly("lo_rad_s", &FrequencyRange::lo_rad_s)
@@ -167,7 +193,7 @@ void BindMarginTypes(py::module_& m) {
       .def_readonly("pade_band_rad_s", &ClosedLoopPoleCheck::pade_band_rad_s)
       .def_readonly("reason", &ClosedLoopPoleCheck::reason);
   using R = MarginReport;
-  py::class_<R>(m, "StabilityMargins", R"doc(
+  py::class_<StabilityMarginsResult>(m, "StabilityMargins", R"doc(
 Every crossover of the unity negative-feedback loop around L, its margins and its stability
 (locus.stability_margins). The attributes mirror ``locus margins --json`` (to_dict() gives
 that JSON exactly, null as None); margins are inf and their frequencies nan when there is no
@@ -192,34 +218,48 @@ crossover of that kind.
       .def_readonly("search_hi_rad_s", &R::search_hi_rad_s)
       .def_readonly("notes", &R::notes)
       .def_property_readonly("gain_crossover_frequencies",
-                             [](const R& r) {
+                             [](const StabilityMarginsResult& r) {
                                return Column(r.gain_crossovers,
                                              [](const GainCrossover& g) { return g.omega_rad_s; });
                              })
       .def_property_readonly("phase_margins_deg",
-                             [](const R& r) {
+                             [](const StabilityMarginsResult& r) {
                                return Column(r.gain_crossovers, [](const GainCrossover& g) {
                                  return g.phase_margin_deg;
                                });
                              })
       .def_property_readonly("delay_margins_s",
-                             [](const R& r) {
+                             [](const StabilityMarginsResult& r) {
                                return Column(r.gain_crossovers, [](const GainCrossover& g) {
                                  return g.delay_margin_s;
                                });
                              })
       .def_property_readonly("phase_crossover_frequencies",
-                             [](const R& r) {
+                             [](const StabilityMarginsResult& r) {
                                return Column(r.phase_crossovers,
                                              [](const PhaseCrossover& p) { return p.omega_rad_s; });
                              })
       .def_property_readonly("gain_margins",
-                             [](const R& r) {
+                             [](const StabilityMarginsResult& r) {
                                return Column(r.phase_crossovers,
                                              [](const PhaseCrossover& p) { return p.gain_margin; });
                              })
+      .def_property_readonly(
+          "closed_loop",
+          [](const StabilityMarginsResult& r) {
+            nlohmann::ordered_json j = nlohmann::ordered_json::object();
+            io::AppendClosedLoopJson(r.closed_loop, r.disk, &j);
+            return JsonToPython(j);
+          },
+          "dict: sensitivity and complementary peaks, stability margin, bandwidth, DC gains "
+          "and the balanced disk margin, as in `locus margins --json`")
       .def(
-          "to_dict", [](const R& r) { return JsonToPython(io::MarginsToJson(r)); },
+          "to_dict",
+          [](const StabilityMarginsResult& r) {
+            nlohmann::ordered_json j = io::MarginsToJson(r);
+            io::AppendClosedLoopJson(r.closed_loop, r.disk, &j);
+            return JsonToPython(j);
+          },
           "The JSON of `locus margins --json` as a dict.");
 }
 
@@ -350,7 +390,7 @@ void BindAnalyses(py::module_& m) {
         const MarginOptions o =
             MakeMarginOptions(pade_order, omega_min, omega_max, closed_loop_poles);
         py::gil_scoped_release unlocked;
-        return Margins(loop, o);
+        return StabilityMarginsOf(loop, o);
       },
       py::arg("loop"), py::arg("pade_order") = 0, py::arg("omega_min") = 0.0,
       py::arg("omega_max") = 0.0, py::arg("closed_loop_poles") = true);
