@@ -11,7 +11,7 @@ namespace {
 
 // Placeholders by long option name. An option whose code already names its value (type_name
 // other than CLI11's own TEXT, INT, UINT, FLOAT, BOOLEAN) keeps that name.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 33> kPlaceholders{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 39> kPlaceholders{{
     {"at-gain", "K"},
     {"at-point", "RE,IM"},
     {"band", "LO:HI"},
@@ -43,17 +43,14 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 33> kPlaceho
     {"saturation", "X"},
     {"seed", "N"},
     {"shelf", "RAD_S"},
+    {"skew", "SIGMA"},
     {"step", "SECONDS"},
     {"such-that", "MEASURE=VALUE"},
-}};
-// Options not in the table above whose names say what they take.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 6> kMorePlaceholders{{
     {"time", "SECONDS"},
     {"warmup", "SECONDS"},
     {"window", "RE_MIN:RE_MAX,IM_MIN:IM_MAX"},
     {"wn", "W1,W2,..."},
     {"zeta", "Z1,Z2,..."},
-    {"skew", "SIGMA"},
 }};
 
 bool IsCli11Type(std::string_view type) {
@@ -63,9 +60,6 @@ bool IsCli11Type(std::string_view type) {
 
 std::string_view Lookup(std::string_view name) {
   for (const auto& [key, value] : kPlaceholders) {
-    if (key == name) return value;
-  }
-  for (const auto& [key, value] : kMorePlaceholders) {
     if (key == name) return value;
   }
   return {};
