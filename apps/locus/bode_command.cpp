@@ -9,6 +9,8 @@
 // --closed-loop gives T = L/(1 + L), --sensitivity S = 1/(1 + L) instead of L, each evaluated from
 // L(jw) (the delay inside the loop, exact or Pade as --delay says) on the response-based grid of
 // frequency.hpp (no crossover marks on their plot); not yet for a sparse state-space MODEL.
+// MODEL may be frequency-response data (FILE.csv, --column NAME; locus/frequency/frd.hpp): the
+// given points are printed (of L, or of T or S computed at each point), --range keeps those in it.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -21,6 +23,7 @@
 #include "frequency_options.hpp"
 #include "locus/core/error.hpp"
 #include "locus/frequency/closed_loop.hpp"
+#include "locus/frequency/frd.hpp"
 #include "locus/frequency/frequency.hpp"
 #include "locus/frequency/margins.hpp"
 #include "locus/frequency/tolerances.hpp"
@@ -89,6 +92,41 @@ int RunSparseBode(const FrequencyCommandOptions& st, const FrequencyModel& m) {
   return 0;
 }
 
+// Frequency-response data: the given points (of L, or of T or S computed at each point).
+int RunFrdBode(const BodeState& state, const FrequencyModel& m) {
+  const FrequencyCommandOptions& st = state.frequency;
+  const bool closed = state.closed_loop || state.sensitivity;
+  const FrequencyResponseData d =
+      closed ? FrdClosedLoopData(*m.frd, state.sensitivity ? ClosedLoopKind::kSensitivity
+                                                           : ClosedLoopKind::kComplementary)
+             : *m.frd;
+  const BodeData bode = FrdBode(d, m.frd_range.first, m.frd_range.second);
+  StagedOutputs out;
+  if (!st.csv.empty()) out.WriteText(st.csv, io::BodeCsv(bode));
+#if LOCUS_HAVE_PLOTS
+  if (st.plot.Requested()) {
+    const MarginReport margins = FrdMargins(*m.frd);
+    out.Plot(st.plot, BodeFigure(bode, closed ? nullptr : &margins, "Bode: " + d.name + " (data)",
+                                 closed ? (state.sensitivity ? "S(jω), data" : "T(jω), data")
+                                        : "L(jω), data"));
+  }
+#endif
+  out.Commit();
+  if (st.json) {
+    nlohmann::ordered_json j = io::BodeToJson(bode);
+    j["method"] = "frequency-response data (the given points)";
+    if (closed) j["response"] = state.sensitivity ? "S = 1/(1 + L)" : "T = L/(1 + L)";
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  if (!st.csv.empty()) {
+    std::cout << "wrote " << bode.omega_rad_s.size() << " points to " << st.csv << "\n";
+  }
+  if (!st.plot.path.empty()) std::cout << "wrote " << st.plot.path << "\n";
+  if (st.csv.empty() && !st.plot.Requested()) std::cout << io::BodeCsv(bode);
+  return 0;
+}
+
 int RunBode(const BodeState& state) {
   const FrequencyCommandOptions& st = state.frequency;
   if (state.closed_loop && state.sensitivity) {
@@ -97,6 +135,7 @@ int RunBode(const BodeState& state) {
   }
   const bool closed = state.closed_loop || state.sensitivity;
   const FrequencyModel m = ResolveFrequencyModel(st, /*uses_points=*/true, /*accepts_sparse=*/true);
+  if (m.frd) return RunFrdBode(state, m);
   if (m.sparse && closed) {
     throw InputError({.input = "MODEL", .text = st.model},
                      "--closed-loop and --sensitivity are not available for a sparse state-space "

@@ -81,6 +81,7 @@ plots::RootLocusPlot RootLocusFigure(const RootLocusResult& r, std::string title
   p.damping_ratios = extras.damping_ratios;
   p.natural_frequencies_rad_s = extras.natural_frequencies_rad_s;
   p.gain_ticks = extras.gain_ticks;
+  p.gain_name = extras.gain_name;
   p.title = std::move(title);
   return p;
 }

@@ -40,6 +40,7 @@ struct LocusFigureExtras {
   std::vector<double> damping_ratios;             ///< each in (0, 1)
   std::vector<double> natural_frequencies_rad_s;  ///< each > 0
   bool gain_ticks = true;
+  std::string gain_name = "K";  ///< as the model names it (ModelSource::gain_name)
 };
 
 /// Branches (by branch), open-loop poles and zeros, asymptotes, breakaway points, j omega

@@ -2,7 +2,10 @@
 //  [--plot FILE] [--show]`: every gain and phase crossover of the loop L(s) = MODEL with its
 // phase, gain and delay margins, the headline margins as MATLAB's margin chooses them, and the
 // closed-loop stability of 1 + L (Nyquist on the exact response, cross-checked with the
-// closed-loop poles). A table by default; --json prints the schema of locus/io/margins_io.hpp;
+// closed-loop poles). MODEL may be frequency-response data (FILE.csv, --column NAME,
+// --open-loop-rhp-poles P; locus/frequency/frd.hpp): crossovers of the interpolated data, the
+// verdict only when P is given and the data reach low and high enough. A table by default; --json
+// prints the schema of locus/io/margins_io.hpp;
 // --csv FILE writes one row per crossover:
 //   kind,omega_rad_s,phase_deg,phase_margin_deg,delay_margin_s,magnitude,gain_margin,gain_margin_db
 // (kind "gain" or "phase"; the cells that do not apply to the kind are empty). --plot draws the
@@ -25,8 +28,10 @@
 #include "locus/core/error.hpp"
 #include "locus/frequency/closed_loop.hpp"
 #include "locus/frequency/disk_margins.hpp"
+#include "locus/frequency/frd.hpp"
 #include "locus/frequency/margins.hpp"
 #include "locus/io/closed_loop_io.hpp"
+#include "locus/io/frd_io.hpp"
 #include "locus/io/io.hpp"
 #include "locus/io/margins_io.hpp"
 #include "locus/scenario/sparse_model.hpp"
@@ -113,11 +118,37 @@ int RunSparseMargins(const FrequencyCommandOptions& st, const FrequencyModel& m,
   return 0;
 }
 
+// Frequency-response data: the interpolated margins of locus/frequency/frd.hpp.
+int RunFrdMargins(const FrequencyCommandOptions& st, const FrequencyModel& m, double skew) {
+  const FrequencyResponseData& d = *m.frd;
+  const MarginReport report =
+      FrdMargins(d, {.omega_min_rad_s = m.frd_range.first, .omega_max_rad_s = m.frd_range.second});
+  const auto [closed, disk] = FrdClosedLoop(d, skew, report.closed_loop_stable);
+  StagedOutputs out;
+  if (!st.csv.empty()) out.WriteText(st.csv, MarginsCsv(report));
+#if LOCUS_HAVE_PLOTS
+  if (st.plot.Requested()) {
+    out.Plot(st.plot,
+             BodeFigure(FrdBode(d), &report, "Margins: " + d.name + " (data)", "L(jω), data"));
+  }
+#endif
+  out.Commit();
+  if (st.json) {
+    std::cout << io::FrdMarginsToJson(d, report, closed, disk).dump(2) << "\n";
+  } else {
+    std::cout << io::FrdMarginsTable(d, report, closed, disk);
+    if (!st.csv.empty()) std::cout << "wrote " << st.csv << "\n";
+    if (!st.plot.path.empty()) std::cout << "wrote " << st.plot.path << "\n";
+  }
+  return 0;
+}
+
 int RunMargins(const MarginsState& state) {
   const FrequencyCommandOptions& st = state.frequency;
   const double skew = ParseSkew(state.skew);
   const FrequencyModel m =
       ResolveFrequencyModel(st, /*uses_points=*/false, /*accepts_sparse=*/true);
+  if (m.frd) return RunFrdMargins(st, m, skew);
   if (m.sparse) return RunSparseMargins(st, m, skew);
   const FrequencyInputs& in = m.inputs;
   const MarginReport report = Margins(in.input.model.loop, in.margins);

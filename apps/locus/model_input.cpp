@@ -40,7 +40,8 @@ ModelInput LoadModelInput(const ModelSpec& spec, const Parameters& parameters) {
     // Its transfer function is left zero: analysing that would print G = 0 as if right.
     throw InputError({.input = spec.text, .line = spec.scenario->model_line, .key = "model"},
                      "the scenario holds a sparse state-space model (" + spec.scenario->model_kind +
-                         "): only `locus bode` and `locus margins` accept one");
+                         "): only `locus bode`, `locus margins`, `locus nyquist` and `locus "
+                         "nichols` accept one");
   }
   if (spec.kind == ModelSpec::Kind::kMassChain) {
     (void)ParseDenseModelSpec(spec.text, spec.input_name);  // throws: the one wording

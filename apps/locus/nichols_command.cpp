@@ -13,6 +13,7 @@
 #include "command.hpp"
 #include "figures.hpp"
 #include "frequency_command.hpp"
+#include "locus/frequency/frd.hpp"
 #include "locus/frequency/frequency_curves.hpp"
 #include "locus/io/curves_io.hpp"
 
@@ -22,6 +23,10 @@ namespace {
 const CurveCommand<BodeData> kNichols {
   .what = "Nichols", .csv_columns = "omega_rad_s,phase_deg,magnitude_db",
   .curve = [](const TransferFunction& loop, const BodeOptions& o) { return NicholsCurve(loop, o); },
+  .frd_curve = [](const FrequencyResponseData& d, double lo,
+                  double hi) { return FrdBode(d, lo, hi); },
+  .sparse_curve = [](const ResponseFunction& loop,
+                     const BodeOptions& o) { return NicholsCurve(loop, o); },
   .csv = [](const BodeData& d) { return io::NicholsCsv(d); },
   .json = [](const BodeData& d) { return io::NicholsToJson(d); },
 #if LOCUS_HAVE_PLOTS

@@ -13,6 +13,7 @@
 #include "command.hpp"
 #include "figures.hpp"
 #include "frequency_command.hpp"
+#include "locus/frequency/frd.hpp"
 #include "locus/frequency/frequency_curves.hpp"
 #include "locus/io/curves_io.hpp"
 
@@ -22,6 +23,10 @@ namespace {
 const CurveCommand<NyquistData> kNyquist {
   .what = "Nyquist", .csv_columns = "omega_rad_s,real,imag",
   .curve = [](const TransferFunction& loop, const BodeOptions& o) { return NyquistCurve(loop, o); },
+  .frd_curve = [](const FrequencyResponseData& d, double lo,
+                  double hi) { return FrdNyquist(d, lo, hi); },
+  .sparse_curve = [](const ResponseFunction& loop,
+                     const BodeOptions& o) { return NyquistCurve(loop, o); },
   .csv = [](const NyquistData& d) { return io::NyquistCsv(d); },
   .json = [](const NyquistData& d) { return io::NyquistToJson(d); },
 #if LOCUS_HAVE_PLOTS

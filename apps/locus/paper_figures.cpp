@@ -12,8 +12,11 @@ namespace locus::cli {
 #if LOCUS_HAVE_PLOTS
 namespace {
 
-plots::RootLocusPlot LocusPlot(const RootLocusResult& r, std::string title) {
-  return RootLocusFigure(r, std::move(title));
+plots::RootLocusPlot LocusPlot(const RootLocusResult& r, std::string title,
+                               const std::string& gain_name) {
+  LocusFigureExtras extras;
+  extras.gain_name = gain_name;
+  return RootLocusFigure(r, std::move(title), extras);
 }
 
 plots::BodePlot BodeFigure(const pilot::LoopStudy& l, std::string title) {
@@ -69,15 +72,17 @@ plots::BodePlot Table2Figure(const std::vector<pilot::Table2Row>& rows) {
 
 std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& s) {
   std::vector<PaperFigure> out;
-  out.push_back({"fig11_inner_locus",
-                 "Fig. 11: inner-loop root locus of Table 1 row 6 in K2 (0 to " +
-                     locus::Format(s.fig11.gain_max) +
-                     "), closed-loop poles at K2 = " + locus::Format(s.fig11.gain_max) + " marked",
-                 LocusPlot(s.fig11.locus, "Fig. 11: inner loop, row 6, 0 <= K2 <= " +
-                                              locus::Format(s.fig11.gain_max))});
+  out.push_back(
+      {"fig11_inner_locus",
+       "Fig. 11: inner-loop root locus of Table 1 row 6 in K2 (0 to " +
+           locus::Format(s.fig11.gain_max) +
+           "), closed-loop poles at K2 = " + locus::Format(s.fig11.gain_max) + " marked",
+       LocusPlot(s.fig11.locus,
+                 "Fig. 11: inner loop, row 6, 0 <= K2 <= " + locus::Format(s.fig11.gain_max),
+                 "K_2")});
   {
     plots::RootLocusPlot detail =
-        LocusPlot(s.fig11.locus, "Fig. 11: inner loop, row 6 (detail: the real branch)");
+        LocusPlot(s.fig11.locus, "Fig. 11: inner loop, row 6 (detail: the real branch)", "K_2");
     // From left of the real pole to right of the zero, at the 4:3 aspect of the PNG.
     const double lo = 1.2 * s.fig11.real_branch_start;
     const double hi = s.fig11.real_branch_zero - 0.2 * s.fig11.real_branch_start;
@@ -96,7 +101,7 @@ std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& s) {
   {
     // The view of the open-loop constellation: every pole and zero (the inner-loop pair, the
     // Pade poles and zeros) with a margin, at the 4:3 aspect of the PNG; the branches run on.
-    plots::RootLocusPlot whole = LocusPlot(s.fig12.locus, outer_title);
+    plots::RootLocusPlot whole = LocusPlot(s.fig12.locus, outer_title, s.fig12.gain_name);
     double reach = 1.0;
     for (Complex p : s.fig12.locus.poles) reach = std::max(reach, std::abs(p));
     for (Complex z : s.fig12.locus.zeros) reach = std::max(reach, std::abs(z));
@@ -112,7 +117,8 @@ std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& s) {
                    std::move(whole)});
   }
   {
-    plots::RootLocusPlot detail = LocusPlot(s.fig12.locus, outer_title + " (detail)");
+    plots::RootLocusPlot detail =
+        LocusPlot(s.fig12.locus, outer_title + " (detail)", s.fig12.gain_name);
     // The dominant region around the first crossing, at the 4:3 aspect of the PNG.
     const double w = s.instability.ks_crossing_omega_rad_s;
     const double half_height = 1.3 * w;

@@ -87,6 +87,7 @@ int Run(const State& s) {
     p.open_loop_zeros = zeros;
     if (closed) p.closed_loop_poles.push_back({*s.gain, closed->poles});
     p.gain_ticks = false;
+    p.gain_name = model.gain_name;
     p.title = "Pole-zero map of " + model.name;
     outputs.Plot(s.plot, p);
   }

@@ -243,8 +243,11 @@ void PrintTable(const Report& rep) {
               << "\n";
     if (!d.complete) std::cout << "INCOMPLETE    " << d.why_incomplete << "\n";
     for (std::size_t i = 0; i < r.branches.size(); ++i) {
-      std::cout << "              " << i << ": from " << locus::Format(r.branches[i].front().s, 8)
-                << " to " << r.branch_ends[i].Describe() << "\n";
+      // A branch the tracer gave up on before the gain range has no point to start from.
+      const std::string from = r.branches[i].empty() ? std::string("(no point in the gain range)")
+                                                     : locus::Format(r.branches[i].front().s, 8);
+      std::cout << "              " << i << ": from " << from << " to "
+                << r.branch_ends[i].Describe() << "\n";
     }
   }
   for (const std::string& n : d.notes) std::cout << "note          " << n << "\n";
@@ -357,7 +360,9 @@ int Run(const State& st) {
     if (rep.pade > 0)
       title +=
           ", delay as [" + std::to_string(rep.pade) + "/" + std::to_string(rep.pade) + "] Pade";
-    out.Plot(st.plot, RootLocusFigure(r, title, extras));
+    LocusFigureExtras named = extras;
+    named.gain_name = model.gain_name;
+    out.Plot(st.plot, RootLocusFigure(r, title, named));
   }
 #endif
   out.Commit();

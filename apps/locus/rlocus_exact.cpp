@@ -207,6 +207,7 @@ int RunExactDelayLocus(const ExactLocusRequest& rq) {
                                  : input.model.name;
     std::string title = "Root locus of " + name + " in " + input.model.gain_name + ", exact delay";
     plots::RootLocusPlot fig = RootLocusFigure(res.locus, title, rq.extras);
+    fig.gain_name = input.model.gain_name;
     fig.real_range_1_s = plots::AxisRange{res.window.re_min, res.window.re_max};
     fig.imag_range_rad_s = plots::AxisRange{res.window.im_min, res.window.im_max};
     out.Plot(rq.plot, fig);

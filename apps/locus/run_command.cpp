@@ -76,7 +76,9 @@ plots::RootLocusPlot LocusFigure(const FrequencyInputs& in, std::size_t index) {
     title += ", delay as [" + std::to_string(in.pade_order) + "/" + std::to_string(in.pade_order) +
              "] Pade";
   }
-  return RootLocusFigure(r, title);
+  LocusFigureExtras extras;
+  extras.gain_name = model.gain_name;
+  return RootLocusFigure(r, title, extras);
 }
 
 plots::Figure MakeFigure(const FrequencyInputs& in, const MarginReport& margins,

@@ -68,17 +68,30 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
     }
   };
 
-  // Frequency axis: whole decades around the data.
+  // Frequency axis: the data's own range when it spans a decade or more (so at least one decade
+  // is labelled), else the whole decades around it.
   double w0 = p.omega_rad_s.front();
   double w1 = p.omega_rad_s.back();
   if (p.omega_range_rad_s) {
     w0 = p.omega_range_rad_s->min;
     w1 = p.omega_range_rad_s->max;
-  } else {
+  } else if (!(std::floor(std::log10(w1) + 1e-9) > std::ceil(std::log10(w0) - 1e-9) - 0.5)) {
     w0 = std::pow(10.0, std::floor(std::log10(w0) + 1e-9));
     w1 = std::pow(10.0, std::ceil(std::log10(w1) - 1e-9));
     if (w1 <= w0) w1 = 10.0 * w0;
   }
+  // The headline margins (MATLAB's margin plot): the smallest |GM| in dB and the smallest |PM|
+  // are marked with an arrow and a label; the other crossovers are dots only.
+  const auto gm_order = ByMagnitude(p.phase_crossovers.size(), [&](std::size_t k) {
+    return p.phase_crossovers[k].gain_margin_db;
+  });
+  const auto pm_order = ByMagnitude(p.gain_crossovers.size(), [&](std::size_t k) {
+    return p.gain_crossovers[k].phase_margin_deg;
+  });
+  const BodePhaseCrossover* headline_pc =
+      gm_order.empty() ? nullptr : &p.phase_crossovers[gm_order.front()];
+  const BodeGainCrossover* headline_gc =
+      pm_order.empty() ? nullptr : &p.gain_crossovers[pm_order.front()];
 
   // Magnitude axis: the data (inside the frequency range), 0 dB and the margin arrows.
   double m0 = 0.0, m1 = 0.0, m_step = 20.0;
@@ -90,7 +103,7 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
     visit_extra([&](const BodeCurve& e, std::size_t i) {
       if (e.omega_rad_s[i] >= w0 && e.omega_rad_s[i] <= w1) seen.push_back(e.magnitude_db[i]);
     });
-    for (const auto& pc : p.phase_crossovers) seen.push_back(-pc.gain_margin_db);
+    if (headline_pc != nullptr) seen.push_back(-headline_pc->gain_margin_db);
     FiniteExtent(seen, &m0, &m1);
     m_step = DbStep(m1 - m0, 9);
     RoundOut(m_step, 0.03, &m0, &m1);
@@ -110,11 +123,11 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
     visit_extra([&](const BodeCurve& e, std::size_t i) {
       if (e.omega_rad_s[i] >= w0 && e.omega_rad_s[i] <= w1) seen.push_back(e.phase_deg[i]);
     });
-    for (const auto& gc : p.gain_crossovers) {
-      seen.push_back(gc.reference_phase_deg);
-      seen.push_back(gc.reference_phase_deg + gc.phase_margin_deg);
+    if (headline_gc != nullptr) {
+      seen.push_back(headline_gc->reference_phase_deg);
+      seen.push_back(headline_gc->reference_phase_deg + headline_gc->phase_margin_deg);
     }
-    for (const auto& pc : p.phase_crossovers) seen.push_back(pc.phase_deg);
+    if (headline_pc != nullptr) seen.push_back(headline_pc->phase_deg);
     if (!FiniteExtent(seen, &f0, &f1)) f0 = f1 = -180.0;
     f_step = PhaseStep(std::max(f1 - f0, 45.0), 8);
     // Not rounded out to the ticks (phase curves approach multiples of 90 deg
@@ -144,10 +157,10 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
   s << RangeCommand("x", w0, w1);
   s << "set format x \"10^{%T}\"";
 
-  // Dashed verticals through both panels at every crossover frequency.
+  // Dashed verticals through both panels at the headline crossover frequencies.
   std::vector<double> crossover_omegas;
-  for (const auto& gc : p.gain_crossovers) crossover_omegas.push_back(gc.omega_rad_s);
-  for (const auto& pc : p.phase_crossovers) crossover_omegas.push_back(pc.omega_rad_s);
+  if (headline_gc != nullptr) crossover_omegas.push_back(headline_gc->omega_rad_s);
+  if (headline_pc != nullptr) crossover_omegas.push_back(headline_pc->omega_rad_s);
   auto verticals = [&s, &crossover_omegas, w0, w1]() {
     for (const double w : crossover_omegas) {
       if (w < w0 || w > w1) continue;
@@ -199,30 +212,19 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
   verticals();
   std::vector<std::vector<double>> gc_points, pc_points;
   for (const auto& pc : p.phase_crossovers) {
-    const double y = -pc.gain_margin_db;
-    pc_points.push_back({pc.omega_rad_s, y, pc.phase_deg});
-    if (std::abs(pc.gain_margin_db) > 1e-9 * (m1 - m0)) {
-      s << "set arrow from " + At(pc.omega_rad_s, y) + " to " + At(pc.omega_rad_s, 0.0) +
+    pc_points.push_back({pc.omega_rad_s, -pc.gain_margin_db, pc.phase_deg});
+  }
+  if (const BodePhaseCrossover* pc = headline_pc) {
+    const double y = -pc->gain_margin_db;
+    if (std::abs(pc->gain_margin_db) > 1e-9 * (m1 - m0)) {
+      s << "set arrow from " + At(pc->omega_rad_s, y) + " to " + At(pc->omega_rad_s, 0.0) +
                " as 1 front";
     }
-  }
-  // Labels, the smallest |GM| (MATLAB's headline margin) first and always; the others where they
-  // overlap nothing (a delay loop has a phase crossover every 360 deg; their arrows stay).
-  const auto gm_order = ByMagnitude(p.phase_crossovers.size(), [&](std::size_t k) {
-    return p.phase_crossovers[k].gain_margin_db;
-  });
-  for (const std::size_t i : gm_order) {
-    const auto& pc = p.phase_crossovers[i];
     // Right of the arrow first: a falling magnitude curve is below -GM there.
     const std::string text =
-        "GM = " + Short(pc.gain_margin_db) + " dB at " + Short(pc.omega_rad_s) + " rad/s";
-    if (i == gm_order.front()) {
-      magnitude_labels.Place(s, text, pc.omega_rad_s, -pc.gain_margin_db / 2.0, false, right_first,
-                             margin_style, true);
-    } else {
-      magnitude_labels.PlaceOverMarkers(s, text, pc.omega_rad_s, -pc.gain_margin_db / 2.0, false,
-                                        right_first, margin_style);
-    }
+        "GM = " + Short(pc->gain_margin_db) + " dB at " + Short(pc->omega_rad_s) + " rad/s";
+    magnitude_labels.Place(s, text, pc->omega_rad_s, y / 2.0, false, right_first, margin_style,
+                           true);
   }
   for (const auto& gc : p.gain_crossovers) {
     gc_points.push_back({gc.omega_rad_s, 0.0, gc.reference_phase_deg + gc.phase_margin_deg});
@@ -261,36 +263,25 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
   s << "set xlabel \"Frequency ω (rad/s)\"";
   s << "set ylabel \"Phase (deg)\"";
   s << RangeCommand("y", f0, f1);
-  s << "set ytics " + Num(f_step * std::ceil(f0 / f_step)) + ", " + Num(f_step) << "set mytics 3";
+  // Ticks on the reference lines -180 - 360 k (every step divides 360 or is a multiple of it).
+  s << "set ytics " + Num(-180.0 + f_step * std::ceil((f0 + 180.0) / f_step)) + ", " + Num(f_step)
+    << "set mytics 3";
   for (double ref = -180.0 + 360.0 * std::ceil((f0 + 180.0) / 360.0); ref <= f1; ref += 360.0) {
     s << "set arrow from graph 0, first " + Num(ref) + " to graph 1, first " + Num(ref) + " as 3";
   }
   verticals();
-  for (const auto& gc : p.gain_crossovers) {
-    const double y0 = gc.reference_phase_deg;
-    const double y1 = gc.reference_phase_deg + gc.phase_margin_deg;
-    if (std::abs(gc.phase_margin_deg) > 1e-9 * (f1 - f0)) {
-      s << "set arrow from " + At(gc.omega_rad_s, y0) + " to " + At(gc.omega_rad_s, y1) +
+  if (const BodeGainCrossover* gc = headline_gc) {
+    const double y0 = gc->reference_phase_deg;
+    const double y1 = gc->reference_phase_deg + gc->phase_margin_deg;
+    if (std::abs(gc->phase_margin_deg) > 1e-9 * (f1 - f0)) {
+      s << "set arrow from " + At(gc->omega_rad_s, y0) + " to " + At(gc->omega_rad_s, y1) +
                " as 1 front";
     }
-  }
-  const auto pm_order = ByMagnitude(p.gain_crossovers.size(), [&](std::size_t k) {
-    return p.gain_crossovers[k].phase_margin_deg;
-  });
-  for (const std::size_t i : pm_order) {
-    const auto& gc = p.gain_crossovers[i];
-    const double y0 = gc.reference_phase_deg;
-    const double y1 = gc.reference_phase_deg + gc.phase_margin_deg;
     // Left of the arrow first: a falling phase curve is above the arrow's top there.
     const std::string text =
-        "PM = " + Short(gc.phase_margin_deg) + "° at " + Short(gc.omega_rad_s) + " rad/s";
-    if (i == pm_order.front()) {
-      phase_labels.Place(s, text, gc.omega_rad_s, (y0 + y1) / 2.0, false, left_first, margin_style,
-                         true);
-    } else {
-      phase_labels.PlaceOverMarkers(s, text, gc.omega_rad_s, (y0 + y1) / 2.0, false, left_first,
-                                    margin_style);
-    }
+        "PM = " + Short(gc->phase_margin_deg) + "° at " + Short(gc->omega_rad_s) + " rad/s";
+    phase_labels.Place(s, text, gc->omega_rad_s, (y0 + y1) / 2.0, false, left_first, margin_style,
+                       true);
   }
   plot = "plot " + bode + " using 1:3 with lines lt 1 notitle";
   for (std::size_t c = 0; c < extra_data.size(); ++c) {

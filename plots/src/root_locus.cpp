@@ -1,6 +1,7 @@
 // The root-locus figure.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "script.hpp"
@@ -23,30 +24,52 @@ struct View {
   double Width() const { return x1 - x0; }
 };
 
-/// The default view: the special points (and the branches up to the largest gain among them)
-/// with a margin of a quarter of their extent, symmetric about the real axis, including the
-/// imaginary axis, widened to the aspect ratio of the plotting area.
+/// The default view (see RootLocusPlot): the dominant region around the lowest j omega
+/// crossings, or every special point when there is none.
 View DefaultView(const RootLocusPlot& p, double aspect) {
+  // omega_c: the highest of the (at most 3) crossings with gain <= 3 x the lowest crossing gain.
+  double radius = std::numeric_limits<double>::infinity();
+  {
+    std::vector<RootLocusAxisCrossing> cs = p.axis_crossings;
+    std::sort(cs.begin(), cs.end(), [](const auto& a, const auto& b) { return a.gain < b.gain; });
+    double omega_c = 0.0;
+    for (std::size_t i = 0; i < cs.size() && i < 3; ++i) {
+      if (cs[i].gain <= 3.0 * cs.front().gain) omega_c = std::max(omega_c, cs[i].omega_rad_s);
+    }
+    if (omega_c > 0.0) radius = 3.0 * omega_c;
+  }
+  const auto near = [radius](C z, double factor) {
+    return std::abs(z.real()) <= factor * radius && std::abs(z.imag()) <= factor * radius;
+  };
   std::vector<C> points;
   double gain_of_interest = -1.0;
-  for (const auto& z : p.open_loop_poles) points.push_back(z);
-  for (const auto& z : p.open_loop_zeros) points.push_back(z);
+  for (const auto& z : p.open_loop_poles)
+    if (near(z, 1.0)) points.push_back(z);
+  for (const auto& z : p.open_loop_zeros)
+    if (near(z, 1.0)) points.push_back(z);
   for (const auto& b : p.breakaway_points) {
+    if (!near(b.s, 1.0)) continue;
     points.push_back(b.s);
     gain_of_interest = std::max(gain_of_interest, b.gain);
   }
   for (const auto& c : p.axis_crossings) {
+    if (!near({0.0, c.omega_rad_s}, 1.0)) continue;
     points.push_back({0.0, c.omega_rad_s});
     gain_of_interest = std::max(gain_of_interest, c.gain);
   }
   for (const auto& set : p.closed_loop_poles) {
-    for (const auto& z : set.poles) points.push_back(z);
+    for (const auto& z : set.poles)
+      if (near(z, 0.5)) points.push_back(z);
     gain_of_interest = std::max(gain_of_interest, set.gain);
   }
-  if (p.asymptotes) points.push_back({p.asymptotes->centroid_1_s, 0.0});
+  if (p.asymptotes && near({p.asymptotes->centroid_1_s, 0.0}, 1.0)) {
+    points.push_back({p.asymptotes->centroid_1_s, 0.0});
+  }
   for (const auto& br : p.branches) {
     for (std::size_t i = 0; i < br.s.size(); ++i) {
-      if (i == 0 || br.gain[i] <= gain_of_interest) points.push_back(br.s[i]);
+      if ((i == 0 || br.gain[i] <= gain_of_interest) && near(br.s[i], 1.0)) {
+        points.push_back(br.s[i]);
+      }
     }
   }
   View v{0.0, 0.0, 0.0, 0.0};
@@ -88,10 +111,13 @@ std::optional<C> AtGain(const RootLocusBranch& br, double k, C* tangent) {
   return std::nullopt;
 }
 
-std::string GainText(double k) {
-  const double e = std::log10(k);
-  if (k >= 1e-3 && k < 1e5) return Short(k, 3);
-  return "10^{" + Short(std::round(e), 3) + "}";
+// "NAME = value": 4 significant digits, or 10^{n} for a power of ten outside 1e-3..1e5; the one
+// format of every gain on the figure.
+std::string GainText(const std::string& name, double k) {
+  const double e = std::round(std::log10(std::abs(k)));
+  const bool power = k > 0.0 && std::abs(k - std::pow(10.0, e)) <= 1e-12 * k;
+  if (power && (k < 1e-3 || k >= 1e5)) return name + " = 10^{" + Short(e, 3) + "}";
+  return name + " = " + Short(k, 4);
 }
 
 std::vector<std::vector<double>> Points(const std::vector<C>& zs) {
@@ -109,7 +135,7 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
   const std::string t_damping = "Constant damping ζ", t_natural = "Constant ω_n (rad/s)",
                     t_zeros = "Open-loop zeros", t_poles = "Open-loop poles",
                     t_breakaway = "Breakaway points", t_crossings = "jω-axis crossings",
-                    t_ticks = "Gain K = 10^n";
+                    t_ticks = "Gain " + p.gain_name + " = 10^n";
   const std::string t_asymptotes =
       p.asymptotes ? "Asymptotes, σ_a = " + Short(p.asymptotes->centroid_1_s) : "";
   std::vector<std::string> titles;
@@ -119,16 +145,13 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
   entry(!p.damping_ratios.empty(), t_damping);
   entry(!p.natural_frequencies_rad_s.empty(), t_natural);
   entry(p.asymptotes && !p.asymptotes->angles_deg.empty(), t_asymptotes);
-  for (std::size_t b = 0; b < p.branches.size(); ++b) {
-    titles.push_back("Branch " + std::to_string(b + 1));
-  }
   entry(!p.open_loop_zeros.empty(), t_zeros);
   entry(!p.open_loop_poles.empty(), t_poles);
   entry(!p.breakaway_points.empty(), t_breakaway);
   entry(!p.axis_crossings.empty(), t_crossings);
   const std::size_t first_closed_loop = titles.size();
   for (const auto& set : p.closed_loop_poles) {
-    titles.push_back("Closed-loop poles, K = " + Short(set.gain, 4));
+    titles.push_back("Closed-loop poles, " + GainText(p.gain_name, set.gain));
   }
   entry(p.gain_ticks, t_ticks);
   const Layout layout = MakeLayout(canvas, !p.title.empty(), titles);
@@ -170,10 +193,11 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
 
   // The gains at the imaginary-axis crossings first: they matter most.
   for (const auto& c : p.axis_crossings) {
-    labels.Place(s, "K = " + Short(c.gain, 4), 0.0, c.omega_rad_s, false,
+    const bool in_view = v.Contains({0.0, c.omega_rad_s});
+    labels.Place(s, GainText(p.gain_name, c.gain), 0.0, c.omega_rad_s, false,
                  {P{"left", 1.0, 0.0}, P{"right", -1.0, 0.0}, P{"left", 0.8, 0.8},
                   P{"right", -0.8, 0.8}, P{"left", 0.8, -0.8}, P{"right", -0.8, -0.8}},
-                 "tc rgb locus_color_crossing front");
+                 "tc rgb locus_color_crossing front", in_view);
   }
 
   std::vector<std::string> plots;
@@ -240,8 +264,7 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
     std::vector<std::vector<double>> rows;
     for (const auto& z : p.branches[b].s) rows.push_back({z.real(), z.imag()});
     plots.push_back(s.AddData("branch_" + std::to_string(b + 1), std::move(rows)) +
-                    " using 1:2 with lines lt " + std::to_string(b % 8 + 1) + " title \"Branch " +
-                    std::to_string(b + 1) + "\"");
+                    " using 1:2 with lines lt " + std::to_string(b % 8 + 1) + " notitle");
   }
 
   // Markers.
@@ -316,7 +339,7 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
                                                        : "center";
           return P{align, 0.9 * n.real(), 0.95 * n.imag()};
         };
-        labels.Place(s, "K=" + GainText(k), z->real(), z->imag(), true,
+        labels.Place(s, GainText(p.gain_name, k), z->real(), z->imag(), true,
                      {side(normal), side(-normal)}, "front");
         labels.AddMarker(z->real(), z->imag(), 3.0);
       }

@@ -40,6 +40,53 @@ TEST(Figures, BodeWithMarginsPngAndSvg) {
   EXPECT_STREQ(pm_text, "PM = 53.4° at 0.446 rad/s");  // pins the test's own arithmetic
 }
 
+// How often `needle` occurs in `text`.
+int Count(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (std::size_t at = text.find(needle); at != std::string::npos;
+       at = text.find(needle, at + needle.size()))
+    ++n;
+  return n;
+}
+
+TEST(Figures, BodeOfADelayLoopMarksTheHeadlineMarginsOnly) {
+  // L = 2 e^(-0.5 s)/s on 0.1..20 rad/s: its phase -pi/2 - w/2 (rad) crosses -180 - 360 k deg at
+  // w = pi (1 + 4 k): pi (GM = 20 log10(pi/2) = 3.92 dB) and 5 pi (17.9 dB); |L| = 1 at w = 2,
+  // PM = 90 - 57.3 deg. MATLAB's margin plot marks the smallest
+  // |GM| and |PM| with an arrow and a label, the other crossover is a dot.
+  BodePlot b;
+  b.omega_rad_s = LogSpace(-1, std::log10(20.0), 300);
+  b.omega_rad_s.front() = 0.1;  // the ends exactly (LogSpace rounds them)
+  b.omega_rad_s.back() = 20.0;
+  for (const double w : b.omega_rad_s) {
+    b.magnitude_db.push_back(20.0 * std::log10(2.0 / w));
+    b.phase_deg.push_back(-90.0 - 0.5 * w * 180.0 / kPi);
+  }
+  b.gain_crossovers.push_back({2.0, 90.0 - 180.0 / kPi, -180.0});
+  b.phase_crossovers.push_back({kPi, 20.0 * std::log10(kPi / 2.0), -180.0});
+  b.phase_crossovers.push_back({5.0 * kPi, 20.0 * std::log10(5.0 * kPi / 2.0), -540.0});
+  ASSERT_TRUE(b.IsValid(nullptr));
+  const std::string script = GnuplotScript(b, ImageFormat::kSvg, {});
+  EXPECT_EQ(Count(script, "set label \"GM = "), 1) << script;
+  EXPECT_EQ(Count(script, "set label \"GM = 3.92 dB at 3.14 rad/s\""), 1);
+  EXPECT_EQ(Count(script, "set label \"PM = 32.7° at 2 rad/s\""), 1);
+  EXPECT_EQ(Count(script, " as 1 front"), 2);    // the two margin arrows
+  EXPECT_EQ(Count(script, "nohead ls 103"), 4);  // two headline verticals, in both panels
+  // The frequency axis is the data's range, not the decades around it.
+  EXPECT_NE(script.find("set xrange [0.10000000000000001:20]"), std::string::npos) << script;
+  // Phase ticks start on a reference line -180 - 360 k.
+  const std::size_t at = script.find("set ytics ", script.find("Phase (deg)"));
+  ASSERT_NE(at, std::string::npos);
+  const double first = std::strtod(script.c_str() + at + 10, nullptr);
+  const double step = std::strtod(script.c_str() + script.find(", ", at) + 2, nullptr);
+  EXPECT_EQ(std::fmod(360.0, step) == 0.0 || std::fmod(step, 360.0) == 0.0, true) << step;
+  EXPECT_EQ(std::fmod(first + 180.0, step), 0.0) << first << " step " << step;
+  // The PNG and the SVG carry the same labels.
+  const std::string png = GnuplotScript(b, ImageFormat::kPng, {});
+  EXPECT_EQ(Count(png, "set label \"GM = "), 1);
+  EXPECT_EQ(Count(png, "set label \"PM = "), 1);
+}
+
 TEST(Figures, BodeTitleAndKeyAreLiteralText) {
   ScratchDir dir;
   BodePlot bode = Loop3Bode();
@@ -97,7 +144,7 @@ TEST(Figures, RootLocusOfTwoPolesOneGroupPerBranch) {
   Draw(dir, locus, "rlocus2.svg");
   const SvgInfo svg = ReadSvg(dir.File("rlocus2.svg"));
   ASSERT_TRUE(svg.well_formed);
-  EXPECT_EQ(svg.PlotsTitled("Branch "), 2);
+  EXPECT_EQ(svg.PlotsTitled("gnuplot_plot_"), 2);
   ExpectTexts(
       svg, {"Real axis σ (1/s)", "Imaginary axis jω (rad/s)", "Open-loop poles", "Breakaway points",
             "Closed-loop poles, K = 2", "ζ = 0.5", "ζ = 0.707", "ωn = 2"});
@@ -117,10 +164,33 @@ TEST(Figures, RootLocusOfThreePolesLabelsTheCrossingGain) {
   Draw(dir, locus, "rlocus3.svg");
   const SvgInfo svg = ReadSvg(dir.File("rlocus3.svg"));
   ASSERT_TRUE(svg.well_formed);
-  EXPECT_EQ(svg.PlotsTitled("Branch "), 3);
-  // K = 10 on branch 1 at s = 0.1 + 1.73j (inside the view) is a gain tick with a label.
-  ExpectTexts(svg, {"K = 6", "K=10", "jω-axis crossings", "Asymptotes, σa = −1",
+  EXPECT_EQ(svg.PlotsTitled("gnuplot_plot_"), 3);
+  // K = 10 on branch 1 at s = 0.1 + 1.73j (inside the view) is a gain tick with a label, in the
+  // format of the crossing's gain; the branches have no key entries (untitled plot groups).
+  ExpectTexts(svg, {"K = 6", "K = 10", "jω-axis crossings", "Asymptotes, σa = −1",
                     "Closed-loop poles, K = 1", "Open-loop poles"});
+}
+
+TEST(Figures, RootLocusDefaultViewFramesTheDominantRegion) {
+  // The locus of 1/(s(s+1)(s+2)) (crossing at sqrt 2, K = 6) beside far poles at -40 +- 40j (as a
+  // Pade approximant's): the view frames the crossing's region, 3 sqrt 2 with a quarter margin,
+  // not the far poles.
+  RootLocusPlot locus = Loop3Locus();
+  locus.open_loop_poles.push_back(C(-40.0, 40.0));
+  locus.open_loop_poles.push_back(C(-40.0, -40.0));
+  const std::string script = GnuplotScript(locus, ImageFormat::kSvg, {});
+  const std::size_t at = script.find("set yrange [");
+  ASSERT_NE(at, std::string::npos);
+  const double y0 = std::strtod(script.c_str() + at + 12, nullptr);
+  const double y1 = std::strtod(script.c_str() + script.find(':', at) + 1, nullptr);
+  EXPECT_LT(y1, 3.0 * std::sqrt(2.0) * 1.5 + 1e-9) << script.substr(at, 60);
+  EXPECT_GT(y1, std::sqrt(2.0));  // the crossing is in view
+  EXPECT_DOUBLE_EQ(y0, -y1);
+  // Without crossings every point counts: the far poles come into view.
+  locus.axis_crossings.clear();
+  const std::string all = GnuplotScript(locus, ImageFormat::kSvg, {});
+  const std::size_t at2 = all.find("set yrange [");
+  EXPECT_GT(std::strtod(all.c_str() + all.find(':', at2) + 1, nullptr), 40.0);
 }
 
 // A straight real branch given by its two ends (the tracer leaves out the collinear points in
@@ -178,7 +248,7 @@ TEST(Figures, RootLocusWithComplexPolesAndAZero) {
   Draw(dir, locus, "rlocus_zero.svg");
   const SvgInfo svg = ReadSvg(dir.File("rlocus_zero.svg"));
   ASSERT_TRUE(svg.well_formed);
-  EXPECT_EQ(svg.PlotsTitled("Branch "), 2);
+  EXPECT_EQ(svg.PlotsTitled("gnuplot_plot_"), 2);
   ExpectTexts(svg, {"Open-loop zeros", "Open-loop poles", "Breakaway points", "ζ = 0.707"});
 }
 
@@ -200,7 +270,7 @@ TEST(Figures, RootLocusWithNineBranchesCyclesColours) {
   Draw(dir, locus, "rlocus9.svg");
   const SvgInfo svg = ReadSvg(dir.File("rlocus9.svg"));
   ASSERT_TRUE(svg.well_formed);
-  EXPECT_EQ(svg.PlotsTitled("Branch "), 9);
+  EXPECT_EQ(svg.PlotsTitled("gnuplot_plot_"), 9);
 }
 
 TEST(Figures, TimeHistoriesOnTwoAxes) {

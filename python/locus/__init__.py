@@ -9,8 +9,8 @@ Models
     tf, parse, series, parallel, feedback, pade, minreal, poles, zeros, as_tf,
     from_control, to_control, load_model, TransferFunction
 Analyses
-    margin, stability_margins, root_locus, bode, nyquist, nichols, closed_loop_poles,
-    jw_crossings
+    margin, stability_margins, root_locus (exact-delay locus in a window for a delay loop),
+    bode, nyquist, nichols, closed_loop_poles, closed_loop_poles_in_window, jw_crossings
 Studies
     sweep, solve
 The pilot model and the paper
@@ -30,6 +30,8 @@ from ._locus import (
     FrequencyData,
     NyquistData,
     SolveResult,
+    SPlaneWindow,
+    WindowCrossing,
 )
 from ._models import (
     tf,
@@ -54,18 +56,25 @@ from ._analyses import (
     nyquist,
     nichols,
     closed_loop_poles,
+    closed_loop_poles_in_window,
     jw_crossings,
 )
 from ._studies import sweep, solve, measures
 from . import pilot, paper
 from ._version import __version__
 
+# Tracebacks name the classes as users import them (locus.InputError, not locus._locus...).
+for _cls in (InputError, NumericalError, TransferFunction, StabilityMargins, RootLocus,
+             FrequencyData, NyquistData, SolveResult, SPlaneWindow, WindowCrossing):
+    _cls.__module__ = "locus"
+del _cls
+
 __all__ = [
     "InputError", "NumericalError", "TransferFunction", "StabilityMargins", "RootLocus",
-    "FrequencyData", "NyquistData", "SolveResult",
+    "FrequencyData", "NyquistData", "SolveResult", "SPlaneWindow", "WindowCrossing",
     "tf", "parse", "series", "parallel", "feedback", "pade", "minreal", "poles", "zeros",
     "as_tf", "from_control", "to_control", "load_model",
     "margin", "stability_margins", "root_locus", "bode", "nyquist", "nichols",
-    "closed_loop_poles", "jw_crossings", "sweep", "solve", "measures", "pilot", "paper",
+    "closed_loop_poles", "closed_loop_poles_in_window", "jw_crossings", "sweep", "solve", "measures", "pilot", "paper",
     "__version__",
 ]

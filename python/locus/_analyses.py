@@ -165,24 +165,30 @@ def root_locus(G, gains=None, window=None, pade=None, negative=False, at_gain=No
     Parameters
     ----------
     G : TransferFunction or anything ``locus.as_tf`` accepts
-        Proper (deg N <= deg D). With a delay, only the exact special points (j omega
-        crossings by the phase condition) are computed unless ``pade`` is given: a
-        quasi-polynomial has infinitely many branches.
+        Proper (deg N <= deg D). With a delay (and no ``pade``) the exact-delay locus is traced:
+        the branches of D(s) + K N(s) exp(-s T) = 0 inside a window of the s-plane, with no
+        approximant (``locus rlocus`` with a delay does the same).
     gains : (float, float) or array_like, optional
         The |K| range (K_min, K_max); an array gives its smallest and largest |K|. Default:
         automatic, up to where every branch is within tolerance of its zero or asymptote,
-        past every breakaway and crossing.
+        past every breakaway and crossing (a delay locus: a decade past the last event in the
+        window).
     window : (re_min, re_max, im_min, im_max), optional
-        A plot window: ``result.windowed_branches`` then gives each branch with the points
-        outside it replaced by nan (a plotted line breaks there). The trace is the same.
+        With a delay: the window the exact-delay locus is traced in (1/s, rad/s); default: the
+        dominant region (the j omega crossings, the poles, zeros and breakaway points near
+        them; ``result.window``, ``result.window_automatic``). Without a delay: a plot window;
+        ``result.windowed_branches`` then gives each branch with the points outside it replaced
+        by nan (a plotted line breaks there); the trace is the same.
     pade : int, optional
-        Trace G with its delay replaced by the [N/N] Pade approximant.
+        Trace G with its delay replaced by the [N/N] Pade approximant (a rational locus).
     negative : bool
         The 0-degree locus, K <= 0.
     at_gain : float, optional
-        A signed K at which the closed-loop poles are given (``result.at_gain``).
+        A signed K at which the closed-loop poles are given (``result.at_gain``; with a delay,
+        every pole inside the window, certified by the argument principle on its boundary).
     all_points : bool
-        Keep every traced point of straight real-axis stretches (default: their ends).
+        Keep every traced point of straight real-axis stretches (default: their ends; rational
+        loci only).
 
     Returns
     -------
@@ -191,15 +197,20 @@ def root_locus(G, gains=None, window=None, pade=None, negative=False, at_gain=No
         signed K, same lengths), ``poles``, ``zeros``, ``asymptote_centroid``,
         ``asymptote_angles_deg``, ``breakaway`` (s, gain, multiplicity), ``departure``,
         ``arrival`` (angles, deg), ``jw_crossings`` (omega_rad_s, gain), ``gain_marks``
-        (each branch at |K| = 10^n), ``branch_ends``, ``at_gain``, ``diagnostics``.
+        (each branch at |K| = 10^n), ``branch_ends``, ``at_gain``, ``diagnostics``. A delay
+        locus adds ``window`` (``SPlaneWindow``), ``window_automatic``, ``crossings`` (every
+        ``WindowCrossing`` of the boundary: s, gain, edge, entering) and per branch
+        ``entries`` and ``exits`` (a ``WindowCrossing`` or None).
 
     Notes
     -----
     Predictor-corrector continuation in ln|K| with chord-error step control; breakaway points
     crossed with their local expansion; continuity proven at every decade of |K| by disjoint
-    inclusion discs of the roots of D + K N (``diagnostics.certified``).
+    inclusion discs of the roots of D + K N (``diagnostics.certified``). A delay locus proves
+    at each checkpoint that the number of roots inside the window (argument principle on its
+    boundary) equals the number of branches present; branches start at poles or enter through
+    the boundary, and end at zeros or leave through it.
     """
-    g = _loop(G, pade)
     kmin, kmax = 0.0, 0.0
     if gains is not None:
         k = np.abs(np.asarray(gains, dtype=float).ravel())
@@ -208,21 +219,52 @@ def root_locus(G, gains=None, window=None, pade=None, negative=False, at_gain=No
         kmin, kmax = float(k.min()), float(k.max())
         if not kmax > kmin:
             raise input_error("needs K_min < K_max", input="gains")
-    r = _locus.root_locus(g, kmin, kmax, bool(negative),
-                          None if at_gain is None else float(at_gain), bool(all_points))
+    box = None
     if window is not None:
-        x0, x1, y0, y1 = (float(v) for v in window)
+        box = [float(v) for v in window]
+        if len(box) != 4:
+            raise input_error("give (re_min, re_max, im_min, im_max)", input="window")
+        x0, x1, y0, y1 = box
         if not (x0 < x1 and y0 < y1):
             raise input_error("needs re_min < re_max and im_min < im_max", input="window")
+    g = as_tf(G)
+    if g.delay > 0.0 and pade is None:
+        return _locus.delay_root_locus(g, box, kmin, kmax, bool(negative),
+                                       None if at_gain is None else float(at_gain))
+    g = _loop(g, pade)
+    r = _locus.root_locus(g, kmin, kmax, bool(negative),
+                          None if at_gain is None else float(at_gain), bool(all_points))
+    if box is not None:
+        x0, x1, y0, y1 = box
         out = []
         for b in r.branches:
             b = b.copy()
             outside = (b.real < x0) | (b.real > x1) | (b.imag < y0) | (b.imag > y1)
             b[outside] = complex(np.nan, np.nan)
             out.append(b)
-        r.window = (x0, x1, y0, y1)
+        r.window = tuple(box)
         r.windowed_branches = out
     return r
+
+
+def closed_loop_poles_in_window(G, K, window):
+    """Every closed-loop pole of 1 + K G = 0 inside a window of the s-plane, exact delay.
+
+    Parameters
+    ----------
+    G : TransferFunction or anything ``locus.as_tf`` accepts (with or without delay)
+    K : float
+        Signed gain.
+    window : (re_min, re_max, im_min, im_max)
+        The rectangle (1/s, rad/s).
+
+    Returns
+    -------
+    ClosedLoopPolesAtGain
+        ``poles`` (complex128), ``converged`` (the count of roots by the argument principle on
+        the boundary matched the roots found) and ``message``.
+    """
+    return _locus.closed_loop_poles_in_window(as_tf(G), float(K), [float(v) for v in window])
 
 
 def closed_loop_poles(G, K):

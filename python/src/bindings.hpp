@@ -25,6 +25,14 @@ py::array_t<std::complex<double>> ToArray(const std::vector<std::complex<double>
 std::vector<double> ToVector(
     const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
     const std::string& what);
+/// One field of each item as a new float64 array.
+template <class T, class F>
+inline py::array_t<double> Column(const std::vector<T>& items, F field) {
+  std::vector<double> v;
+  v.reserve(items.size());
+  for (const auto& x : items) v.push_back(field(x));
+  return ToArray(v);
+}
 /// JSON (null -> None, numbers, strings, arrays -> lists, objects -> dicts in key order).
 py::object JsonToPython(const nlohmann::ordered_json& j);
 py::object JsonToPython(const nlohmann::json& j);
@@ -32,6 +40,7 @@ py::object JsonToPython(const nlohmann::json& j);
 void BindErrors(py::module_& m);      // bind_errors.cpp
 void BindModels(py::module_& m);      // bind_models.cpp
 void BindAnalyses(py::module_& m);    // bind_analyses.cpp
+void BindRootLocus(py::module_& m);   // bind_root_locus.cpp
 void BindPilotPaper(py::module_& m);  // bind_pilot_paper.cpp
 void BindStudies(py::module_& m);     // bind_studies.cpp
 

@@ -8,6 +8,7 @@ PYBIND11_MODULE(_locus, m) {
   locus::python::BindErrors(m);
   locus::python::BindModels(m);
   locus::python::BindAnalyses(m);
+  locus::python::BindRootLocus(m);
   locus::python::BindPilotPaper(m);
   locus::python::BindStudies(m);
 }

@@ -1,6 +1,11 @@
 // Root locus: the continuation tracer against what the peers do, in the same run.
 //
 //   BM_Trace/<order>      locus::RootLocus: continuation, special points, checkpoints
+//   BM_TracePeer/<loop>   locus::RootLocus on the root-locus loops of the peer comparison
+//                         (tests/bench/peers_bench.cpp, delays replaced by their [4/4] Pade
+//                         approximant): 0 Hess row 6 (built-in scenario hess-row6, order 8 with
+//                         the Pade), 1 order 30 (14 pairs over three decades); counters: points,
+//                         accepted and rejected steps, checkpoints, certified, re-solves, work
 //   BM_PeerBaseline/<order>  balanced companion eigenvalues (Eigen, no polishing: numpy.roots'
 //                         and Octave's roots) of D + K N at log-spaced
 //                         gains plus the breakaway gains, nearest-neighbour matching of the roots
@@ -35,6 +40,8 @@
 #include <string>
 
 #include "locus/core/transfer_function.hpp"
+#include "locus/delay/pade.hpp"
+#include "locus/pilot/scenarios.hpp"
 #include "locus/rootlocus/root_locus.hpp"
 
 namespace {
@@ -442,8 +449,45 @@ void BM_PeerBaseline(benchmark::State& state) {
   state.counters["reached"] = c.reached ? 1 : 0;
 }
 
+// The loops of BM_PeerLocus in tests/bench/peers_bench.cpp (same definitions), [4/4] Pade.
+TransferFunction PeerLoop(int index) {
+  if (index == 0) {
+    const locus::pilot::BuiltinScenario* row6 = locus::pilot::FindBuiltinScenario("hess-row6");
+    return locus::SubstitutePade(row6->Build().OuterLoop().ToTransferFunction(), 4);
+  }
+  std::vector<Complex> poles = {0.0, -20.0};
+  double k = 1.5 * 20.0;
+  for (int i = 0; i < 14; ++i) {
+    const double w = 0.5 * std::pow(1000.0, i / 13.0), z = 0.05 + 0.02 * i;
+    const Complex p(-z * w, w * std::sqrt(1.0 - z * z));
+    poles.push_back(p);
+    poles.push_back(std::conj(p));
+    k *= w * w;
+  }
+  return TransferFunction::FromZpk({}, poles, k);
+}
+
+void BM_TracePeer(benchmark::State& state) {
+  const TransferFunction g = PeerLoop(static_cast<int>(state.range(0)));
+  locus::RootLocusDiagnostics d;
+  for (auto _ : state) {
+    locus::RootLocusResult r = locus::RootLocus(g);
+    benchmark::DoNotOptimize(r.branches.data());
+    d = r.diagnostics;
+  }
+  state.counters["points"] = d.points;
+  state.counters["accepted"] = d.steps_accepted;
+  state.counters["rejected"] = d.steps_rejected;
+  state.counters["checkpoints"] = d.checkpoints;
+  state.counters["certified"] = d.certified;
+  state.counters["resolves"] = d.resolves;
+  state.counters["work"] = static_cast<double>(d.work);
+  state.SetLabel(state.range(0) == 0 ? "row6 pade4" : "order30 peers");
+}
+
 }  // namespace
 
+BENCHMARK(BM_TracePeer)->DenseRange(0, 1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Trace)->Arg(3)->Arg(10)->Arg(30)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PeerBaseline)->Arg(3)->Arg(10)->Arg(30)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

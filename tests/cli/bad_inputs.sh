@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The catalogue of bad inputs (tests/data/bad/cases.tsv): every case runs `locus ARGS` with
-# $DATA = tests/data/bad and $OUT = an empty folder, within 60 s, and checks
+# $DATA = tests/data/bad and $OUT = an empty folder, within 60 s (20 s for an id hang-*: an input
+# that once hung), and checks
 #   * the exit code of the manifest (2 for bad input; 0 where the answer is a row with an error);
 #   * exit 2: every expected text is on stderr (the input, the position / file:line / key and
 #     the reason), stderr starts with a "locus: error:" line or CLI11's option message, nothing
@@ -30,12 +31,16 @@ while IFS=$'\t' read -r id want args expects; do
   OUT="$tmp/out-$count"
   mkdir -p "$OUT"
   covered[${args%% *}]=1
+  # A case named hang-* is an input that once hung: it must answer within 20 s (sanitizers
+  # included), the others within 60 s.
+  bound=60
+  [[ "$id" == hang-* ]] && bound=20
   # $DATA and $OUT in ARGS are expanded here; the rest are shell words as written.
-  (cd "$tmp" && eval "timeout 60 \"\$locus\" $args") >"$tmp/stdout" 2>"$tmp/stderr" </dev/null
+  (cd "$tmp" && eval "timeout $bound \"\$locus\" $args") >"$tmp/stdout" 2>"$tmp/stderr" </dev/null
   rc=$?
   err="$(cat "$tmp/stderr")"
   if [[ $rc -eq 124 ]]; then
-    fail "$id: no answer within 60 s"
+    fail "$id: no answer within $bound s"
     continue
   fi
   if [[ $rc -ne $want ]]; then

@@ -48,8 +48,10 @@ if "$locus" margins --json "2/(s*(s+1)*(s+2))" >"$tmp/out" 2>"$tmp/err"; then
   check delay_model "j['delay_model'] == 'exact'"
   check w_pc "abs(j['phase_crossovers'][0]['omega_rad_s'] - math.sqrt(2)) < 1e-12"
   check gm "abs(j['gain_margin'] - 3) < 1e-12 and abs(j['gain_margin_db'] - 20*math.log10(3)) < 1e-10"
-  check entry_keys "sorted(j['gain_crossovers'][0]) == ['delay_margin_s','omega_rad_s','phase_margin_deg']"
-  check pc_keys "sorted(j['phase_crossovers'][0]) == ['gain_margin','gain_margin_db','omega_rad_s']"
+  check entry_keys "sorted(j['gain_crossovers'][0]) == ['delay_margin_s','omega_rad_s','phase_margin_deg','rel_error_bound']"
+  check pc_keys "sorted(j['phase_crossovers'][0]) == ['gain_margin','gain_margin_db','omega_rad_s','rel_error_bound']"
+  check pc_bound "1e-12 <= j['phase_crossovers'][0]['rel_error_bound'] <= 2e-12"
+  check accuracy "j['crossover_accuracy'] == {'stated_rel': 1e-12, 'met': True, 'worst_rel_error_bound': j['crossover_accuracy']['worst_rel_error_bound']} and j['phase_crossovers_truncated'] is False"
   check stable "j['closed_loop_stable'] is True"
 else
   fail "margins K=2: exit $?: $(cat "$tmp/err")"

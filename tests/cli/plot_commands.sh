@@ -74,8 +74,9 @@ run margins_svg "$locus" margins "$loop" --plot "$tmp/margins.svg" &&
   check_svg "$tmp/margins.svg" "$gm_label" "$pm_label" "Magnitude (dB)"
 run margins_png "$locus" margins "$loop" --plot "$tmp/margins.PNG" && check_png "$tmp/margins.PNG" 800 800
 
-# Every crossover is marked: the phase -90 - 0.5 w (deg, w in rad/s) of 2 exp(-0.5 s)/s crosses
-# -180 - 360 k at w = pi (1 + 4 k): pi and 5 pi within --range 0.1:20.
+# The headline margins are labelled (MATLAB's margin plot), the other crossovers are dots: the
+# phase -90 - 0.5 w (deg, w in rad/s) of 2 exp(-0.5 s)/s crosses -180 - 360 k at w = pi (1 + 4 k):
+# pi (GM 20 log10(pi/2) = 3.92 dB, the headline) and 5 pi (17.9 dB) within --range 0.1:20.
 run margins_delay "$locus" margins "2*exp(-0.5*s)/s" --range 0.1:20 --plot "$tmp/delay.svg" &&
   "$py" - "$tmp/delay.svg" <<'PY' || { echo "FAIL: margins delay labels"; fail=$((fail + 1)); }
 import math, sys, xml.etree.ElementTree as ET
@@ -84,9 +85,8 @@ texts = ["".join(t.itertext()) for t in ET.parse(sys.argv[1]).getroot().iter(SVG
 # (a boxed label is written twice in gnuplot's SVG: background and text)
 gms = sorted({t for t in texts if t.startswith("GM = ")})
 pms = sorted({t for t in texts if t.startswith("PM = ")})
-# phase crossovers: -90 - 0.5 w (deg) = -180 - 360 k  ->  w = pi (1 + 4 k)
-want = [f"at {math.pi * (1 + 4 * k):.3g} rad/s" for k in range(2)]
-assert all(any(w in g for g in gms) for w in want), (gms, want)
+# phase crossovers: -90 - 0.5 w (deg) = -180 - 360 k  ->  w = pi (1 + 4 k); the smallest GM
+assert gms == [f"GM = {20 * math.log10(math.pi / 2):.3g} dB at {math.pi:.3g} rad/s"], gms
 # gain crossover at w = 2, PM = 90 - 2 * 0.5 rad = 90 - 57.3 deg
 assert pms == [f"PM = {90 - math.degrees(1.0):.3g}° at 2 rad/s"], pms
 PY
@@ -132,8 +132,9 @@ for g in ET.parse(sys.argv[1]).getroot().iter(SVG + "g"):
     if (g.get("id") or "").startswith("gnuplot_plot_"):
         t = g.find(SVG + "title")
         groups[t.text if t is not None else ""] = [p for p in g.iter(SVG + "path") if p.get("d")]
-branches = {k: v for k, v in groups.items() if k.startswith("Branch ")}
-assert sorted(branches) == ["Branch 1", "Branch 2", "Branch 3"], sorted(groups)
+# the branches are the untitled plot groups (no key entries, as MATLAB's and python-control's)
+branches = {k: v for k, v in groups.items() if k.startswith("gnuplot_plot_")}
+assert len(branches) == 3, sorted(groups)
 # one path per branch (the key sample is its own path, so at most 2 with the key entry)
 for k, v in branches.items():
     assert 1 <= len(v) <= 2, (k, len(v))

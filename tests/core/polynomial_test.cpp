@@ -274,6 +274,39 @@ TEST(Polynomial, WideButLegitimateCoefficientsAreNotTrimmed) {
   EXPECT_NEAR(r.roots[0].value.real() / -1e8, 1.0, 1e-12);
 }
 
+TEST(Polynomial, CubicsFromTheClosedFormOrTheCompanionMatrixAgree) {
+  // Cubics in expanded form, each root known by construction (dyadic, so the coefficients are
+  // exact): three real, a real root and a pair, a triple root, a double root beside a simple one,
+  // and spreads over 16 decades (where the closed form's shift loses the small root and the
+  // companion matrix takes over). Each is checked against its roots, multiplicities included.
+  struct Case {
+    std::vector<Complex> roots;
+    double tol;
+  };
+  const Case cases[] = {
+      {{-1.0, -2.0, -4.0}, 4e-15},
+      {{0.5, -3.0, 6.0}, 4e-15},
+      {{-2.0, {-1.0, 2.0}, {-1.0, -2.0}}, 4e-15},
+      {{-0.0625, {-0.25, 8.0}, {-0.25, -8.0}}, 4e-15},
+      {{-1.0, -1.0, -1.0}, 1e-15},
+      {{-0.5, -0.5, -4.0}, 1e-15},
+      {{-0x1p-27, -1.0, -0x1p27}, 1e-14},
+      {{-0x1p-26, {-0x1p26, 0x1p26}, {-0x1p26, -0x1p26}}, 1e-14},
+  };
+  for (const Case& c : cases) {
+    const RootsResult r = Expanded(Polynomial::FromRoots(c.roots)).Roots();
+    ASSERT_TRUE(r.converged) << r.message;
+    const std::vector<Complex> got = r.All();
+    ASSERT_EQ(got.size(), 3u);
+    for (const Complex& z : c.roots) EXPECT_LE(NearestRelative(z, got), c.tol) << z;
+    for (const Complex& z : got) EXPECT_LE(NearestRelative(z, c.roots), c.tol) << z;
+    int max_multiplicity = 0;
+    for (const Root& x : r.roots) max_multiplicity = std::max(max_multiplicity, x.multiplicity);
+    const int want = c.roots[0] == c.roots[1] ? (c.roots[1] == c.roots[2] ? 3 : 2) : 1;
+    EXPECT_EQ(max_multiplicity, want) << c.roots[0];
+  }
+}
+
 TEST(Polynomial, QuadraticAndLinearRootsInClosedForm) {
   // Dyadic roots, so the coefficients are exact and the roots are known exactly.
   struct Case {

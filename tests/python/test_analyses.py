@@ -125,12 +125,9 @@ def test_jw_crossings_closed_forms():
     assert c[0].omega_rad_s == pytest.approx(math.sqrt(2), rel=1e-12)
     assert c[0].gain == pytest.approx(6.0, rel=1e-12)
     # 1 + K exp(-s)/s: w = pi/2, K = pi/2 (exact delay, no Pade)
-    r = locus.root_locus(locus.tf([1], [1, 0], delay=1.0))
-    assert not r.diagnostics.traced and r.branches == []
-    assert r.jw_crossings[0].omega_rad_s == pytest.approx(math.pi / 2, rel=1e-12)
-    assert r.jw_crossings[0].gain == pytest.approx(math.pi / 2, rel=1e-12)
-    t = locus.root_locus(locus.tf([1], [1, 0], delay=1.0), pade=4)
-    assert t.diagnostics.traced and len(t.branches) == 5
+    c = locus.jw_crossings(locus.tf([1], [1, 0], delay=1.0))
+    assert c[0].omega_rad_s == pytest.approx(math.pi / 2, rel=1e-12)
+    assert c[0].gain == pytest.approx(math.pi / 2, rel=1e-12)
 
 
 def test_closed_loop_poles_shapes_and_values():

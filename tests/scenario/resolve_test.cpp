@@ -75,7 +75,7 @@ TEST(Resolve, LoadModelIsParseThenBuildAndRefusesSparseForms) {
     (void)LoadModel("mass-chain:4", "MODEL");
     ADD_FAILURE() << "LoadModel accepted a mass chain";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("only `locus bode` and `locus margins`"),
+    EXPECT_NE(std::string(e.what()).find("only `locus bode`, `locus margins`, `locus nyquist`"),
               std::string::npos)
         << e.what();
   }

@@ -1,8 +1,10 @@
-// Polynomial::RootsFromFactors, and the closed-form roots of degree 1 and 2 (SmallRoots) that
-// root most factors and small polynomials: detail of Polynomial::Roots (polynomial_roots.cpp).
+// Polynomial::RootsFromFactors, the closed-form roots of degree 1 and 2 (SmallRoots) that root
+// most factors and small polynomials, and the closed-form starting values of a cubic: detail of
+// Polynomial::Roots (polynomial_roots.cpp).
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,49 @@ bool QuadraticRoots(double a0, double a1, double a2, Complex z[2]) {
     const double im = std::sqrt(-disc);
     z[0] = Complex(-h, im);
     z[1] = Complex(-h, -im);
+  }
+  return true;
+}
+
+// Starting values for the three roots of the monic cubic q0 + q1 x + q2 x^2 + x^3 in closed
+// form: x = y - q2/3 with y^3 + P y + Q = 0; Cardano's formula with the cancellation-free cube
+// root when the discriminant (Q/2)^2 + (P/3)^3 is positive (one real root and a pair), the
+// trigonometric form otherwise (three real roots). The caller polishes, clusters and accepts
+// them exactly as eigenvalues. False (leave it to the companion matrix) when a value is not
+// finite or its backward error |q(x)| / sum |q_k| |x|^k exceeds tol::kCubicStartBackward: the
+// shift loses the small roots of widely spread cubics, which the eigenvalues keep.
+bool CubicRoots(const double q[3], Complex z[3]) {
+  const double a = q[2], b = q[1], c = q[0];
+  const double shift = a / 3.0;
+  const double pp = b - a * shift;
+  const double qq = (2.0 * shift * shift - b) * shift + c;
+  const double disc = 0.25 * qq * qq + pp * pp * pp / 27.0;
+  if (!std::isfinite(pp) || !std::isfinite(qq) || !std::isfinite(disc)) return false;
+  if (disc > 0.0) {
+    const double w = std::cbrt(-0.5 * qq - std::copysign(std::sqrt(disc), qq));
+    const double u = w, v = w != 0.0 ? -pp / (3.0 * w) : 0.0;
+    z[0] = Complex(u + v - shift, 0.0);
+    z[1] = Complex(-0.5 * (u + v) - shift, 0.5 * std::sqrt(3.0) * (u - v));
+    z[2] = std::conj(z[1]);
+  } else if (pp < 0.0) {
+    const double r = 2.0 * std::sqrt(-pp / 3.0);
+    const double arg = std::clamp(3.0 * qq / (pp * r), -1.0, 1.0);
+    const double phi = std::acos(arg) / 3.0;
+    for (int k = 0; k < 3; ++k) {
+      z[k] = Complex(r * std::cos(phi - 2.0 * std::numbers::pi * k / 3.0) - shift, 0.0);
+    }
+  } else {
+    z[0] = z[1] = z[2] = Complex(-shift, 0.0);  // P = Q = 0: a triple root
+  }
+  for (int k = 0; k < 3; ++k) {
+    const Complex x = z[k];
+    const Complex v = ((x + a) * x + b) * x + c;
+    const double ax = std::abs(x);
+    const double size = ((ax + std::abs(a)) * ax + std::abs(b)) * ax + std::abs(c);
+    if (!std::isfinite(v.real()) || !std::isfinite(v.imag()) || !(size > 0.0) ||
+        !(std::abs(v) <= tol::kCubicStartBackward * size)) {
+      return false;
+    }
   }
   return true;
 }

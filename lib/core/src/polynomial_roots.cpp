@@ -13,7 +13,9 @@
 //     RootsOptions::starting_points when there is one per root (then already for n >= 3), else
 //     from circles of the Newton polygon's radii; otherwise, or
 //     when it does not settle, the companion matrix is balanced (Parlett-Reinsch, radix 2) and
-//     its eigenvalues come from Eigen's real Schur solver. A degree-2 rest uses the closed form.
+//     its eigenvalues come from Eigen's real Schur solver. A degree-2 rest uses the closed form,
+//     a degree-3 rest Cardano's or the trigonometric form when their backward errors are small
+//     (detail::CubicRoots; a triple root costs Eigen's QR dozens of sweeps).
 //     Steps 3 to 5 treat both kinds of starting values alike ("eigenvalues" below).
 //  3. Each eigenvalue is polished by Newton's method on p itself (scaled evaluation, a step is
 //     kept only while |p| decreases).
@@ -195,6 +197,10 @@ std::vector<Complex> CompanionEigenvalues(const Polynomial& p, const std::vector
       for (detail::Newton& d : *at_z) d.ratio *= alpha;
       return z;
     }
+  }
+  if (Complex c[3]; n == 3 && detail::CubicRoots(q.data(), c)) {
+    for (const Complex& v : c) z.push_back(alpha * v);
+    return z;
   }
   if (n >= tol::kAberthMinDegree && detail::AberthRoots(q, &z)) {
     for (Complex& v : z) v *= alpha;

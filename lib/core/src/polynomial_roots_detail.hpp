@@ -15,6 +15,10 @@ namespace locus::detail {
 /// The two roots of a0 + a1 s + a2 s^2 (a0 != 0): the larger from the cancellation-free formula,
 /// the smaller from the product of the roots. False when the scaled coefficients overflow.
 bool QuadraticRoots(double a0, double a1, double a2, std::complex<double> z[2]);
+/// Closed-form starting values of the roots of the monic cubic q[0] + q[1] x + q[2] x^2 + x^3
+/// (ascending), to be polished and clustered as eigenvalues; false when their backward error
+/// exceeds tol::kCubicStartBackward (the companion matrix then gives them).
+bool CubicRoots(const double q[3], std::complex<double> z[3]);
 /// Roots of a (ascending coefficients, degree 1 or 2, no zero root) when they are simple, well
 /// separated and plainly within range, with Polynomial::Roots' acceptance figures, into *out
 /// (whose roots vector is reused: cleared, not reallocated). False leaves the case to the

@@ -199,7 +199,10 @@ std::vector<LoopPoint> RefinedSamples(const LoopSampler& sampler, const Frequenc
       if (NeedsSplit(s[i], s[i + 1])) mids.push_back(std::sqrt(s[i].w * s[i + 1].w));
     }
     if (mids.empty()) break;
-    const std::size_t room = static_cast<std::size_t>(tol::kClosedLoopMaxPoints) - s.size();
+    // The base grid alone may hold more points than the cap (a Bode grid refined around
+    // thousands of delay crossovers): no room then, never an unsigned wrap to "unlimited".
+    const std::size_t cap = static_cast<std::size_t>(tol::kClosedLoopMaxPoints);
+    const std::size_t room = s.size() < cap ? cap - s.size() : 0;
     if (mids.size() > room) {
       *capped = true;
       mids.resize(room);

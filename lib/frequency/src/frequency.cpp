@@ -19,8 +19,30 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 }  // namespace
 
+namespace {
+
+// The order limit of the frequency analyses (tol::kFrequencyMaxOrder), checked before the
+// roots are computed.
+const TransferFunction& WithinOrderLimit(const TransferFunction& loop) {
+  const int order = std::max(loop.Num().Degree(), loop.Den().Degree());
+  if (order > tol::kFrequencyMaxOrder) {
+    throw InputError({.input = "MODEL"},
+                     "L has order " + std::to_string(order) + " (degree of " +
+                         (loop.Num().Degree() >= loop.Den().Degree() ? "N" : "D") +
+                         "): the frequency analyses take loops up to order " +
+                         std::to_string(tol::kFrequencyMaxOrder) +
+                         "; above, the certified crossover search cannot finish in bounded "
+                         "time and memory, and an expanded polynomial's response is seldom "
+                         "accurate: reduce the order of the model");
+  }
+  return loop;
+}
+
+}  // namespace
+
 FrequencyEvaluator::FrequencyEvaluator(const TransferFunction& loop)
-    : loop_(loop), factors_(std::make_shared<detail::LoopFactors>(detail::Factorize(loop))) {}
+    : loop_(WithinOrderLimit(loop)),
+      factors_(std::make_shared<detail::LoopFactors>(detail::Factorize(loop))) {}
 
 Complex FrequencyEvaluator::Response(double omega_rad_s) const {
   return loop_.FrequencyResponse(omega_rad_s);
@@ -240,11 +262,37 @@ BodeData Bode(const TransferFunction& loop, const BodeOptions& options) {
     req.gain_hi_rad_s = hi;
     req.phase_lo_rad_s = lo;
     req.phase_hi_rad_s = hi;
+    // A delay turns the phase by pi every pi/T rad/s: the crossovers the grid is refined
+    // around are searched up to tol::kSearchMaxDelayHalfTurns half-turns (as in Margins),
+    // and at most tol::kBodeMaxPoints points are added for them; a delay of 1e6 s would
+    // otherwise set one search interval and five points per 3e-6 rad/s.
+    if (f.delay_s > 0.0) {
+      const double cap = lo + tol::kSearchMaxDelayHalfTurns * std::numbers::pi / f.delay_s;
+      if (hi > cap) {
+        req.hi_rad_s = std::max(cap, lo);
+        req.gain_hi_rad_s = req.phase_hi_rad_s = req.hi_rad_s;
+        out.notes.push_back("the delay turns the phase by more than " +
+                            locus::Format(tol::kSearchMaxDelayHalfTurns) +
+                            " half-turns in the range: the grid is refined around the "
+                            "crossovers up to " +
+                            locus::Format(req.hi_rad_s) + " rad/s only");
+      }
+    }
     const detail::SearchResult found = detail::FindCrossings(ev, req);
+    const std::size_t budget = static_cast<std::size_t>(tol::kBodeMaxPoints);
+    bool crossings_capped = false;
     for (const auto* list : {&found.gain, &found.phase}) {
       for (const detail::Crossing& c : *list) {
+        if (w.size() + 5 > budget) {
+          crossings_capped = true;
+          break;
+        }
         for (double rel : {0.0, 0.005, -0.005, 0.02, -0.02}) w.push_back(c.omega_rad_s * (1 + rel));
       }
+    }
+    if (crossings_capped) {
+      out.notes.push_back("the points around the crossovers stopped at " +
+                          std::to_string(tol::kBodeMaxPoints) + " (tol::kBodeMaxPoints)");
     }
     out.notes.insert(out.notes.end(), found.notes.begin(), found.notes.end());
   }

@@ -25,4 +25,24 @@ BodeData NicholsCurve(const TransferFunction& loop, const BodeOptions& options) 
   return Bode(loop, options);
 }
 
+NyquistData NyquistCurve(const ResponseFunction& loop, const BodeOptions& options) {
+  const BodeData bode = Bode(loop, options);
+  const std::vector<Complex> l = loop.Evaluate(bode.omega_rad_s);
+  NyquistData out;
+  out.omega_rad_s = bode.omega_rad_s;
+  for (const Complex& z : l) {
+    out.real.push_back(z.real());
+    out.imag.push_back(z.imag());
+  }
+  out.range = bode.range;
+  out.base_points = bode.base_points;
+  out.added_points = bode.added_points;
+  out.notes = bode.notes;
+  return out;
+}
+
+BodeData NicholsCurve(const ResponseFunction& loop, const BodeOptions& options) {
+  return Bode(loop, options);
+}
+
 }  // namespace locus

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "crossing_search.hpp"
+#include "crossover_accuracy.hpp"
 #include "headline_margins.hpp"
 #include "locus/core/detail/vector_math.hpp"
 #include "locus/core/error.hpp"
@@ -238,10 +239,21 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   // tol::kSearchMaxDelayHalfTurns half-turns, and find the gain crossovers above the cap by a
   // magnitude-only search (|L| does not depend on the delay).
   bool delay_capped = false;
+  bool search_narrowed = false;
   double gain_only_hi = 0.0;
-  if (f.delay_s > 0.0) {
-    const double cap = tol::kSearchMaxDelayHalfTurns * kPi / f.delay_s;
-    if (req.hi_rad_s > cap) {
+  if (f.delay_s > 0.0 &&
+      req.hi_rad_s > req.lo_rad_s + tol::kSearchMaxDelayHalfTurns * kPi / f.delay_s) {
+    // Too many half-turns for the Nyquist count, which is then not attempted: the search need
+    // not reach below the reported range, and the half-turns are counted from its bottom (a
+    // --range high up gets its crossovers).
+    req.lo_rad_s = std::max(req.lo_rad_s, rep.range.lo_rad_s);
+    search_narrowed = true;
+    const double cap = req.lo_rad_s + tol::kSearchMaxDelayHalfTurns * kPi / f.delay_s;
+    if (req.hi_rad_s <= cap) {
+      Note(&rep, "the delay turns the phase by more than " +
+                     locus::Format(tol::kSearchMaxDelayHalfTurns) +
+                     " half-turns between 0 and the range: the Nyquist count is not attempted");
+    } else {
       delay_capped = true;
       gain_only_hi = std::max(req.hi_rad_s, req.gain_hi_rad_s);
       req.hi_rad_s = std::max(cap, req.lo_rad_s);
@@ -310,6 +322,49 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
     if (c.omega_rad_s >= lo && c.omega_rad_s <= hi) {
       rep.phase_crossovers.push_back(MakePhaseCrossover(c));
     }
+  }
+  // What the stated accuracy (tol::kCrossoverRelTol) rests on: the response's rounding error
+  // over the slope at each crossover (crossover_accuracy.hpp), said when it is not met.
+  std::vector<std::string> inaccurate;
+  for (auto& g : rep.gain_crossovers) {
+    g.rel_error_bound = detail::CrossoverRelErrorBound(loop, g.omega_rad_s, true);
+    rep.crossover_rel_error_bound = std::max(rep.crossover_rel_error_bound, g.rel_error_bound);
+    if (!(g.rel_error_bound <= 2.0 * tol::kCrossoverRelTol))
+      inaccurate.push_back("gain " + locus::Format(g.omega_rad_s) +
+                           " rad/s: " + locus::Format(g.rel_error_bound, 2));
+  }
+  for (auto& p : rep.phase_crossovers) {
+    if (p.omega_rad_s == 0.0) continue;
+    p.rel_error_bound = detail::CrossoverRelErrorBound(loop, p.omega_rad_s, false);
+    rep.crossover_rel_error_bound = std::max(rep.crossover_rel_error_bound, p.rel_error_bound);
+    if (!(p.rel_error_bound <= 2.0 * tol::kCrossoverRelTol))
+      inaccurate.push_back("phase " + locus::Format(p.omega_rad_s) +
+                           " rad/s: " + locus::Format(p.rel_error_bound, 2));
+  }
+  if (!inaccurate.empty()) {
+    rep.crossover_accuracy_met = false;
+    std::string list;
+    for (std::size_t i = 0; i < inaccurate.size() && i < 4; ++i)
+      list += (i ? ", " : "") + inaccurate[i];
+    if (inaccurate.size() > 4) list += ", and " + std::to_string(inaccurate.size() - 4) + " more";
+    Note(&rep, "ACCURACY: " + std::to_string(inaccurate.size()) +
+                   " crossover(s) are not known to the stated " +
+                   locus::Format(tol::kCrossoverRelTol) +
+                   " relative: the rounding of N and D's coefficients and of their evaluation at "
+                   "j omega (from the expanded coefficients, a product's too) bounds their "
+                   "relative error, to first order, by " +
+                   list);
+  }
+  if (delay_capped && req.hi_rad_s < hi) {
+    rep.phase_crossovers_listed_to_rad_s = req.hi_rad_s;
+    rep.phase_crossovers_in_range =
+        std::round(std::abs(ev.PhaseRad(hi) - ev.PhaseRad(lo)) / (2.0 * kPi));
+    Note(&rep, "TRUNCATED: the phase crossovers are listed up to " + locus::Format(req.hi_rad_s) +
+                   " rad/s only (" + std::to_string(rep.phase_crossovers.size()) + " of about " +
+                   locus::Format(rep.phase_crossovers_in_range, 3) + " in the range up to " +
+                   locus::Format(hi) +
+                   " rad/s); the gain margin is the listed crossovers' own; give --range to "
+                   "list those above");
   }
   for (const auto& g : rep.gain_crossovers) {
     const double phase_error = std::numeric_limits<double>::epsilon() * g.omega_rad_s * f.delay_s;
@@ -381,7 +436,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   nin.phase_on_level = found.phase_on_level;
   nin.lo_rad_s = req.lo_rad_s;
   nin.hi_rad_s = req.hi_rad_s;
-  nin.search_capped = found.capped || delay_capped;
+  nin.search_capped = found.capped || delay_capped || search_narrowed;
   nin.low = low;
   nin.high = high;
   rep.nyquist = detail::CountEncirclements(nin);

@@ -179,7 +179,9 @@ std::string DiskMarginTable(const DiskMarginReport& d, const std::string& model,
   o << "\nalpha(w) = 1/|S(jw) + (skew - 1)/2|, " << d.curve.size() << " points from "
     << F(d.range.lo_rad_s) << " to " << F(d.range.hi_rad_s) << " rad/s; shown " << per_decade
     << " per decade\n";
-  o << "  omega_rad_s         alpha               gain_margin_db            phase_margin_deg\n";
+  // The gain-margin column holds "[-lo, hi]" of two 12-digit numbers (up to 33 characters).
+  o << "  omega_rad_s         alpha               gain_margin_db                    "
+       "phase_margin_deg\n";
   if (!d.curve.empty()) {
     const double lo = std::log10(d.curve_omega_rad_s.front());
     std::size_t last = d.curve.size();
@@ -191,7 +193,7 @@ std::string DiskMarginTable(const DiskMarginReport& d, const std::string& model,
       const DiskMarginValues& v = d.curve[i];
       std::string gm = "[" + F(v.gain_lo_db) + ", " + F(v.gain_hi_db) + "]";
       char line[200];
-      std::snprintf(line, sizeof line, "  %-20s%-20s%-26s%s\n", F(d.curve_omega_rad_s[i]).c_str(),
+      std::snprintf(line, sizeof line, "  %-20s%-20s%-34s%s\n", F(d.curve_omega_rad_s[i]).c_str(),
                     F(v.alpha).c_str(), gm.c_str(), F(v.phase_deg).c_str());
       o << line;
     }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "locus/frequency/tolerances.hpp"
 #include "locus/io/io.hpp"
 
 namespace locus::io {
@@ -54,13 +55,15 @@ nlohmann::ordered_json MarginsToJson(const MarginReport& r) {
   for (const auto& g : r.gain_crossovers) {
     gains.push_back({{"omega_rad_s", N(g.omega_rad_s)},
                      {"phase_margin_deg", N(g.phase_margin_deg)},
-                     {"delay_margin_s", N(g.delay_margin_s)}});
+                     {"delay_margin_s", N(g.delay_margin_s)},
+                     {"rel_error_bound", N(g.rel_error_bound)}});
   }
   Json phases = Json::array();
   for (const auto& p : r.phase_crossovers) {
     phases.push_back({{"omega_rad_s", N(p.omega_rad_s)},
                       {"gain_margin", N(p.gain_margin)},
-                      {"gain_margin_db", N(p.gain_margin_db)}});
+                      {"gain_margin_db", N(p.gain_margin_db)},
+                      {"rel_error_bound", N(p.rel_error_bound)}});
   }
   Json poles = Json::object();
   const ClosedLoopPoleCheck& cp = r.closed_loop_poles;
@@ -97,6 +100,13 @@ nlohmann::ordered_json MarginsToJson(const MarginReport& r) {
               {"delay_margin_omega_rad_s", N(r.delay_margin_omega_rad_s)},
               {"delay_s", N(r.delay_s)},
               {"range_rule", r.range.rule},
+              {"crossover_accuracy",
+               {{"stated_rel", N(tol::kCrossoverRelTol)},
+                {"met", r.crossover_accuracy_met},
+                {"worst_rel_error_bound", N(r.crossover_rel_error_bound)}}},
+              {"phase_crossovers_truncated", std::isfinite(r.phase_crossovers_listed_to_rad_s)},
+              {"phase_crossovers_listed_to_rad_s", N(r.phase_crossovers_listed_to_rad_s)},
+              {"phase_crossovers_in_range_about", N(r.phase_crossovers_in_range)},
               {"stability", {{"nyquist", nyquist}, {"closed_loop_poles", poles}}},
               {"notes", r.notes}};
   return out;
@@ -106,7 +116,9 @@ std::string MarginsTable(const MarginReport& r, const std::string& model) {
   std::ostringstream o;
   o << "model          " << model << "\n";
   o << "delay          ";
-  if (r.delay_s == 0.0) {
+  if (r.delay_model == "data") {
+    o << "in the data (frequency-response data)\n";
+  } else if (r.delay_s == 0.0) {
     o << "none\n";
   } else if (r.delay_model == "exact") {
     o << F(r.delay_s) << " s, exact\n";
@@ -125,7 +137,12 @@ std::string MarginsTable(const MarginReport& r, const std::string& model) {
         << F(g.delay_margin_s) << (g.converged ? "" : "  (not converged)") << "\n";
     }
   }
-  o << "\nphase crossovers, arg L(jw) = -180 deg mod 360: " << r.phase_crossovers.size() << "\n";
+  o << "\nphase crossovers, arg L(jw) = -180 deg mod 360: " << r.phase_crossovers.size();
+  if (std::isfinite(r.phase_crossovers_listed_to_rad_s)) {
+    o << " (TRUNCATED: listed up to " << F(r.phase_crossovers_listed_to_rad_s)
+      << " rad/s, of about " << F(r.phase_crossovers_in_range) << " in the range)";
+  }
+  o << "\n";
   if (!r.phase_crossovers.empty()) {
     o << "  " << Cell("omega_rad_s", 20) << Cell("gain_margin", 20) << Cell("gain_margin_db", 20)
       << "phase_deg\n";

@@ -6,18 +6,25 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <utility>
 
 #include "locus/core/error.hpp"
 #include "locus/study/study.hpp"
 #include "locus/study/tolerances.hpp"
+#include "sweep_csv_grid.hpp"
 
 namespace locus::io {
 namespace {
 
 using Json = nlohmann::ordered_json;
+using detail::IsSweepCsvGridLine;
+using detail::ParseSweepCsvGridLine;
+using detail::SweepCsvGridLine;
+using detail::SweepCsvShard;
 
 std::string CsvNumber(double x) {
   if (std::isnan(x)) return "";
@@ -81,35 +88,92 @@ std::size_t ParseIndex(const std::string& text, const std::string& name, std::si
   return static_cast<std::size_t>(std::stoull(text));
 }
 
+// A parameter field of a CSV row against the grid's value at its point (as the JSON rows are).
+void CheckCsvParameters(const std::vector<std::string>& fields, const SweepCsvShard& shard,
+                        std::size_t p, const std::string& name, std::size_t line) {
+  const std::vector<double> want = shard.grid.Point(p);
+  for (std::size_t a = 0; a < want.size() && a < fields.size(); ++a) {
+    char* end = nullptr;
+    const double got = std::strtod(fields[a].c_str(), &end);
+    const bool ok = !fields[a].empty() && end == fields[a].c_str() + fields[a].size() &&
+                    std::abs(got - want[a]) <= 1e-12 * std::abs(want[a]);
+    if (!ok) {
+      throw InputError(
+          {.input = name, .line = line, .key = shard.grid.axes[a].name, .text = fields[a]},
+          "point " + std::to_string(p) + " does not have the grid's value " + CsvNumber(want[a]) +
+              ": not a row of the grid of its grid line");
+    }
+  }
+}
+
 std::string MergeCsv(const std::vector<std::string>& contents,
                      const std::vector<std::string>& names) {
   std::string header;
   std::map<std::size_t, std::string> rows;
   std::map<std::size_t, std::string> from;
+  std::optional<SweepCsvShard> first_shard;  // of names[0], when it has a grid line
+  std::map<int, std::string> shard_files;    // index -> file
   for (std::size_t f = 0; f < contents.size(); ++f) {
     std::istringstream in(contents[f]);
     std::string line;
     std::size_t number = 0;
     std::size_t point_column = 0;
     std::size_t header_fields = 0;
+    std::size_t header_line = 1;
+    std::optional<SweepCsvShard> shard;
     while (std::getline(in, line)) {
       ++number;
-      if (number == 1) {
+      if (number == 1 && IsSweepCsvGridLine(line)) {
+        shard = ParseSweepCsvGridLine(line, names[f]);
+        header_line = 2;
+        if (f == 0) {
+          first_shard = shard;
+        } else if (!first_shard) {
+          throw InputError(
+              {.input = names[f], .line = 1},
+              "it has a grid line and '" + names[0] + "' has none: not shards of the same sweep");
+        } else if (shard->grid_text != first_shard->grid_text ||
+                   shard->count != first_shard->count) {
+          throw InputError({.input = names[f], .line = 1},
+                           "its grid (" + shard->grid_text + ", " + std::to_string(shard->count) +
+                               " shards) differs from that of '" + names[0] + "' (" +
+                               first_shard->grid_text + ", " + std::to_string(first_shard->count) +
+                               " shards): not a shard of the same sweep");
+        }
+        const auto [at, fresh] = shard_files.emplace(shard->index, names[f]);
+        if (!fresh) {
+          throw InputError({.input = names[f], .line = 1},
+                           "it is shard " + std::to_string(shard->index) + "/" +
+                               std::to_string(shard->count) + ", as '" + at->second +
+                               "' is: the shards overlap");
+        }
+        continue;
+      }
+      if (number == header_line) {
+        if (header_line == 1 && first_shard) {
+          throw InputError({.input = names[f], .line = 1},
+                           "it has no grid line ('# locus sweep shard I/N, ...') and '" + names[0] +
+                               "' has one: not shards of the same sweep");
+        }
         if (f == 0) {
           header = line;
         } else if (line != header) {
           throw InputError(
-              {.input = names[f], .line = 1},
+              {.input = names[f], .line = number},
               "its header differs from that of '" + names[0] + "': not a shard of the same sweep");
         }
         const auto cols = CsvFields(line);
         const auto it = std::find(cols.begin(), cols.end(), "point");
         if (it == cols.end()) {
-          throw InputError({.input = names[f], .line = 1},
+          throw InputError({.input = names[f], .line = number},
                            "no 'point' column: not a CSV written by locus sweep");
         }
         point_column = static_cast<std::size_t>(it - cols.begin());
         header_fields = cols.size();
+        if (shard && point_column < shard->grid.axes.size()) {
+          throw InputError({.input = names[f], .line = number},
+                           "fewer columns before 'point' than the grid line's axes");
+        }
         continue;
       }
       if (line.empty()) continue;
@@ -120,6 +184,16 @@ std::string MergeCsv(const std::vector<std::string>& contents,
                              std::to_string(header_fields) + ": not a row written by locus sweep");
       }
       const std::size_t p = ParseIndex(fields[point_column], names[f], number);
+      if (shard) {
+        if (p < shard->first || p >= shard->end) {
+          throw InputError({.input = names[f], .line = number},
+                           "point " + std::to_string(p) + " is outside the points " +
+                               std::to_string(shard->first) + ".." + std::to_string(shard->end) +
+                               " of shard " + std::to_string(shard->index) + "/" +
+                               std::to_string(shard->count) + " (its grid line)");
+        }
+        CheckCsvParameters(fields, *shard, p, names[f], number);
+      }
       if (!rows.emplace(p, line).second) {
         throw InputError(
             {.input = names[f], .line = number},
@@ -128,6 +202,19 @@ std::string MergeCsv(const std::vector<std::string>& contents,
       from[p] = names[f];
     }
     if (number == 0) throw InputError({.input = names[f]}, "the file is empty");
+    if (number < header_line) throw InputError({.input = names[f]}, "the file has no header");
+  }
+  if (first_shard) {
+    for (int i = 1; i <= first_shard->count; ++i) {
+      if (!shard_files.count(i)) {
+        const auto [a, b] = study::ShardRange(first_shard->total, i, first_shard->count);
+        throw InputError({.input = "shards"}, "shard " + std::to_string(i) + "/" +
+                                                  std::to_string(first_shard->count) + " (points " +
+                                                  std::to_string(a) + ".." + std::to_string(b) +
+                                                  " of " + std::to_string(first_shard->total) +
+                                                  ") is not given: a shard is missing");
+      }
+    }
   }
   std::size_t expect = 0;
   for (const auto& [p, line] : rows) {
@@ -136,6 +223,11 @@ std::string MergeCsv(const std::vector<std::string>& contents,
                        "point " + std::to_string(expect) + " is in no shard: a shard is missing");
     }
     ++expect;
+  }
+  if (first_shard && expect != first_shard->total) {
+    throw InputError({.input = "shards"}, "point " + std::to_string(expect) + " of " +
+                                              std::to_string(first_shard->total) +
+                                              " is in no shard: a shard is incomplete");
   }
   std::string out = header + "\n";
   for (const auto& [p, line] : rows) out += line + "\n";
@@ -288,7 +380,8 @@ std::string MergeJson(const std::vector<std::string>& contents,
 }  // namespace
 
 std::string SweepToCsv(const study::SweepResult& r) {
-  std::string out;
+  std::string out = SweepCsvGridLine(r);
+  if (!out.empty()) out += "\n";
   for (const auto& c : r.parameter_columns) out += c + ",";
   for (const auto& c : r.measure_columns) out += c + ",";
   out += "point,error\n";

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "locus/core/error.hpp"
@@ -88,23 +89,38 @@ double NiceCeil(double x) {
 
 double AutoGainMax(const detail::LoopData& loop, const RootLocusResult& r,
                    const RootLocusOptions& o) {
-  double k = 0.0;
+  // The gains where the branches reach their ends are formed as log2 K: for a loop whose gain
+  // scale lies outside double precision (1e300/(s+1e-300) ends near K = 1e-600) they are
+  // refused by name, never underflowed to 0 or overflowed to inf and replaced by a guess.
+  double log2k = -std::numeric_limits<double>::infinity();
   const double end = o.end_tolerance;
   const auto& zf = loop.fnum.factors;
   for (std::size_t i = 0; i < zf.size(); ++i) {
     // |s - z| ~ (|D(z)| / (K |N_1(z)|))^(1/mu) <= end R
-    const double log2k = loop.fden.Value(zf[i].root).Log2Abs() -
-                         loop.fnum.ValueWithout(zf[i].root, i).Log2Abs() -
-                         zf[i].multiplicity * std::log2(end * loop.scale);
-    if (std::isfinite(log2k)) k = std::max(k, std::exp2(log2k));
+    const double l = loop.fden.Value(zf[i].root).Log2Abs() -
+                     loop.fnum.ValueWithout(zf[i].root, i).Log2Abs() -
+                     zf[i].multiplicity * std::log2(end * loop.scale);
+    if (std::isfinite(l)) log2k = std::max(log2k, l);
   }
   const int q = loop.n - loop.m;
   if (q >= 1) {
     // |s - centroid| ~ (K |lead ratio|)^(1/q) reaches R / sqrt(end), where the asymptotic
     // expansion's relative error ~ (R / |s - centroid|)^2 falls below end.
-    const double rho = loop.scale / std::sqrt(end);
-    k = std::max(k, std::pow(rho, q) / std::abs(loop.fnum.lead / loop.fden.lead));
+    const double l = q * (std::log2(loop.scale) - 0.5 * std::log2(end)) -
+                     (std::log2(std::abs(loop.fnum.lead)) - std::log2(std::abs(loop.fden.lead)));
+    if (std::isfinite(l)) log2k = std::max(log2k, l);
   }
+  if (std::isfinite(log2k) &&
+      (log2k < std::log2(limits::kMinGain) || log2k > std::log2(limits::kMaxGain))) {
+    throw InputError({.input = "loop"},
+                     "the branches of G reach their zeros or asymptotes near K = 1e" +
+                         std::to_string(static_cast<long>(std::lround(log2k * std::log10(2.0)))) +
+                         ", outside the limits of gains (" + locus::Format(limits::kMinGain) +
+                         " to " + locus::Format(limits::kMaxGain) +
+                         "): the gain scale of G is beyond double precision; scale G by a "
+                         "constant so that its gain is near 1");
+  }
+  double k = std::isfinite(log2k) ? std::exp2(std::min(log2k, std::log2(limits::kMaxGain))) : 0.0;
   for (const BreakawayPoint& b : r.breakaway) k = std::max(k, 2.0 * std::abs(b.gain));
   for (const JwCrossing& c : r.jw_crossings) k = std::max(k, 2.0 * std::abs(c.gain));
   if (o.at_gain) k = std::max(k, 2.0 * std::abs(*o.at_gain));

@@ -24,6 +24,22 @@ inline double Modulus(Complex z) {
   return std::abs(z);
 }
 
+/// |z|^2 (no hypot).
+inline double Norm2(Complex z) {
+  return z.real() * z.real() + z.imag() * z.imag();
+}
+
+/// 1 / z with one real division (no libgcc complex division) where |z|^2 is in [1e-290, 1e290];
+/// the complex division beyond.
+inline Complex Reciprocal(Complex z) {
+  const double n = z.real() * z.real() + z.imag() * z.imag();
+  if (n > 1e-290 && n < 1e290) {
+    const double r = 1.0 / n;
+    return {z.real() * r, -z.imag() * r};
+  }
+  return 1.0 / z;
+}
+
 /// A complex number mantissa * 2^exponent: products of many factors without overflow.
 struct ScaledComplex {
   Complex mantissa = 1.0;

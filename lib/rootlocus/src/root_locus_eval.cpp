@@ -1,7 +1,9 @@
 // Factored evaluation of D and N for the root locus, the shared loop data, and the assignment
 // solver used to match branches to re-solved roots.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -53,6 +55,13 @@ void MultiplyPower(double* re, double* im, int* exponent, double qr, double qi, 
 }
 
 Complex Ldexp(Complex z, int e) {
+  // z 2^e: a product by an exact power of two (one correctly rounded multiplication, as
+  // ldexp) while 2^e is a normal double; ldexp beyond.
+  if (e == 0) return z;
+  if (e >= -1022 && e <= 1023) {
+    const double p = std::bit_cast<double>(static_cast<std::uint64_t>(e + 1023) << 52);
+    return {z.real() * p, z.imag() * p};
+  }
   return {std::ldexp(z.real(), e), std::ldexp(z.imag(), e)};
 }
 
@@ -325,6 +334,30 @@ double CharValue::Residual() const {
   return denom > 0.0 ? Modulus(f) / denom : 0.0;
 }
 
+namespace {
+
+// p' and p'' at s when s is exactly a root of p = lead prod (s - r)^m (the product is 0 and the
+// log-derivative sums are infinite there): with p = (s - r_i)^m p_1, p' = p_1 and p'' = 2 p_1
+// sum_{j != i} m_j / (s - r_j) for m = 1; p' = 0 and p'' = 2 p_1 for m = 2; both 0 beyond. False
+// when s is none of the roots (the product vanished otherwise).
+bool DerivativesAtRoot(const Factored& f, Complex s, ScaledComplex* first, ScaledComplex* second) {
+  std::size_t hit = f.factors.size();
+  for (std::size_t i = 0; i < f.factors.size(); ++i)
+    if (f.factors[i].root == s) hit = i;
+  if (hit == f.factors.size()) return false;
+  const int m = f.factors[hit].multiplicity;
+  const ScaledComplex rest = f.ValueWithout(s, hit);
+  Complex sum = 0.0;
+  for (std::size_t j = 0; j < f.factors.size(); ++j)
+    if (j != hit) sum += static_cast<double>(f.factors[j].multiplicity) / (s - f.factors[j].root);
+  *first = {m == 1 ? rest.mantissa : Complex(0.0), rest.exponent};
+  *second = {m == 1 ? 2.0 * rest.mantissa * sum : (m == 2 ? 2.0 * rest.mantissa : Complex(0.0)),
+             rest.exponent};
+  return true;
+}
+
+}  // namespace
+
 CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain) {
   CharValue out;
   ScaledComplex dv, kv;
@@ -332,15 +365,29 @@ CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain) {
   loop.fden.Evaluate(s, &dv, &ld1, &ld2);
   loop.fnum.Evaluate(s, &kv, &ln1, &ln2);
   kv.mantissa *= gain;
+  // s exactly at a pole (a branch that has not moved off its start pole by a representable
+  // amount) or a zero: the derivatives from the remaining factors, not 0 times an infinite sum.
+  ScaledComplex dd1, dd2, nd1, nd2;
+  const bool d_root = dv.mantissa == 0.0 && DerivativesAtRoot(loop.fden, s, &dd1, &dd2);
+  const bool n_root =
+      kv.mantissa == 0.0 && gain != 0.0 && DerivativesAtRoot(loop.fnum, s, &nd1, &nd2);
+  nd1.mantissa *= gain;
+  nd2.mantissa *= gain;
   int e = dv.exponent;
   if (kv.mantissa != 0.0) e = dv.mantissa != 0.0 ? std::max(e, kv.exponent) : kv.exponent;
+  if (d_root) e = kv.mantissa != 0.0 ? std::max(kv.exponent, dd1.exponent) : dd1.exponent;
+  if (n_root) e = std::max(d_root ? e : dv.exponent, nd1.exponent);
   out.d = Ldexp(dv.mantissa, dv.exponent - e);
   out.kn = kv.mantissa == 0.0 ? Complex(0.0) : Ldexp(kv.mantissa, kv.exponent - e);
-  if (out.kn == 0.0) ln1 = ln2 = 0.0;
+  if (out.kn == 0.0 && !n_root) ln1 = ln2 = 0.0;
   out.f = out.d + out.kn;
-  out.f1 = out.d * ld1 + out.kn * ln1;
-  out.f2 = out.d * (ld1 * ld1 - ld2) + out.kn * (ln1 * ln1 - ln2);
-  out.kn1 = out.kn * ln1;
+  const Complex d1 = d_root ? Ldexp(dd1.mantissa, dd1.exponent - e) : out.d * ld1;
+  const Complex d2 = d_root ? Ldexp(dd2.mantissa, dd2.exponent - e) : out.d * (ld1 * ld1 - ld2);
+  const Complex n1 = n_root ? Ldexp(nd1.mantissa, nd1.exponent - e) : out.kn * ln1;
+  const Complex n2 = n_root ? Ldexp(nd2.mantissa, nd2.exponent - e) : out.kn * (ln1 * ln1 - ln2);
+  out.f1 = d1 + n1;
+  out.f2 = d2 + n2;
+  out.kn1 = n1;
   out.exponent = e;
   for (Complex z : {out.f, out.f1, out.f2, out.kn1}) {
     if (!std::isfinite(z.real()) || !std::isfinite(z.imag())) out.finite = false;

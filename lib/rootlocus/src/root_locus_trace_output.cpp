@@ -58,6 +58,14 @@ std::vector<LocusPoint> Tracer::OutputPoints(const Branch& b) {
   std::vector<LocusPoint> pts;
   for (std::size_t k = 0; k < in.size(); ++k) {
     const Node& n = *in[k];
+    // A branch within rounding of its start pole for decades of gain (its move below the double
+    // spacing of s) gives equal points: the interior ones say nothing (keep_all_points keeps
+    // them).
+    if (!set_.keep_all_points && k > 0 && k + 1 < in.size() && !n.special && !n.jump &&
+        n.s == pts.back().s && n.s == in[k + 1]->s) {
+      ++diag_->collinear_dropped;
+      continue;
+    }
     if (!set_.keep_all_points && k > 0 && k + 1 < in.size() && !n.special && !n.jump &&
         n.s.imag() == 0.0 && in[k + 1]->s.imag() == 0.0 && pts.back().s.imag() == 0.0) {
       const double lo = std::min(pts.back().s.real(), in[k + 1]->s.real());

@@ -8,6 +8,7 @@
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
+#include "locus/core/limits.hpp"
 #include "locus/core/tolerances.hpp"
 #include "locus/rootlocus/tolerances.hpp"
 #include "root_locus_tracer.hpp"
@@ -165,9 +166,26 @@ void Tracer::Start(double first_sync_mag) {
       q -= static_cast<double>(z.multiplicity) / (p - z.root);
     const double reach =
         SegmentRadius(q, mu, {loop_.sign * c}, d, radius * d, set_.chord, loop_.LocalScale(p));
+    // The gain where the branch leaves the reach of its start expansion, formed as a log: a
+    // gain below the limits of gains (it would underflow, the trace start at t = -inf) is
+    // refused by name.
+    const double log_mag0 = mu * std::log(reach) - std::log(std::abs(c));
     double mag0 = std::pow(reach, mu) / std::abs(c);
+    if (!(mag0 >= std::numeric_limits<double>::min() && mag0 <= limits::kMaxGain))
+      mag0 = std::exp(std::min(log_mag0, std::log(limits::kMaxGain)));  // pow under/overflowed
     mag0 = std::min(mag0, 0.5 * first_sync_mag);
     if (std::isfinite(conv_lo_)) mag0 = std::min(mag0, 0.25 * conv_lo_);
+    if (!(log_mag0 >= std::log(limits::kMinGain)) || !(mag0 >= 0.5 * limits::kMinGain)) {
+      throw InputError(
+          {.input = "loop"},
+          "the branches leave the pole " + locus::Format(p) + " at gains near K = 1e" +
+              std::to_string(
+                  std::lround((log_mag0 < std::log(limits::kMinGain) ? log_mag0 : std::log(mag0)) /
+                              std::numbers::ln10)) +
+              ", below the smallest gain the trace resolves (" + locus::Format(limits::kMinGain) +
+              "): the gain scale of G is beyond double precision; scale G by a constant so "
+              "that its gain is near 1");
+    }
     const double gain0 = Gain(mag0), t0 = std::log(mag0);
     const bool real_input = p.imag() == 0.0 && c.imag() == 0.0;
     for (Complex rt : MuthRoots(-gain0 * c, mu, real_input)) {
@@ -372,7 +390,10 @@ void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from)
   std::vector<double> cps;
   std::vector<int> decades;
   const double ln10 = std::numbers::ln10;
-  for (double j = std::floor(t_from / ln10) + 1.0; j * ln10 < t_to; j += 1.0) {
+  // The decade marks start no lower than the smallest normal double: a t_from of -inf (a
+  // start at gain 0) would never end this loop.
+  const double t_lo = std::max(t_from, std::log(std::numeric_limits<double>::min()));
+  for (double j = std::floor(t_lo / ln10) + 1.0; j * ln10 < t_to; j += 1.0) {
     const double mag = std::pow(10.0, j);
     if (std::log(mag) > t_from && std::log(mag) < t_to) {
       cps.push_back(mag);

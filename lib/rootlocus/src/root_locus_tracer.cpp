@@ -26,8 +26,9 @@ Node Tracer::MakeNode(Complex s, double t, double gain, bool real, const CharVal
   n.gain = gain;
   n.s = s;
   n.real = real;
-  n.v = -cv.kn / cv.f1;
-  n.a = n.v - (cv.f2 * n.v * n.v + 2.0 * cv.kn1 * n.v) / cv.f1;
+  const Complex inv = Reciprocal(cv.f1);
+  n.v = -cv.kn * inv;
+  n.a = n.v - (cv.f2 * n.v * n.v + 2.0 * cv.kn1 * n.v) * inv;
   if (real) {
     n.s = s.real();
     n.v = n.v.real();
@@ -56,22 +57,24 @@ std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, do
     last = cv;
     // Halley's step (f'' is at hand): delta = (f/f') / (1 - (f/f') f''/(2 f')), cubically
     // convergent; Newton's step where the correction term is not small.
-    const Complex newton = cv.f / cv.f1;
-    const Complex half_curv = 0.5 * cv.f2 / cv.f1;
+    const Complex inv = Reciprocal(cv.f1);
+    const Complex newton = cv.f * inv;
+    const Complex half_curv = 0.5 * cv.f2 * inv;
     const Complex corr = newton * half_curv;
-    const bool cubic = halley && Modulus(corr) <= 0.25;
-    Complex delta = cubic ? newton / (1.0 - corr) : newton;
+    const bool cubic = halley && Norm2(corr) <= 0.0625;  // |corr| <= 1/4
+    Complex delta = cubic ? newton * Reciprocal(1.0 - corr) : newton;
     if (real) delta = delta.real();
     if (!std::isfinite(delta.real()) || !std::isfinite(delta.imag())) return std::nullopt;
     s -= delta;
-    if (Modulus(s - start) > max_move) return std::nullopt;
+    if (Norm2(s - start) > max_move * max_move) return std::nullopt;
     // The error after this step: Newton's about |f''/(2 f')| |delta|^2, Halley's about
     // |f''/(2 f')|^2 |delta|^3 (the third-derivative term is of the same order; a factor 10 of
     // margin). Stop once that is below the rounding of s.
     const double d = Modulus(delta), scale = loop_.LocalScale(s);
-    const double c = Modulus(half_curv);
     if (d <= 1e-15 * scale) break;
-    if (cubic ? c * c * d * d * d <= 1e-17 * scale : c * d * d <= 1e-16 * scale) break;
+    if (cubic ? Norm2(half_curv) * d * d * d <= 1e-17 * scale
+              : Modulus(half_curv) * d * d <= 1e-16 * scale)
+      break;
   }
   // The residual at the final s, from the values of D and N there; the tangent and curvature
   // from the derivatives at the last iterate (one step away, a relative error of the order of
@@ -80,8 +83,9 @@ std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, do
   if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
   // Accepted on the residual, or when s is a root to within its own rounding (next to a zero at
   // a large gain |s - z| is tiny and the double grid of s limits the residual).
-  const bool rounding = std::abs(cv.f / cv.f1) <= 8.0 * tol::kEps * loop_.LocalScale(s);
-  if (!(cv.Residual() <= set_.residual) && !rounding) return std::nullopt;
+  if (!(cv.Residual() <= set_.residual) &&
+      !(Modulus(cv.f * Reciprocal(cv.f1)) <= 8.0 * tol::kEps * loop_.LocalScale(s)))
+    return std::nullopt;
   return MakeNode(s, t, gain, real, cv);
 }
 
@@ -100,7 +104,7 @@ bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, boo
   const double ell = Modulus(n1.s - n0.s);
   const double pc = Modulus(n1.s - guess);
   double turn = 0.0;
-  if (std::abs(n0.v) > 0.0 && std::abs(n1.v) > 0.0) turn = std::abs(std::arg(n1.v / n0.v));
+  if (n0.v != 0.0 && n1.v != 0.0) turn = std::abs(std::arg(n1.v * std::conj(n0.v)));
   double chord = std::max(Curvature(n0), Curvature(n1)) * ell * ell / 8.0;
   if (!law && ell > 0.0) {
     const Complex mid = h * (n0.v - n1.v) / 8.0;
@@ -111,8 +115,8 @@ bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, boo
   const double r_turn = turn / turn_tol;
   const double r_pc = pc / (pc_tol * ell + 1e-13 * scale);
   const double f =
-      0.9 * std::min({std::pow(std::max(r_chord, 1e-12), -0.5), 1.0 / std::max(r_turn, 1e-12),
-                      std::pow(std::max(r_pc, 1e-12), -0.5)});
+      0.9 * std::min({1.0 / std::sqrt(std::max(r_chord, 1e-12)), 1.0 / std::max(r_turn, 1e-12),
+                      1.0 / std::sqrt(std::max(r_pc, 1e-12))});
   *factor = std::clamp(f, 0.2, 2.5);
   return r_chord <= 1.0 && r_turn <= 1.0 && r_pc <= 1.0;
 }
@@ -122,15 +126,22 @@ std::optional<double> Tracer::OnAsymptote(Complex s, double mag) const {
   if (q < 1 || !asym_.centroid) return std::nullopt;
   const Complex off = s - *asym_.centroid;
   const double rho = std::pow(mag * std::abs(loop_.fnum.lead / loop_.fden.lead), 1.0 / q);
+  // The asymptotes' unit directions, formed once (std::polar(rho, angle) = rho times them).
+  if (asym_unit_.size() != asym_.angles_deg.size()) {
+    asym_unit_.clear();
+    for (double a : asym_.angles_deg)
+      asym_unit_.emplace_back(std::cos(a * kPi / 180.0), std::sin(a * kPi / 180.0));
+  }
   double best = std::numeric_limits<double>::infinity(), best_angle = 0.0;
-  for (double a : asym_.angles_deg) {
-    const double d = std::abs(off - std::polar(rho, a * kPi / 180.0));
+  for (std::size_t k = 0; k < asym_unit_.size(); ++k) {
+    const Complex on(rho * asym_unit_[k].real(), rho * asym_unit_[k].imag());
+    const double d = Modulus(off - on);
     if (d < best) {
       best = d;
-      best_angle = a;
+      best_angle = asym_.angles_deg[k];
     }
   }
-  if (best <= set_.end * std::abs(off)) return best_angle;
+  if (best <= set_.end * Modulus(off)) return best_angle;
   return std::nullopt;
 }
 
@@ -183,7 +194,7 @@ std::optional<Law> Tracer::ZoneLaw(const Branch& b, double mag_target, double* l
   // At the end: next to a zero, or on an asymptote, beyond every finite branch point.
   if (mag0 >= 2.0 * conv_hi_) {
     for (const Factor& z : loop_.fnum.factors) {
-      if (std::abs(n0.s - z.root) <= set_.end * loop_.scale) {
+      if (Modulus(n0.s - z.root) <= set_.end * loop_.scale) {
         return Law{z.root, 0.0, -1.0 / z.multiplicity};
       }
     }
@@ -218,7 +229,7 @@ void Tracer::Advance(Branch& b, double t_target, double mag_target) {
           const double t1 = leap_mag == mag_target ? t_target : std::log(leap_mag);
           const double gain1 = Gain(leap_mag);
           const Complex guess = law->Predict(n0.s, n0.gain, gain1);
-          const double move = std::abs(guess - n0.s) + 1e-12 * scale;
+          const double move = Modulus(guess - n0.s) + 1e-12 * scale;
           std::optional<Node> n1 = Correct(guess, t1, gain1, n0.real, move);
           if (n1 && Accept(n0, *n1, guess, t1 - n0.t, true, b.tighten, &factor)) {
             n1->law = *law;
@@ -248,7 +259,7 @@ void Tracer::Advance(Branch& b, double t_target, double mag_target) {
     }
     const double gain1 = Gain(mag1);
     const Complex guess = n0.s + h * n0.v + 0.5 * h * h * n0.a;
-    const double move = 2.0 * std::abs(guess - n0.s) + 1e-12 * scale;
+    const double move = 2.0 * Modulus(guess - n0.s) + 1e-12 * scale;
     std::optional<Node> n1 = Correct(guess, t1, gain1, n0.real, move);
     if (n1 && Accept(n0, *n1, guess, h, false, b.tighten, &factor)) {
       b.nodes.push_back(*n1);
@@ -337,15 +348,16 @@ std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag) con
 
 std::optional<Tracer::Interpolant> Tracer::Interpolate(const Branch& b, double t,
                                                        double mag) const {
+  // The last node at or before t that is not special (nodes are in ascending t): binary search,
+  // then back over special nodes.
   const auto& nodes = b.nodes;
-  std::size_t i = nodes.size();
-  for (std::size_t k = nodes.size(); k-- > 0;) {
-    if (!nodes[k].special && nodes[k].t <= t) {
-      i = k;
-      break;
-    }
-  }
-  if (i == nodes.size()) return std::nullopt;
+  std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(nodes.begin(), nodes.end(), t,
+                                                [](double x, const Node& n) { return x < n.t; }) -
+                               nodes.begin());
+  while (i > 0 && nodes[i - 1].special) --i;
+  if (i == 0) return std::nullopt;
+  --i;
   if (nodes[i].t == t) return Interpolant{nodes[i].s, true, &nodes[i], &nodes[i]};
   if (i + 1 >= nodes.size()) return std::nullopt;
   const Node& n0 = nodes[i];
@@ -405,11 +417,23 @@ void Tracer::Separate(double t_from, double t_to) {
       if (!n.special && n.t <= t) return true;
     return false;
   };
+  std::vector<char> have_ip(branches_.size()), have_at(branches_.size());
+  std::vector<std::optional<Interpolant>> ips(branches_.size());
+  std::vector<std::optional<Complex>> ats(branches_.size());
   for (std::size_t i = 0; i < branches_.size(); ++i) {
     Branch& b = branches_[i];
     int splits = 0;
+    // The other branches at n0's gain, interpolated and located, kept while n0 stays the same
+    // node (a split shortens the step but moves neither n0 nor the other branches): the same
+    // values a repeated Interpolate or Locate would give.
+    std::size_t cached_k = std::numeric_limits<std::size_t>::max();
     for (std::size_t k = first_index(b); k + 1 < b.nodes.size() && b.nodes[k + 1].t <= t_to;) {
       if (Spend(1, b.nodes[k].gain)) return;
+      if (k != cached_k) {
+        std::fill(have_ip.begin(), have_ip.end(), 0);
+        std::fill(have_at.begin(), have_at.end(), 0);
+        cached_k = k;
+      }
       const Node n0 = b.nodes[k], n1 = b.nodes[k + 1];
       const double ell = Modulus(n1.s - n0.s);
       if (n0.special || n1.special || n1.jump || ell == 0.0 || splits >= kMaxSplits) {
@@ -437,16 +461,37 @@ void Tracer::Separate(double t_from, double t_to) {
         if (boxes[j].Farther(n0.s, ell) || !covers(other, n0.t)) continue;
         // The interpolated position (within the chord tolerance of the branch, margin 4x) is
         // enough where it is clearly far; the corrected one where the test could go either way.
-        if (const std::optional<Interpolant> ip = Interpolate(other, n0.t, std::abs(n0.gain))) {
-          const double margin = 4.0 * set_.chord * loop_.LocalScale(ip->s);
-          const double far = Modulus(ip->s - n0.s) - margin;
-          if (ip->exact || far * kSeparation >= 1.25 * ell) {
-            dmin = std::min(dmin, ip->exact ? Modulus(ip->s - n0.s) : far);
-            continue;
-          }
+        if (!have_ip[j]) {
+          ips[j] = Interpolate(other, n0.t, std::abs(n0.gain));
+          have_ip[j] = 1;
         }
-        if (const std::optional<Complex> s = Locate(other, n0.t, std::abs(n0.gain)))
-          dmin = std::min(dmin, Modulus(*s - n0.s));
+        const std::optional<Interpolant>& ip = ips[j];
+        if (!ip) continue;  // nothing to locate there either
+        const double margin = 4.0 * set_.chord * loop_.LocalScale(ip->s);
+        const double far = Modulus(ip->s - n0.s) - margin;
+        if (ip->exact || far * kSeparation >= 1.25 * ell) {
+          dmin = std::min(dmin, ip->exact ? Modulus(ip->s - n0.s) : far);
+          continue;
+        }
+        // The other branch is, between its two nodes around n0's gain, within its chord error
+        // (at most chord * scale) of their segment: when the padded box of that segment is
+        // farther than ell / kSeparation from n0, so is the located point, and a distance of at
+        // least 1.25 ell changes neither the split test nor where a split goes (0.7 dmin >
+        // 0.5 ell): no Newton polish needed.
+        Box local;
+        for (const Node* n : {ip->n0, ip->n1}) {
+          const double pad = 4.0 * set_.chord * loop_.LocalScale(n->s);
+          local.x0 = std::min(local.x0, n->s.real() - pad);
+          local.x1 = std::max(local.x1, n->s.real() + pad);
+          local.y0 = std::min(local.y0, n->s.imag() - pad);
+          local.y1 = std::max(local.y1, n->s.imag() + pad);
+        }
+        if (local.Farther(n0.s, ell / kSeparation)) continue;
+        if (!have_at[j]) {
+          ats[j] = Locate(other, n0.t, std::abs(n0.gain));
+          have_at[j] = 1;
+        }
+        if (const std::optional<Complex>& s = ats[j]) dmin = std::min(dmin, Modulus(*s - n0.s));
       }
       if (ell <= kSeparation * dmin) {
         ++k;

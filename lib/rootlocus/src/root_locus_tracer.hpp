@@ -93,7 +93,7 @@ struct Sync {
 };
 
 inline double Curvature(const Node& n) {
-  const double v = std::abs(n.v);
+  const double v = Modulus(n.v);
   if (v == 0.0 || n.special) return 0.0;
   return std::abs((std::conj(n.v) * n.a).imag()) / (v * v * v);
 }
@@ -203,6 +203,7 @@ class Tracer {
   // Located points at |K| = 10^decade, by decade: (branch, s), the last check's.
   std::map<int, std::vector<std::pair<std::size_t, Complex>>> marks_;
   std::map<std::string, int> note_count_;
+  mutable std::vector<Complex> asym_unit_;  // unit directions of the asymptotes (OnAsymptote)
 };
 
 }  // namespace locus::detail::trace

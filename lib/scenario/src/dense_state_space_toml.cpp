@@ -1,7 +1,9 @@
 #include "dense_state_space_toml.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -9,11 +11,13 @@
 #include "locus/core/limits.hpp"
 #include "locus/model/state_space.hpp"
 #include "locus/model/tolerances.hpp"
+#include "locus/scenario/tolerances.hpp"
 
 namespace locus::detail {
 namespace {
 
 const std::string kPrefix = "model.state_space.";
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double Entry(const toml::node& node, const std::string& key, const TomlFail& fail) {
   double v = 0.0;
@@ -62,7 +66,7 @@ bool IsDenseStateSpace(const toml::table& table) {
   return a != nullptr && a->as_array() != nullptr;
 }
 
-TransferFunction ParseDenseStateSpace(const toml::table& t, const TomlFail& fail) {
+StateSpace ParseDenseStateSpace(const toml::table& t, const TomlFail& fail) {
   const std::set<std::string> known = {"a", "b", "c", "d", "delay_s"};
   for (const auto& [k, node] : t) {
     if (!known.contains(std::string(k.str()))) {
@@ -77,14 +81,12 @@ TransferFunction ParseDenseStateSpace(const toml::table& t, const TomlFail& fail
   const auto* rows = anode.as_array();
   const std::size_t n = rows->size();
   if (n == 0) fail(anode, kPrefix + "a", "expected n rows of n numbers (n >= 1)");
-  if (n > static_cast<std::size_t>(tol::kStateSpaceToTransferMaxStates)) {
+  if (n > static_cast<std::size_t>(tol::kInlineStateSpaceMaxStates)) {
     fail(anode, kPrefix + "a",
-         std::to_string(n) +
-             " states: an inline state space is converted to a transfer function, "
-             "which is accurate up to " +
-             std::to_string(tol::kStateSpaceToTransferMaxStates) +
-             " states; write A, B and C as Matrix Market files (a = \"A.mtx\", ...) for larger "
-             "models");
+         std::to_string(n) + " states: an inline state space has at most " +
+             std::to_string(tol::kInlineStateSpaceMaxStates) +
+             " (dense arithmetic); write A, B and C as Matrix Market files (a = \"A.mtx\", ...) "
+             "for larger models");
   }
   Eigen::MatrixXd a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   for (std::size_t i = 0; i < n; ++i) {
@@ -127,7 +129,62 @@ TransferFunction ParseDenseStateSpace(const toml::table& t, const TomlFail& fail
     if (!limits::DelayInLimits(delay))
       fail(*node, kPrefix + "delay_s", limits::DelayLimitMessage());
   }
-  return StateSpace(a, b, c, d, delay).ToTransferFunction();
+  return StateSpace(a, b, c, d, delay);
+}
+
+std::string DenseConversionProblem(const StateSpace& g, Zpk* zpk) {
+  const int n = g.States();
+  if (n > tol::kStateSpaceToTransferMaxStates) {
+    return std::to_string(n) + " states: above " +
+           std::to_string(tol::kStateSpaceToTransferMaxStates) +
+           ", the conversion to a transfer function loses too many digits";
+  }
+  // The form the scenario keeps: zeros, poles and gain (their roots computed once here).
+  *zpk = g.ToTransferFunction().ToZpk();
+  const TransferFunction tf =
+      TransferFunction::FromZpk(zpk->zeros, zpk->poles, zpk->gain, zpk->delay_s);
+  // The check grid: a decade beyond the eigenvalues' magnitudes on both sides.
+  double lo = kInf, hi = 0.0;
+  for (const Complex& p : g.Poles()) {
+    if (std::abs(p) > 0.0) {
+      lo = std::min(lo, std::abs(p));
+      hi = std::max(hi, std::abs(p));
+    }
+  }
+  if (!(hi > 0.0)) {
+    lo = 1e-2;
+    hi = 1e2;
+  }
+  lo /= 10.0;
+  hi *= 10.0;
+  const int points = std::max(
+      2,
+      static_cast<int>(std::ceil(std::log10(hi / lo) * tol::kDenseConversionPointsPerDecade)) + 1);
+  std::vector<double> w;
+  for (int i = 0; i < points; ++i) w.push_back(lo * std::pow(hi / lo, double(i) / (points - 1)));
+  const std::vector<Complex> direct = DenseFrequencyEvaluator(g).Responses(w);
+  double peak = 0.0;
+  for (const Complex& z : direct) {
+    if (std::isfinite(std::abs(z))) peak = std::max(peak, std::abs(z));
+  }
+  double worst = 0.0, worst_w = 0.0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (!std::isfinite(std::abs(direct[i]))) continue;  // on a pole
+    const Complex via = tf.FrequencyResponse(w[i]);
+    const double err =
+        std::abs(via - direct[i]) / (std::abs(direct[i]) + tol::kDenseConversionFloor * peak);
+    if (!(err <= worst)) {
+      worst = err;
+      worst_w = w[i];
+    }
+  }
+  if (!(worst <= tol::kDenseConversionRelTol)) {
+    return "the conversion to a transfer function is ill-conditioned: its response differs from "
+           "C (jwI - A)^-1 B + D by " +
+           locus::Format(worst, 3) + " (relative) at " + locus::Format(worst_w, 4) +
+           " rad/s, above " + locus::Format(tol::kDenseConversionRelTol);
+  }
+  return "";
 }
 
 }  // namespace locus::detail

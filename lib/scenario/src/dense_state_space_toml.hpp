@@ -3,9 +3,10 @@
 // a = "A.mtx"; sparse_model.hpp). A is n x n (an array of n rows of n numbers), B n x 1 and C 1 x n
 // (a flat array of n numbers, or B as n rows of one number and C as one row of n), d a number
 // (default 0), delay_s >= 0 seconds (default 0). The model becomes the transfer function
-// (C (sI - A)^-1 B + D) e^(-s delay_s) of locus/model/state_space.hpp (ToTransferFunction), for
-// n <= tol::kStateSpaceToTransferMaxStates; above, the conversion would lose too many digits and
-// the model is refused (write A, B, C as Matrix Market files for the response-based analyses).
+// (C (sI - A)^-1 B + D) e^(-s delay_s) of locus/model/state_space.hpp (ToTransferFunction) when
+// n <= tol::kStateSpaceToTransferMaxStates and the conversion is well conditioned
+// (DenseConversionProblem); otherwise it is answered through its response function, as a sparse
+// model is (sparse_model.hpp: bode, margins, nyquist, nichols), and the reports say so.
 #pragma once
 
 #include <toml++/toml.h>
@@ -14,6 +15,7 @@
 #include <string>
 
 #include "locus/core/transfer_function.hpp"
+#include "locus/model/state_space.hpp"
 
 namespace locus::detail {
 
@@ -25,6 +27,12 @@ using TomlFail =
 /// True when `table` is the dense inline form (its `a` is an array).
 bool IsDenseStateSpace(const toml::table& table);
 
-TransferFunction ParseDenseStateSpace(const toml::table& table, const TomlFail& fail);
+StateSpace ParseDenseStateSpace(const toml::table& table, const TomlFail& fail);
+
+/// Empty when `g` converts accurately to a transfer function (*zpk set to its zeros, poles and
+/// gain): at most tol::kStateSpaceToTransferMaxStates states, and on the check grid of
+/// locus/scenario/tolerances.hpp the response of that zpk form agrees with the state space's to
+/// tol::kDenseConversionRelTol. Otherwise why not, in words with the numbers.
+std::string DenseConversionProblem(const StateSpace& g, Zpk* zpk);
 
 }  // namespace locus::detail

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "locus/core/error.hpp"
+#include "locus/scenario/frd_csv.hpp"
 #include "locus/scenario/sparse_model.hpp"
 #include "model_source_detail.hpp"
 
@@ -28,6 +29,11 @@ bool SparseKind(const std::string& model_kind) {
 
 }  // namespace
 
+bool ModelSpec::IsFrd() const {
+  if (kind == Kind::kFrd) return true;
+  return kind == Kind::kScenarioFile && scenario && scenario->model_kind == "frd";
+}
+
 bool ModelSpec::IsSparse() const {
   if (kind == Kind::kMassChain) return true;
   return kind == Kind::kScenarioFile && scenario && SparseKind(scenario->model_kind);
@@ -41,6 +47,8 @@ std::string ModelSpec::KindName() const {
       return "scenario-file";
     case Kind::kMassChain:
       return "mass-chain";
+    case Kind::kFrd:
+      return "frd";
     case Kind::kExpression:
       break;
   }
@@ -76,14 +84,18 @@ ModelSpec ParseModelSpec(const std::string& text, const std::string& input_name)
     }
     return m;
   }
+  if (EndsWith(text, ".csv")) {
+    m.kind = ModelSpec::Kind::kFrd;  // read by LoadFrdModel, with the command's --column
+    return m;
+  }
   return m;  // an expression, parsed when built
 }
 
 ModelSpec ParseDenseModelSpec(const std::string& text, const std::string& input_name) {
   if (StartsWith(text, kChainPrefix) && pilot::FindBuiltinScenario(text) == nullptr) {
     throw InputError({.input = input_name, .position = 0, .text = text},
-                     "a mass-chain model is a sparse state-space model: only `locus bode` and "
-                     "`locus margins` accept one");
+                     "a mass-chain model is a sparse state-space model: only `locus bode`, "
+                     "`locus margins`, `locus nyquist` and `locus nichols` accept one");
   }
   return ParseModelSpec(text, input_name);
 }
@@ -96,10 +108,33 @@ ModelSource BuildModel(const ModelSpec& spec, const Parameters& parameters) {
       return spec.scenario->Build(parameters);
     case ModelSpec::Kind::kMassChain:
       return MassChainModel(spec.text, *spec.chain, spec.sparse_pilot, parameters, spec.input_name);
+    case ModelSpec::Kind::kFrd:
+      RefuseFrdModel(spec.input_name, spec.text);
     case ModelSpec::Kind::kExpression:
       break;
   }
   return detail::ExpressionModel(spec.text, spec.input_name, parameters);
+}
+
+void RefuseFrdModel(const std::string& input_name, const std::string& text) {
+  throw InputError({.input = input_name, .text = text},
+                   "frequency-response data are not a model: only `locus bode`, `locus nyquist`, "
+                   "`locus nichols` and `locus margins` accept them");
+}
+
+FrequencyResponseData LoadFrdModel(const ModelSpec& spec, const std::string& column,
+                                   std::optional<int> open_loop_rhp_poles) {
+  FrequencyResponseData d;
+  if (spec.kind == ModelSpec::Kind::kFrd) {
+    d = LoadFrdCsv(spec.text, column);
+  } else {
+    LOCUS_ASSERT(spec.IsFrd(), "LoadFrdModel of a model that is no frequency-response data");
+    const ScenarioFrd& f = spec.scenario->frd;
+    d = LoadFrdCsv(f.file, column.empty() ? f.column : column);
+    d.open_loop_rhp_poles = f.open_loop_rhp_poles;
+  }
+  if (open_loop_rhp_poles) d.open_loop_rhp_poles = open_loop_rhp_poles;
+  return d;
 }
 
 ModelSource LoadModel(const std::string& spec, const std::string& input_name,

@@ -16,6 +16,8 @@
 #include "locus/core/read_file.hpp"
 #include "locus/delay/tolerances.hpp"
 #include "locus/pilot/scenarios.hpp"
+#include "locus/scenario/frd_csv.hpp"
+#include "locus/scenario/resolve.hpp"
 #include "locus/scenario/sparse_model.hpp"
 #include "model_source_detail.hpp"
 
@@ -149,7 +151,15 @@ void ParseSparseModel(const Context& ctx, const toml::table& model, const std::s
       }
       const detail::TomlFail fail = [&ctx](const toml::node& n, const std::string& k,
                                            const std::string& m) { ctx.Fail(n, k, m); };
-      const Zpk zpk = detail::ParseDenseStateSpace(*t, fail).ToZpk();
+      const StateSpace g = detail::ParseDenseStateSpace(*t, fail);
+      Zpk zpk;
+      const std::string problem = detail::DenseConversionProblem(g, &zpk);
+      if (!problem.empty()) {  // the response path, as a sparse model
+        sp.dense = std::make_shared<const StateSpace>(g);
+        sp.dense_reason = problem;
+        sp.delay_s = g.Delay();
+        return;
+      }
       sc.model_kind = "zpk";
       sc.zeros = zpk.zeros;
       sc.poles = zpk.poles;
@@ -197,11 +207,44 @@ void ParseSparseModel(const Context& ctx, const toml::table& model, const std::s
   if (const auto* n = model.get("pilot")) sp.pilot = String(ctx, *n, "model.pilot");
 }
 
+// [model] frd = "file.csv" with optional open_loop_rhp_poles and column (nothing else).
+void ParseFrdModel(const Context& ctx, const toml::table& model, const std::string& base_dir,
+                   Scenario& sc) {
+  for (const auto& [k, node] : model) {
+    const std::string key(k.str());
+    if (key != "frd" && key != "open_loop_rhp_poles" && key != "column") {
+      ctx.Fail(node, "model." + key,
+               "not with frequency-response data (frd takes only open_loop_rhp_poles and "
+               "column)");
+    }
+  }
+  sc.model_kind = "frd";
+  const std::filesystem::path p(String(ctx, *model.get("frd"), "model.frd"));
+  sc.frd.file = p.is_absolute() ? p.string() : (std::filesystem::path(base_dir) / p).string();
+  if (const auto* n = model.get("column")) sc.frd.column = String(ctx, *n, "model.column");
+  if (const auto* n = model.get("open_loop_rhp_poles")) {
+    const auto* i = n->as_integer();
+    if (i == nullptr || i->get() < 0 || i->get() > 1000000000) {
+      ctx.Fail(*n, "model.open_loop_rhp_poles", "expected an integer >= 0");
+    }
+    sc.frd.open_loop_rhp_poles = static_cast<int>(i->get());
+  }
+}
+
 void ParseModel(const Context& ctx, const toml::table& model, const std::string& base_dir,
                 Scenario& sc) {
+  if (model.contains("frd")) {
+    ParseFrdModel(ctx, model, base_dir, sc);
+    return;
+  }
+  for (const char* key : {"open_loop_rhp_poles", "column"}) {
+    if (const auto* n = model.get(key)) {
+      ctx.Fail(*n, std::string("model.") + key, "only with frd = \"FILE.csv\"");
+    }
+  }
   RejectUnknownKeys(ctx, model, "model.",
                     {"expression", "zeros", "poles", "gain", "delay_s", "builtin", "gain_name",
-                     "state_space", "mass_chain", "series", "pilot"});
+                     "state_space", "mass_chain", "series", "pilot", "frd"});
   const bool has_expr = model.contains("expression");
   const bool has_zpk = model.contains("poles") || model.contains("zeros") || model.contains("gain");
   const bool has_builtin = model.contains("builtin");
@@ -354,7 +397,9 @@ Scenario ParseScenario(const std::string& text, const std::string& name,
   // Build once now so that a model that does not parse is reported at load time. A mass chain
   // is checked without being built: its cost grows with N (a 1e6-mass chain takes seconds), and
   // every analysis builds it anyway (found by scenario_fuzz: mass_chain = "880892").
-  if (sc.model_kind == "mass_chain") {
+  if (sc.model_kind == "frd") {
+    (void)LoadFrdCsv(sc.frd.file, sc.frd.column);  // names the data file, line and column
+  } else if (sc.model_kind == "mass_chain") {
     std::string pilot;
     (void)ParseMassChainSpec(sc.sparse.mass_chain, sc.file + ", key 'model.mass_chain'", &pilot);
     if (!sc.sparse.series.empty()) {
@@ -387,6 +432,7 @@ ModelSource Scenario::Build(const Parameters& overrides) const {
     values[k] = v;
   }
   const std::string where = file + ":" + std::to_string(model_line) + ", key 'model'";
+  if (model_kind == "frd") RefuseFrdModel(where, frd.file);
   ModelSource out;
   if (model_kind == "expression") {
     out.loop = ParseTransferFunction(expression, values, file + ", key 'model.expression'");

@@ -148,7 +148,7 @@ ModelSource BuildSparseModelSource(const ScenarioSparseModel& r, const Parameter
                                    const Parameters& overrides, const std::string& file) {
   ModelSource out;
   SparseStateSpace plant;
-  const bool chain = !r.mass_chain.empty() || r.a.empty();
+  const bool chain = !r.dense && (!r.mass_chain.empty() || r.a.empty());
   const SplitValues split = SplitOverrides(overrides, chain, r.pilot, file_parameters, file);
   Parameters values = file_parameters;
   for (const auto& [k, v] : split.series) values[k] = v;
@@ -164,6 +164,13 @@ ModelSource BuildSparseModelSource(const ScenarioSparseModel& r, const Parameter
     plant = MassChain(o);
     out.description = "mass chain of " + std::to_string(o.masses) + " masses (" +
                       std::to_string(2 * o.masses) + " states)";
+  } else if (r.dense) {
+    plant = SparseStateSpace::FromDense(*r.dense);
+    out.description = std::to_string(r.dense->States()) + "-state inline state space";
+    out.assumptions.push_back("inline state space of " + std::to_string(r.dense->States()) +
+                              " states answered through its response function C (jwI - A)^-1 B "
+                              "+ D, not converted to a transfer function: " +
+                              r.dense_reason);
   } else {
     const SparseMatrixD a = ReadMatrixMarket(r.a);
     const long n = a.rows();

@@ -163,12 +163,18 @@ struct ClosedLoopPoleSet {
 
 /// The root locus in the s plane, axes equally scaled ("Real axis sigma (1/s)", "Imaginary axis
 /// j omega (rad/s)"). Branches are coloured by branch (colour-blind-safe palette, cycling after
-/// eight). The default view covers the open-loop poles and zeros, breakaway points, axis
-/// crossings, closed-loop poles, the asymptote centroid, the imaginary axis and the branches up
-/// to the largest gain among those points, symmetric about the real axis, with a margin of a
-/// quarter of their extent, widened to the plotting area's aspect ratio. Labels (crossing
-/// gains, gain ticks, ζ and ωn) are placed where they overlap no marker and no other label;
-/// one that finds no such place is left out (gain ticks right on a marker too).
+/// eight) and have no key entries (as MATLAB's and python-control's loci). The default view
+/// frames the dominant region: with j omega crossings, omega_c is the highest of the crossings
+/// whose gain is at most 3 times the lowest crossing gain (at most 3 of them), and the view
+/// covers those crossings, the open-loop poles and zeros, breakaway points and the asymptote
+/// centroid within 3 omega_c, the closed-loop poles within 1.5 omega_c and the branches up to the
+/// largest gain among those points inside that box; without crossings, every such point. It is
+/// symmetric about the real axis, includes the imaginary axis, has a margin of a quarter of its
+/// extent and is widened to the plotting area's aspect ratio. Every gain is written
+/// "<gain_name> = <value>" in one format (4 significant digits; 10^n for powers of ten outside
+/// 1e-3..1e5). Labels (crossing gains, gain ticks, ζ and ωn) are placed where they overlap no
+/// marker and no other label; one that finds no such place is left out (gain ticks right on a
+/// marker too), except the crossing gains inside the view, which are always labelled.
 /// Without branches it is a pole-zero map (poles x, zeros o, closed-loop poles squares).
 struct RootLocusPlot {
   std::vector<RootLocusBranch> branches;
@@ -181,6 +187,9 @@ struct RootLocusPlot {
   std::vector<double> damping_ratios;  ///< constant-damping rays, each in (0, 1), labelled
   std::vector<double> natural_frequencies_rad_s;  ///< constant-omega_n arcs, each > 0, labelled
   bool gain_ticks = true;  ///< small labelled marks along the branches at K = 10^n
+  /// The gain's name in labels and the key, as the model names it (enhanced text: "K_e" prints
+  /// with a subscript e).
+  std::string gain_name = "K";
   std::string title;
   std::optional<AxisRange> real_range_1_s;  ///< both or neither; default: as described above
   std::optional<AxisRange> imag_range_rad_s;

@@ -57,6 +57,11 @@ inline constexpr double kRealRoot = 1e-10;
 /// the companion matrix remains the fallback when the iteration does not settle.
 inline constexpr int kAberthMinDegree = 6;
 
+/// The closed-form starting values of a cubic (Cardano's or the trigonometric form) are used
+/// when each has a relative backward error |q(x)| / sum |q_k| |x|^k of at most this; otherwise
+/// the companion matrix gives them (the shift loses the small roots of widely spread cubics).
+inline constexpr double kCubicStartBackward = 1024.0 * kEps;
+
 /// An Aberth approximation stops moving when its backward error is at most this times n eps.
 inline constexpr double kAberthStopFactor = 4.0;
 

@@ -19,6 +19,7 @@
 
 #include "locus/core/transfer_function.hpp"
 #include "locus/frequency/frequency.hpp"
+#include "locus/frequency/response_function.hpp"
 
 namespace locus {
 
@@ -37,5 +38,10 @@ NyquistData NyquistCurve(const TransferFunction& loop, const BodeOptions& option
 
 /// The Nichols curve: exactly locus::Bode(loop, options), read as magnitude against phase.
 BodeData NicholsCurve(const TransferFunction& loop, const BodeOptions& options = {});
+
+/// The same for a loop known by its response only (response_function.hpp): the response-based
+/// Bode grid of frequency.hpp, L(j omega) evaluated at its points.
+NyquistData NyquistCurve(const ResponseFunction& loop, const BodeOptions& options = {});
+BodeData NicholsCurve(const ResponseFunction& loop, const BodeOptions& options = {});
 
 }  // namespace locus

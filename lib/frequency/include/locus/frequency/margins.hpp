@@ -87,6 +87,10 @@ struct GainCrossover {
   double delay_margin_s = 0.0;    ///< >= 0, see the header comment
   int direction = 0;              ///< sign of d|L|/dw there (-1 usual, 0 tangent)
   bool converged = true;          ///< the root finder met tol::kCrossoverRelTol
+  /// Bound on |w - w_exact| / w_exact: the root finder's tolerance plus the rounding of N and D's
+  /// coefficients and of their evaluation (a first-order bound, crossover_accuracy.hpp); +inf
+  /// when nothing can be said (a tangent crossing, a response without a correct digit).
+  double rel_error_bound = 0.0;
 };
 
 struct PhaseCrossover {
@@ -97,6 +101,7 @@ struct PhaseCrossover {
   double phase_deg = 0.0;       ///< the level crossed: -180 - 360 k
   int direction = 0;            ///< sign of d(arg L)/dw there (0 tangent)
   bool converged = true;
+  double rel_error_bound = 0.0;  ///< as GainCrossover::rel_error_bound, for arg L
 };
 
 struct NyquistCount {
@@ -126,6 +131,19 @@ struct MarginReport {
   FrequencyRange range;                          ///< of the reported crossovers
   std::vector<GainCrossover> gain_crossovers;    ///< ascending omega
   std::vector<PhaseCrossover> phase_crossovers;  ///< ascending omega
+  /// The largest rel_error_bound of the listed crossovers, and whether it is within
+  /// tol::kCrossoverRelTol times 2 (the accuracy the crossovers are stated to; when not, a
+  /// note names the crossovers that miss it and their bounds).
+  double crossover_rel_error_bound = 0.0;
+  bool crossover_accuracy_met = true;
+  /// The phase crossovers are listed up to this frequency only, below the top of the range,
+  /// when a delay turns the phase more than tol::kSearchMaxDelayHalfTurns half-turns in it
+  /// (the list is truncated; the headline gain margin is over the listed ones); +inf when the
+  /// list covers the range.
+  double phase_crossovers_listed_to_rad_s = std::numeric_limits<double>::infinity();
+  /// When the list is truncated: about how many phase crossovers the range holds (the fall of
+  /// the unwrapped phase across the range over 360 deg, rounded); 0 otherwise.
+  double phase_crossovers_in_range = 0.0;
   double gain_margin = std::numeric_limits<double>::infinity();
   double gain_margin_db = std::numeric_limits<double>::infinity();
   double gain_margin_omega_rad_s = std::numeric_limits<double>::quiet_NaN();

@@ -49,6 +49,15 @@ inline constexpr double kSearchMinRelWidth = 1e-13;
 /// Most intervals one crossing search may examine before it stops and says so.
 inline constexpr int kSearchMaxIntervals = 200000;
 
+/// Highest order (degree of N or D) of a loop the frequency analyses take (FrequencyEvaluator:
+/// bode, margins, nyquist, nichols, the closed-loop peaks, disk margins); above, InputError
+/// naming the order. The certified crossing search keeps 4 terms per root at each of up to
+/// kSearchMaxIntervals nodes (32 n bytes a node: 1 GB at order 150) and spends O(n) per
+/// interval bound; 1/(s^150 + 1) takes 10 to 20 s, a loop of order 200 minutes and gigabytes.
+/// At such orders the response of an expanded polynomial is also seldom accurate ((s+1)^n
+/// loses 0.15 n digits; MarginReport::crossover_accuracy_met says so).
+inline constexpr int kFrequencyMaxOrder = 150;
+
 /// An interval the search cannot resolve is a tangent crossing when the function comes within
 /// this (ln|L| or radians) of the level there.
 inline constexpr double kTangentCrossing = 1e-9;
@@ -161,5 +170,30 @@ inline constexpr double kResponseDerivativeStep = 1e-5;
 /// The closed-loop bandwidth is searched up to this many decades above the range when |T| is
 /// still above its -3 dB level at the top of the range.
 inline constexpr double kBandwidthExtraDecades = 12.0;
+
+// --- Frequency-response data (frd.hpp) -----------------------------------------------------------
+/// The Nyquist verdict of measured data needs the low end settled: the slope of the magnitude
+/// over the two lowest points within this of -20 q dB/decade for an integer q >= 0 (in units of
+/// 20 dB/decade) ...
+inline constexpr double kFrdLowSlope = 0.1;
+
+/// ... and the phase at the lowest point within this many degrees of -q 90 deg (mod 180 deg).
+inline constexpr double kFrdLowPhaseDeg = 30.0;
+
+/// The winding of 1 + L along the interpolated data: each interval between two given points is
+/// bisected (in ln w) until every step of arg(1 + L) is below this many degrees ...
+inline constexpr double kFrdMaxWindingStepDeg = 10.0;
+
+/// ... at most this many times (an interval that still steps more leaves the verdict undecided:
+/// the curve passes too close to -1).
+inline constexpr int kFrdMaxBisections = 40;
+
+/// The peaks of |S|, |T| and of the disk-margin function on the interpolated data: every
+/// interval is sampled at this many points, and the largest is refined by golden-section search
+/// to tol::kPeakLogFrequencyTol in ln w.
+inline constexpr int kFrdPeakSamplesPerInterval = 16;
+
+/// Most rows a frequency-response data file may have.
+inline constexpr int kFrdMaxRows = 1000000;
 
 }  // namespace locus::tol

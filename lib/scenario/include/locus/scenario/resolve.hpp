@@ -8,6 +8,10 @@
 //                                     its [model] is state_space or mass_chain
 //   * a transfer-function expression  "0.77*exp(-0.5*s)/s"   (parsed when built: parameter values
 //                                     given with -p are part of the expression)
+//   * frequency-response data         "loop.csv" (a MODEL ending in .csv, frd_csv.hpp), or a
+//                                     scenario file whose [model] is frd = "loop.csv": only the
+//                                     frequency commands take it (LoadFrdModel); BuildModel
+//                                     refuses it, naming them
 //
 // LoadModel (model_source.hpp) and LoadAnyModel (sparse_model.hpp) are ParseModelSpec followed
 // by BuildModel; LoadModel refuses the sparse forms, naming the commands that accept them.
@@ -16,6 +20,7 @@
 #include <optional>
 #include <string>
 
+#include "locus/frequency/frd.hpp"
 #include "locus/model/expression.hpp"
 #include "locus/pilot/scenarios.hpp"
 #include "locus/scenario/model_source.hpp"
@@ -25,7 +30,7 @@
 namespace locus {
 
 struct ModelSpec {
-  enum class Kind { kExpression, kBuiltin, kScenarioFile, kMassChain };
+  enum class Kind { kExpression, kBuiltin, kScenarioFile, kMassChain, kFrd };
   Kind kind = Kind::kExpression;
   std::string text{};                ///< the MODEL as given
   std::string input_name = "MODEL";  ///< how errors name it
@@ -40,7 +45,10 @@ struct ModelSpec {
   /// A sparse state-space model (mass-chain spec, or a state_space / mass_chain scenario file):
   /// BuildModel sets ModelSource::sparse, and only the response-based analyses apply.
   bool IsSparse() const;
-  /// "expression", "builtin", "scenario-file" or "mass-chain".
+  /// Frequency-response data: a .csv MODEL (kFrd, `text` is the file) or a scenario file whose
+  /// [model] is frd.
+  bool IsFrd() const;
+  /// "expression", "builtin", "scenario-file", "mass-chain" or "frd".
   std::string KindName() const;
 };
 
@@ -60,5 +68,15 @@ ModelSpec ParseDenseModelSpec(const std::string& text, const std::string& input_
 /// SparseModelParameters says. Throws InputError for an unknown name or a model that does not
 /// build; NumericalError as the model's construction does.
 ModelSource BuildModel(const ModelSpec& spec, const Parameters& parameters = {});
+
+/// The data of a frequency-response MODEL (spec.IsFrd()): the CSV read with `column` (empty: a
+/// scenario's model.column, else the file's one response), P from `open_loop_rhp_poles` (empty:
+/// a scenario's model.open_loop_rhp_poles, else unknown). Throws InputError as frd_csv.hpp says.
+FrequencyResponseData LoadFrdModel(const ModelSpec& spec, const std::string& column = "",
+                                   std::optional<int> open_loop_rhp_poles = std::nullopt);
+
+/// The refusal of a frequency-response MODEL by a command that needs a model (InputError naming
+/// `input_name` and the commands that accept data).
+[[noreturn]] void RefuseFrdModel(const std::string& input_name, const std::string& text);
 
 }  // namespace locus

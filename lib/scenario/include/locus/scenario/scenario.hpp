@@ -15,6 +15,10 @@
 //   # state_space = { a = "A.mtx", b = "B.mtx", c = "C.mtx" }   a sparse model (Matrix Market
 //   # mass_chain = "5000,c=0.02"        files) or the mass-chain generator; optional series =
 //   #                                   "EXPR" and pilot = "hess-row6": see sparse_model.hpp
+//   # frd = "loop.csv"                  frequency-response data (frd_csv.hpp; relative to the
+//   #                                   scenario's folder), optional open_loop_rhp_poles = P and
+//   #                                   column = "NAME" (a `locus measure --csv` response); only
+//   #                                   bode, nyquist, nichols and margins take it
 //   gain_name = "K"           # optional: the parameter that is the loop gain (the locus gain)
 //
 //   [analysis]                # every key optional
@@ -32,11 +36,13 @@
 // with the file, line and column, and the dotted key.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "locus/model/expression.hpp"
+#include "locus/model/state_space.hpp"
 #include "locus/scenario/model_source.hpp"
 
 namespace locus {
@@ -58,6 +64,18 @@ struct ScenarioSparseModel {
   std::string mass_chain;  ///< "N[,key=value...]" (the text after "mass-chain:")
   std::string series;      ///< a transfer-function expression in series (may be empty)
   std::string pilot;       ///< a built-in scenario whose pilot is put in series (may be empty)
+  /// An inline dense state space answered through its response function (above
+  /// tol::kStateSpaceToTransferMaxStates states, or an ill-conditioned conversion): the model,
+  /// and why it is not converted (the reports repeat it).
+  std::shared_ptr<const StateSpace> dense;
+  std::string dense_reason;
+};
+
+/// Frequency-response data of a scenario ([model] frd = "..."; locus/scenario/frd_csv.hpp).
+struct ScenarioFrd {
+  std::string file;    ///< resolved against the scenario's folder
+  std::string column;  ///< model.column ("" none)
+  std::optional<int> open_loop_rhp_poles;
 };
 
 struct ScenarioPlot {
@@ -75,7 +93,8 @@ struct Scenario {
   std::vector<ScenarioPlot> plots;
 
   // The model recipe (exactly one kind is set).
-  std::string model_kind;  ///< "expression", "zpk", "builtin", "state_space", "mass_chain"
+  /// "expression", "zpk", "builtin", "state_space", "mass_chain", "frd"
+  std::string model_kind;
   std::string expression;
   std::vector<Complex> zeros, poles;
   double gain = 1.0;
@@ -84,9 +103,11 @@ struct Scenario {
   std::string gain_name;
   std::size_t model_line = 0;  ///< where [model] is, for error messages
   ScenarioSparseModel sparse;  ///< for "state_space" and "mass_chain"
+  ScenarioFrd frd;             ///< for "frd"
 
   /// The model with `overrides` applied on top of `parameters` (an override of a name that is
-  /// not a parameter is an InputError listing the known ones).
+  /// not a parameter is an InputError listing the known ones). Frequency-response data are no
+  /// model: InputError (LoadFrdModel of resolve.hpp reads them).
   ModelSource Build(const Parameters& overrides = {}) const;
 };
 
