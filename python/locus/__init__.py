@@ -9,7 +9,8 @@ Models
     tf, parse, series, parallel, feedback, pade, minreal, poles, zeros, as_tf,
     from_control, to_control, load_model, TransferFunction
 Analyses
-    margin, stability_margins, root_locus (exact-delay locus in a window for a delay loop),
+    margin, stability_margins, disk_margins, root_locus (exact-delay locus in a window for a
+    delay loop),
     bode, nyquist, nichols, closed_loop_poles, closed_loop_poles_in_window, jw_crossings
 Studies
     sweep, solve
@@ -51,6 +52,7 @@ from ._models import (
 from ._analyses import (
     margin,
     stability_margins,
+    disk_margins,
     root_locus,
     bode,
     nyquist,
@@ -74,7 +76,7 @@ __all__ = [
     "FrequencyData", "NyquistData", "SolveResult", "SPlaneWindow", "WindowCrossing",
     "tf", "parse", "series", "parallel", "feedback", "pade", "minreal", "poles", "zeros",
     "as_tf", "from_control", "to_control", "load_model",
-    "margin", "stability_margins", "root_locus", "bode", "nyquist", "nichols",
+    "margin", "stability_margins", "disk_margins", "root_locus", "bode", "nyquist", "nichols",
     "closed_loop_poles", "closed_loop_poles_in_window", "jw_crossings", "sweep", "solve", "measures", "pilot", "paper",
     "__version__",
 ]

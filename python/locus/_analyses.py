@@ -101,6 +101,49 @@ def stability_margins(sys, pade=None, omega_range=None, closed_loop_poles=True):
                                     bool(closed_loop_poles))
 
 
+def disk_margins(sys, skew=0.0, omega_range=None, full=False):
+    """Disk margin of the unity negative-feedback loop around L = sys (exact delay).
+
+    python-control's ``disk_margins(L, omega, skew)`` conventions for the result, without its
+    frequency grid: the smallest alpha over all frequencies is found and refined (not sampled).
+
+    Parameters
+    ----------
+    sys : TransferFunction or anything ``locus.as_tf`` accepts
+        The open loop L(s).
+    skew : float
+        sigma: 0 balanced (S - T)/2, 1 the sensitivity S, -1 the complementary T.
+    omega_range : (float, float), optional
+        Frequencies searched, rad/s (default: from the poles, zeros and delay).
+    full : bool
+        Return the whole ``DiskMarginReport`` (frequency, interval, curve, notes) instead.
+
+    Returns
+    -------
+    DM : float
+        The disk margin alpha_min = 1 / max_w |S + (sigma - 1)/2|.
+    DGM : float
+        Disk-based gain margin, dB: min(-gain_lo_db, gain_hi_db) (inf when unbounded).
+    DPM : float
+        Disk-based phase margin, deg.
+
+    Notes
+    -----
+    Seiler, Packard and Gahinet (IEEE CSM 2020), as python-control's and MATLAB's: alpha(w) =
+    1/|S(jw) + (sigma - 1)/2| is minimised as the peak of |S + (sigma - 1)/2| (the search of the
+    closed-loop peaks of ``locus margins``: a grid refined around 1 + L, then the zero of
+    d ln|F|/d ln w by Brent's method). The gain interval and phase margin follow from alpha in
+    closed form. Meaningful only for a stable closed loop; the Nyquist verdict is computed
+    first (``report.closed_loop_stable``; a note says when it is not stable or undecided).
+    """
+    lo, hi = _range(omega_range)
+    r = _locus.disk_margins(as_tf(sys), float(skew), lo, hi)
+    if full:
+        return r
+    v = r.margin
+    return v.alpha, min(-v.gain_lo_db, v.gain_hi_db), v.phase_deg
+
+
 def bode(sys, omega=None, omega_range=None, points=None, pade=None, adaptive=True):
     """Bode data of sys: magnitude (dB) and unwrapped phase (deg) against omega (rad/s).
 

@@ -234,6 +234,37 @@ crossover of that kind.
           "The JSON of `locus margins --json` as a dict.");
 }
 
+void BindDiskMarginTypes(py::module_& m) {
+  py::class_<DiskMarginValues>(m, "DiskMarginValues",
+                               "alpha, the disk's gain interval [gain_lo, gain_hi] (ratios and "
+                               "dB) and its phase margin (deg).")
+      .def_readonly("alpha", &DiskMarginValues::alpha)
+      .def_readonly("gain_lo", &DiskMarginValues::gain_lo)
+      .def_readonly("gain_hi", &DiskMarginValues::gain_hi)
+      .def_readonly("gain_lo_db", &DiskMarginValues::gain_lo_db)
+      .def_readonly("gain_hi_db", &DiskMarginValues::gain_hi_db)
+      .def_readonly("phase_deg", &DiskMarginValues::phase_deg);
+  py::class_<DiskMarginReport>(m, "DiskMarginReport", R"doc(
+The disk margin of the loop (locus.disk_margins(L, full=True)): ``margin`` (DiskMarginValues at
+the smallest alpha), ``omega_rad_s`` where it is reached (0: DC, inf: infinity), ``skew``,
+``closed_loop_stable``, ``converged``, ``range`` searched, ``notes``, and the curve over the
+search frequencies (``curve_omega``, ``curve_alpha``).
+)doc")
+      .def_readonly("skew", &DiskMarginReport::skew)
+      .def_readonly("margin", &DiskMarginReport::margin)
+      .def_readonly("omega_rad_s", &DiskMarginReport::omega_rad_s)
+      .def_readonly("where", &DiskMarginReport::where)
+      .def_readonly("converged", &DiskMarginReport::converged)
+      .def_readonly("range", &DiskMarginReport::range)
+      .def_readonly("closed_loop_stable", &DiskMarginReport::closed_loop_stable)
+      .def_readonly("notes", &DiskMarginReport::notes)
+      .def_property_readonly("curve_omega",
+                             [](const DiskMarginReport& r) { return ToArray(r.curve_omega_rad_s); })
+      .def_property_readonly("curve_alpha", [](const DiskMarginReport& r) {
+        return Column(r.curve, [](const DiskMarginValues& v) { return v.alpha; });
+      });
+}
+
 void BindCurveTypes(py::module_& m) {
   py::class_<BodeData>(m, "FrequencyData",
                        "Bode or Nichols data: omega (rad/s), magnitude_db, phase_deg (unwrapped).")
@@ -258,6 +289,7 @@ void BindCurveTypes(py::module_& m) {
 void BindAnalyses(py::module_& m) {
   BindMarginTypes(m);
   BindCurveTypes(m);
+  BindDiskMarginTypes(m);
 
   m.def(
       "stability_margins",
@@ -284,6 +316,25 @@ void BindAnalyses(py::module_& m) {
                               r.phase_margin_omega_rad_s);
       },
       py::arg("loop"));
+  m.def(
+      "disk_margins",
+      [](const TF& loop, double skew, double omega_min, double omega_max) {
+        DiskMarginOptions o;
+        o.skew = skew;
+        o.omega_min_rad_s = omega_min;
+        o.omega_max_rad_s = omega_max;
+        std::string why;
+        if (!o.IsValid(&why)) throw InputError({.input = "disk margin options"}, why);
+        py::gil_scoped_release unlocked;
+        MarginOptions mo;
+        mo.omega_min_rad_s = omega_min;
+        mo.omega_max_rad_s = omega_max;
+        mo.closed_loop_poles = false;
+        o.closed_loop_stable = Margins(loop, mo).closed_loop_stable;
+        return DiskMargins(loop, o);
+      },
+      py::arg("loop"), py::arg("skew") = 0.0, py::arg("omega_min") = 0.0,
+      py::arg("omega_max") = 0.0);
   m.def(
       "bode",
       [](const TF& loop, double omega_min, double omega_max, int points, bool adaptive) {

@@ -155,3 +155,35 @@ def test_help_explains_method_and_limits():
     doc = locus.margin.__doc__
     for words in ("(gm, pm, wcg, wcp)", "rad/s", "Method", "Limits", "exact"):
         assert words in doc
+
+
+def test_disk_margins_balanced_closed_form_and_the_margins_json():
+    # L = 2/(s+1)^3 is stable in closed loop; alpha = 1/max|S - 1/2| over w, with S = 1/(1 + L).
+    L = locus.tf([2], [1, 3, 3, 1])
+    dm, dgm, dpm = locus.disk_margins(L)
+    w = np.logspace(-3, 3, 200001)
+    s = 1j * w
+    S = 1.0 / (1.0 + 2.0 / (s + 1.0) ** 3)
+    alpha_grid = 1.0 / np.abs(S - 0.5).max()
+    assert dm == pytest.approx(alpha_grid, rel=1e-7) and dm <= alpha_grid * (1 + 1e-12)
+    # balanced disk: lo = (2 - a)/(2 + a), hi = 1/lo, theta = 2 atan(a/2)
+    assert dgm == pytest.approx(20 * math.log10((2 + dm) / (2 - dm)), rel=1e-12)
+    assert dpm == pytest.approx(math.degrees(2 * math.atan(dm / 2)), rel=1e-12)
+    r = locus.disk_margins(L, full=True)
+    d = locus.stability_margins(L).closed_loop["disk_margin"]
+    assert r.margin.alpha == pytest.approx(d["alpha"], rel=1e-14)
+    assert r.closed_loop_stable is True and r.curve_alpha.shape == r.curve_omega.shape
+    # skew 1: alpha = 1/Ms
+    ms = locus.stability_margins(L).closed_loop["sensitivity_peak"]["ms"]
+    assert locus.disk_margins(L, skew=1.0)[0] == pytest.approx(1.0 / ms, rel=1e-10)
+
+
+def test_disk_margins_equal_python_control(control):
+    L = locus.tf([2], [1, 3, 3, 1])
+    w = np.logspace(-2, 2, 20001)
+    for skew in (0.0, 1.0, -1.0):
+        theirs = control.disk_margins(control.tf([2], [1, 3, 3, 1]), w, skew=skew)
+        ours = locus.disk_margins(L, skew=skew)
+        assert ours[0] == pytest.approx(theirs[0], rel=1e-6)
+        assert ours[1] == pytest.approx(theirs[1], rel=1e-5)
+        assert ours[2] == pytest.approx(theirs[2], rel=1e-5)
