@@ -13,6 +13,17 @@ namespace locus::io {
 void WriteFileAtomic(const std::string& path, const std::string& content) {
   namespace fs = std::filesystem;
   const fs::path target(path);
+  // As StagedOutputs: the finished file is moved into place by a rename, which would put a
+  // regular file where a device (/dev/null) or FIFO was, and cannot replace a folder.
+  std::error_code probe;
+  if (fs::is_directory(target, probe)) {
+    throw InputError({.input = path}, "is a directory: an output must name a file");
+  }
+  if (fs::exists(target, probe) && !fs::is_regular_file(target, probe)) {
+    throw InputError({.input = path},
+                     "is a device, FIFO or socket, not a regular file: an output must name a "
+                     "regular file");
+  }
   std::random_device rd;
   const fs::path tmp = target.parent_path() /
                        ("." + target.filename().string() + ".tmp" + std::to_string(rd() % 1000000));
