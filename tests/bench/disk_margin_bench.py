@@ -16,35 +16,13 @@ printed alone, saying so.
 
 import argparse
 import math
-import statistics
 import sys
-import time
 import warnings
 
 import numpy as np
 
 import locus
-
-
-def per_call(f, seconds):
-    f()
-    n = 1
-    while True:
-        t = time.perf_counter()
-        for _ in range(n):
-            f()
-        dt = time.perf_counter() - t
-        if dt > seconds / 25:
-            break
-        n *= 2
-    batch = max(1, int(n * (seconds / 5) / dt))
-    times = []
-    for _ in range(5):
-        t = time.perf_counter()
-        for _ in range(batch):
-            f()
-        times.append((time.perf_counter() - t) / batch)
-    return statistics.median(times)
+from python_bench import per_call  # the same timing (median of 5 batches), same folder
 
 
 def pair(w, zeta):
