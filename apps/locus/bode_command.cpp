@@ -178,8 +178,9 @@ int RunBode(const BodeState& state) {
 
 Runner Setup(CLI::App& sub) {
   auto state = std::make_shared<BodeState>();
-  AddFrequencyOptions(sub, &state->frequency,
-                      {.csv = "write omega_rad_s,magnitude_db,phase_deg to FILE"});
+  AddFrequencyOptions(
+      sub, &state->frequency,
+      {.csv = "write omega_rad_s,magnitude_db,phase_deg to FILE", .plot_axes = BodeAxes()});
   sub.add_flag("--closed-loop", state->closed_loop,
                "the closed loop T = L/(1 + L) (unity negative feedback), evaluated from L(jw) "
                "with the delay inside the loop");

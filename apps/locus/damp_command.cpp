@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "delay_option.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/closed_loop_poles.hpp"
@@ -28,6 +29,7 @@ struct State {
   std::vector<std::string> parameters;
   std::string csv;
   std::string json;
+  std::string delay;
 };
 
 std::string Cell(const std::string& s, std::size_t width) {
@@ -46,11 +48,14 @@ int Run(const State& s) {
                      "must be a finite number");
   }
   ModelInput input = LoadModelInput(s.model, ParseParamAssignments(s.parameters));
-  AnalysisChoices(input.scenario).Report();
+  AnalysisChoices choices(input.scenario);
+  const DelayChoice chosen = ChooseDelay(choices, s.delay, input.model.loop);
+  choices.Report();
   const ModelSource& model = input.model;
   const bool closed = s.closed_loop || s.gain.has_value();
   const double gain = s.gain.value_or(model.nominal_gain);
-  const TransferFunction loop = s.gain ? model.loop.Scaled(gain / model.nominal_gain) : model.loop;
+  const TransferFunction loop =
+      s.gain ? chosen.loop.Scaled(gain / model.nominal_gain) : chosen.loop;
   std::vector<Complex> poles;
   std::vector<std::string> notes;
   if (closed) {
@@ -74,13 +79,18 @@ int Run(const State& s) {
     j["gain_name"] = model.gain_name;
     j["gain"] = gain;
     j["notes"] = notes;
+    if (model.loop.HasDelay())
+      j["delay_model"] =
+          chosen.pade_order > 0 ? "pade:" + std::to_string(chosen.pade_order) : "exact";
     outputs.WriteText(s.json, j.dump(2) + "\n");
   }
   const std::vector<std::string> written = outputs.Paths();
   outputs.Commit();
   std::cout << "model  " << model.name << "  (" << model.kind << ")\n"
             << "poles  of the " << (closed ? "closed loop 1 + L = 0" : "open loop L") << ", "
-            << model.gain_name << " = " << locus::Format(gain, 10) << "\n\n"
+            << model.gain_name << " = " << locus::Format(gain, 10) << "\n";
+  if (chosen.pade_order > 0) std::cout << "delay  " << chosen.Describe(model.loop) << "\n";
+  std::cout << "\n"
             << "  " << Cell("pole", 36) << Cell("zeta", 14) << Cell("wn_rad_s", 16)
             << Cell("time_constant_s", 18) << "damped_frequency_rad_s\n";
   for (const io::DampEntry& e : table) {
@@ -109,6 +119,7 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("--csv", s->csv,
                  "write re_1_s,im_rad_s,wn_rad_s,zeta,time_constant_s,damped_frequency_rad_s");
   sub.add_option("--json", s->json, "write {\"poles\": [...], ...} to FILE");
+  AddDelayOption(sub, &s->delay);
   return [s] { return Run(*s); };
 }
 

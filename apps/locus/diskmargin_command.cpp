@@ -103,7 +103,7 @@ int RunDiskMargin(const DiskMarginState& state) {
   StagedOutputs out;
   if (!st.csv.empty()) out.WriteText(st.csv, io::DiskMarginCsv(report));
 #if LOCUS_HAVE_PLOTS
-  if (!st.plot.path.empty()) out.LinePlot(st.plot.path, DiskMarginFigure(report, title));
+  if (!st.plot.path.empty()) out.LinePlot(st.plot, DiskMarginFigure(report, title));
 #endif
   out.Commit();
   if (st.json) {
@@ -124,7 +124,10 @@ Runner Setup(CLI::App& sub) {
        .points = false,
        .json = "print JSON: the disk margin and the whole curve",
        .csv = "write the curve to FILE: omega_rad_s,alpha,gain_margin_lo,gain_margin_hi,"
-              "gain_margin_lo_db,gain_margin_hi_db,phase_margin_deg"});
+              "gain_margin_lo_db,gain_margin_hi_db,phase_margin_deg",
+       .plot_axes = {.x = "the frequency in rad/s (logarithmic: LO > 0)",
+                     .y = "the disk margin α (the top panel)",
+                     .log_x = true}});
   sub.add_option("--skew", state->skew,
                  "skew sigma (default 0, balanced; 1: S-based, alpha = 1/Ms; -1: T-based, "
                  "alpha = 1/Mt)");

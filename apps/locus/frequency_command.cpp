@@ -22,7 +22,7 @@ void AddFrequencyOptions(CLI::App& sub, FrequencyCommandOptions* o,
   }
   sub.add_flag("--json", o->json, help.json);
   sub.add_option("--csv", o->csv, help.csv);
-  AddPlotOptions(sub, &o->plot);
+  AddPlotOptions(sub, &o->plot, help.plot_axes);
   sub.add_option("--column", o->column,
                  "frequency-response data: the response NAME of a file holding several (columns "
                  "NAME_db,NAME_deg as `locus measure --csv` writes, or NAME_re,NAME_im)")

@@ -47,7 +47,8 @@ struct FrequencyOptionHelp {
   std::string range = "WMIN:WMAX in rad/s (default: from the model)";
   bool points = true;  ///< the command takes --points (margins has no grid)
   std::string json = "print JSON";
-  std::string csv{};  ///< what --csv FILE writes
+  std::string csv{};     ///< what --csv FILE writes
+  PlotAxes plot_axes{};  ///< what --xlim and --ylim set on the command's figure
 };
 
 /// Adds the family's options to `sub`; the values go to *options, which must outlive the parse.

@@ -187,7 +187,8 @@ Runner Setup(CLI::App& sub) {
        .points = false,
        .json = "print JSON instead of a table",
        .csv = "write one row per crossover to FILE: kind,omega_rad_s,phase_deg,"
-              "phase_margin_deg,delay_margin_s,magnitude,gain_margin,gain_margin_db"});
+              "phase_margin_deg,delay_margin_s,magnitude,gain_margin,gain_margin_db",
+       .plot_axes = BodeAxes()});
   sub.add_option("--skew", state->skew,
                  "skew sigma of the disk margin (default 0, balanced; 1: S-based, -1: T-based)");
   return [state] { return RunMargins(*state); };

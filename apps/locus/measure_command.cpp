@@ -172,7 +172,7 @@ Runner Setup(CLI::App& sub) {
   AddSimOptions(sub, state.get(),
                 "write the table to FILE: omega_rad_s, measured and model dB and deg of Y_p and "
                 "Y_p Y_c, remnant_share",
-                false);
+                false, BodeAxes());
   return [state] { return Run(*state); };
 }
 

@@ -40,7 +40,8 @@ Runner Setup(CLI::App& sub) {
   auto state = std::make_shared<FrequencyCommandOptions>();
   AddFrequencyOptions(sub, state.get(),
                       {.json = "print the curve as JSON",
-                       .csv = "write omega_rad_s,phase_deg,magnitude_db to FILE"});
+                       .csv = "write omega_rad_s,phase_deg,magnitude_db to FILE",
+                       .plot_axes = NicholsAxes()});
   return [state] { return RunCurveCommand(*state, kNichols); };
 }
 

@@ -38,9 +38,10 @@ const CurveCommand<NyquistData> kNyquist {
 
 Runner Setup(CLI::App& sub) {
   auto state = std::make_shared<FrequencyCommandOptions>();
-  AddFrequencyOptions(
-      sub, state.get(),
-      {.json = "print the curve as JSON", .csv = "write omega_rad_s,real,imag to FILE"});
+  AddFrequencyOptions(sub, state.get(),
+                      {.json = "print the curve as JSON",
+                       .csv = "write omega_rad_s,real,imag to FILE",
+                       .plot_axes = NyquistAxes()});
   return [state] { return RunCurveCommand(*state, kNyquist); };
 }
 

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
+#include "delay_locus.hpp"
 #include "figures.hpp"
 #include "locus/core/format.hpp"
 
@@ -127,6 +129,29 @@ std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& s) {
     out.push_back({"fig12_outer_locus_detail",
                    "Fig. 12, detail: the dominant branches and the first j omega crossing",
                    std::move(detail)});
+  }
+  {
+    // Fig. 12 with the exact delay: the branches of the quasi-polynomial in the default window
+    // (the dominant region), the traced Pade locus dashed over them.
+    RootLocusOptions options;
+    options.at_gain = s.fig12.nominal_gain;
+    const DelayRootLocusResult exact = TraceExactDelayLocus(
+        s.fig12.gain_function, options, std::nullopt, {.input = "Fig. 12 exact-delay window"});
+    LocusFigureExtras extras;
+    extras.gain_name = s.fig12.gain_name;
+    const std::string pade = "Padé(" + std::to_string(s.fig12.pade_order) + ")";
+    std::string caption = "Fig. 12 with the exact delay: the branches of the quasi-polynomial in " +
+                          exact.window.ToString() + " (Re s, Im s), " + pade + " dashed";
+    if (!exact.locus.jw_crossings.empty()) {
+      const JwCrossing& c = exact.locus.jw_crossings.front();
+      caption += "; first j omega crossing " + locus::Format(c.omega_rad_s, 6) + " rad/s at " +
+                 s.fig12.gain_name + " = " + locus::Format(c.gain, 6);
+    }
+    out.push_back({"fig12_outer_locus_exact", caption,
+                   ExactLocusFigure(exact,
+                                    "Fig. 12: outer loop, row 6, Y_c = K_v/s, exact delay (" +
+                                        pade + " dashed), gain " + s.fig12.gain_name,
+                                    extras, &s.fig12.locus, s.fig12.pade_order)});
   }
   out.push_back({"fig6_bode_ap1",
                  "Fig. 6: Bode plot of Y_p Y_c, Table 1 row 4 with AP1 (margins marked)",

@@ -22,7 +22,8 @@ struct PaperFigure {
 #endif
 };
 
-/// fig11, fig12 (whole and detail), the Bode plots of Figs. 6, 9, 10 and the Table 2 comparison.
+/// fig11, fig12 (whole and detail, Pade; and with the exact delay), the Bode plots of Figs. 6, 9,
+/// 10 and the Table 2 comparison.
 std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& study);
 
 }  // namespace locus::cli

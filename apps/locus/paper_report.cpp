@@ -128,6 +128,13 @@ std::string PaperReportMarkdown(const pilot::PaperStudy& s,
   md << "\n\n";
   Embed(md, figures, "fig12_outer_locus");
   Embed(md, figures, "fig12_outer_locus_detail");
+  md << "The same locus with the exact delay exp(-0.5 s): the branches of the quasi-polynomial "
+        "inside a window of the s-plane, traced without any approximant, with the "
+     << f12.delay_model
+     << " branches dashed over them, so that one sees where the approximant is faithful (near "
+        "the dominant branches and the first crossing) and where it is not (its extra poles and "
+        "zeros stand for the delay's infinitely many branches).\n\n";
+  Embed(md, figures, "fig12_outer_locus_exact");
 
   // Bode figures.
   const auto loop_section = [&](const pilot::LoopStudy& l, const std::string& stem) {

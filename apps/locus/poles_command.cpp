@@ -1,5 +1,5 @@
-// `locus poles MODEL [--json] [--csv FILE] [--param NAME=VALUE]...`: gain, delay, poles and zeros
-// of a model.
+// `locus poles MODEL [--json] [--csv FILE] [--delay exact|pade:N] [--param NAME=VALUE]...`: gain,
+// delay, poles and zeros of a model.
 //
 //   G(s) = gain * prod(s - z) / prod(s - p) * exp(-delay_s s),   gain = lead(N) / lead(D)
 //
@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "delay_option.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/polynomial.hpp"
 #include "locus/io/io.hpp"
@@ -91,15 +92,19 @@ void PrintRoots(const char* title, const RootsResult& r) {
 }
 
 int RunPoles(const std::string& spec, bool json, const std::vector<std::string>& assignments,
-             const std::string& csv) {
+             const std::string& csv, const std::string& delay) {
   Parameters parameters;
   parameters = ParseParamAssignments(assignments);
 
   ModelSource model;
+  DelayChoice chosen;
   try {
     ModelInput input = LoadModelInput(spec, parameters);
-    // poles takes no analysis option: a scenario file's [analysis] keys are listed as unused.
-    AnalysisChoices(input.scenario).Report();
+    // poles takes only analysis.delay: a scenario file's other [analysis] keys are listed as
+    // unused.
+    AnalysisChoices choices(input.scenario);
+    chosen = ChooseDelay(choices, delay, input.model.loop);
+    choices.Report();
     model = std::move(input.model);
   } catch (const InputError& e) {
     if (e.where().input != "MODEL" || !e.where().position) throw;
@@ -107,7 +112,7 @@ int RunPoles(const std::string& spec, bool json, const std::vector<std::string>&
     ShowCaret(spec, e.where());
     return 2;
   }
-  const TransferFunction& g = model.loop;
+  const TransferFunction& g = chosen.loop;
   const RootsResult poles = RootsOf(g.Den(), "denominator");
   const RootsResult zeros = RootsOf(g.Num(), "numerator");
   // What the roots achieved, against what they state (a note and a JSON flag when short).
@@ -122,6 +127,9 @@ int RunPoles(const std::string& spec, bool json, const std::vector<std::string>&
 
   if (json) {
     nlohmann::json j = io::PolesToJson(g, poles, zeros);
+    if (model.loop.HasDelay())
+      j["delay_model"] =
+          chosen.pade_order > 0 ? "pade:" + std::to_string(chosen.pade_order) : "exact";
     j["accuracy"] = {{"poles", io::RootsAccuracyToJson(poles, poles_check)},
                      {"zeros", io::RootsAccuracyToJson(zeros, zeros_check)}};
     std::cout << j.dump(2) << "\n";
@@ -132,6 +140,9 @@ int RunPoles(const std::string& spec, bool json, const std::vector<std::string>&
             << "gain     " << locus::Format(g.ZpkGain(), 14)
             << "   (zero/pole/gain: lead(N)/lead(D))\n"
             << "delay_s  " << locus::Format(g.Delay(), 14) << "\n";
+  if (chosen.pade_order > 0)
+    std::cout << "delay    " << chosen.Describe(model.loop)
+              << " (--delay pade:" << chosen.pade_order << "): its poles and zeros are listed\n";
   for (const std::string& a : model.assumptions) std::cout << "assumes  " << a << "\n";
   if (g.Num().IsZero()) std::cout << "G = 0: no zeros, no gain\n";
   PrintRoots("poles", poles);
@@ -146,6 +157,7 @@ Runner Setup(CLI::App& sub) {
     bool json = false;
     std::vector<std::string> parameters;
     std::string csv;
+    std::string delay;
   };
   auto state = std::make_shared<State>();
   sub.add_option(
@@ -160,7 +172,10 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("--csv", state->csv,
                  "write one row per distinct root to FILE: "
                  "kind,re_1_s,im_rad_s,wn_rad_s,zeta,multiplicity");
-  return [state] { return RunPoles(state->model, state->json, state->parameters, state->csv); };
+  AddDelayOption(sub, &state->delay);
+  return [state] {
+    return RunPoles(state->model, state->json, state->parameters, state->csv, state->delay);
+  };
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
-// `locus pzmap MODEL [--gain K] [--plot FILE] [--json FILE]`: the pole-zero map of the open loop
-// (poles x, zeros o) and, with --gain K, the closed-loop poles at K (squares; for a delay loop
-// those that locus/delay/closed_loop_poles.hpp lists). Prints the three lists; the plot is the
-// root-locus figure without branches.
+// `locus pzmap MODEL [--gain K] [--delay exact|pade:N] [--plot FILE] [--json FILE]`: the pole-zero
+// map of the open loop (poles x, zeros o) and, with --gain K, the closed-loop poles at K (squares;
+// for a delay loop those that locus/delay/closed_loop_poles.hpp lists). Prints the three lists; the
+// plot is the root-locus figure without branches.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "delay_option.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/closed_loop_poles.hpp"
@@ -27,6 +28,7 @@ struct State {
   std::optional<double> gain;
   std::vector<std::string> parameters;
   std::string json;
+  std::string delay;
   PlotRequest plot;
 };
 
@@ -58,9 +60,11 @@ int Run(const State& s) {
                      "must be a finite number");
   }
   ModelInput input = LoadModelInput(s.model, ParseParamAssignments(s.parameters));
-  AnalysisChoices(input.scenario).Report();
+  AnalysisChoices choices(input.scenario);
+  const DelayChoice chosen = ChooseDelay(choices, s.delay, input.model.loop);
+  choices.Report();
   const ModelSource& model = input.model;
-  const TransferFunction& loop = model.loop;
+  const TransferFunction& loop = chosen.loop;
   const std::vector<Complex> poles = RootsOf(loop.Den(), "poles");
   const std::vector<Complex> zeros = RootsOf(loop.Num(), "zeros");
   std::optional<ClosedLoopPoleList> closed;
@@ -72,6 +76,9 @@ int Run(const State& s) {
                         {"poles", io::ToJson(poles)},
                         {"zeros", io::ToJson(zeros)},
                         {"delay_s", io::Number(loop.Delay())}};
+    if (model.loop.HasDelay())
+      j["delay_model"] =
+          chosen.pade_order > 0 ? "pade:" + std::to_string(chosen.pade_order) : "exact";
     if (closed) {
       j["closed_loop"] = {{"gain_name", model.gain_name},
                           {"gain", io::Number(*s.gain)},
@@ -95,7 +102,9 @@ int Run(const State& s) {
   const std::vector<std::string> written = outputs.Paths();
   outputs.Commit();
   std::cout << "model  " << model.name << "  (" << model.kind << ")\n"
-            << "L(s)   " << loop.ToString() << "\n\n";
+            << "L(s)   " << loop.ToString() << "\n";
+  if (chosen.pade_order > 0) std::cout << "delay  " << chosen.Describe(model.loop) << "\n";
+  std::cout << "\n";
   PrintList("poles x", poles);
   PrintList("zeros o", zeros);
   if (closed) {
@@ -118,7 +127,8 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("-p,--param", s->parameters, "NAME=VALUE: a value for a name used in MODEL");
   sub.add_option("--json", s->json,
                  "write {\"poles\", \"zeros\", \"delay_s\", \"closed_loop\"} to FILE");
-  AddPlotOptions(sub, &s->plot);
+  AddDelayOption(sub, &s->delay);
+  AddPlotOptions(sub, &s->plot, LocusAxes());
   return [s] { return Run(*s); };
 }
 

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <vector>
 
+#include "delay_locus.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/pade.hpp"
@@ -172,28 +173,15 @@ void PrintTable(const ExactLocusRequest& rq, const DelayRootLocusResult& res,
 }  // namespace
 
 int RunExactDelayLocus(const ExactLocusRequest& rq) {
-  DelayRootLocusOptions o;
-  if (!rq.window.empty()) o.window = ParseWindow(rq.window);
-  o.gain_min = rq.options.gain_min;
-  o.gain_max = rq.options.gain_max;
-  o.negative = rq.options.negative;
-  o.at_gain = rq.options.at_gain;
-  DelayRootLocusResult res;
-  try {
-    res = DelayRootLocus(rq.g, o);
-  } catch (const InputError& e) {
-    // The library names its argument "window": here it is the option (or the default window).
-    if (e.where().input != "window") throw;
-    throw InputError({.input = "--window", .text = rq.window.empty() ? e.where().text : rq.window},
-                     e.message());
-  }
+  std::optional<SPlaneWindow> window;
+  if (!rq.window.empty()) window = ParseWindow(rq.window);
+  const DelayRootLocusResult res =
+      TraceExactDelayLocus(rq.g, rq.options, window, {.input = "--window", .text = rq.window});
   std::optional<RootLocusResult> pade;
   std::optional<TransferFunction> pade_g;
   if (rq.compare_pade) {
     pade_g = SubstitutePade(rq.g, *rq.compare_pade);
-    RootLocusOptions po = rq.options;
-    if (po.gain_max <= 0.0) po.gain_max = res.locus.diagnostics.gain_max;
-    pade = RootLocus(*pade_g, po);
+    pade = TracePadeBeside(rq.g, rq.options, res, *rq.compare_pade);
   }
   std::optional<GainAtPoint> point;
   if (rq.point) point = GainForPoint(rq.g, *rq.point, rq.options.negative);
@@ -206,10 +194,11 @@ int RunExactDelayLocus(const ExactLocusRequest& rq) {
                                  ? input.scenario->description
                                  : input.model.name;
     std::string title = "Root locus of " + name + " in " + input.model.gain_name + ", exact delay";
-    plots::RootLocusPlot fig = RootLocusFigure(res.locus, title, rq.extras);
-    fig.gain_name = input.model.gain_name;
-    fig.real_range_1_s = plots::AxisRange{res.window.re_min, res.window.re_max};
-    fig.imag_range_rad_s = plots::AxisRange{res.window.im_min, res.window.im_max};
+    if (pade) title += ", Padé(" + std::to_string(*rq.compare_pade) + ") dashed";
+    LocusFigureExtras extras = rq.extras;
+    extras.gain_name = input.model.gain_name;
+    const plots::RootLocusPlot fig =
+        ExactLocusFigure(res, title, extras, pade ? &*pade : nullptr, rq.compare_pade.value_or(0));
     out.Plot(rq.plot, fig);
   }
 #endif

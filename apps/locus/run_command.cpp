@@ -1,23 +1,32 @@
 // `locus run SCENARIO [-p NAME=VALUE]... [--json]`: everything a scenario file asks for. Prints
 // the margins summary of its loop (the table of `locus margins`, or with --json
 // {"scenario", "description", "analysis", "margins": <locus margins --json>, "plots":
-// [{"type", "file"}]}) and makes every [[plot]] of the file:
+// [{"type", "file", "delay"}]}, "delay" the plot's delay model) and makes every [[plot]] of the
+// file:
 //   bode     Bode plot with every gain and phase crossover and its margin marked (locus bode)
 //   nyquist  Nyquist curve with -1 and the unit circle (locus nyquist)
 //   nichols  Nichols curve with the M contours (locus nichols)
-//   rlocus   root locus in the model's gain variable (locus rlocus); a loop with a delay needs
-//            analysis.delay = "pade:N" (a quasi-polynomial has infinitely many branches)
+//   rlocus   root locus in the model's gain variable (locus rlocus); for a loop with a delay and
+//            delay "exact", the exact-delay locus in a window (delay_locus.hpp), as locus rlocus
 // with the file's [analysis] options (delay, range_rad_s, points for the frequency plots; delay,
-// gains, at_gain for the locus). Plot files are relative to the scenario's folder. All files are
+// gains, at_gain for the locus) and each [[plot]]'s own keys (title, delay, gains, window, xlim,
+// ylim: locus/scenario/scenario.hpp), which apply to that plot only; the margins are those of
+// [analysis]. A key the plot cannot use (a window for a Pade or rational locus) is exit 2 naming
+// plot[N].key and its line. Plot files are relative to the scenario's folder. All files are
 // made or none: a failure in any plot leaves no plot file behind (staged_outputs.hpp).
+#include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "command.hpp"
+#include "delay_locus.hpp"
 #include "figures.hpp"
 #include "frequency_inputs.hpp"
+#include "frequency_options.hpp"
 #include "locus/core/error.hpp"
 #include "locus/delay/pade.hpp"
 #include "locus/frequency/frequency_curves.hpp"
@@ -28,6 +37,7 @@
 #include "locus/model/expression.hpp"
 #include "locus/rootlocus/root_locus.hpp"
 #include "param_option.hpp"
+#include "plot_option.hpp"
 #include "staged_outputs.hpp"
 
 namespace locus::cli::run_command {
@@ -45,61 +55,104 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 }
 
 #if LOCUS_HAVE_PLOTS
-plots::RootLocusPlot LocusFigure(const FrequencyInputs& in, std::size_t index) {
+std::string Num17(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+// "LO:HI" with every digit (ApplyAxisLimits reads it back exactly).
+std::string LimitsText(const std::optional<std::pair<double, double>>& lim) {
+  return lim ? Num17(lim->first) + ":" + Num17(lim->second) : std::string();
+}
+
+// The rlocus [[plot]]: with the exact delay (a loop with a delay and delay "exact") the branches
+// of the quasi-polynomial in a window (delay_locus.hpp), else the rational (or Pade) locus.
+plots::RootLocusPlot LocusFigure(const FrequencyInputs& in, const ScenarioPlot& plot, int pade) {
   const Scenario& sc = *in.input.scenario;
   const ModelSource& model = in.input.model;
-  const std::string key = "plot[" + std::to_string(index) + "]";
+  const std::string key = "plot[" + std::to_string(plot.index) + "]";
   TransferFunction g = model.loop.Scaled(1.0 / model.nominal_gain);
-  if (g.HasDelay()) {
-    if (in.pade_order == 0) {
-      throw InputError({.input = sc.file, .key = key + ".type", .text = "rlocus"},
-                       "the loop has a delay exp(-" + locus::Format(g.Delay()) +
-                           " s): a root locus needs analysis.delay = \"pade:N\" (the exact "
-                           "quasi-polynomial has infinitely many branches)");
-    }
-    g = SubstitutePade(g, in.pade_order);
-  }
   RootLocusOptions options;
-  if (sc.analysis.gains) {
-    options.gain_min = sc.analysis.gains->first;
-    options.gain_max = sc.analysis.gains->second;
+  if (const auto& gains = plot.gains ? plot.gains : sc.analysis.gains) {
+    options.gain_min = gains->first;
+    options.gain_max = gains->second;
   }
   options.at_gain = sc.analysis.at_gain ? *sc.analysis.at_gain : model.nominal_gain;
+  const std::string name = sc.description.empty() ? sc.file : sc.description;
+  std::string title = "Root locus of " + name + " in " + model.gain_name;
+  LocusFigureExtras extras;
+  extras.gain_name = model.gain_name;
+  if (g.HasDelay() && pade == 0) {
+    const DelayRootLocusResult r =
+        TraceExactDelayLocus(g, options, plot.window, plot.Where("window"));
+    if (!r.locus.diagnostics.complete) {
+      std::cerr << "locus: note: " << sc.file << ", " << key << ": the exact-delay locus is "
+                << "INCOMPLETE (" << r.locus.diagnostics.why_incomplete << ")\n";
+    }
+    return ExactLocusFigure(r, plot.title.empty() ? title + ", exact delay" : plot.title, extras);
+  }
+  if (plot.window) {
+    throw InputError(plot.Where("window"),
+                     g.HasDelay()
+                         ? "a window is for the exact-delay locus: this plot traces the "
+                           "delay as pade:" +
+                               std::to_string(pade)
+                         : "a window is for the exact-delay locus: this loop has no delay");
+  }
+  if (g.HasDelay()) {
+    g = SubstitutePade(g, pade);
+    title += ", delay as [" + std::to_string(pade) + "/" + std::to_string(pade) + "] Pade";
+  }
   const RootLocusResult r = RootLocus(g, options);
   if (!r.diagnostics.traced) {
     throw NumericalError(sc.file + ", " + key + ": the root locus was not traced (" +
                          r.diagnostics.why_not_traced + ")");
   }
-  const std::string name = sc.description.empty() ? sc.file : sc.description;
-  std::string title = "Root locus of " + name + " in " + model.gain_name;
-  if (in.pade_order > 0) {
-    title += ", delay as [" + std::to_string(in.pade_order) + "/" + std::to_string(in.pade_order) +
-             "] Pade";
-  }
-  LocusFigureExtras extras;
-  extras.gain_name = model.gain_name;
-  return RootLocusFigure(r, title, extras);
+  return RootLocusFigure(r, plot.title.empty() ? title : plot.title, extras);
 }
 
-plots::Figure MakeFigure(const FrequencyInputs& in, const MarginReport& margins,
-                         const ScenarioPlot& plot, std::size_t index) {
+plots::Figure MakeFigure(const FrequencyInputs& analysis, const MarginReport& margins,
+                         const ScenarioPlot& plot) {
+  // This plot's delay model: its own key, else the [analysis] one.
+  const int pade = plot.delay.empty() ? analysis.pade_order : ParseDelayModel(plot.delay);
+  FrequencyInputs in = analysis;
+  if (pade != analysis.pade_order) {
+    in.pade_order = pade;
+    in.margins.pade_order = pade;
+    in.loop = pade > 0 ? SubstitutePade(in.input.model.loop, pade) : in.input.model.loop;
+  }
+  plots::Figure figure;
   if (plot.type == "bode") {
     const BodeData bode = Bode(in.loop, in.bode);
     MarginOptions mo = in.margins;
     mo.omega_min_rad_s = bode.omega_rad_s.front();
     mo.omega_max_rad_s = bode.omega_rad_s.back();
     mo.closed_loop_poles = false;
-    const MarginReport shown = (mo.omega_min_rad_s == margins.range.lo_rad_s &&
-                                mo.omega_max_rad_s == margins.range.hi_rad_s)
-                                   ? margins
-                                   : Margins(in.input.model.loop, mo);
-    return BodeFigure(bode, &shown, in.Title("Bode"), in.CurveLabel());
+    const MarginReport shown =
+        (pade == analysis.pade_order && mo.omega_min_rad_s == margins.range.lo_rad_s &&
+         mo.omega_max_rad_s == margins.range.hi_rad_s)
+            ? margins
+            : Margins(in.input.model.loop, mo);
+    figure = BodeFigure(bode, &shown, in.Title("Bode"), in.CurveLabel());
+  } else if (plot.type == "nyquist") {
+    figure = NyquistFigure(NyquistCurve(in.loop, in.bode), in.Title("Nyquist"));
+  } else if (plot.type == "nichols") {
+    figure = NicholsFigure(NicholsCurve(in.loop, in.bode), in.Title("Nichols"));
+  } else {
+    figure = LocusFigure(in, plot, pade);
   }
-  if (plot.type == "nyquist")
-    return NyquistFigure(NyquistCurve(in.loop, in.bode), in.Title("Nyquist"));
-  if (plot.type == "nichols")
-    return NicholsFigure(NicholsCurve(in.loop, in.bode), in.Title("Nichols"));
-  return LocusFigure(in, index);
+  if (!plot.title.empty()) std::visit([&plot](auto& f) { f.title = plot.title; }, figure);
+  if (plot.xlim && !(plot.xlim->first > 0.0) && plots::XAxisIsLogarithmic(figure)) {
+    throw InputError(plot.Where("xlim"),
+                     "the x axis of a " + plot.type +
+                         " plot is the frequency on a logarithmic axis: LO must be > 0 rad/s");
+  }
+  if (plot.xlim || plot.ylim) {
+    ApplyAxisLimits(LimitsText(plot.xlim), LimitsText(plot.ylim), plot.Where("xlim").Describe(),
+                    plot.Where("ylim").Describe(), &figure);
+  }
+  return figure;
 }
 #endif
 
@@ -129,7 +182,7 @@ int Run(const State& st) {
   for (std::size_t i = 0; i < sc.plots.size(); ++i) {
     PlotRequest request;
     request.path = sc.plots[i].file;
-    out.Plot(request, MakeFigure(in, margins, sc.plots[i], i));
+    out.Plot(request, MakeFigure(in, margins, sc.plots[i]));
   }
 #else
   if (!sc.plots.empty()) {
@@ -145,8 +198,11 @@ int Run(const State& st) {
     j["analysis"] = in.analysis_summary;
     j["margins"] = io::MarginsToJson(margins);
     j["plots"] = nlohmann::ordered_json::array();
-    for (const ScenarioPlot& p : sc.plots)
-      j["plots"].push_back({{"type", p.type}, {"file", p.file}});
+    for (const ScenarioPlot& p : sc.plots) {
+      j["plots"].push_back({{"type", p.type},
+                            {"file", p.file},
+                            {"delay", p.delay.empty() ? in.DelayModel() : p.delay}});
+    }
     std::cout << j.dump(2) << "\n";
     return 0;
   }

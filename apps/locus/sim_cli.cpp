@@ -41,7 +41,7 @@ bool ShowProgress(const SimCliState& state) {
 }  // namespace
 
 void AddSimOptions(CLI::App& sub, SimCliState* s, const std::string& csv_help,
-                   bool allow_forcing_csv) {
+                   bool allow_forcing_csv, const PlotAxes& plot_axes) {
   const sim::SimulationOptions d;
   sub.add_option("SCENARIO", s->scenario,
                  "a built-in pilot scenario (locus scenarios) or a scenario file with [model] "
@@ -71,7 +71,7 @@ void AddSimOptions(CLI::App& sub, SimCliState* s, const std::string& csv_help,
           },
           "SEED", "seed"));
   sub.add_option("--csv", s->csv, csv_help);
-  AddPlotOptions(sub, &s->plot);
+  AddPlotOptions(sub, &s->plot, plot_axes);
   sub.add_option("-p,--param", s->parameters,
                  "NAME=VALUE: override a scenario parameter (repeatable), e.g. P1=0");
   sub.add_option("--remnant-rms", s->remnant_rms,

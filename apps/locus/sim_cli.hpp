@@ -40,7 +40,7 @@ struct SimCliState {
 /// Adds SCENARIO and the shared options to `sub` (--csv with `csv_help`; --forcing-csv only when
 /// `allow_forcing_csv`).
 void AddSimOptions(CLI::App& sub, SimCliState* state, const std::string& csv_help,
-                   bool allow_forcing_csv);
+                   bool allow_forcing_csv, const PlotAxes& plot_axes = TimeAxes());
 
 /// The pilot/vehicle model of SCENARIO: a built-in pilot scenario name, or a scenario file
 /// whose [model] is `builtin = "..."` (its [parameters] override the built-in's), then -p

@@ -1,8 +1,9 @@
-// `locus solve MODEL --find NAME --such-that MEASURE=VALUE [--bracket LO:HI] [--set NAME=VALUE]
+// `locus solve MODEL --find NAME --such-that MEASURE=VALUE [--bracket LO:HI] [-p NAME=VALUE]...
 // [--delay exact|pade:N] [--rel-tol X] [--max-evaluations N] [--json]`: the value of one
 // parameter at which a measure of locus/study/study.hpp meets a target, by Brent's method, with the
 // residual, the tolerance and the number of evaluations. A bracket without a sign change exits 2;
-// no convergence (or a jump of the measure instead of a root) exits 1.
+// no convergence (or a jump of the measure instead of a root) exits 1. --set NAME=VALUE is an
+// alias of -p NAME=VALUE.
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -26,6 +27,7 @@ struct State {
   std::string such_that;
   std::string bracket;
   std::vector<std::string> set;
+  std::vector<std::string> params;  ///< -p NAME=VALUE (--set is its alias)
   std::string delay = "exact";
   double rel_tol = 0.0;
   int max_evaluations = 0;
@@ -68,9 +70,11 @@ int RunSolve(const State& s) {
   options.measure.pade_order = ParseDelayModel(s.delay);
   options.relative_tolerance = s.rel_tol;
   options.max_evaluations = s.max_evaluations;
-  const Parameters fixed = ParseSetOptions(s.set);
+  const Parameters fixed = FixedParameters(s.params, s.set);
   if (fixed.contains(s.find)) {
-    throw InputError({.input = "--set", .key = s.find}, "'" + s.find + "' is the unknown (--find)");
+    const bool by_p = ParseParamAssignments(s.params).contains(s.find);
+    throw InputError({.input = by_p ? "--param" : "--set", .key = s.find},
+                     "'" + s.find + "' is the unknown (--find): it cannot be fixed too");
   }
   const study::StudyTarget target = study::StudyTarget::Load(s.model, "MODEL");
   const study::SolveResult r =
@@ -125,7 +129,9 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("--bracket", s->bracket,
                  "LO:HI with a sign change of MEASURE - VALUE (default: searched around the "
                  "parameter's nominal value)");
-  sub.add_option("--set", s->set, "NAME=VALUE, repeatable: other parameters fixed")
+  sub.add_option("-p,--param", s->params,
+                 "NAME=VALUE, repeatable: another parameter fixed, as in every command");
+  sub.add_option("--set", s->set, "NAME=VALUE, repeatable: the same as -p NAME=VALUE")
       ->type_name("NAME=VALUE");
   sub.add_option("--delay", s->delay, "exact (default) or pade:N for the loop's delay");
   sub.add_option("--rel-tol", s->rel_tol,

@@ -71,7 +71,9 @@ void StagedOutputs::WriteText(const std::string& path, const std::string& conten
 }
 
 #if LOCUS_HAVE_PLOTS
-void StagedOutputs::Plot(const PlotRequest& request, const plots::Figure& figure) {
+void StagedOutputs::Plot(const PlotRequest& request, const plots::Figure& given) {
+  plots::Figure figure = given;
+  ApplyAxisLimits(request.xlim, request.ylim, "--xlim", "--ylim", &figure);
   if (request.show) windows_.push_back(figure);
   if (request.path.empty()) {
     // Check the figure now, so that a --show-only command fails before printing anything.
@@ -90,6 +92,12 @@ void StagedOutputs::Plot(const PlotRequest& request, const plots::Figure& figure
   if (!report.gnuplot_warnings.empty()) {
     std::cerr << "locus: note: gnuplot said:\n" << report.gnuplot_warnings << "\n";
   }
+}
+
+void StagedOutputs::LinePlot(const PlotRequest& request, const plots::LinePlot& given) {
+  plots::LinePlot plot = given;
+  ApplyAxisLimits(request.xlim, request.ylim, "--xlim", "--ylim", &plot);
+  if (!request.path.empty()) LinePlot(request.path, plot);
 }
 
 void StagedOutputs::LinePlot(const std::string& path, const plots::LinePlot& plot) {

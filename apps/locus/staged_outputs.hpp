@@ -29,11 +29,15 @@ class StagedOutputs {
   /// Stages `content` for `path`. Throws InputError naming `path` when it cannot be written.
   void WriteText(const std::string& path, const std::string& content);
 #if LOCUS_HAVE_PLOTS
-  /// Stages the plot of `figure` for request.path (nothing when it is empty) and remembers
-  /// whether a window was asked for (opened by Commit). Throws like locus::plots::Render.
+  /// Stages the plot of `figure`, with the request's --xlim/--ylim applied (ApplyAxisLimits),
+  /// for request.path (nothing when it is empty) and remembers whether a window was asked for
+  /// (opened by Commit). Throws like locus::plots::Render.
   void Plot(const PlotRequest& request, const plots::Figure& figure);
-  /// Stages the line plot `plot` for `path` (locus::plots::RenderLinePlot).
+  /// Stages the line plot `plot` for `path` (locus::plots::RenderLinePlot), as given.
   void LinePlot(const std::string& path, const plots::LinePlot& plot);
+  /// Stages the line plot `plot` with the request's --xlim/--ylim applied for request.path
+  /// (nothing when it is empty; a line plot has no window).
+  void LinePlot(const PlotRequest& request, const plots::LinePlot& plot);
 #endif
   /// Moves every staged file into place, then opens the windows asked for with --show. Throws
   /// InputError when a rename fails; then no output is written: the files already moved are

@@ -1,4 +1,4 @@
-// Option parsing shared by `locus sweep`, `locus solve` and `locus merge`: --set NAME=VALUE,
+// Option parsing shared by `locus sweep`, `locus solve` and `locus merge`: -p/--set NAME=VALUE,
 // file output by extension, and the progress bar. Bad values throw InputError naming the option.
 #pragma once
 
@@ -8,6 +8,7 @@
 #include "frequency_options.hpp"
 #include "locus/core/error.hpp"
 #include "locus/model/expression.hpp"
+#include "param_option.hpp"
 
 namespace locus::cli {
 
@@ -26,6 +27,22 @@ inline Parameters ParseSetOptions(const std::vector<std::string>& items) {
     out[name] = ParseNumber(item.substr(eq + 1), "--set", item);
   }
   return out;
+}
+
+/// The parameters fixed by -p NAME=VALUE (`assignments`, ParseParamAssignments: constant
+/// expressions) and by --set NAME=VALUE (`set`, its alias: numbers); a name given by both is
+/// InputError.
+inline Parameters FixedParameters(const std::vector<std::string>& assignments,
+                                  const std::vector<std::string>& set) {
+  Parameters fixed = ParseParamAssignments(assignments);
+  for (const auto& [name, value] : ParseSetOptions(set)) {
+    if (fixed.contains(name)) {
+      throw InputError({.input = "--set", .key = name},
+                       "'" + name + "' is also fixed by -p " + name + "=VALUE: give it once");
+    }
+    fixed[name] = value;
+  }
+  return fixed;
 }
 
 /// "csv" or "json" from the extension of `path` (case-sensitive .csv/.json), else InputError.

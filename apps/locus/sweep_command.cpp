@@ -1,10 +1,12 @@
-// `locus sweep MODEL --param NAME=START:STOP:COUNT[:log] [--param ...] [--measure LIST]
+// `locus sweep MODEL -p NAME=START:STOP:COUNT[:log] [-p ...] [-p NAME=VALUE ...] [--measure LIST]
 // [--set NAME=VALUE ...] [--delay exact|pade:N] [--jobs N] [--shard I/N] [--out FILE.csv|.json]
 // [--json] [--plot FILE]`: the measures of locus/study/study.hpp at every point of a full grid, one
-// row per point in grid order whatever --jobs is; a failing point is a row with its error. All
-// cores by default; a progress bar on stderr when stderr is a terminal. --shard I/N evaluates one
-// of N disjoint slices; `locus merge` joins the slices into the unsharded output. Sparse models
-// (mass-chain specs, state_space / mass_chain scenario files) as locus/study/study.hpp says.
+// row per point in grid order whatever --jobs is; a failing point is a row with its error. -p
+// (--param) with a range is a grid axis, with a value a parameter fixed at every point (--set is
+// its alias). All cores by default; a progress bar on stderr when stderr is a terminal.
+// --shard I/N evaluates one of N disjoint slices; `locus merge` joins the slices into the unsharded
+// output. Sparse models (mass-chain specs, state_space / mass_chain scenario files) as
+// locus/study/study.hpp says.
 #include <unistd.h>
 
 #include <cmath>
@@ -17,6 +19,7 @@
 
 #include "command.hpp"
 #include "frequency_options.hpp"
+#include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/io/study_io.hpp"
 #include "locus/study/study.hpp"
@@ -106,9 +109,32 @@ int RunSweep(const State& s) {
     throw InputError({.input = "--show"},
                      "locus sweep draws its plot into a file only: use --plot FILE.png");
   }
-  const study::StudyTarget target = study::StudyTarget::Load(s.model, "MODEL");
+  // -p NAME=START:STOP:COUNT[:log] is a grid axis, -p NAME=VALUE (or --set) a fixed value.
   std::vector<study::ParameterAxis> axes;
-  for (const auto& p : s.params) axes.push_back(study::ParseParameterAxis(p, "--param"));
+  std::vector<std::string> fixed_assignments;
+  for (const auto& p : s.params) {
+    const std::size_t eq = p.find('=');
+    if (eq != std::string::npos && p.find(':', eq) == std::string::npos) {
+      fixed_assignments.push_back(p);
+    } else {
+      axes.push_back(study::ParseParameterAxis(p, "--param"));
+    }
+  }
+  const Parameters fixed = FixedParameters(fixed_assignments, s.set);
+  const Parameters by_p = ParseParamAssignments(fixed_assignments);
+  for (const auto& a : axes) {
+    if (fixed.contains(a.name)) {
+      throw InputError({.input = by_p.contains(a.name) ? "--param" : "--set", .key = a.name},
+                       "'" + a.name + "' is both swept (-p " + a.name +
+                           "=START:STOP:COUNT) and fixed (-p " + a.name + "=VALUE or --set)");
+    }
+  }
+  if (axes.empty()) {
+    throw InputError({.input = "--param"},
+                     "no grid axis: give at least one -p NAME=START:STOP:COUNT[:log] (a -p "
+                     "NAME=VALUE fixes a value)");
+  }
+  const study::StudyTarget target = study::StudyTarget::Load(s.model, "MODEL");
   const study::Grid grid = study::MakeGrid(std::move(axes));
   const std::vector<std::string> measures =
       study::ParseMeasureList(s.measures, target.IsPilot(), "--measure");
@@ -118,7 +144,7 @@ int RunSweep(const State& s) {
   options.jobs = s.jobs;
   std::tie(options.shard_index, options.shard_count) = study::ParseShard(s.shard, "--shard");
   options.measure.pade_order = ParseDelayModel(s.delay);
-  options.fixed = ParseSetOptions(s.set);
+  options.fixed = fixed;
   std::unique_ptr<ProgressBar> bar;
   if (!s.no_progress && isatty(fileno(stderr)) != 0) {
     bar = std::make_unique<ProgressBar>("sweep");
@@ -130,7 +156,7 @@ int RunSweep(const State& s) {
   // All or nothing: the output file and the plot are staged and moved into place together.
   StagedOutputs outputs;
 #if LOCUS_HAVE_PLOTS
-  if (!s.plot.path.empty()) outputs.LinePlot(s.plot.path, SweepFigure(result));
+  if (!s.plot.path.empty()) outputs.LinePlot(s.plot, SweepFigure(result));
 #endif
   if (!s.out.empty()) outputs.WriteText(s.out, text);
   outputs.Commit();
@@ -153,15 +179,19 @@ Runner Setup(CLI::App& sub) {
                  "the pilot's K_e, K2, T1, tau0, ...) or a state_space / mass_chain scenario file "
                  "(its [parameters] and its pilot's)")
       ->required();
-  sub.add_option("--param", s->params,
-                 "NAME=START:STOP:COUNT[:log], repeatable: the grid axes (first axis slowest)")
+  sub.add_option("-p,--param", s->params,
+                 "repeatable: NAME=RANGE, RANGE = START:STOP:COUNT[:log], a grid axis (first "
+                 "axis slowest); NAME=VALUE, a parameter fixed at every point, as in every "
+                 "command")
       ->required()
-      ->type_name("SPEC");
+      ->type_name("NAME=RANGE|NAME=VALUE");
   std::string names;
   for (const auto& m : study::ListMeasures()) names += (names.empty() ? "" : ", ") + m.name;
   sub.add_option("--measure", s->measures, "comma-separated measures (default all): " + names)
       ->type_name("LIST");
-  sub.add_option("--set", s->set, "NAME=VALUE, repeatable: a parameter fixed at every point")
+  sub.add_option("--set", s->set,
+                 "NAME=VALUE, repeatable: a parameter fixed at every point (the same as -p "
+                 "NAME=VALUE)")
       ->type_name("NAME=VALUE");
   sub.add_option("--delay", s->delay, "exact (default) or pade:N for the loop's delay");
   sub.add_option("--jobs", s->jobs, "threads (default: all cores)")->check(CLI::Range(0, 4096));

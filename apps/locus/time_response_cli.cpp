@@ -6,6 +6,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "delay_option.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/closed_loop_poles.hpp"
@@ -158,11 +159,12 @@ void AddTimeResponseOptions(CLI::App& sub, TimeResponseCliState* s, ResponseKind
   sub.add_option("--csv", s->csv,
                  kind == ResponseKind::kInput ? "write time_s,u,response to FILE"
                                               : "write time_s,response to FILE");
+  AddDelayOption(sub, &s->delay);
   sub.add_option("--json", s->json,
                  kind == ResponseKind::kInput
                      ? "write {\"time_s\", \"input\", \"response\", ...} to FILE"
                      : "write {\"time_s\", \"response\", \"info\", ...} to FILE");
-  AddPlotOptions(sub, &s->plot);
+  AddPlotOptions(sub, &s->plot, TimeAxes());
 }
 
 int RunTimeResponse(const TimeResponseCliState& state, ResponseKind kind) {
@@ -174,11 +176,13 @@ int RunTimeResponse(const TimeResponseCliState& state, ResponseKind kind) {
   }
   const Parameters parameters = ParseParamAssignments(state.parameters);
   ModelInput input = LoadModelInput(state.model, parameters);
-  AnalysisChoices(input.scenario).Report();
+  AnalysisChoices choices(input.scenario);
+  const DelayChoice chosen = ChooseDelay(choices, state.delay, input.model.loop);
+  choices.Report();
   const ModelSource& model = input.model;
   const double gain = state.gain.value_or(model.nominal_gain);
   const TransferFunction loop =
-      state.gain ? model.loop.Scaled(gain / model.nominal_gain) : model.loop;
+      state.gain ? chosen.loop.Scaled(gain / model.nominal_gain) : chosen.loop;
 
   sim::SampledInput samples;
   if (kind == ResponseKind::kInput) samples = sim::LoadSampledInputCsv(state.input);
@@ -216,7 +220,11 @@ int RunTimeResponse(const TimeResponseCliState& state, ResponseKind kind) {
     outputs.WriteText(state.csv, io::TimeResponseCsv(r, kind == ResponseKind::kInput));
   }
   if (!state.json.empty()) {
-    outputs.WriteText(state.json, io::TimeResponseToJson(r, label).dump(2) + "\n");
+    nlohmann::json j = io::TimeResponseToJson(r, label);
+    if (model.loop.HasDelay())
+      j["delay_model"] =
+          chosen.pade_order > 0 ? "pade:" + std::to_string(chosen.pade_order) : "exact";
+    outputs.WriteText(state.json, j.dump(2) + "\n");
   }
 #if LOCUS_HAVE_PLOTS
   if (state.plot.Requested()) outputs.Plot(state.plot, MakePlot(r, kind, title));
@@ -226,8 +234,9 @@ int RunTimeResponse(const TimeResponseCliState& state, ResponseKind kind) {
 
   std::cout << "model     " << model.name << "  (" << model.kind << ")\n"
             << "loop      " << loop.ToString() << "   (" << model.gain_name << " = "
-            << locus::Format(gain, 10) << ")\n"
-            << "response  " << KindName(kind) << ", "
+            << locus::Format(gain, 10) << ")\n";
+  if (chosen.pade_order > 0) std::cout << "delay     " << chosen.Describe(model.loop) << "\n";
+  std::cout << "response  " << KindName(kind) << ", "
             << (state.closed_loop ? "closed loop L/(1 + L)" : "open loop L") << "\n"
             << "method    " << r.method << "\n"
             << "samples   " << r.time_s.size() << " over " << locus::Format(r.time_s.back())

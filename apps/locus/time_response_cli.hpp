@@ -25,6 +25,7 @@ struct TimeResponseCliState {
   std::string input;  ///< lsim --input FILE.csv
   std::string csv;
   std::string json;
+  std::string delay;  ///< --delay exact|pade:N
   PlotRequest plot;
 };
 

@@ -11,7 +11,7 @@ namespace {
 
 // Placeholders by long option name. An option whose code already names its value (type_name
 // other than CLI11's own TEXT, INT, UINT, FLOAT, BOOLEAN) keeps that name.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 39> kPlaceholders{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 41> kPlaceholders{{
     {"at-gain", "K"},
     {"at-point", "RE,IM"},
     {"band", "LO:HI"},
@@ -50,6 +50,8 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 39> kPlaceho
     {"warmup", "SECONDS"},
     {"window", "RE_MIN:RE_MAX,IM_MIN:IM_MAX"},
     {"wn", "W1,W2,..."},
+    {"xlim", "LO:HI"},
+    {"ylim", "LO:HI"},
     {"zeta", "Z1,Z2,..."},
 }};
 
@@ -70,7 +72,8 @@ class HelpFormatter : public CLI::Formatter {
   std::string make_option_opts(const CLI::Option* opt) const override {
     std::ostringstream out;
     if (!opt->get_option_text().empty()) return " " + opt->get_option_text();
-    if (opt->get_type_size() != 0) {
+    // A flag (CLI11 gives it expected(0) but a type size of 1) takes no value: no placeholder.
+    if (opt->get_type_size() != 0 && opt->get_expected_max() != 0) {
       // A positional is named by its own name (MODEL, T, N): no second placeholder.
       if (opt->nonpositional()) out << " " << ValuePlaceholder(*opt);
       if (opt->get_expected_max() == CLI::detail::expected_max_vector_size) out << " ...";
@@ -100,7 +103,7 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
 }  // namespace
 
 std::string ValuePlaceholder(const CLI::Option& opt) {
-  if (opt.get_type_size() == 0) return "";
+  if (opt.get_type_size() == 0 || opt.get_expected_max() == 0) return "";  // a flag
   std::string type = opt.get_type_name();
   // CLI11 appends each validator's description after a colon ("INT:INT in [0 - 4096]").
   const std::string base = type.substr(0, type.find(':'));

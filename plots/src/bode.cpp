@@ -180,9 +180,11 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
   phase_area.bottom = bottom;
   LabelPlacer magnitude_labels(magnitude_area, canvas, w0, w1, m0, m1, true);
   LabelPlacer phase_labels(phase_area, canvas, w0, w1, f0, f1, true);
-  for (std::size_t i = 0; i < p.omega_rad_s.size(); ++i) {
-    magnitude_labels.AddMarker(p.omega_rad_s[i], p.magnitude_db[i], 2.0);
-    phase_labels.AddMarker(p.omega_rad_s[i], p.phase_deg[i], 2.0);
+  magnitude_labels.AddCurve(p.omega_rad_s, p.magnitude_db, 2.0);
+  phase_labels.AddCurve(p.omega_rad_s, p.phase_deg, 2.0);
+  for (const BodeCurve& e : p.extra_curves) {
+    magnitude_labels.AddCurve(e.omega_rad_s, e.magnitude_db, 2.0);
+    phase_labels.AddCurve(e.omega_rad_s, e.phase_deg, 2.0);
   }
   for (const auto& gc : p.gain_crossovers) {
     magnitude_labels.AddMarker(gc.omega_rad_s, 0.0, 5.0);

@@ -113,9 +113,6 @@ bool NyquistPlot::IsValid(std::string* why) const {
   std::size_t finite = 0;
   for (const auto& z : response) finite += Finite(z) ? 1 : 0;
   if (!Drawable(finite, "response", why)) return false;
-  if (real_range.has_value() != imag_range.has_value()) {
-    return Fail(why, "give both real_range and imag_range, or neither");
-  }
   return RangeOk(real_range, "real_range", why) && RangeOk(imag_range, "imag_range", why);
 }
 
@@ -171,6 +168,17 @@ bool RootLocusPlot::IsValid(std::string* why) const {
     for (double g : br.mark_gain) {
       if (!(g > 0.0) || !std::isfinite(g)) return Fail(why, name + ": mark gains must be > 0");
     }
+  }
+  for (std::size_t b = 0; b < comparison_branches.size(); ++b) {
+    const auto& br = comparison_branches[b];
+    const std::string name = "comparison branch " + std::to_string(b + 1);
+    if (!SameSize(br.s.size(), br.gain.size(), (name + " s").c_str(), "its gain", why)) {
+      return false;
+    }
+    if (!MinPoints(br.s.size(), name.c_str(), why)) return false;
+  }
+  if (!comparison_branches.empty() && (comparison_label.empty() || branches_label.empty())) {
+    return Fail(why, "comparison branches need comparison_label and branches_label (key entries)");
   }
   for (const auto& z : open_loop_poles) {
     if (!Finite(z)) return Fail(why, "open-loop poles must be finite");
@@ -244,7 +252,7 @@ bool TimePlot::IsValid(std::string* why) const {
     return Fail(why, "the signals have " + std::to_string(units.size()) +
                          " different units; a time plot has two axes at most");
   }
-  return RangeOk(time_range_s, "time_range_s", why);
+  return RangeOk(time_range_s, "time_range_s", why) && RangeOk(value_range, "value_range", why);
 }
 
 bool IsValid(const Figure& figure, std::string* why) {

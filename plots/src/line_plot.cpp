@@ -46,6 +46,15 @@ bool LinePlot::IsValid(std::string* why) const {
   if (panels.empty() || panels.size() > kMaxPanels) {
     return fail("a line plot needs 1 to " + std::to_string(kMaxPanels) + " panels");
   }
+  for (const auto* r : {&x_range, &top_y_range}) {
+    if (*r &&
+        (!std::isfinite((*r)->min) || !std::isfinite((*r)->max) || !((*r)->min < (*r)->max))) {
+      return fail("an axis range must have finite min < max");
+    }
+  }
+  if (log_x && x_range && !(x_range->min > 0.0)) {
+    return fail("x_range is on a logarithmic axis: min must be > 0");
+  }
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const auto& panel = panels[p];
     bool drawable = false;
@@ -108,12 +117,18 @@ std::string LinePlotScript(const LinePlot& plot, ImageFormat format, const Rende
       << "\n";
   out << "set lmargin at screen 0.12\nset rmargin at screen 0.96\n";
   if (plot.log_x) out << "set logscale x\nset format x '%g'\n";
+  if (plot.x_range) out << detail::RangeCommand("x", plot.x_range->min, plot.x_range->max) << "\n";
   for (std::size_t p = 0; p < plot.panels.size(); ++p) {
     const auto& panel = plot.panels[p];
     const double top = 1.0 - top_margin - panel_h * static_cast<double>(p);
     out << "set tmargin at screen " << detail::Num(top) << "\n";
     out << "set bmargin at screen " << detail::Num(top - panel_h + 0.045) << "\n";
     out << "set ylabel " << detail::QuoteLiteral(panel.y_label) << "\n";
+    if (p == 0 && plot.top_y_range) {
+      out << detail::RangeCommand("y", plot.top_y_range->min, plot.top_y_range->max) << "\n";
+    } else {
+      out << "set autoscale y\n";
+    }
     const bool last = p + 1 == plot.panels.size();
     out << (last ? "set xlabel " + detail::QuoteLiteral(plot.x_label) + "\nset format x '%g'\n"
                  : "unset xlabel\nset format x ''\n");

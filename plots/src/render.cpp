@@ -16,6 +16,7 @@
 #include "locus/core/error.hpp"
 #include "locus/io/io.hpp"
 #include "locus_style.hpp"
+#include "root_locus_views_detail.hpp"
 #include "script.hpp"
 
 namespace locus::plots {
@@ -58,23 +59,6 @@ detail::Script BuildScript(const Figure& figure, const detail::Canvas& canvas) {
     detail::Script operator()(const TimePlot& p) const { return detail::BuildTime(p, canvas); }
   };
   return std::visit(Visitor{canvas}, figure);
-}
-
-/// The image size: the caller's, else the style's default for the figure kind and format.
-detail::Canvas CanvasFor(const Figure& figure, const std::string& format,
-                         const RenderOptions& options) {
-  const std::string prefix = format == "svg" ? "locus_svg_" : "locus_png_";
-  const bool bode = std::holds_alternative<BodePlot>(figure);
-  detail::Canvas c;
-  c.width_px = StyleNumber(prefix + "width");
-  c.height_px = StyleNumber(prefix + (bode ? "height_bode" : "height"));
-  if (format == "svg") {
-    c.char_width_px = 7.69;
-    c.char_height_px = 16.5;
-  }
-  if (options.width_px > 0) c.width_px = options.width_px;
-  if (options.height_px > 0) c.height_px = options.height_px;
-  return c;
 }
 
 std::string Lower(std::string s) {
@@ -158,6 +142,28 @@ bool LooksLike(ImageFormat format, const std::string& bytes) {
 
 }  // namespace
 
+/// The image size: the caller's, else the style's default for the figure kind and format (a
+/// root locus with its overview panel 1.35 times as wide).
+detail::Canvas detail::CanvasFor(const Figure& figure, const std::string& format,
+                                 const RenderOptions& options) {
+  const std::string prefix = format == "svg" ? "locus_svg_" : "locus_png_";
+  const bool bode = std::holds_alternative<BodePlot>(figure);
+  detail::Canvas c;
+  c.width_px = StyleNumber(prefix + "width");
+  c.height_px = StyleNumber(prefix + (bode ? "height_bode" : "height"));
+  if (format == "svg") {
+    c.char_width_px = 7.69;
+    c.char_height_px = 16.5;
+  }
+  if (options.width_px > 0) c.width_px = options.width_px;
+  if (options.height_px > 0) c.height_px = options.height_px;
+  if (const auto* locus = std::get_if<RootLocusPlot>(&figure)) {
+    c.root_locus_overview = detail::RootLocusWantsOverview(*locus, c);
+    if (c.root_locus_overview && options.width_px <= 0) c.width_px *= detail::kOverviewWidening;
+  }
+  return c;
+}
+
 std::string_view AcceptedExtensions() {
   return ".png, .svg";
 }
@@ -198,7 +204,7 @@ RenderReport Render(const Figure& figure, const std::string& path, const RenderO
     }
   }
   const std::string format_name = format == ImageFormat::kPng ? "png" : "svg";
-  const detail::Canvas canvas = CanvasFor(figure, format_name, options);
+  const detail::Canvas canvas = detail::CanvasFor(figure, format_name, options);
   const detail::Script script = BuildScript(figure, canvas);
 
   const detail::GnuplotRun run = detail::RunGnuplot(
@@ -232,7 +238,7 @@ RenderReport Render(const Figure& figure, const std::string& path, const RenderO
 std::string GnuplotScript(const Figure& figure, ImageFormat format, const RenderOptions& options) {
   CheckInputs(figure, options, "figure");
   const std::string format_name = format == ImageFormat::kPng ? "png" : "svg";
-  const detail::Canvas canvas = CanvasFor(figure, format_name, options);
+  const detail::Canvas canvas = detail::CanvasFor(figure, format_name, options);
   const detail::Script script = BuildScript(figure, canvas);
   std::ostringstream out;
   Preamble(out, script, format_name, "", canvas);
@@ -285,7 +291,7 @@ RenderReport Show(const Figure& figure, const RenderOptions& options) {
     return report;
   }
 
-  const detail::Canvas canvas = CanvasFor(figure, "png", options);
+  const detail::Canvas canvas = detail::CanvasFor(figure, "png", options);
   const detail::Script script = BuildScript(figure, canvas);
   const detail::GnuplotRun run = detail::RunGnuplot(
       options.gnuplot_program, {"-d", "-persist"},

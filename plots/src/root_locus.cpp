@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 
+#include "root_locus_views_detail.hpp"
 #include "script.hpp"
 
 namespace locus::plots::detail {
@@ -14,81 +15,6 @@ using C = std::complex<double>;
 
 bool Finite(C z) {
   return std::isfinite(z.real()) && std::isfinite(z.imag());
-}
-
-struct View {
-  double x0, x1, y0, y1;
-  bool Contains(C z) const {
-    return z.real() >= x0 && z.real() <= x1 && z.imag() >= y0 && z.imag() <= y1;
-  }
-  double Width() const { return x1 - x0; }
-};
-
-/// The default view (see RootLocusPlot): the dominant region around the lowest j omega
-/// crossings, or every special point when there is none.
-View DefaultView(const RootLocusPlot& p, double aspect) {
-  // omega_c: the highest of the (at most 3) crossings with gain <= 3 x the lowest crossing gain.
-  double radius = std::numeric_limits<double>::infinity();
-  {
-    std::vector<RootLocusAxisCrossing> cs = p.axis_crossings;
-    std::sort(cs.begin(), cs.end(), [](const auto& a, const auto& b) { return a.gain < b.gain; });
-    double omega_c = 0.0;
-    for (std::size_t i = 0; i < cs.size() && i < 3; ++i) {
-      if (cs[i].gain <= 3.0 * cs.front().gain) omega_c = std::max(omega_c, cs[i].omega_rad_s);
-    }
-    if (omega_c > 0.0) radius = 3.0 * omega_c;
-  }
-  const auto near = [radius](C z, double factor) {
-    return std::abs(z.real()) <= factor * radius && std::abs(z.imag()) <= factor * radius;
-  };
-  std::vector<C> points;
-  double gain_of_interest = -1.0;
-  for (const auto& z : p.open_loop_poles)
-    if (near(z, 1.0)) points.push_back(z);
-  for (const auto& z : p.open_loop_zeros)
-    if (near(z, 1.0)) points.push_back(z);
-  for (const auto& b : p.breakaway_points) {
-    if (!near(b.s, 1.0)) continue;
-    points.push_back(b.s);
-    gain_of_interest = std::max(gain_of_interest, b.gain);
-  }
-  for (const auto& c : p.axis_crossings) {
-    if (!near({0.0, c.omega_rad_s}, 1.0)) continue;
-    points.push_back({0.0, c.omega_rad_s});
-    gain_of_interest = std::max(gain_of_interest, c.gain);
-  }
-  for (const auto& set : p.closed_loop_poles) {
-    for (const auto& z : set.poles)
-      if (near(z, 0.5)) points.push_back(z);
-    gain_of_interest = std::max(gain_of_interest, set.gain);
-  }
-  if (p.asymptotes && near({p.asymptotes->centroid_1_s, 0.0}, 1.0)) {
-    points.push_back({p.asymptotes->centroid_1_s, 0.0});
-  }
-  for (const auto& br : p.branches) {
-    for (std::size_t i = 0; i < br.s.size(); ++i) {
-      if ((i == 0 || br.gain[i] <= gain_of_interest) && near(br.s[i], 1.0)) {
-        points.push_back(br.s[i]);
-      }
-    }
-  }
-  View v{0.0, 0.0, 0.0, 0.0};
-  for (const auto& z : points) {
-    if (!Finite(z)) continue;
-    v.x0 = std::min(v.x0, z.real());
-    v.x1 = std::max(v.x1, z.real());
-    v.y1 = std::max(v.y1, std::abs(z.imag()));
-  }
-  v.y0 = -v.y1;
-  double extent = std::max(v.x1 - v.x0, v.y1 - v.y0);
-  if (!(extent > 0.0)) extent = 1.0;
-  const double margin = 0.25 * extent;
-  v.x0 -= margin;
-  v.x1 += margin;
-  v.y0 -= margin;
-  v.y1 += margin;
-  FitAspect(aspect, &v.x0, &v.x1, &v.y0, &v.y1);
-  return v;
 }
 
 /// s on the branch at gain k (interpolated between samples, linearly in log K where both
@@ -111,19 +37,75 @@ std::optional<C> AtGain(const RootLocusBranch& br, double k, C* tangent) {
   return std::nullopt;
 }
 
-// "NAME = value": 4 significant digits, or 10^{n} for a power of ten outside 1e-3..1e5; the one
-// format of every gain on the figure.
-std::string GainText(const std::string& name, double k) {
-  const double e = std::round(std::log10(std::abs(k)));
-  const bool power = k > 0.0 && std::abs(k - std::pow(10.0, e)) <= 1e-12 * k;
-  if (power && (k < 1e-3 || k >= 1e5)) return name + " = 10^{" + Short(e, 3) + "}";
-  return name + " = " + Short(k, 4);
-}
-
 std::vector<std::vector<double>> Points(const std::vector<C>& zs) {
   std::vector<std::vector<double>> rows;
   for (const auto& z : zs) rows.push_back({z.real(), z.imag()});
   return rows;
+}
+
+/// The second panel: the full view, with the main view outlined, the branches and markers, no
+/// labels and no key (the main panel's key names everything). `comparison` is the comparison
+/// datablock ("" for none).
+// The asymptotes as rays from the centroid out to `far` (1/s), NaN rows between them.
+std::vector<std::vector<double>> AsymptoteRays(const RootLocusAsymptotes& a, double far) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::vector<double>> rays;
+  for (const double angle : a.angles_deg) {
+    const double r = angle * kPi / 180.0;
+    rays.push_back({a.centroid_1_s, 0.0});
+    rays.push_back({a.centroid_1_s + far * std::cos(r), far * std::sin(r)});
+    rays.push_back({nan, nan});
+  }
+  return rays;
+}
+
+void DrawOverview(Script& s, const RootLocusPlot& p, const RootLocusPanels& panels,
+                  const std::string& comparison, const std::string& comparison_style) {
+  const View& o = panels.overview_view;
+  const View& m = panels.main_view;
+  s << "unset label"
+    << "unset arrow"
+    << "unset object"
+    << "unset key"
+    << "unset xlabel"
+    << "unset ylabel"
+    << "set title \"Full view\" font locus_font_small offset 0, -0.6";
+  s << "set lmargin at screen " + Num(panels.overview_area.left)
+    << "set rmargin at screen " + Num(panels.overview_area.right)
+    << "set bmargin at screen " + Num(panels.overview_area.bottom)
+    << "set tmargin at screen " + Num(panels.overview_area.top);
+  s << RangeCommand("x", o.x0, o.x1) << RangeCommand("y", o.y0, o.y1);
+  s << "set xtics font locus_font_small"
+    << "set ytics font locus_font_small";
+  s << "set object 1 rect from " + At(m.x0, m.y0) + " to " + At(m.x1, m.y1) +
+           " fs empty border lc rgb locus_color_reference lw 1 dt (3, 2) back";
+  std::vector<std::string> plots;
+  if (p.asymptotes && !p.asymptotes->angles_deg.empty()) {
+    const double far = 4.0 * std::max(o.x1 - o.x0, o.y1 - o.y0) +
+                       std::max({std::abs(o.x0), std::abs(o.x1), std::abs(o.y0), std::abs(o.y1)});
+    plots.push_back(s.AddData("overview_asymptotes", AsymptoteRays(*p.asymptotes, far)) +
+                    " using 1:2 with lines ls 102 notitle");
+  }
+  for (std::size_t b = 0; b < p.branches.size(); ++b) {
+    plots.push_back("$branch_" + std::to_string(b + 1) + " using 1:2 with lines lt " +
+                    std::to_string(b % 8 + 1) + " notitle");
+  }
+  if (!comparison.empty()) {
+    plots.push_back(comparison + " using 1:2 with lines " + comparison_style + " notitle");
+  }
+  const auto markers = [&](const std::string& block, const std::string& style) {
+    plots.push_back("$" + block + " using 1:2 with points " + style + " ps 1.1 notitle");
+  };
+  if (!p.open_loop_zeros.empty()) markers("zeros", "ls 106");
+  if (!p.open_loop_poles.empty()) markers("poles", "ls 105");
+  if (!p.breakaway_points.empty()) markers("breakaway", "ls 107");
+  if (!p.axis_crossings.empty()) markers("axis_crossings", "ls 108");
+  for (std::size_t k = 0; k < p.closed_loop_poles.size(); ++k) {
+    markers("closed_loop_" + std::to_string(k + 1), "ls " + std::to_string(121 + k));
+  }
+  std::string plot = "plot ";
+  for (std::size_t i = 0; i < plots.size(); ++i) plot += (i ? ", " : "") + plots[i];
+  s << plot;
 }
 
 }  // namespace
@@ -132,41 +114,21 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
   Script s;
   s.kind = "rlocus";
   // The key's entries, in plot order.
+  const RootLocusKey key = RootLocusKeyTitles(p);
   const std::string t_damping = "Constant damping ζ", t_natural = "Constant ω_n (rad/s)",
                     t_zeros = "Open-loop zeros", t_poles = "Open-loop poles",
                     t_breakaway = "Breakaway points", t_crossings = "jω-axis crossings",
                     t_ticks = "Gain " + p.gain_name + " = 10^n";
   const std::string t_asymptotes =
       p.asymptotes ? "Asymptotes, σ_a = " + Short(p.asymptotes->centroid_1_s) : "";
-  std::vector<std::string> titles;
-  auto entry = [&titles](bool present, const std::string& t) {
-    if (present) titles.push_back(t);
-  };
-  entry(!p.damping_ratios.empty(), t_damping);
-  entry(!p.natural_frequencies_rad_s.empty(), t_natural);
-  entry(p.asymptotes && !p.asymptotes->angles_deg.empty(), t_asymptotes);
-  entry(!p.open_loop_zeros.empty(), t_zeros);
-  entry(!p.open_loop_poles.empty(), t_poles);
-  entry(!p.breakaway_points.empty(), t_breakaway);
-  entry(!p.axis_crossings.empty(), t_crossings);
-  const std::size_t first_closed_loop = titles.size();
-  for (const auto& set : p.closed_loop_poles) {
-    titles.push_back("Closed-loop poles, " + GainText(p.gain_name, set.gain));
-  }
-  entry(p.gain_ticks, t_ticks);
-  const Layout layout = MakeLayout(canvas, !p.title.empty(), titles);
-
-  View v{};
-  if (p.real_range_1_s) {
-    v = {p.real_range_1_s->min, p.real_range_1_s->max, p.imag_range_rad_s->min,
-         p.imag_range_rad_s->max};
-  } else {
-    v = DefaultView(p, layout.Aspect(canvas));
-  }
+  const RootLocusPanels panels = PlanRootLocusPanels(p, canvas);
+  const Layout& layout = panels.main;
+  const View v = panels.main_view;
   const double far = 4.0 * std::max(v.x1 - v.x0, v.y1 - v.y0) +
                      std::max({std::abs(v.x0), std::abs(v.x1), std::abs(v.y0), std::abs(v.y1)});
   const double nan = std::nan("");
 
+  if (panels.overview) s << "set multiplot";
   if (!p.title.empty()) s << "set title " + QuoteLiteral(p.title);
   s << "set size ratio -1";
   s << "set xlabel \"Real axis σ (1/s)\""
@@ -188,6 +150,17 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
   for (const auto& set : p.closed_loop_poles) {
     for (const auto& z : set.poles) labels.AddMarker(z.real(), z.imag());
   }
+  // And off the branches (the compared ones too).
+  for (const auto* branches : {&p.branches, &p.comparison_branches}) {
+    for (const RootLocusBranch& b : *branches) {
+      std::vector<double> x(b.s.size()), y(b.s.size());
+      for (std::size_t i = 0; i < b.s.size(); ++i) {
+        x[i] = b.s[i].real();
+        y[i] = b.s[i].imag();
+      }
+      labels.AddCurve(x, y, 2.0);
+    }
+  }
   const std::string guide_text = "tc rgb '#707070' front";
   using P = LabelPlacer::Placement;
 
@@ -201,6 +174,14 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
   }
 
   std::vector<std::string> plots;
+  // A comparison: one key entry for each locus, none per branch.
+  const bool compared = !p.comparison_branches.empty();
+  const std::string comparison_style = "lc rgb '#000000' lw 1 dt (3, 4)";
+  if (compared) {
+    plots.push_back("keyentry with lines lt 1 title " + Quote(p.branches_label));
+    plots.push_back("keyentry with lines " + comparison_style + " title " +
+                    Quote(p.comparison_label));
+  }
 
   // Guides: constant damping rays and constant natural-frequency arcs, behind everything.
   if (!p.damping_ratios.empty()) {
@@ -248,14 +229,7 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
                     " using 1:2 with lines ls 103 dt (6, 3) title " + Quote(t_natural));
   }
   if (p.asymptotes && !p.asymptotes->angles_deg.empty()) {
-    std::vector<std::vector<double>> rays;
-    for (const double angle : p.asymptotes->angles_deg) {
-      const double a = angle * kPi / 180.0;
-      rays.push_back({p.asymptotes->centroid_1_s, 0.0});
-      rays.push_back({p.asymptotes->centroid_1_s + far * std::cos(a), far * std::sin(a)});
-      rays.push_back({nan, nan});
-    }
-    plots.push_back(s.AddData("asymptotes", std::move(rays)) +
+    plots.push_back(s.AddData("asymptotes", AsymptoteRays(*p.asymptotes, far)) +
                     " using 1:2 with lines ls 102 title " + Quote(t_asymptotes));
   }
 
@@ -265,6 +239,17 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
     for (const auto& z : p.branches[b].s) rows.push_back({z.real(), z.imag()});
     plots.push_back(s.AddData("branch_" + std::to_string(b + 1), std::move(rows)) +
                     " using 1:2 with lines lt " + std::to_string(b % 8 + 1) + " notitle");
+  }
+  // The comparison's branches over them, in one datablock (NaN rows between branches).
+  std::string comparison_data;
+  if (compared) {
+    std::vector<std::vector<double>> rows;
+    for (const auto& br : p.comparison_branches) {
+      for (const auto& z : br.s) rows.push_back({z.real(), z.imag()});
+      rows.push_back({nan, nan});
+    }
+    comparison_data = s.AddData("comparison", std::move(rows));
+    plots.push_back(comparison_data + " using 1:2 with lines " + comparison_style + " notitle");
   }
 
   // Markers.
@@ -295,7 +280,7 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
     const auto& set = p.closed_loop_poles[k];
     plots.push_back(s.AddData("closed_loop_" + std::to_string(k + 1), Points(set.poles)) +
                     " using 1:2 with points ls " + std::to_string(121 + k) + " title " +
-                    Quote(titles[first_closed_loop + k]));
+                    Quote(key.titles[key.first_closed_loop + k]));
   }
 
   // Gain ticks at K = 10^n along every branch; labels in the upper half plane where free,
@@ -353,6 +338,10 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
   std::string plot = "plot ";
   for (std::size_t i = 0; i < plots.size(); ++i) plot += (i ? ", " : "") + plots[i];
   s << plot;
+  if (panels.overview) {
+    DrawOverview(s, p, panels, comparison_data, comparison_style);
+    s << "unset multiplot";
+  }
   return s;
 }
 

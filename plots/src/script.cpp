@@ -168,6 +168,8 @@ LabelPlacer::LabelPlacer(const Layout& layout, const Canvas& canvas, double x0, 
       height_px_((layout.top - layout.bottom) * canvas.height_px),
       x0_(log_x ? std::log10(x0) : x0),
       y0_(y0),
+      char_w_(canvas.char_width_px),
+      char_h_(canvas.char_height_px),
       log_x_(log_x) {
   px_per_x_ = width_px_ / ((log_x ? std::log10(x1) : x1) - x0_);
   px_per_y_ = height_px_ / (y1 - y0);
@@ -188,6 +190,42 @@ void LabelPlacer::AddMarker(double x, double y, double half_px) {
   if (!std::isfinite(x) || !std::isfinite(y) || (log_x_ && !(x > 0.0))) return;
   const double px = Px(x), py = (y - y0_) * px_per_y_;
   taken_.push_back({px - half_px, px + half_px, py - half_px, py + half_px});
+}
+
+void LabelPlacer::AddCurve(const std::vector<double>& x, const std::vector<double>& y,
+                           double half_px) {
+  const std::size_t n = std::min(x.size(), y.size());
+  const auto ok = [&](std::size_t i) {
+    return std::isfinite(x[i]) && std::isfinite(y[i]) && (!log_x_ || x[i] > 0.0);
+  };
+  const auto inside = [&](double px, double py) {
+    return px >= -half_px && px <= width_px_ + half_px && py >= -half_px &&
+           py <= height_px_ + half_px;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!ok(i)) continue;
+    const double px1 = Px(x[i]), py1 = (y[i] - y0_) * px_per_y_;
+    if (i == 0 || !ok(i - 1)) {
+      if (inside(px1, py1))
+        curves_.push_back({px1 - half_px, px1 + half_px, py1 - half_px, py1 + half_px});
+      continue;
+    }
+    const double px0 = Px(x[i - 1]), py0 = (y[i - 1] - y0_) * px_per_y_;
+    // A segment wholly on one side of the plotting area reserves nothing.
+    if ((px0 < 0.0 && px1 < 0.0) || (px0 > width_px_ && px1 > width_px_) ||
+        (py0 < 0.0 && py1 < 0.0) || (py0 > height_px_ && py1 > height_px_)) {
+      continue;
+    }
+    const double length = std::hypot(px1 - px0, py1 - py0);
+    // Steps of at most 2 half_px; a segment crossing the whole area has at most a few thousand.
+    const int steps = static_cast<int>(std::min(std::ceil(length / (2.0 * half_px)), 4096.0));
+    for (int k = 1; k <= std::max(steps, 1); ++k) {
+      const double t = static_cast<double>(k) / std::max(steps, 1);
+      const double px = px0 + t * (px1 - px0), py = py0 + t * (py1 - py0);
+      if (inside(px, py))
+        curves_.push_back({px - half_px, px + half_px, py - half_px, py + half_px});
+    }
+  }
 }
 
 namespace {
@@ -238,7 +276,7 @@ bool LabelPlacer::PlaceImpl(Script& s, const std::string& text, double x, double
   const Placement* clear_of_labels = nullptr;
   Box clear_box{};
   for (const auto& t : tries) {
-    const double ax = px + 7.0 * t.dx_char, ay = py + 15.0 * t.dy_char;
+    const double ax = px + char_w_ * t.dx_char, ay = py + char_h_ * t.dy_char;
     const double cx = t.align == "left" ? ax + w / 2.0 : t.align == "right" ? ax - w / 2.0 : ax;
     const Box box{cx - w / 2.0, cx + w / 2.0, ay - h / 2.0, ay + h / 2.0};
     if (box.x0 < 0.0 || box.x1 > width_px_ || box.y0 < 0.0 || box.y1 > height_px_) continue;
@@ -250,7 +288,7 @@ bool LabelPlacer::PlaceImpl(Script& s, const std::string& text, double x, double
       clear_of_labels = &t;
       clear_box = box;
     }
-    if (clashes(box, taken_)) continue;
+    if (clashes(box, taken_) || clashes(box, curves_)) continue;
     taken_.push_back(box);
     labels_.push_back(box);
     emit(t);

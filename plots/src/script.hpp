@@ -36,6 +36,9 @@ struct Canvas {
   double height_px = 600.0;
   double char_width_px = 9.0;
   double char_height_px = 17.0;
+  /// A root locus drawn with its overview panel (root_locus_views.hpp; decided by CanvasFor,
+  /// which widens the canvas for it).
+  bool root_locus_overview = false;
 };
 
 /// A gnuplot double-quoted string literal of `text`, with \ and " escaped.
@@ -99,11 +102,15 @@ class LabelPlacer {
               double y1, bool log_x = false);
   /// Reserves a square of +-half_px around the data point (x, y).
   void AddMarker(double x, double y, double half_px = 7.0);
-  /// Whether the square of +-half_px around (x, y) touches no marker or label.
+  /// Reserves the polyline through the points (x[i], y[i]) inside the plotting area, as squares
+  /// of +-half_px at most 2 half_px apart along each segment (a NaN ends a piece).
+  void AddCurve(const std::vector<double>& x, const std::vector<double>& y, double half_px = 2.0);
+  /// Whether the square of +-half_px around (x, y) touches no marker or label (curves are not
+  /// counted: a point on a curve, a gain tick, is free when no marker or label is there).
   bool Free(double x, double y, double half_px) const;
 
   /// A label's alignment ("left", "right", "center") and offset in characters of the normal
-  /// font (gnuplot's `offset` unit).
+  /// font (gnuplot's `offset` unit: the canvas's character cell).
   struct Placement {
     std::string align;
     double dx_char = 0.0;
@@ -131,9 +138,11 @@ class LabelPlacer {
                  const std::vector<Placement>& tries, const std::string& style, Fallback fallback);
   double Px(double x) const;
   double px_per_x_, px_per_y_, width_px_, height_px_, x0_, y0_;
+  double char_w_, char_h_;  ///< gnuplot's `offset` unit: the terminal's character cell
   bool log_x_ = false;
   std::vector<Box> taken_;
   std::vector<Box> labels_;  ///< the labels among taken_ (and forced ones)
+  std::vector<Box> curves_;  ///< AddCurve's squares: labels keep off them, Free ignores them
 };
 
 /// Expands [x0, x1] x [y0, y1] about its centre so that its aspect (x span / y span) is

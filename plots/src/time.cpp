@@ -55,6 +55,10 @@ Script BuildTime(const TimePlot& p, const Canvas& canvas) {
         if (sig.time_s[i] >= t0 && sig.time_s[i] <= t1) seen.push_back(sig.value[i]);
       }
     }
+    if (axis == 0 && p.value_range) {
+      s << RangeCommand("y", p.value_range->min, p.value_range->max);
+      continue;
+    }
     double y0 = 0.0, y1 = 0.0;
     if (!FiniteExtent(seen, &y0, &y1)) continue;  // gnuplot reports the undefined curve
     const double span = y1 - y0 > 0.0 ? y1 - y0 : std::max(std::abs(y0), 1.0);

@@ -8,6 +8,7 @@
 #include "bindings.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/transfer_function.hpp"
+#include "locus/io/root_locus_io.hpp"
 #include "locus/rootlocus/delay_root_locus.hpp"
 #include "locus/rootlocus/root_locus.hpp"
 
@@ -17,25 +18,6 @@ namespace {
 using TF = TransferFunction;
 using Values = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-const char* EndKindName(BranchEnd::Kind k) {
-  switch (k) {
-    case BranchEnd::Kind::kZero:
-      return "zero";
-    case BranchEnd::Kind::kAsymptote:
-      return "asymptote";
-    case BranchEnd::Kind::kInfinity:
-      return "infinity";
-    case BranchEnd::Kind::kStationary:
-      return "stationary";
-    case BranchEnd::Kind::kOpen:
-      return "open";
-    case BranchEnd::Kind::kStopped:
-      return "stopped";
-    case BranchEnd::Kind::kBoundary:
-      return "boundary";
-  }
-  return "open";
-}
 void BindLocusTypes(py::module_& m) {
   py::class_<BreakawayPoint>(m, "BreakawayPoint")
       .def_readonly("s", &BreakawayPoint::s)
@@ -63,7 +45,8 @@ void BindLocusTypes(py::module_& m) {
       .def_readonly("converged", &ClosedLoopPolesAtGain::converged)
       .def_readonly("message", &ClosedLoopPolesAtGain::message);
   py::class_<BranchEnd>(m, "BranchEnd")
-      .def_property_readonly("kind", [](const BranchEnd& e) { return EndKindName(e.kind); })
+      .def_property_readonly("kind",
+                             [](const BranchEnd& e) { return io::BranchEndKindName(e.kind); })
       .def_readonly("target", &BranchEnd::target)
       .def_readonly("angle_deg", &BranchEnd::angle_deg)
       .def("__str__", &BranchEnd::Describe);

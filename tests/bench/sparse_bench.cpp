@@ -6,17 +6,33 @@
 // difference printed). Peak memory: each case runs once more in a forked child and reports the
 // child's peak resident set (getrusage ru_maxrss) minus that of a child that does nothing.
 //
-// Run: build/<preset>/bin/sparse_bench
+// BM_SparseRefactor (one thread, 10,000 states): the response as computed since issue 25 (each
+// frequency refactored with its bucket's anchor pivots, SparseResponseOptions::refactor = true)
+// against the method before (a fresh KLU factorization and solve per frequency, refactor =
+// false), in the same run, on two chains: "bench" (the chain above, 1e-3 .. 3 rad/s) and
+// "README" (mass-chain:5000,m=0.0002,k=455945.4,c=607.9,ends=free,output=velocity, the
+// README's 10,000-state chain, on 1e-2 .. 1e3 rad/s). Thread CPU time (clock_gettime
+// CLOCK_THREAD_CPUTIME_ID, what one core spends whatever the machine's load) and wall time per
+// frequency; the factor's nonzeros (L + U) and the kernel's flops per frequency (FactorFlops),
+// both per nonzero; the fallback counts; the largest relative difference from the fresh
+// factorization and of each from the modal closed form (long double, as in
+// tests/sparse/refactor_test.cpp), where |G| >= 1e-8 of its peak.
+//
+// Run: build/<preset>/bin/sparse_bench (--benchmark_filter=Refactor for the one-thread table)
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <time.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -142,6 +158,131 @@ void BM_DenseBode(benchmark::State& state) {
   state.counters["max_rel_diff_vs_sparse"] = diff;
 }
 
+// One thread, 10,000 states: refactorization against a fresh factorization per frequency.
+double ThreadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The chain's modal closed form in long double (tests/sparse/refactor_test.cpp).
+Complex ModalResponse(const locus::MassChainOptions& o, double w) {
+  using LComplex = std::complex<long double>;
+  const int n = o.masses;
+  const long double pi = std::numbers::pi_v<long double>;
+  const LComplex s(0.0L, w);
+  LComplex sum = 0.0L;
+  for (int j = o.free_ends ? 0 : 1; j <= (o.free_ends ? n - 1 : n); ++j) {
+    long double phi1 = 0.0L, phin = 0.0L, theta = 0.0L;
+    if (o.free_ends) {
+      theta = j * pi / n;
+      const long double scale = std::sqrt((j == 0 ? 1.0L : 2.0L) / n);
+      phi1 = scale * std::cos(0.5L * theta);
+      phin = scale * std::cos((n - 0.5L) * theta);
+    } else {
+      theta = j * pi / (n + 1);
+      const long double scale = std::sqrt(2.0L / (n + 1));
+      phi1 = scale * std::sin(theta);
+      phin = scale * std::sin(n * theta);
+    }
+    const long double sn = std::sin(theta / 2.0L);
+    const long double l = 4.0L * sn * sn;
+    const long double mj = o.mass_kg * (1.0L - o.mass_coupling * l);
+    sum += phi1 * phin / (mj * s * s + o.damping_n_s_m * l * s + o.stiffness_n_m * l);
+  }
+  if (o.velocity_output) sum *= s;
+  sum *= o.gain;
+  return {static_cast<double>(sum.real()), static_cast<double>(sum.imag())};
+}
+
+struct RefactorRow {
+  double fresh_cpu = 0.0, fresh_wall = 0.0, refactor_cpu = 0.0, refactor_wall = 0.0;
+  double diff = 0.0, fresh_err = 0.0, refactor_err = 0.0, resolved_diff = 0.0;
+  long nnz = 0, flops = 0, resolved = 0, unresolved = 0;
+  locus::SparseFrequencyEvaluator::FactorCounts counts;
+};
+std::map<int, RefactorRow>& RefactorRows() {
+  static std::map<int, RefactorRow> rows;
+  return rows;
+}
+
+void BM_SparseRefactor(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  locus::MassChainOptions o;
+  std::vector<double> w = Frequencies();
+  o.masses = 5000;
+  if (which == 0) {
+    o.damping_n_s_m = 0.02;
+    o.mass_coupling = 1.0 / 6.0;
+  } else {
+    o.mass_kg = 0.0002;
+    o.stiffness_n_m = 455945.4;
+    o.damping_n_s_m = 607.9;
+    o.free_ends = true;
+    o.velocity_output = true;
+    for (int i = 0; i < kFrequencies; ++i) {
+      w[i] = std::pow(10.0, -2.0 + 5.0 * i / (kFrequencies - 1));
+    }
+  }
+  const locus::SparseStateSpace g = locus::MassChain(o);
+  locus::SparseResponseOptions fresh_options, refactor_options;
+  fresh_options.threads = refactor_options.threads = 1;
+  fresh_options.refactor = false;
+  RefactorRow& row = RefactorRows()[which];
+  std::vector<Complex> fresh, refactored;
+  for (auto _ : state) {
+    const locus::SparseFrequencyEvaluator ev(g);
+    auto c0 = ThreadSeconds();
+    auto t0 = std::chrono::steady_clock::now();
+    fresh = ev.Responses(w, fresh_options);
+    row.fresh_cpu = ThreadSeconds() - c0;
+    row.fresh_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const locus::SparseFrequencyEvaluator::FactorCounts before = ev.Counts();
+    c0 = ThreadSeconds();
+    t0 = std::chrono::steady_clock::now();
+    refactored = ev.Responses(w, refactor_options);
+    row.refactor_cpu = ThreadSeconds() - c0;
+    row.refactor_wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    row.counts = ev.Counts();
+    row.counts.fresh -= before.fresh;
+    row.nnz = ev.FactorNonzeros();
+    row.flops = ev.FactorFlops();
+  }
+  double top = 0.0;
+  for (const Complex& f : fresh) top = std::max(top, std::abs(f));
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (std::abs(fresh[i]) < 1e-8 * top) continue;
+    const Complex modal = ModalResponse(o, w[i]);
+    row.diff = std::max(row.diff, std::abs(refactored[i] - fresh[i]) / std::abs(fresh[i]));
+    row.fresh_err = std::max(row.fresh_err, std::abs(fresh[i] - modal) / std::abs(modal));
+    row.refactor_err =
+        std::max(row.refactor_err, std::abs(refactored[i] - modal) / std::abs(modal));
+    // Where the fresh factorization itself is within 1e-6 of the closed form: the frequencies
+    // at which double precision determines the response (the stiff free chain's pencil is
+    // singular at w = 0, and at its lowest frequencies neither path has 6 digits).
+    if (std::abs(fresh[i] - modal) <= 1e-6 * std::abs(modal)) {
+      row.resolved_diff =
+          std::max(row.resolved_diff, std::abs(refactored[i] - fresh[i]) / std::abs(fresh[i]));
+      ++row.resolved;
+    } else {
+      ++row.unresolved;
+    }
+  }
+  state.counters["fresh_us_per_freq"] = 1e6 * row.fresh_cpu / kFrequencies;
+  state.counters["refactor_us_per_freq"] = 1e6 * row.refactor_cpu / kFrequencies;
+  state.counters["fresh/refactor"] = row.fresh_cpu / row.refactor_cpu;
+  state.counters["lu_nnz"] = static_cast<double>(row.nnz);
+  state.counters["ns_per_nnz"] =
+      1e9 * row.refactor_cpu / kFrequencies / static_cast<double>(row.nnz);
+  state.counters["flops_per_nnz"] = static_cast<double>(row.flops) / static_cast<double>(row.nnz);
+  state.counters["fallbacks"] = static_cast<double>(row.counts.fallbacks);
+  state.counters["max_rel_diff"] = row.diff;
+  state.counters["max_rel_diff_resolved"] = row.resolved_diff;
+}
+
+BENCHMARK(BM_SparseRefactor)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_SparseBode)
     ->Arg(100)
     ->Arg(1000)
@@ -177,6 +318,33 @@ int main(int argc, char** argv) {
     std::printf("\n");
     prev_sparse = r.sparse_s;
     prev_n = n;
+  }
+  if (!RefactorRows().empty()) {
+    std::printf(
+        "\n10,000 states, %d frequencies, one thread (thread CPU time; wall in brackets): a "
+        "fresh factorization per frequency vs refactorization\n",
+        kFrequencies);
+    std::printf("%-7s %19s %19s %7s %7s %7s %8s %9s %9s %9s %10s %10s %10s\n", "chain",
+                "fresh_s [wall]", "refactor_s [wall]", "ratio", "lu_nnz", "ns/nnz", "flop/nnz",
+                "refactor", "fallback", "fresh_kl", "diff", "err_fresh", "err_refac");
+    std::printf(
+        "%-7s (diff: max |refactored - fresh| / |fresh|; err_*: max relative error from the "
+        "modal closed form; diff_resolved over the frequencies where err_fresh <= 1e-6)\n",
+        "");
+    for (const auto& [which, r] : RefactorRows()) {
+      std::printf(
+          "%-7s %8.4f [%7.4f] %8.4f [%7.4f] %7.1f %7ld %7.2f %8.1f %9ld %9ld %9ld %10.2e %10.2e "
+          "%10.2e\n",
+          which == 0 ? "bench" : "README", r.fresh_cpu, r.fresh_wall, r.refactor_cpu,
+          r.refactor_wall, r.fresh_cpu / r.refactor_cpu, r.nnz,
+          1e9 * r.refactor_cpu / kFrequencies / static_cast<double>(r.nnz),
+          static_cast<double>(r.flops) / static_cast<double>(r.nnz), r.counts.refactored,
+          r.counts.fallbacks, r.counts.fresh, r.diff, r.fresh_err, r.refactor_err);
+      std::printf(
+          "%-7s diff_resolved %.2e over %ld frequencies (%ld where err_fresh > 1e-6; |G| < 1e-8 of "
+          "its peak skipped)\n",
+          "", r.resolved_diff, r.resolved, r.unresolved);
+    }
   }
   return 0;
 }

@@ -5,27 +5,7 @@
 # Usage: closed_loop.sh path/to/locus
 set -u
 locus="$1"
-py=/usr/bin/python3
-failures=0
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
-
-# check NAME PYTHON-EXPRESSION: evaluates with `j` the JSON on $tmp/out.
-check() {
-  local name="$1" expr="$2"
-  if ! "$py" -c "
-import json, math, sys
-j = json.load(open('$tmp/out'))
-sys.exit(0 if ($expr) else 1)
-" 2>"$tmp/pyerr"; then
-    fail "$name: $expr ($(cat "$tmp/pyerr"))"
-  fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 loop='2/(s*(s+1))'
 "$locus" margins "$loop" --json >"$tmp/out" || fail "margins --json exit $?"
@@ -72,8 +52,4 @@ fi
 [ -s "$tmp/stdout" ] && fail "--skew nan printed to stdout"
 grep -q -- "--skew" "$tmp/stderr" || fail "--skew nan: $(cat "$tmp/stderr")"
 
-if [ "$failures" -ne 0 ]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "closed_loop.sh: all passed"
+finish "closed_loop.sh"

@@ -45,7 +45,10 @@ good() {
 import json, sys
 d = json.load(open(sys.argv[1]))
 gain, delay, npoles, nzeros = float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
-assert set(d) == {"gain", "delay_s", "poles", "zeros", "accuracy"}, d.keys()
+# A delay loop also says how the delay was taken ("exact" without --delay).
+keys = {"gain", "delay_s", "poles", "zeros", "accuracy"} | ({"delay_model"} if delay > 0 else set())
+assert set(d) == keys, d.keys()
+assert delay == 0 or d["delay_model"] == "exact", d["delay_model"]
 assert abs(d["gain"] - gain) <= 1e-15 * abs(gain), (d["gain"], gain)
 assert d["delay_s"] == delay, (d["delay_s"], delay)
 assert len(d["poles"]) == npoles and len(d["zeros"]) == nzeros, (len(d["poles"]), len(d["zeros"]))

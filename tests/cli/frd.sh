@@ -6,27 +6,7 @@
 # Usage: frd.sh path/to/locus
 set -u
 locus="$1"
-py=/usr/bin/python3
-failures=0
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
-
-# check NAME PYTHON-EXPRESSION: evaluates with `j` the JSON in $tmp/out.
-check() {
-  local name="$1" expr="$2"
-  if ! "$py" -c "
-import json, math, sys
-j = json.load(open('$tmp/out'))
-sys.exit(0 if ($expr) else 1)
-" 2>"$tmp/pyerr"; then
-    fail "$name: $expr ($(cat "$tmp/pyerr"; head -c 400 "$tmp/out"))"
-  fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 # L = 2 e^(-0.1 s) / (s (s + 1)) at 40 points per decade, 0.01 .. 100 rad/s, in the three forms;
 # exact: w_c^2 = (sqrt(17) - 1)/2, PM = 90 - atan(w_c) - 0.1 w_c (deg); the phase crossover
@@ -173,8 +153,4 @@ grep -q "answered through its response function" "$tmp/table" || fail "nyquist c
 "$locus" nichols "$tmp/chain60.toml" --json >"$tmp/out" || fail "nichols chain60"
 check "nichols chain" "j['method'].startswith('response function')"
 
-if [[ $failures -gt 0 ]]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "frd: all passed"
+finish "frd"

@@ -5,27 +5,7 @@
 # Usage: margins.sh path/to/locus
 set -u
 locus="$1"
-py=/usr/bin/python3
-failures=0
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
-
-# check NAME PYTHON-EXPRESSION: evaluates with `j` the JSON on $tmp/out.
-check() {
-  local name="$1" expr="$2"
-  if ! "$py" -c "
-import json, math, sys
-j = json.load(open('$tmp/out'))
-sys.exit(0 if ($expr) else 1)
-" 2>"$tmp/pyerr"; then
-    fail "$name: $expr ($(cat "$tmp/pyerr"))"
-  fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 # bad OPTION-NAME ARGS...: exit 2, stderr names the option, stdout empty.
 bad() {
@@ -149,8 +129,4 @@ rc=$?
 [[ $rc -eq 2 ]] || fail "bode to an unwritable path: exit $rc, expected 2"
 ls "$tmp"/no >/dev/null 2>&1 && fail "bode created a directory"
 
-if [[ $failures -gt 0 ]]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "margins.sh: all passed"
+finish "margins.sh"

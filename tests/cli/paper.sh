@@ -21,7 +21,7 @@ grep -q "Hess (1983) reproduced" "$tmp/stdout" || say "stdout lacks the header l
 grep -q "fig11.real_root" "$tmp/stdout" || say "stdout lacks the Fig. 11 line"
 
 stems="fig11_inner_locus fig11_inner_locus_detail fig12_outer_locus fig12_outer_locus_detail
-       fig6_bode_ap1 fig9_bode_rate_control fig10_bode_displacement table2_pilot_forms
+       fig12_outer_locus_exact fig6_bode_ap1 fig9_bode_rate_control fig10_bode_displacement table2_pilot_forms
        fig2_time_history_K fig3_time_history_K_over_s"
 for s in $stems; do
   for ext in png svg; do
@@ -33,6 +33,18 @@ for s in $stems; do
   grep -q "<svg" "$out/$s.svg" || say "$s.svg has no <svg element"
   grep -q "]($s.png)" "$out/report.md" || say "report.md does not embed $s.png"
 done
+# Fig. 12 with the exact delay: the row-6 crossing (1.13438 rad/s at K_e = 3.11783 for K_v = 1)
+# labelled with its gain as the model names it, Pade(3) dashed with one key entry.
+python3 - "$out/fig12_outer_locus_exact.svg" <<'PY' || say "fig12_outer_locus_exact.svg lacks its labels"
+import sys, xml.etree.ElementTree as ET
+root = ET.parse(sys.argv[1]).getroot()
+texts = ["".join(t.itertext()).strip() for t in root.iter("{http://www.w3.org/2000/svg}text")]
+for want in ["Ke = 3.118", "Padé(3)", "exact delay"]:
+    assert want in texts, (want, texts)
+assert texts.count("Padé(3)") == 1, texts
+PY
+grep -q "first j omega crossing 1.13438 rad/s at K_e = 3.11783" "$out/report.md" ||
+  say "report.md lacks the exact-delay crossing of Fig. 12"
 [ -s "$out/report.md" ] || say "missing report.md"
 [ -s "$out/summary.json" ] || say "missing summary.json"
 # Nothing else: no staging directory left beside or inside.

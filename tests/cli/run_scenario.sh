@@ -72,7 +72,8 @@ assert b["at_gain"]["gain"] == 0.5
 PY
 grep -q "at_gain = 0.5 (--at-gain)" "$tmp/r2.err" || { echo "FAIL: r2 note: $(cat "$tmp/r2.err")"; fail=$((fail + 1)); }
 
-# a scenario whose second plot cannot be made (a locus of an exact delay): no plot at all
+# a scenario whose second plot cannot be made (a window for a Pade locus, which has none): no
+# plot at all
 cat > "$tmp/study/bad-run.toml" <<'TOML'
 [model]
 expression = "2*exp(-0.2*s)/(s*(s+1))"
@@ -82,10 +83,13 @@ file = "bad-bode.svg"
 [[plot]]
 type = "rlocus"
 file = "bad-rlocus.svg"
+delay = "pade:2"
+window = { re = [-4.0, 1.0], im = [-5.0, 5.0] }
 TOML
 "$locus" run "$tmp/study/bad-run.toml" > "$tmp/bad.out" 2> "$tmp/bad.err"; rc=$?
 [ $rc -eq 2 ] || { echo "FAIL: bad run exit $rc: $(cat "$tmp/bad.err")"; fail=$((fail + 1)); }
-grep -q "bad-run.toml, key 'plot\[1\].type'" "$tmp/bad.err" || { echo "FAIL: bad run message: $(cat "$tmp/bad.err")"; fail=$((fail + 1)); }
+grep -q "bad-run.toml:10:10, key 'plot\[1\].window'" "$tmp/bad.err" || { echo "FAIL: bad run message: $(cat "$tmp/bad.err")"; fail=$((fail + 1)); }
+[ ! -s "$tmp/bad.out" ] || { echo "FAIL: bad run printed: $(cat "$tmp/bad.out")"; fail=$((fail + 1)); }
 for f in bad-bode.svg bad-rlocus.svg; do
   [ ! -e "$tmp/study/$f" ] || { echo "FAIL: $f left behind"; fail=$((fail + 1)); }
 done

@@ -8,15 +8,7 @@
 # Usage: sim.sh path/to/locus
 set -u
 locus="$1"
-py=/usr/bin/python3
-failures=0
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 # bad OPTION-TEXT ARGS...: exit 2, stderr names it, stdout empty, no $tmp/bad.csv.
 bad() {
@@ -96,8 +88,4 @@ bad "$tmp/missing.csv" simulate hess-row2 --forcing-csv "$tmp/missing.csv" --csv
 bad forcing measure hess-row2 --time 5 --warmup 1 --components 30 --band 0.3:4000 --csv "$tmp/bad.csv"
 bad remnant simulate hess-row2 --remnant-rms 1 --remnant-filter "s+1" --csv "$tmp/bad.csv"
 
-if [[ $failures -ne 0 ]]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "sim.sh: all passed"
+finish "sim.sh"

@@ -21,6 +21,27 @@ check 'grep -qE -- "--range LO:HI +" <<<"$plot_help"' "bode --help: --range LO:H
 check 'grep -qE -- "-p,--param NAME=VALUE \.\.\. +" <<<"$plot_help"' "bode --help: -p NAME=VALUE ..."
 check 'grep -qE -- "--delay exact\|pade:N +" <<<"$plot_help"' "bode --help: --delay exact|pade:N"
 check 'grep -qE "^  MODEL REQUIRED +" <<<"$plot_help"' "bode --help: MODEL REQUIRED"
+# Flags take no value: no placeholder after them.
+for flag in '-h,--help' '--show' '--json' '--closed-loop' '--sensitivity'; do
+  check '! grep -qE -- "^ +$flag [A-Z]" <<<"$plot_help"' "bode --help: $flag is a flag, shown without a value"
+done
+
+# --delay exact|pade:N on the commands that take the loop as it is, as on the frequency commands.
+for c in poles pzmap damp step impulse lsim; do
+  check 'grep -qE -- "--delay exact\|pade:N +" <<<"$("$locus" "$c" --help)"' "$c --help: --delay exact|pade:N"
+done
+# [2/2] Pade of exp(-0.5 s) = (s^2 - 12 s + 48)/(s^2 + 12 s + 48): zeros 6 +- j 2 sqrt(3).
+zeros=$("$locus" poles --json --delay pade:2 -- 'exp(-0.5*s)/(s+1)' |
+  python3 -c 'import json, sys; j = json.load(sys.stdin); assert j["delay_model"] == "pade:2"
+z = sorted((w["re"], w["im"]) for w in j["zeros"]); import math
+assert len(z) == 2 and all(abs(r - 6) < 1e-12 and abs(abs(i) - 2 * math.sqrt(3)) < 1e-12 for r, i in z), z
+print("ok")')
+check '[ "$zeros" = ok ]' "poles --delay pade:2: the zeros of the [2/2] Pade approximant ($zeros)"
+# damp --closed-loop with [1/1]: (s + 1)(1 + s/4) + 1 - s/4 = (s^2 + 4 s + 8)/4, poles -2 +- 2j.
+damp=$("$locus" damp --closed-loop --delay pade:1 -- 'exp(-0.5*s)/(s+1)')
+check 'grep -qE "^  -2 \+ 2j " <<<"$damp" && grep -qE "^  -2 - 2j " <<<"$damp"' "damp --delay pade:1: -2 +- 2j ($damp)"
+step_exact=$("$locus" step -- 'exp(-0.5*s)/(s+1)')
+check 'grep -q "shifted by the delay" <<<"$step_exact"' "step: the exact delay by default"
 
 model='2*exp(-0.3*s)/(s*(s+1))'
 want=$("$locus" margins --json -- "$model")

@@ -192,6 +192,8 @@ class Pools:
         r = self.r
         if any(w in o for w in ("range", "band", "window")):
             return r.choice(["0.1:10", "0.5:20", "1:2", "0.01:100"])
+        if "lim" in o:  # --xlim, --ylim
+            return r.choice(["0.1:10", "-2:2", "-60:20", "0:30", "-400:0"])
         if "gains" in o:
             return r.choice(["0:10", "0.1:100", "1:2"])
         if "csv" in o:
@@ -222,7 +224,7 @@ class Pools:
             return self.sane(o)
         if r.random() < 0.1:
             return r.choice([self.number(), self.model(), self.param(), ""])
-        if any(w in o for w in ("range", "band", "gains", "window")):
+        if any(w in o for w in ("range", "band", "gains", "window", "lim")):
             return self.range_()
         if "csv" in o:
             return self.output([".csv"])

@@ -436,7 +436,13 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   nin.phase_on_level = found.phase_on_level;
   nin.lo_rad_s = req.lo_rad_s;
   nin.hi_rad_s = req.hi_rad_s;
-  nin.search_capped = found.capped || delay_capped || search_narrowed;
+  if (found.capped) {
+    nin.search_incomplete = "the crossing search was stopped (interval cap)";
+  } else if (delay_capped || search_narrowed) {
+    nin.search_incomplete = "the delay turns the phase by more than " +
+                            locus::Format(tol::kSearchMaxDelayHalfTurns) +
+                            " half-turns: the phase crossings were not all searched";
+  }
   nin.low = low;
   nin.high = high;
   rep.nyquist = detail::CountEncirclements(nin);

@@ -139,7 +139,7 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
     return undecided("crossings of the negative real axis beyond -1 above " +
                      locus::Format(in.hi_rad_s) + " rad/s could not be excluded");
   }
-  if (in.search_capped) return undecided("the crossing search was stopped (interval cap)");
+  if (!in.search_incomplete.empty()) return undecided(in.search_incomplete);
   if (!in.phase_on_level.empty()) {
     return undecided("arg L = -180 deg identically on [" +
                      locus::Format(in.phase_on_level[0].first) + ", " +

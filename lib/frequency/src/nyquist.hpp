@@ -12,6 +12,7 @@
 // N (clockwise) = -sum; Z = N + P.
 #pragma once
 
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -28,7 +29,9 @@ struct NyquistInput {
   std::vector<std::pair<double, double>> phase_on_level;
   double lo_rad_s = 0.0;  ///< searched interval
   double hi_rad_s = 0.0;
-  bool search_capped = false;
+  /// Why the phase-crossing search did not cover [lo, hi] completely (the verdict is then
+  /// undecided, for this reason); empty when it did.
+  std::string search_incomplete;
   LowTail low;
   HighTail high;
 };

@@ -5,9 +5,8 @@
 #include "locus/io/io.hpp"
 
 namespace locus::io {
-namespace {
 
-std::string EndKind(BranchEnd::Kind k) {
+const char* BranchEndKindName(BranchEnd::Kind k) {
   switch (k) {
     case BranchEnd::Kind::kZero:
       return "zero";
@@ -26,8 +25,6 @@ std::string EndKind(BranchEnd::Kind k) {
   }
   return "open";
 }
-
-}  // namespace
 
 nlohmann::json JwCrossingsToJson(const std::vector<JwCrossing>& crossings) {
   auto out = nlohmann::json::array();
@@ -87,7 +84,7 @@ nlohmann::json RootLocusToJson(const RootLocusResult& r, const ModelSource& mode
   j["gain_marks"] = LocusPointsToJson(r.gain_marks);
   j["branch_ends"] = nlohmann::json::array();
   for (const BranchEnd& e : r.branch_ends) {
-    nlohmann::json end = {{"kind", EndKind(e.kind)}};
+    nlohmann::json end = {{"kind", BranchEndKindName(e.kind)}};
     if (e.kind == BranchEnd::Kind::kZero || e.kind == BranchEnd::Kind::kStationary)
       end["at"] = ToJson(e.target);
     if (e.kind == BranchEnd::Kind::kAsymptote) end["angle_deg"] = Number(e.angle_deg);

@@ -304,24 +304,28 @@ void ParseModel(const Context& ctx, const toml::table& model, const std::string&
   }
 }
 
+// "exact" or "pade:N" with 1 <= N <= tol::kPadeMaxOrder.
+std::string DelayModel(const Context& ctx, const toml::node& node, const std::string& key) {
+  const std::string delay = String(ctx, node, key);
+  bool ok = delay == "exact";
+  if (!ok && delay.rfind("pade:", 0) == 0) {
+    const std::string digits = delay.substr(5);
+    ok = !digits.empty() && digits.size() <= 2 &&
+         digits.find_first_not_of("0123456789") == std::string::npos && std::stoi(digits) >= 1 &&
+         std::stoi(digits) <= tol::kPadeMaxOrder;
+  }
+  if (!ok) {
+    ctx.Fail(
+        node, key,
+        "expected \"exact\" or \"pade:N\" with 1 <= N <= " + std::to_string(tol::kPadeMaxOrder) +
+            " (higher orders cannot be computed to the certified accuracy)");
+  }
+  return delay;
+}
+
 void ParseAnalysis(const Context& ctx, const toml::table& t, ScenarioAnalysis& a) {
   RejectUnknownKeys(ctx, t, "analysis.", {"delay", "range_rad_s", "points", "gains", "at_gain"});
-  if (const auto* n = t.get("delay")) {
-    a.delay = String(ctx, *n, "analysis.delay");
-    bool ok = a.delay == "exact";
-    if (!ok && a.delay.rfind("pade:", 0) == 0) {
-      const std::string digits = a.delay.substr(5);
-      ok = !digits.empty() && digits.size() <= 2 &&
-           digits.find_first_not_of("0123456789") == std::string::npos && std::stoi(digits) >= 1 &&
-           std::stoi(digits) <= tol::kPadeMaxOrder;
-    }
-    if (!ok) {
-      ctx.Fail(
-          *n, "analysis.delay",
-          "expected \"exact\" or \"pade:N\" with 1 <= N <= " + std::to_string(tol::kPadeMaxOrder) +
-              " (higher orders cannot be computed to the certified accuracy)");
-    }
-  }
+  if (const auto* n = t.get("delay")) a.delay = DelayModel(ctx, *n, "analysis.delay");
   if (const auto* n = t.get("range_rad_s"))
     a.range_rad_s = Range(ctx, *n, "analysis.range_rad_s", true);
   if (const auto* n = t.get("gains")) a.gains = Range(ctx, *n, "analysis.gains", true);
@@ -334,7 +338,62 @@ void ParseAnalysis(const Context& ctx, const toml::table& t, ScenarioAnalysis& a
   if (const auto* n = t.get("at_gain")) a.at_gain = Number(ctx, *n, "analysis.at_gain");
 }
 
+// One [[plot]] table (`k` is "plot[N]").
+ScenarioPlot ParsePlot(const Context& ctx, const toml::table& t, const std::string& k,
+                       const std::string& base_dir) {
+  RejectUnknownKeys(ctx, t, k + ".",
+                    {"type", "file", "title", "delay", "gains", "window", "xlim", "ylim"});
+  ScenarioPlot plot;
+  plot.scenario_file = ctx.file;
+  for (const auto& [key, node] : t) {
+    const std::string name(key.str());
+    plot.where[name] = ctx.At(node, k + "." + name);
+  }
+  if (!t.contains("type")) ctx.Fail(t, k + ".type", "missing");
+  if (!t.contains("file")) ctx.Fail(t, k + ".file", "missing");
+  plot.type = String(ctx, *t.get("type"), k + ".type");
+  static const std::set<std::string> kTypes{"bode", "nyquist", "nichols", "rlocus"};
+  if (!kTypes.contains(plot.type))
+    ctx.Fail(*t.get("type"), k + ".type", "expected one of " + Join(kTypes));
+  plot.file = String(ctx, *t.get("file"), k + ".file");
+  const std::filesystem::path f(plot.file);
+  plot.file = f.is_absolute() ? f.string() : (std::filesystem::path(base_dir) / f).string();
+  for (const char* key : {"gains", "window"}) {
+    if (const auto* n = t.get(key); n != nullptr && plot.type != "rlocus") {
+      ctx.Fail(*n, k + "." + key,
+               "only for type = \"rlocus\" (this plot is \"" + plot.type + "\")");
+    }
+  }
+  if (const auto* n = t.get("title")) plot.title = String(ctx, *n, k + ".title");
+  if (const auto* n = t.get("delay")) plot.delay = DelayModel(ctx, *n, k + ".delay");
+  if (const auto* n = t.get("gains")) plot.gains = Range(ctx, *n, k + ".gains", true);
+  if (const auto* n = t.get("window")) {
+    const std::string key = k + ".window";
+    const auto* w = n->as_table();
+    if (w == nullptr)
+      ctx.Fail(*n, key, "expected { re = [RE_MIN, RE_MAX], im = [IM_MIN, IM_MAX] }");
+    RejectUnknownKeys(ctx, *w, key + ".", {"re", "im"});
+    for (const char* part : {"re", "im"}) {
+      if (!w->contains(part)) {
+        ctx.Fail(*n, key + "." + part,
+                 "missing (expected { re = [RE_MIN, RE_MAX], im = [IM_MIN, IM_MAX] })");
+      }
+    }
+    const auto re = Range(ctx, *w->get("re"), key + ".re", false);
+    const auto im = Range(ctx, *w->get("im"), key + ".im", false);
+    plot.window = SPlaneWindow{re.first, re.second, im.first, im.second};
+  }
+  if (const auto* n = t.get("xlim")) plot.xlim = Range(ctx, *n, k + ".xlim", false);
+  if (const auto* n = t.get("ylim")) plot.ylim = Range(ctx, *n, k + ".ylim", false);
+  return plot;
+}
+
 }  // namespace
+
+InputLocation ScenarioPlot::Where(const std::string& key) const {
+  if (const auto it = where.find(key); it != where.end()) return it->second;
+  return {.input = scenario_file, .key = "plot[" + std::to_string(index) + "]." + key};
+}
 
 Scenario ParseScenario(const std::string& text, const std::string& name,
                        const std::string& base_dir) {
@@ -380,18 +439,9 @@ Scenario ParseScenario(const std::string& text, const std::string& name,
       const std::string k = "plot[" + std::to_string(i) + "]";
       const auto* t = arr->get(i)->as_table();
       if (!t) ctx.Fail(*arr->get(i), k, "expected a table");
-      RejectUnknownKeys(ctx, *t, k + ".", {"type", "file"});
-      ScenarioPlot plot;
-      if (!t->contains("type")) ctx.Fail(*t, k + ".type", "missing");
-      if (!t->contains("file")) ctx.Fail(*t, k + ".file", "missing");
-      plot.type = String(ctx, *t->get("type"), k + ".type");
-      static const std::set<std::string> kTypes{"bode", "nyquist", "nichols", "rlocus"};
-      if (!kTypes.contains(plot.type))
-        ctx.Fail(*t->get("type"), k + ".type", "expected one of " + Join(kTypes));
-      plot.file = String(ctx, *t->get("file"), k + ".file");
-      const std::filesystem::path f(plot.file);
-      plot.file = f.is_absolute() ? f.string() : (std::filesystem::path(base_dir) / f).string();
-      sc.plots.push_back(plot);
+      ScenarioPlot plot = ParsePlot(ctx, *t, k, base_dir);
+      plot.index = i;
+      sc.plots.push_back(std::move(plot));
     }
   }
   // Build once now so that a model that does not parse is reported at load time. A mass chain

@@ -58,6 +58,8 @@ class NumericFactor {
   void Solve(std::vector<double>* x, int n) {
     klu_z_solve(symbolic_, numeric_, n, 1, x->data(), &common_);
   }
+  klu_numeric* Numeric() { return numeric_; }
+  klu_common* Common() { return &common_; }
   long Nonzeros() const { return numeric_ ? numeric_->lnz + numeric_->unz : 0; }
   int Status() const { return common_.status; }
 

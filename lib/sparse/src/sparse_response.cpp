@@ -1,5 +1,6 @@
-// Frequency response of sparse models through KLU: one symbolic analysis, one complex numeric
-// factorization per frequency, threads over frequencies.
+// Frequency response of sparse models through KLU: one symbolic analysis; per frequency one
+// refactorization with the pivots of its bucket's anchor frequency (sparse_refactor.hpp), a
+// fresh factorization where those pivots are poor; threads over sorted frequencies.
 #include <malloc.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <numeric>
 #include <string>
 #include <thread>
 
@@ -14,50 +16,148 @@
 #include "locus/core/tolerances.hpp"
 #include "locus/sparse/sparse_state_space.hpp"
 #include "sparse_klu.hpp"
+#include "sparse_refactor.hpp"
 
 namespace locus {
 
 using detail::NumericFactor;
 using detail::PencilPattern;
+using detail::PivotedLu;
 using detail::SparseMatrixC;
 using Eigen::Index;
+
+namespace {
+
+// Anchor frequencies per decade: w in [10^(i/k), 10^((i+1)/k)) is refactored with the pivots of
+// KLU at the bucket's geometric middle 10^((i+1/2)/k) (the middle, not an end, so that a round
+// frequency that is a pole of an undamped model is no anchor). Two per decade: on the
+// 10,000-state chains of the benchmark the pivots of one anchor keep |l| <= 100 across its
+// bucket at all but a few frequencies (sparse_bench prints the counts).
+constexpr double kAnchorsPerDecade = 2.0;
+
+double AnchorOf(double w) {
+  if (w == 0.0 || !std::isfinite(w)) return w;
+  const double bucket = std::floor(kAnchorsPerDecade * std::log10(std::abs(w)));
+  return std::copysign(std::pow(10.0, (bucket + 0.5) / kAnchorsPerDecade), w);
+}
+
+}  // namespace
 
 struct SparseFrequencyEvaluator::Impl {
   SparseStateSpace model;
   SparseMatrixC pattern;
+  std::vector<double> re, im;  // the pattern's values: jwE - A = re + j w im per slot
   klu_symbolic* symbolic = nullptr;
   klu_common common{};
-  mutable std::atomic<long> factor_nonzeros{0};
+  mutable std::atomic<long> factor_nonzeros{0}, factor_flops{0};
+  mutable std::atomic<long> fresh{0}, refactored{0}, fallbacks{0};
 
-  Complex Evaluate(NumericFactor* f, std::vector<double>* x, double w) const {
-    const int n = model.States();
-    const Complex delay = std::exp(Complex(0.0, -w * model.Delay()));
-    if (n == 0) return model.D() * delay;
+  // One thread's factorizations: the anchor's pivots, a fresh factorization's for the
+  // fallback, and KLU's numeric object that chooses them.
+  struct Worker {
+    Worker(klu_symbolic* symbolic, const SparseMatrixC& pattern) : klu(symbolic, pattern) {}
+    NumericFactor klu;
+    double anchor = std::numeric_limits<double>::quiet_NaN();  // NaN: none captured
+    PivotedLu at_anchor, scratch;
+    std::vector<double> b, interleaved;
+    std::vector<Complex> x;
+  };
+  mutable std::mutex pool_mutex;
+  mutable std::vector<std::unique_ptr<Worker>> pool;
+
+  // A worker from the pool (one whose anchor is `anchor` when there is one), or a new one.
+  std::unique_ptr<Worker> Take(double anchor) const {
+    std::lock_guard<std::mutex> lock(pool_mutex);
+    if (pool.empty()) return std::make_unique<Worker>(symbolic, pattern);
+    auto it =
+        std::find_if(pool.begin(), pool.end(), [&](const auto& w) { return w->anchor == anchor; });
+    if (it == pool.end()) it = pool.end() - 1;
+    std::unique_ptr<Worker> w = std::move(*it);
+    pool.erase(it);
+    return w;
+  }
+  void Give(std::unique_ptr<Worker> w) const {
+    std::lock_guard<std::mutex> lock(pool_mutex);
+    pool.push_back(std::move(w));
+  }
+
+  // KLU's partial pivoting at w, captured in *lu; false when jwE - A is singular there.
+  bool Pivot(Worker* worker, double w, PivotedLu* lu) const {
+    lu->Invalidate();
+    fresh.fetch_add(1, std::memory_order_relaxed);
     const Complex* z = pattern.valuePtr();
-    const bool ok = f->Factor([&](std::size_t k) { return Complex(z[k].real(), w * z[k].imag()); });
-    if (!ok) {
+    NumericFactor& f = worker->klu;
+    if (!f.Factor([&](std::size_t k) { return Complex(z[k].real(), w * z[k].imag()); })) {
+      return false;
+    }
+    return lu->Capture(pattern.outerIndexPtr(), pattern.innerIndexPtr(), re.data(), im.data(),
+                       symbolic, f.Numeric(), f.Common());
+  }
+
+  // C x + D for x interleaved (re, im) or complex, times the delay.
+  template <typename At>
+  Complex Output(const At& x, double w) const {
+    Complex y(model.D(), 0.0);
+    for (int i = 0; i < model.States(); ++i) {
+      const double c = model.C()(i);
+      if (c != 0.0) y += c * x(static_cast<std::size_t>(i));
+    }
+    return y * std::exp(Complex(0.0, -w * model.Delay()));
+  }
+
+  // The method before refactorization: KLU's factorization and solve at w.
+  Complex EvaluateFresh(Worker* worker, double w) const {
+    const int n = model.States();
+    const Complex* z = pattern.valuePtr();
+    fresh.fetch_add(1, std::memory_order_relaxed);
+    NumericFactor& f = worker->klu;
+    if (!f.Factor([&](std::size_t k) { return Complex(z[k].real(), w * z[k].imag()); })) {
       const double inf = std::numeric_limits<double>::infinity();
       return {inf, inf};
     }
-    factor_nonzeros.store(f->Nonzeros());
-    x->assign(2 * static_cast<std::size_t>(n), 0.0);
-    for (int i = 0; i < n; ++i) (*x)[2 * static_cast<std::size_t>(i)] = model.B()(i);
-    f->Solve(x, n);
-    Complex y(model.D(), 0.0);
-    for (int i = 0; i < n; ++i) {
-      const double c = model.C()(i);
-      if (c != 0.0) {
-        y += c * Complex((*x)[2 * static_cast<std::size_t>(i)],
-                         (*x)[2 * static_cast<std::size_t>(i) + 1]);
+    factor_nonzeros.store(f.Nonzeros());
+    std::vector<double>& x = worker->interleaved;
+    x.assign(2 * static_cast<std::size_t>(n), 0.0);
+    for (int i = 0; i < n; ++i) x[2 * static_cast<std::size_t>(i)] = model.B()(i);
+    f.Solve(&x, n);
+    return Output([&](std::size_t i) { return Complex(x[2 * i], x[2 * i + 1]); }, w);
+  }
+
+  Complex Evaluate(Worker* worker, double w, bool refactor = true) const {
+    const int n = model.States();
+    if (n == 0) return Output([](std::size_t) { return Complex(0.0, 0.0); }, w);
+    const double inf = std::numeric_limits<double>::infinity();
+    if (!std::isfinite(w)) return {std::numeric_limits<double>::quiet_NaN(), 0.0};
+    if (!refactor) return EvaluateFresh(worker, w);
+    const double anchor = AnchorOf(w);
+    if (!(worker->anchor == anchor)) {
+      worker->anchor = anchor;
+      Pivot(worker, anchor, &worker->at_anchor);  // invalid when singular at the anchor
+    }
+    PivotedLu* lu = &worker->at_anchor;
+    if (lu->Valid() && lu->Factor(w, /*check=*/true) == PivotedLu::Status::kFactored) {
+      refactored.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      fallbacks.fetch_add(1, std::memory_order_relaxed);
+      lu = &worker->scratch;
+      if (!Pivot(worker, w, lu) || lu->Factor(w, /*check=*/false) != PivotedLu::Status::kFactored) {
+        return {inf, inf};
       }
     }
-    return y * delay;
+    factor_nonzeros.store(lu->Nonzeros());
+    factor_flops.store(lu->Flops());
+    if (worker->b.size() != static_cast<std::size_t>(n)) {
+      worker->b.assign(model.B().data(), model.B().data() + n);
+      worker->x.resize(static_cast<std::size_t>(n));
+    }
+    lu->Solve(worker->b.data(), worker->x.data());
+    return Output([&](std::size_t i) { return worker->x[i]; }, w);
   }
 };
 
 namespace {
 
-// Every frequency's klu_z_factor allocates the LU factors and klu_z_free_numeric frees them.
+// Every fresh klu_z_factor allocates the LU factors and klu_z_free_numeric frees them.
 // Above glibc's mmap threshold (128 KB at first; about 1,000 states of the chain) each of those
 // is an mmap/munmap pair: the fresh pages fault in and, with worker threads, every munmap
 // flushes the TLB of the other cores (perf: about half of the time in the kernel at 1,000
@@ -83,7 +183,14 @@ SparseFrequencyEvaluator::SparseFrequencyEvaluator(const SparseStateSpace& g)
   impl_->model = g;
   if (g.States() == 0) return;
   impl_->pattern = PencilPattern(g);
+  const Complex* z = impl_->pattern.valuePtr();
+  for (Index k = 0; k < impl_->pattern.nonZeros(); ++k) {
+    impl_->re.push_back(z[k].real());
+    impl_->im.push_back(z[k].imag());
+  }
   klu_defaults(&impl_->common);
+  // One block (no block triangular form): PivotedLu refactors the whole matrix as one.
+  impl_->common.btf = 0;
   impl_->symbolic = klu_analyze(g.States(), const_cast<int*>(impl_->pattern.outerIndexPtr()),
                                 const_cast<int*>(impl_->pattern.innerIndexPtr()), &impl_->common);
   if (impl_->symbolic == nullptr) {
@@ -105,10 +212,21 @@ long SparseFrequencyEvaluator::FactorNonzeros() const {
   return impl_->factor_nonzeros.load();
 }
 
+long SparseFrequencyEvaluator::FactorFlops() const {
+  return impl_->factor_flops.load();
+}
+
+SparseFrequencyEvaluator::FactorCounts SparseFrequencyEvaluator::Counts() const {
+  return {.fresh = impl_->fresh.load(),
+          .refactored = impl_->refactored.load(),
+          .fallbacks = impl_->fallbacks.load()};
+}
+
 Complex SparseFrequencyEvaluator::Response(double omega_rad_s) const {
-  NumericFactor f(impl_->symbolic, impl_->pattern);
-  std::vector<double> x;
-  return impl_->Evaluate(&f, &x, omega_rad_s);
+  std::unique_ptr<Impl::Worker> worker = impl_->Take(AnchorOf(omega_rad_s));
+  const Complex y = impl_->Evaluate(worker.get(), omega_rad_s);
+  impl_->Give(std::move(worker));
+  return y;
 }
 
 std::vector<Complex> SparseFrequencyEvaluator::Responses(
@@ -121,23 +239,33 @@ std::vector<Complex> SparseFrequencyEvaluator::Responses(
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, static_cast<int>(out.size()));
   if (impl_->model.States() < 64) threads = 1;  // a thread costs more than such a solve
-  auto work = [&](std::size_t begin, std::size_t step) {
-    NumericFactor f(impl_->symbolic, impl_->pattern);
-    std::vector<double> x;
-    for (std::size_t i = begin; i < out.size(); i += step) {
-      out[i] = impl_->Evaluate(&f, &x, omega_rad_s[i]);
+  // Ascending frequencies, cut into one contiguous run per thread: neighbours share an anchor.
+  // Every value depends on its frequency only (the anchor's pivots or a fresh factorization),
+  // not on the order, the runs or the thread count.
+  std::vector<std::size_t> order(out.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return omega_rad_s[a] < omega_rad_s[b]; });
+  auto work = [&](std::size_t begin, std::size_t end) {
+    if (begin >= end) return;
+    std::unique_ptr<Impl::Worker> worker = impl_->Take(AnchorOf(omega_rad_s[order[begin]]));
+    for (std::size_t i = begin; i < end; ++i) {
+      out[order[i]] = impl_->Evaluate(worker.get(), omega_rad_s[order[i]], options.refactor);
     }
+    impl_->Give(std::move(worker));
   };
+  const std::size_t count = out.size();
   if (threads == 1) {
-    work(0, 1);
+    work(0, count);
     return out;
   }
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(threads));
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back(work, static_cast<std::size_t>(t), static_cast<std::size_t>(threads));
+  std::vector<std::thread> runners;
+  const auto t_count = static_cast<std::size_t>(threads);
+  runners.reserve(t_count);
+  for (std::size_t t = 0; t < t_count; ++t) {
+    runners.emplace_back(work, t * count / t_count, (t + 1) * count / t_count);
   }
-  for (auto& th : pool) th.join();
+  for (auto& th : runners) th.join();
   return out;
 }
 

@@ -85,17 +85,22 @@ struct BodePlot {
 
 /// L(jw) in the complex plane for w > 0 (solid, arrows in the direction of increasing w) and its
 /// mirror image for w < 0 (dashed), with the critical point -1 (red +) and, optionally, the
-/// unit circle (|L| = 1, dotted). Axes are equally scaled. The default view is centred on the
-/// critical region: it covers -1, the unit circle and every crossing of the real axis with a
-/// margin, and the whole curve when that is at most 4 times larger; the rest is clipped
-/// (loops with integrators go to infinity as w -> 0; the closing arcs at infinity are not drawn).
+/// unit circle (|L| = 1, dotted). Axes are equally scaled. The default view holds the whole
+/// curve (its finite points, the mirror image included), -1, the unit circle and every crossing
+/// of the real axis, 12 % around. When the curve is more than 4 times larger than that critical
+/// region (-1, the unit circle, the crossings), an inset in the corner of the plot the curve
+/// leaves most free shows the critical region (its place in the main view is a dashed box), so
+/// that the neighbourhood of -1 stays readable. The closing arcs at infinity of loops with
+/// integrators are not drawn; with given limits there is no inset.
 struct NyquistPlot {
   std::vector<double> omega_rad_s;             ///< > 0, increasing
   std::vector<std::complex<double>> response;  ///< L(jw) at omega_rad_s
   bool mirror = true;                          ///< draw L(-jw) = conj L(jw)
   bool unit_circle = true;
   std::string title;
-  std::optional<AxisRange> real_range;  ///< both or neither; default: as described above
+  /// Default: as described above. One alone: the other axis is fitted around the default view's
+  /// centre on it, as wide as the plotting area's aspect ratio allows at equal scales.
+  std::optional<AxisRange> real_range;
   std::optional<AxisRange> imag_range;
 
   bool IsValid(std::string* why) const;
@@ -106,8 +111,13 @@ struct NyquistPlot {
 std::vector<double> DefaultMCirclesDb();
 
 /// Magnitude (dB) against phase (deg) of L(jw), with the critical points (-180 + 360 k deg,
-/// 0 dB) inside the phase range marked (red +) and optionally the closed-loop M contours,
-/// each labelled with its M in dB. With L = r exp(j phi), |L / (1 + L)| = M is
+/// 0 dB) and the closed-loop M contours where the curve is: each period of 360 deg around a
+/// critical point that the curve passes through gets the contours inside the curve's bounding
+/// box there (15 deg or 3 % of the phase range around, 3 dB or 5 % of the magnitude range), and
+/// its critical point when that lies inside the box. A curve near more than 16 critical points
+/// (a long delay) gets neither, and a note says so. Each contour is labelled with its M in dB
+/// where the label overlaps neither the curve nor another label. With L = r exp(j phi),
+/// |L / (1 + L)| = M is
 ///   r^2 (1 - M^2) - 2 M^2 r cos(phi) - M^2 = 0,
 /// solved for r > 0 at each phase: one curve across the whole chart for M < 1 (0 dB is
 /// r = -1 / (2 cos phi)), a closed oval around each critical point for M > 1.
@@ -117,8 +127,8 @@ struct NicholsPlot {
   std::vector<double> magnitude_db;  ///< 20 log10 |L(jw)|
   std::vector<double> m_circles_db;  ///< closed-loop magnitudes M (dB) to draw, finite
   std::string title;
-  std::optional<AxisRange> phase_range_deg;     ///< default: data rounded to 45 deg, with -180
-  std::optional<AxisRange> magnitude_range_db;  ///< default: data within [-60, 40] dB, with 0
+  std::optional<AxisRange> phase_range_deg;     ///< default: the data and -225..-135, to ticks
+  std::optional<AxisRange> magnitude_range_db;  ///< default: the data and 0 dB, out to ticks
 
   bool IsValid(std::string* why) const;
 };
@@ -191,8 +201,22 @@ struct RootLocusPlot {
   /// with a subscript e).
   std::string gain_name = "K";
   std::string title;
-  std::optional<AxisRange> real_range_1_s;  ///< both or neither; default: as described above
+  /// Both or neither; default: as described above. Given ranges are widened about their centre
+  /// to the plotting area's aspect ratio (the axes are equally scaled).
+  std::optional<AxisRange> real_range_1_s;
   std::optional<AxisRange> imag_range_rad_s;
+  /// A second locus drawn over the first for comparison (the Pade(N) branches over the
+  /// exact-delay ones): every branch dashed in one colour, one key entry `comparison_label`, and
+  /// then one key entry `branches_label` for the branches above (no entry per branch).
+  std::vector<RootLocusBranch> comparison_branches;
+  std::string comparison_label;  ///< e.g. "Padé(3)"; needed with comparison_branches
+  std::string branches_label;    ///< e.g. "exact delay"; needed with comparison_branches
+  /// With the default view (no ranges given): when an open-loop pole or zero, a breakaway point,
+  /// a j omega crossing, a closed-loop pole, the asymptote centroid or a part of a branch up to
+  /// the largest gain among those points lies outside it, the image gets a second, smaller
+  /// panel right of the main one, the full view of all of them, with the main view outlined
+  /// (PlanRootLocusViews in root_locus_views.hpp). False: never.
+  bool overview = true;
 
   bool IsValid(std::string* why) const;
 };
@@ -215,6 +239,7 @@ struct TimePlot {
   std::string y_label;   ///< left axis quantity, default "Response"; the unit is appended
   std::string y2_label;  ///< right axis quantity when there is a second unit
   std::optional<AxisRange> time_range_s;
+  std::optional<AxisRange> value_range;  ///< the left axis; default: the data +- 5 %
 
   bool IsValid(std::string* why) const;
 };

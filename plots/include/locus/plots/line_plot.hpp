@@ -7,6 +7,7 @@
 // NaN and +-Inf values are gaps. Each panel needs at least one series with two finite points.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,10 +29,12 @@ struct LinePanel {
 };
 
 struct LinePlot {
-  std::string title;              ///< above the first panel; empty: none
-  std::string x_label;            ///< under the last panel, "T1 (s)"
-  bool log_x = false;             ///< logarithmic x axis (every x > 0)
-  std::vector<LinePanel> panels;  ///< 1..8, top to bottom
+  std::string title;                     ///< above the first panel; empty: none
+  std::string x_label;                   ///< under the last panel, "T1 (s)"
+  bool log_x = false;                    ///< logarithmic x axis (every x > 0)
+  std::vector<LinePanel> panels;         ///< 1..8, top to bottom
+  std::optional<AxisRange> x_range;      ///< default: gnuplot's autoscale of the data
+  std::optional<AxisRange> top_y_range;  ///< the first panel's y axis; default: autoscale
   bool IsValid(std::string* why) const;
 };
 

@@ -37,6 +37,10 @@
 namespace locus::io {
 
 /// [{"omega_rad_s", "gain"}, ...]
+/// The name of a branch end's kind as the JSON, the CSV and the Python package spell it: "zero",
+/// "asymptote", "infinity", "stationary", "stopped", "boundary" or "open".
+const char* BranchEndKindName(BranchEnd::Kind k);
+
 nlohmann::json JwCrossingsToJson(const std::vector<JwCrossing>& crossings);
 /// [[{"gain", "re", "im"}, ...], ...]: one array per branch.
 nlohmann::json LocusPointsToJson(const std::vector<std::vector<LocusPoint>>& branches);

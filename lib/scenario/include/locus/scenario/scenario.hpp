@@ -31,16 +31,27 @@
 //   [[plot]]                  # any number
 //   type = "bode"             # bode | nyquist | nichols | rlocus
 //   file = "row6-bode.svg"    # relative to the scenario file's folder
+//   # optional, for this plot only (each overrides its [analysis] key):
+//   # title = "..."                     the figure's title
+//   # delay = "pade:3"                  "exact" or "pade:N"
+//   # gains = [1e-3, 1e3]               rlocus: the |K| range
+//   # window = { re = [-4.0, 1.0], im = [-10.0, 10.0] }   rlocus, exact delay: the s-plane
+//   #                                   window traced (default: the dominant region)
+//   # xlim = [-4.0, 1.0]                the x axis (rlocus: Re s; bode: omega, rad/s; ...)
+//   # ylim = [-3.0, 3.0]                the y axis (rlocus: Im s; bode: magnitude, dB; ...)
 //
 // Every error (TOML syntax, unknown key, wrong type, missing value, bad value) is an InputError
 // with the file, line and column, and the dotted key.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "locus/core/error.hpp"
+#include "locus/delay/quasi_polynomial_window.hpp"
 #include "locus/model/expression.hpp"
 #include "locus/model/state_space.hpp"
 #include "locus/scenario/model_source.hpp"
@@ -78,9 +89,23 @@ struct ScenarioFrd {
   std::optional<int> open_loop_rhp_poles;
 };
 
+/// A [[plot]] table. The optional keys apply to this plot only.
 struct ScenarioPlot {
-  std::string type;  ///< bode | nyquist | nichols | rlocus
-  std::string file;  ///< resolved against the scenario's folder
+  std::string type;                                ///< bode | nyquist | nichols | rlocus
+  std::string file;                                ///< resolved against the scenario's folder
+  std::string title;                               ///< empty: the command's own title
+  std::string delay;                               ///< "exact" or "pade:N"; empty: analysis.delay
+  std::optional<std::pair<double, double>> gains;  ///< rlocus only: |K| range (> 0)
+  std::optional<SPlaneWindow> window;              ///< rlocus only: the exact-delay locus window
+  std::optional<std::pair<double, double>> xlim;   ///< axis limits, low < high
+  std::optional<std::pair<double, double>> ylim;
+  /// Where each key of the table was (file, line, column, "plot[N].key"), for the messages about
+  /// values only the command can judge (a window for a loop without a delay).
+  std::map<std::string, InputLocation> where;
+  /// where[key], or the file and "plot[N].key" without a line when the key is not there.
+  InputLocation Where(const std::string& key) const;
+  std::size_t index = 0;  ///< N of plot[N]
+  std::string scenario_file;
 };
 
 /// A parsed scenario: what to build and how to analyse it. Build() makes the model; sweeps call

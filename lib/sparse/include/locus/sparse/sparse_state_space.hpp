@@ -9,13 +9,22 @@
 //
 // Frequency response (SparseFrequencyEvaluator): the pattern of jwE - A is the union of the
 // patterns of A and E (the diagonal when E = I), fixed for every w. KLU (SuiteSparse) analyses it
-// once (BTF + AMD ordering, klu_analyze); every frequency is one complex numeric factorization
-// (klu_z_factor, plain partial pivoting: KLU's tol = 1 instead of its default 0.001,
-// which prefers the diagonal and loses digits on a stiff chain at low frequency; row scaling) and
-// one solve, G = C x + D. Frequencies are split over std::thread workers; each worker has its own
-// klu_common and numeric object, the symbolic analysis is shared read-only. Cost per frequency
-// about the fill of the LU factors (O(n) for banded models such as the mass chain); memory one
-// factorization per worker. A singular jwE - A (w on a j omega axis pole) gives inf.
+// once (AMD ordering, klu_analyze, no block triangular form). The frequencies are cut into
+// buckets, two per decade; at each bucket's anchor (its geometric middle) KLU factors jwE - A
+// with plain partial pivoting (klu_z_factor, KLU's tol = 1 instead of its default 0.001, which
+// prefers the diagonal and loses digits on a stiff chain at low frequency; row scaling), and
+// every w of the bucket is refactored with the anchor's row pivots, column order and L/U
+// patterns (a left-looking LU on the fixed pattern, no pivot search, no allocation) while every
+// multiplier of the row-scaled factors stays within |l_ij| <= 1 / tol::kRefactorPivotThreshold;
+// else w is factored afresh with partial pivoting (Counts() says how often). Then one solve,
+// G = C x + D. The value at w thus depends on w only: Response(w) equals Responses(...)[i] bit
+// for bit for any thread count and order, and agrees with a fresh factorization at w to
+// tol::kRefactorAgreement where the conditioning allows (tests/sparse/refactor_test.cpp).
+// Responses sorts the frequencies and gives each std::thread worker a contiguous run; workers
+// (their factors and KLU objects) are pooled in the evaluator and reused by later calls. Cost
+// per frequency about the fill of the LU factors (O(n) for banded models such as the mass
+// chain); memory two factors per worker. A singular jwE - A (w on a j omega axis pole) gives
+// inf.
 //
 // Eigenvalues nearest a point (NearestEigenvalues): shift-and-invert Arnoldi (Spectra's
 // GenEigsComplexShiftSolver) on Re[(A - sigma E)^-1 E] for a complex shift sigma, the operator
@@ -116,6 +125,9 @@ struct SparseResponseOptions {
   /// Worker threads; <= 0 means std::thread::hardware_concurrency() (at least 1). Never more
   /// than the number of frequencies.
   int threads = 0;
+  /// false: a fresh KLU factorization (partial pivoting) and KLU's solve at every frequency,
+  /// the method before refactorization (for comparisons: tests, sparse_bench).
+  bool refactor = true;
   bool IsValid(std::string* why) const;
 };
 
@@ -134,6 +146,17 @@ class SparseFrequencyEvaluator {
                                  const SparseResponseOptions& options = {}) const;
   /// Nonzeros of the factor L + U of the last factorization (a measure of the fill), 0 before.
   long FactorNonzeros() const;
+  /// Factorizations made by this evaluator so far, over all calls: `fresh` KLU factorizations
+  /// with partial pivoting (one per anchor a worker takes up, and one per fallback),
+  /// `refactored` frequencies computed with their anchor's pivots, `fallbacks` frequencies
+  /// where those pivots failed tol::kRefactorPivotThreshold and that were factored afresh.
+  struct FactorCounts {
+    long fresh = 0, refactored = 0, fallbacks = 0;
+  };
+  FactorCounts Counts() const;
+  /// Floating-point operations of the last refactorization and its solve (the kernel's count;
+  /// sparse_refactor.hpp), 0 before the first; with FactorNonzeros() the cost per nonzero.
+  long FactorFlops() const;
   const SparseStateSpace& Model() const;
 
   struct Impl;

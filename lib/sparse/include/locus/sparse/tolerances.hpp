@@ -24,6 +24,22 @@ inline constexpr int kSparseDenseEigenMaxStates = 1200;
 /// An eigenvalue with |Re| <= this * max(|lambda|, 1) is on the j omega axis (dense count).
 inline constexpr double kSparseAxisEigenvalue = 1e-9;
 
+/// Frequency responses (SparseFrequencyEvaluator): the LU factors of jwE - A are recomputed at w
+/// with the pivots (and the patterns of L and U) of KLU's partial pivoting at the anchor
+/// frequency of w's bucket only while every multiplier of the row-scaled factorization obeys
+/// |l_ij| <= 1 / this (threshold partial pivoting; KLU's own default threshold is 0.001). Else w
+/// is factored afresh with partial pivoting.
+inline constexpr double kRefactorPivotThreshold = 0.01;
+
+/// The refactorized response against a fresh factorization at the same w (KLU, partial
+/// pivoting, SparseResponseOptions::refactor = false): at most this relative difference on
+/// well-conditioned models (tests/sparse/refactor_test.cpp; the 10,000-state benchmark chain:
+/// 1.7e-10). Both are backward stable and differ by rounding amplified by the condition number,
+/// so an ill-conditioned pencil differs more: the README's stiff free 10,000-state chain by up
+/// to 3.6e-6 at 0.356 rad/s, where the fresh factorization's own error from the closed form is
+/// 9e-9 to 4e-7 depending on the pivots (README.md, "Refactorization across frequencies").
+inline constexpr double kRefactorAgreement = 1e-8;
+
 /// Shift-and-invert eigenvalues (Spectra): convergence tolerance and iteration cap.
 inline constexpr double kShiftInvertTol = 1e-12;
 

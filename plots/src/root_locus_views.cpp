@@ -1,0 +1,251 @@
+// The root-locus figure's views: the dominant-region default view, the overview and the panel
+// layout (root_locus_views.hpp, root_locus_views_detail.hpp).
+#include "locus/plots/root_locus_views.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "locus/core/error.hpp"
+#include "root_locus_views_detail.hpp"
+
+namespace locus::plots {
+namespace detail {
+namespace {
+
+using C = std::complex<double>;
+
+bool Finite(C z) {
+  return std::isfinite(z.real()) && std::isfinite(z.imag());
+}
+
+/// The default view (see RootLocusPlot): the dominant region around the lowest j omega
+/// crossings, or every special point when there is none.
+View DefaultView(const RootLocusPlot& p, double aspect) {
+  // omega_c: the highest of the (at most 3) crossings with gain <= 3 x the lowest crossing gain.
+  double radius = std::numeric_limits<double>::infinity();
+  {
+    std::vector<RootLocusAxisCrossing> cs = p.axis_crossings;
+    std::sort(cs.begin(), cs.end(), [](const auto& a, const auto& b) { return a.gain < b.gain; });
+    double omega_c = 0.0;
+    for (std::size_t i = 0; i < cs.size() && i < 3; ++i) {
+      if (cs[i].gain <= 3.0 * cs.front().gain) omega_c = std::max(omega_c, cs[i].omega_rad_s);
+    }
+    if (omega_c > 0.0) radius = 3.0 * omega_c;
+  }
+  const auto near = [radius](C z, double factor) {
+    return std::abs(z.real()) <= factor * radius && std::abs(z.imag()) <= factor * radius;
+  };
+  std::vector<C> points;
+  double gain_of_interest = -1.0;
+  for (const auto& z : p.open_loop_poles)
+    if (near(z, 1.0)) points.push_back(z);
+  for (const auto& z : p.open_loop_zeros)
+    if (near(z, 1.0)) points.push_back(z);
+  for (const auto& b : p.breakaway_points) {
+    if (!near(b.s, 1.0)) continue;
+    points.push_back(b.s);
+    gain_of_interest = std::max(gain_of_interest, b.gain);
+  }
+  for (const auto& c : p.axis_crossings) {
+    if (!near({0.0, c.omega_rad_s}, 1.0)) continue;
+    points.push_back({0.0, c.omega_rad_s});
+    gain_of_interest = std::max(gain_of_interest, c.gain);
+  }
+  for (const auto& set : p.closed_loop_poles) {
+    for (const auto& z : set.poles)
+      if (near(z, 0.5)) points.push_back(z);
+    gain_of_interest = std::max(gain_of_interest, set.gain);
+  }
+  if (p.asymptotes && near({p.asymptotes->centroid_1_s, 0.0}, 1.0)) {
+    points.push_back({p.asymptotes->centroid_1_s, 0.0});
+  }
+  for (const auto& br : p.branches) {
+    for (std::size_t i = 0; i < br.s.size(); ++i) {
+      if ((i == 0 || br.gain[i] <= gain_of_interest) && near(br.s[i], 1.0)) {
+        points.push_back(br.s[i]);
+      }
+    }
+  }
+  View v;
+  for (const auto& z : points) {
+    if (!Finite(z)) continue;
+    v.x0 = std::min(v.x0, z.real());
+    v.x1 = std::max(v.x1, z.real());
+    v.y1 = std::max(v.y1, std::abs(z.imag()));
+  }
+  v.y0 = -v.y1;
+  double extent = std::max(v.x1 - v.x0, v.y1 - v.y0);
+  if (!(extent > 0.0)) extent = 1.0;
+  const double margin = 0.25 * extent;
+  v.x0 -= margin;
+  v.x1 += margin;
+  v.y0 -= margin;
+  v.y1 += margin;
+  FitAspect(aspect, &v.x0, &v.x1, &v.y0, &v.y1);
+  return v;
+}
+
+/// The points the full view shows, each with what it is (RootLocusViews::outside's words).
+std::vector<std::pair<C, const char*>> FullViewPoints(const RootLocusPlot& p) {
+  std::vector<std::pair<C, const char*>> out;
+  double gain_of_interest = -1.0;
+  for (const auto& z : p.open_loop_poles) out.emplace_back(z, "open-loop poles");
+  for (const auto& z : p.open_loop_zeros) out.emplace_back(z, "open-loop zeros");
+  for (const auto& b : p.breakaway_points) {
+    out.emplace_back(b.s, "breakaway points");
+    gain_of_interest = std::max(gain_of_interest, b.gain);
+  }
+  for (const auto& c : p.axis_crossings) {
+    out.emplace_back(C(0.0, c.omega_rad_s), "jω-axis crossings");
+    out.emplace_back(C(0.0, -c.omega_rad_s), "jω-axis crossings");
+    gain_of_interest = std::max(gain_of_interest, c.gain);
+  }
+  for (const auto& set : p.closed_loop_poles) {
+    for (const auto& z : set.poles) out.emplace_back(z, "closed-loop poles");
+    gain_of_interest = std::max(gain_of_interest, set.gain);
+  }
+  if (p.asymptotes && !p.asymptotes->angles_deg.empty()) {
+    out.emplace_back(C(p.asymptotes->centroid_1_s, 0.0), "asymptote centroid");
+  }
+  for (const auto& br : p.branches) {
+    for (std::size_t i = 0; i < br.s.size(); ++i) {
+      if (i == 0 || br.gain[i] <= gain_of_interest) out.emplace_back(br.s[i], "branches");
+    }
+  }
+  return out;
+}
+
+/// What of the full view lies outside `v`, each kind once, in FullViewPoints' order.
+std::vector<std::string> Outside(const RootLocusPlot& p, const View& v) {
+  const double slack = 1e-9 * std::max(v.x1 - v.x0, v.y1 - v.y0);
+  const View grown{v.x0 - slack, v.x1 + slack, v.y0 - slack, v.y1 + slack};
+  std::vector<std::string> out;
+  for (const auto& [z, what] : FullViewPoints(p)) {
+    if (!Finite(z) || grown.Contains(z)) continue;
+    if (std::find(out.begin(), out.end(), what) == out.end()) out.emplace_back(what);
+  }
+  return out;
+}
+
+bool Automatic(const RootLocusPlot& p) {
+  return !p.real_range_1_s && !p.imag_range_rad_s;
+}
+
+View GivenView(const RootLocusPlot& p) {
+  // Both or neither (RootLocusPlot::IsValid); axis_limits.cpp fills the other when one is set.
+  if (!p.real_range_1_s || !p.imag_range_rad_s) return {-1.0, 1.0, -1.0, 1.0};
+  return {p.real_range_1_s->min, p.real_range_1_s->max, p.imag_range_rad_s->min,
+          p.imag_range_rad_s->max};
+}
+
+}  // namespace
+
+std::string GainText(const std::string& name, double k) {
+  const double e = std::round(std::log10(std::abs(k)));
+  const bool power = k > 0.0 && std::abs(k - std::pow(10.0, e)) <= 1e-12 * k;
+  if (power && (k < 1e-3 || k >= 1e5)) return name + " = 10^{" + Short(e, 3) + "}";
+  return name + " = " + Short(k, 4);
+}
+
+RootLocusKey RootLocusKeyTitles(const RootLocusPlot& p) {
+  RootLocusKey key;
+  auto entry = [&key](bool present, const std::string& t) {
+    if (present) key.titles.push_back(t);
+  };
+  const bool compared = !p.comparison_branches.empty();
+  entry(compared, p.branches_label);
+  entry(compared, p.comparison_label);
+  entry(!p.damping_ratios.empty(), "Constant damping ζ");
+  entry(!p.natural_frequencies_rad_s.empty(), "Constant ω_n (rad/s)");
+  entry(p.asymptotes && !p.asymptotes->angles_deg.empty(),
+        p.asymptotes ? "Asymptotes, σ_a = " + Short(p.asymptotes->centroid_1_s) : "");
+  entry(!p.open_loop_zeros.empty(), "Open-loop zeros");
+  entry(!p.open_loop_poles.empty(), "Open-loop poles");
+  entry(!p.breakaway_points.empty(), "Breakaway points");
+  entry(!p.axis_crossings.empty(), "jω-axis crossings");
+  key.first_closed_loop = key.titles.size();
+  for (const auto& set : p.closed_loop_poles) {
+    key.titles.push_back("Closed-loop poles, " + GainText(p.gain_name, set.gain));
+  }
+  entry(p.gain_ticks, "Gain " + p.gain_name + " = 10^n");
+  return key;
+}
+
+bool RootLocusWantsOverview(const RootLocusPlot& p, const Canvas& canvas) {
+  if (!p.overview || !Automatic(p)) return false;
+  const Layout single = MakeLayout(canvas, !p.title.empty(), RootLocusKeyTitles(p).titles);
+  return !Outside(p, DefaultView(p, single.Aspect(canvas))).empty();
+}
+
+RootLocusPanels PlanRootLocusPanels(const RootLocusPlot& p, const Canvas& canvas) {
+  RootLocusPanels out;
+  out.main = MakeLayout(canvas, !p.title.empty(), RootLocusKeyTitles(p).titles);
+  out.automatic = Automatic(p);
+  out.overview = canvas.root_locus_overview && out.automatic;
+  if (out.overview) {
+    // The overview column on the right: its plotting area 0.24 of the width, square when the
+    // height allows, under a one-line panel title; 60 px left of it for its tick labels.
+    const double w = canvas.width_px, h = canvas.height_px;
+    Layout& o = out.overview_area;
+    o.right = out.main.right;
+    o.left = o.right - 0.24;
+    out.main.right = o.left - 60.0 / w;
+    o.top = out.main.top - 24.0 / h;
+    const double side_px = std::min((o.right - o.left) * w, (o.top - out.main.bottom) * h);
+    o.bottom = o.top - side_px / h;
+    o.key_columns = 0;
+  }
+  if (out.automatic) {
+    out.main_view = DefaultView(p, out.main.Aspect(canvas));
+  } else {
+    // The given view, widened about its centre to the plotting area's aspect ratio: the axes are
+    // equally scaled, and a view of another shape would shrink the plotting area instead.
+    out.main_view = GivenView(p);
+    View& v = out.main_view;
+    FitAspect(out.main.Aspect(canvas), &v.x0, &v.x1, &v.y0, &v.y1);
+  }
+  if (!out.overview) return out;
+  out.outside = Outside(p, out.main_view);
+  View v = out.main_view;
+  for (const auto& [z, what] : FullViewPoints(p)) {
+    if (!Finite(z)) continue;
+    v.x0 = std::min(v.x0, z.real());
+    v.x1 = std::max(v.x1, z.real());
+    v.y1 = std::max({v.y1, z.imag(), -z.imag()});
+  }
+  v.y1 = std::max(v.y1, -v.y0);
+  v.y0 = -v.y1;
+  const double margin = 0.1 * std::max(v.x1 - v.x0, v.y1 - v.y0);
+  v.x0 -= margin;
+  v.x1 += margin;
+  v.y0 -= margin;
+  v.y1 += margin;
+  FitAspect(out.overview_area.Aspect(canvas), &v.x0, &v.x1, &v.y0, &v.y1);
+  out.overview_view = v;
+  return out;
+}
+
+}  // namespace detail
+
+RootLocusViews PlanRootLocusViews(const RootLocusPlot& plot, ImageFormat format,
+                                  const RenderOptions& options) {
+  std::string why;
+  if (!plot.IsValid(&why)) throw InputError({.input = "figure"}, "figure: " + why);
+  const detail::Canvas canvas =
+      detail::CanvasFor(plot, format == ImageFormat::kPng ? "png" : "svg", options);
+  const detail::RootLocusPanels panels = detail::PlanRootLocusPanels(plot, canvas);
+  const auto view = [](const detail::View& v) {
+    return RootLocusView{AxisRange{v.x0, v.x1}, AxisRange{v.y0, v.y1}};
+  };
+  RootLocusViews out;
+  out.main = view(panels.main_view);
+  out.main_automatic = panels.automatic;
+  if (panels.overview) out.overview = view(panels.overview_view);
+  out.outside = panels.outside;
+  out.width_px = static_cast<int>(std::lround(canvas.width_px));
+  out.height_px = static_cast<int>(std::lround(canvas.height_px));
+  return out;
+}
+
+}  // namespace locus::plots
