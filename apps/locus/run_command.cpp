@@ -46,6 +46,7 @@ namespace {
 struct State {
   std::string scenario;
   std::vector<std::string> parameters;
+  std::string delay;  ///< --delay exact|pade:N: overrides analysis.delay (not a plot's own key)
   bool json = false;
 };
 
@@ -165,11 +166,11 @@ int Run(const State& st) {
   Parameters parameters;
   parameters = ParseParamAssignments(st.parameters);
   const FrequencyInputs in =
-      ResolveFrequencyInputs(st.scenario, "", "", "", true, parameters, /*report=*/false);
+      ResolveFrequencyInputs(st.scenario, st.delay, "", "", true, parameters, /*report=*/false);
   const Scenario& sc = *in.input.scenario;
   {
     AnalysisChoices choices(in.input.scenario);
-    choices.Delay("");
+    choices.Delay(st.delay);
     choices.Range("");
     choices.Points("", tol::kBodeMaxPoints);
     choices.Gains(false);
@@ -219,6 +220,9 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("SCENARIO", state->scenario, "a scenario file (*.toml)")->required();
   sub.add_option("-p,--param", state->parameters,
                  "NAME=VALUE: override a [parameters] value of the scenario (repeatable)");
+  sub.add_option("--delay", state->delay,
+                 "exact or pade:N for the margins and every [[plot]] without its own delay key "
+                 "(default: the file's analysis.delay)");
   sub.add_flag("--json", state->json, "print the margins and the list of plots as JSON");
   return [state] { return Run(*state); };
 }

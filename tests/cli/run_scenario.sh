@@ -99,5 +99,21 @@ if ls -a "$tmp/study" | grep -q locus-staged; then echo "FAIL: temporary left"; 
 "$locus" run "1/(s+1)" > /dev/null 2> "$tmp/nf.err"; rc=$?
 [ $rc -eq 2 ] || { echo "FAIL: run of an expression: exit $rc"; fail=$((fail + 1)); }
 
+# --delay overrides the file's analysis.delay: exact gives PM = 90 - K tau (deg) for
+# K exp(-tau s)/s, K = 0.77, tau = 0.5; pade:2 the [2/2] model's (another number).
+here="$(cd "$(dirname "$0")/../.." && pwd)"
+pm() {
+  python3 -c 'import json, sys; j = json.load(sys.stdin); print(j["margins"]["phase_margin_deg"], j["analysis"])'
+}
+exact=$(cd "$tmp" && "$locus" run "$here/examples/integrator-delay.toml" --json 2>/dev/null | pm)
+pade=$(cd "$tmp" && "$locus" run "$here/examples/integrator-delay.toml" --json --delay pade:2 2>/dev/null | pm)
+python3 -c 'import math, sys; e = float(sys.argv[1].split()[0]); assert abs(e - (90 - 0.385 * 180 / math.pi)) < 1e-9, e' "$exact" ||
+  { echo "FAIL: run exact PM: $exact"; fail=$((fail + 1)); }
+case "$pade" in
+  *"delay = pade:2 (--delay)"*) ;;
+  *) echo "FAIL: run --delay pade:2 not taken: $pade"; fail=$((fail + 1)) ;;
+esac
+[ "${pade%% *}" != "${exact%% *}" ] || { echo "FAIL: --delay pade:2 gave the exact PM"; fail=$((fail + 1)); }
+
 if [ $fail -ne 0 ]; then echo "$fail failure(s)"; exit 1; fi
 echo "run_scenario: all passed"
