@@ -79,9 +79,7 @@ int Run(const State& s) {
     j["gain_name"] = model.gain_name;
     j["gain"] = gain;
     j["notes"] = notes;
-    if (model.loop.HasDelay())
-      j["delay_model"] =
-          chosen.pade_order > 0 ? "pade:" + std::to_string(chosen.pade_order) : "exact";
+    if (model.loop.HasDelay()) j["delay_model"] = chosen.ModelName();
     outputs.WriteText(s.json, j.dump(2) + "\n");
   }
   const std::vector<std::string> written = outputs.Paths();

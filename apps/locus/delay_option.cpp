@@ -11,6 +11,10 @@ void AddDelayOption(CLI::App& sub, std::string* delay) {
                  "exact (default) or pade:N to replace the delay by its [N/N] Pade approximant");
 }
 
+std::string DelayModelName(int pade_order) {
+  return pade_order > 0 ? "pade:" + std::to_string(pade_order) : "exact";
+}
+
 std::string DelayChoice::Describe(const TransferFunction& original) const {
   if (!original.HasDelay()) return "none";
   const std::string e = "exp(-" + locus::Format(original.Delay()) + " s)";

@@ -16,12 +16,16 @@ namespace locus::cli {
 /// by AnalysisChoices::Delay, so a scenario file's analysis.delay applies when it is not given).
 void AddDelayOption(CLI::App& sub, std::string* delay);
 
+/// "exact" (order 0) or "pade:N": the choice as --delay and the JSON's "delay_model" spell it.
+std::string DelayModelName(int pade_order);
+
 /// The loop with the delay choice applied.
 struct DelayChoice {
   TransferFunction loop;  ///< `g` unchanged (exact), or with its delay as [N/N] Pade
   int pade_order = 0;     ///< 0: exact
   /// "exact" or "Pade [N/N] of exp(-T s)" for the report; "none" for a loop without a delay.
   std::string Describe(const TransferFunction& original) const;
+  std::string ModelName() const { return DelayModelName(pade_order); }
 };
 
 /// Takes --delay (`cli`, empty when not given) or the scenario's analysis.delay through

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "delay_option.hpp"
 #include "frequency_options.hpp"
 #include "locus/delay/pade.hpp"
 #include "locus/frequency/tolerances.hpp"
@@ -9,7 +10,7 @@
 namespace locus::cli {
 
 std::string FrequencyInputs::DelayModel() const {
-  return pade_order > 0 ? "pade:" + std::to_string(pade_order) : "exact";
+  return DelayModelName(pade_order);
 }
 
 namespace {

@@ -127,9 +127,7 @@ int RunPoles(const std::string& spec, bool json, const std::vector<std::string>&
 
   if (json) {
     nlohmann::json j = io::PolesToJson(g, poles, zeros);
-    if (model.loop.HasDelay())
-      j["delay_model"] =
-          chosen.pade_order > 0 ? "pade:" + std::to_string(chosen.pade_order) : "exact";
+    if (model.loop.HasDelay()) j["delay_model"] = chosen.ModelName();
     j["accuracy"] = {{"poles", io::RootsAccuracyToJson(poles, poles_check)},
                      {"zeros", io::RootsAccuracyToJson(zeros, zeros_check)}};
     std::cout << j.dump(2) << "\n";

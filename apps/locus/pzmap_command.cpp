@@ -76,9 +76,7 @@ int Run(const State& s) {
                         {"poles", io::ToJson(poles)},
                         {"zeros", io::ToJson(zeros)},
                         {"delay_s", io::Number(loop.Delay())}};
-    if (model.loop.HasDelay())
-      j["delay_model"] =
-          chosen.pade_order > 0 ? "pade:" + std::to_string(chosen.pade_order) : "exact";
+    if (model.loop.HasDelay()) j["delay_model"] = chosen.ModelName();
     if (closed) {
       j["closed_loop"] = {{"gain_name", model.gain_name},
                           {"gain", io::Number(*s.gain)},

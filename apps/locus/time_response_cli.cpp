@@ -221,9 +221,7 @@ int RunTimeResponse(const TimeResponseCliState& state, ResponseKind kind) {
   }
   if (!state.json.empty()) {
     nlohmann::json j = io::TimeResponseToJson(r, label);
-    if (model.loop.HasDelay())
-      j["delay_model"] =
-          chosen.pade_order > 0 ? "pade:" + std::to_string(chosen.pade_order) : "exact";
+    if (model.loop.HasDelay()) j["delay_model"] = chosen.ModelName();
     outputs.WriteText(state.json, j.dump(2) + "\n");
   }
 #if LOCUS_HAVE_PLOTS
