@@ -1,6 +1,10 @@
 #include "figures.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "locus/plots/root_locus_views.hpp"
+#include "locus/rootlocus/tolerances.hpp"
 
 namespace locus::cli {
 
@@ -84,6 +88,25 @@ plots::RootLocusPlot RootLocusFigure(const RootLocusResult& r, std::string title
   p.gain_name = extras.gain_name;
   p.title = std::move(title);
   return p;
+}
+
+plots::RootLocusPlot SmoothRootLocusFigure(const TransferFunction& g, RootLocusOptions options,
+                                           const RootLocusResult& locus, std::string title,
+                                           const LocusFigureExtras& extras) {
+  plots::RootLocusPlot fig = RootLocusFigure(locus, title, extras);
+  const double ratio = plots::PlanRootLocusViews(fig).scale_ratio;
+  const double stretch = std::max(ratio, 1.0 / ratio);
+  if (!(stretch > 1.05)) return fig;
+  const double turn = options.max_turn_deg > 0.0 ? options.max_turn_deg : tol::kLocusTurnDeg;
+  if (turn <= kMinFigureTurnDeg) return fig;
+  options.max_turn_deg = std::max(kMinFigureTurnDeg, turn / stretch);
+  const RootLocusResult fine = RootLocus(g, options);
+  if (!fine.diagnostics.traced || !fine.diagnostics.complete) return fig;
+  plots::RootLocusPlot out = RootLocusFigure(fine, std::move(title), extras);
+  out.real_range_1_s = fig.real_range_1_s;
+  out.imag_range_rad_s = fig.imag_range_rad_s;
+  out.overview = fig.overview;
+  return out;
 }
 
 #endif

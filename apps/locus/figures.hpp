@@ -50,6 +50,18 @@ struct LocusFigureExtras {
 plots::RootLocusPlot RootLocusFigure(const RootLocusResult& locus, std::string title,
                                      const LocusFigureExtras& extras = {});
 
+/// The smallest tangent turn between points that SmoothRootLocusFigure asks of the tracer, deg.
+inline constexpr double kMinFigureTurnDeg = 0.5;
+
+/// RootLocusFigure of `locus`, the locus of `g` traced with `options`; when that figure is drawn
+/// with separate scales (tall or wide data, plots::RootLocusViews::scale_ratio), a unit of one
+/// axis is drawn r times as long as one of the other and the polyline's corners look up to r
+/// times sharper: the branches are then traced again for the figure with options.max_turn_deg
+/// divided by r (at least kMinFigureTurnDeg). The special points and the view are the same.
+plots::RootLocusPlot SmoothRootLocusFigure(const TransferFunction& g, RootLocusOptions options,
+                                           const RootLocusResult& locus, std::string title,
+                                           const LocusFigureExtras& extras = {});
+
 #endif
 
 }  // namespace locus::cli

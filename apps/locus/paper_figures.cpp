@@ -14,11 +14,15 @@ namespace locus::cli {
 #if LOCUS_HAVE_PLOTS
 namespace {
 
-plots::RootLocusPlot LocusPlot(const RootLocusResult& r, std::string title,
-                               const std::string& gain_name) {
+LocusFigureExtras Named(const std::string& gain_name) {
   LocusFigureExtras extras;
   extras.gain_name = gain_name;
-  return RootLocusFigure(r, std::move(title), extras);
+  return extras;
+}
+
+plots::RootLocusPlot LocusPlot(const RootLocusResult& r, std::string title,
+                               const std::string& gain_name) {
+  return RootLocusFigure(r, std::move(title), Named(gain_name));
 }
 
 plots::BodePlot BodeFigure(const pilot::LoopStudy& l, std::string title) {
@@ -74,14 +78,14 @@ plots::BodePlot Table2Figure(const std::vector<pilot::Table2Row>& rows) {
 
 std::vector<PaperFigure> PaperFigures(const pilot::PaperStudy& s) {
   std::vector<PaperFigure> out;
-  out.push_back(
-      {"fig11_inner_locus",
-       "Fig. 11: inner-loop root locus of Table 1 row 6 in K2 (0 to " +
-           locus::Format(s.fig11.gain_max) +
-           "), closed-loop poles at K2 = " + locus::Format(s.fig11.gain_max) + " marked",
-       LocusPlot(s.fig11.locus,
-                 "Fig. 11: inner loop, row 6, 0 <= K2 <= " + locus::Format(s.fig11.gain_max),
-                 "K_2")});
+  out.push_back({"fig11_inner_locus",
+                 "Fig. 11: inner-loop root locus of Table 1 row 6 in K2 (0 to " +
+                     locus::Format(s.fig11.gain_max) +
+                     "), closed-loop poles at K2 = " + locus::Format(s.fig11.gain_max) + " marked",
+                 SmoothRootLocusFigure(
+                     s.fig11.gain_function, s.fig11.options, s.fig11.locus,
+                     "Fig. 11: inner loop, row 6, 0 <= K2 <= " + locus::Format(s.fig11.gain_max),
+                     Named("K_2"))});
   {
     plots::RootLocusPlot detail =
         LocusPlot(s.fig11.locus, "Fig. 11: inner loop, row 6 (detail: the real branch)", "K_2");

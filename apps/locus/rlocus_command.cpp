@@ -362,7 +362,7 @@ int Run(const State& st) {
           ", delay as [" + std::to_string(rep.pade) + "/" + std::to_string(rep.pade) + "] Pade";
     LocusFigureExtras named = extras;
     named.gain_name = model.gain_name;
-    out.Plot(st.plot, RootLocusFigure(r, title, named));
+    out.Plot(st.plot, SmoothRootLocusFigure(traced, options, r, title, named));
   }
 #endif
   out.Commit();
@@ -407,7 +407,7 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("--csv", state->csv, "write the traced points to FILE: branch,gain,re,im");
   sub.add_option("-p,--param", state->parameters,
                  "NAME=VALUE: a value for a name used in MODEL (repeatable)");
-  AddPlotOptions(sub, &state->plot);
+  AddPlotOptions(sub, &state->plot, LocusAxes());
   sub.add_option("--zeta", state->zeta,
                  "Z1,Z2,...: constant-damping lines on the plot, each in (0, 1), e.g. 0.2,0.5,0.7");
   sub.add_option("--wn", state->wn,

@@ -110,7 +110,7 @@ plots::RootLocusPlot LocusFigure(const FrequencyInputs& in, const ScenarioPlot& 
     throw NumericalError(sc.file + ", " + key + ": the root locus was not traced (" +
                          r.diagnostics.why_not_traced + ")");
   }
-  return RootLocusFigure(r, plot.title.empty() ? title : plot.title, extras);
+  return SmoothRootLocusFigure(g, options, r, plot.title.empty() ? title : plot.title, extras);
 }
 
 plots::Figure MakeFigure(const FrequencyInputs& analysis, const MarginReport& margins,

@@ -74,6 +74,7 @@ void DrawOverview(Script& s, const RootLocusPlot& p, const RootLocusPanels& pane
     << "set rmargin at screen " + Num(panels.overview_area.right)
     << "set bmargin at screen " + Num(panels.overview_area.bottom)
     << "set tmargin at screen " + Num(panels.overview_area.top);
+  s << (panels.overview_equal_scale ? "set size ratio -1" : "set size noratio");
   s << RangeCommand("x", o.x0, o.x1) << RangeCommand("y", o.y0, o.y1);
   s << "set xtics font locus_font_small"
     << "set ytics font locus_font_small";
@@ -130,7 +131,7 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
 
   if (panels.overview) s << "set multiplot";
   if (!p.title.empty()) s << "set title " + QuoteLiteral(p.title);
-  s << "set size ratio -1";
+  s << (panels.main_equal_scale ? "set size ratio -1" : "set size noratio");
   s << "set xlabel \"Real axis σ (1/s)\""
     << "set ylabel \"Imaginary axis jω (rad/s)\"";
   s << RangeCommand("x", v.x0, v.x1) << RangeCommand("y", v.y0, v.y1);

@@ -20,8 +20,9 @@ bool Finite(C z) {
 }
 
 /// The default view (see RootLocusPlot): the dominant region around the lowest j omega
-/// crossings, or every special point when there is none.
-View DefaultView(const RootLocusPlot& p, double aspect) {
+/// crossings, or every special point when there is none; `equal_scale` says whether its axes are
+/// equally scaled (kMaxEqualScaleStretch).
+View DefaultView(const RootLocusPlot& p, double aspect, bool* equal_scale = nullptr) {
   // omega_c: the highest of the (at most 3) crossings with gain <= 3 x the lowest crossing gain.
   double radius = std::numeric_limits<double>::infinity();
   {
@@ -77,13 +78,21 @@ View DefaultView(const RootLocusPlot& p, double aspect) {
   v.y0 = -v.y1;
   double extent = std::max(v.x1 - v.x0, v.y1 - v.y0);
   if (!(extent > 0.0)) extent = 1.0;
+  View equal = v;
   const double margin = 0.25 * extent;
-  v.x0 -= margin;
-  v.x1 += margin;
-  v.y0 -= margin;
-  v.y1 += margin;
-  FitAspect(aspect, &v.x0, &v.x1, &v.y0, &v.y1);
-  return v;
+  equal.x0 -= margin;
+  equal.x1 += margin;
+  equal.y0 -= margin;
+  equal.y1 += margin;
+  if (FitEqualScale(aspect, kMaxEqualScaleStretch, &equal)) {
+    if (equal_scale != nullptr) *equal_scale = true;
+    return equal;
+  }
+  // Separate scales: each range with a margin of a quarter of its own span.
+  if (equal_scale != nullptr) *equal_scale = false;
+  const double mx = 0.25 * (v.x1 - v.x0 > 0.0 ? v.x1 - v.x0 : extent);
+  const double my = 0.25 * (v.y1 - v.y0 > 0.0 ? v.y1 - v.y0 : extent);
+  return {v.x0 - mx, v.x1 + mx, v.y0 - my, v.y1 + my};
 }
 
 /// The points the full view shows, each with what it is (RootLocusViews::outside's words).
@@ -141,6 +150,15 @@ View GivenView(const RootLocusPlot& p) {
 
 }  // namespace
 
+bool FitEqualScale(double aspect, double max_stretch, View* v) {
+  const double xs = v->x1 - v->x0, ys = v->y1 - v->y0;
+  if (!(xs > 0.0 && ys > 0.0 && aspect > 0.0)) return false;
+  const double stretch = xs / ys < aspect ? aspect * ys / xs : xs / (aspect * ys);
+  if (stretch > max_stretch) return false;
+  FitAspect(aspect, &v->x0, &v->x1, &v->y0, &v->y1);
+  return true;
+}
+
 std::string GainText(const std::string& name, double k) {
   const double e = std::round(std::log10(std::abs(k)));
   const bool power = k > 0.0 && std::abs(k - std::pow(10.0, e)) <= 1e-12 * k;
@@ -197,13 +215,13 @@ RootLocusPanels PlanRootLocusPanels(const RootLocusPlot& p, const Canvas& canvas
     o.key_columns = 0;
   }
   if (out.automatic) {
-    out.main_view = DefaultView(p, out.main.Aspect(canvas));
+    out.main_view = DefaultView(p, out.main.Aspect(canvas), &out.main_equal_scale);
   } else {
-    // The given view, widened about its centre to the plotting area's aspect ratio: the axes are
-    // equally scaled, and a view of another shape would shrink the plotting area instead.
+    // The given view, widened about its centre to the plotting area's aspect ratio when that
+    // takes at most kMaxEqualScaleStretch (equal scales); else exactly as given.
     out.main_view = GivenView(p);
-    View& v = out.main_view;
-    FitAspect(out.main.Aspect(canvas), &v.x0, &v.x1, &v.y0, &v.y1);
+    out.main_equal_scale =
+        FitEqualScale(out.main.Aspect(canvas), kMaxEqualScaleStretch, &out.main_view);
   }
   if (!out.overview) return out;
   out.outside = Outside(p, out.main_view);
@@ -216,13 +234,22 @@ RootLocusPanels PlanRootLocusPanels(const RootLocusPlot& p, const Canvas& canvas
   }
   v.y1 = std::max(v.y1, -v.y0);
   v.y0 = -v.y1;
-  const double margin = 0.1 * std::max(v.x1 - v.x0, v.y1 - v.y0);
-  v.x0 -= margin;
-  v.x1 += margin;
-  v.y0 -= margin;
-  v.y1 += margin;
-  FitAspect(out.overview_area.Aspect(canvas), &v.x0, &v.x1, &v.y0, &v.y1);
-  out.overview_view = v;
+  const double extent = std::max(v.x1 - v.x0, v.y1 - v.y0);
+  View equal = v;
+  const double margin = 0.1 * extent;
+  equal.x0 -= margin;
+  equal.x1 += margin;
+  equal.y0 -= margin;
+  equal.y1 += margin;
+  out.overview_equal_scale =
+      FitEqualScale(out.overview_area.Aspect(canvas), kMaxEqualScaleStretch, &equal);
+  if (out.overview_equal_scale) {
+    out.overview_view = equal;
+  } else {
+    const double mx = 0.1 * (v.x1 - v.x0 > 0.0 ? v.x1 - v.x0 : extent);
+    const double my = 0.1 * (v.y1 - v.y0 > 0.0 ? v.y1 - v.y0 : extent);
+    out.overview_view = {v.x0 - mx, v.x1 + mx, v.y0 - my, v.y1 + my};
+  }
   return out;
 }
 
@@ -241,6 +268,12 @@ RootLocusViews PlanRootLocusViews(const RootLocusPlot& plot, ImageFormat format,
   RootLocusViews out;
   out.main = view(panels.main_view);
   out.main_automatic = panels.automatic;
+  out.main_equal_scale = panels.main_equal_scale;
+  out.overview_equal_scale = panels.overview_equal_scale;
+  out.scale_ratio = panels.main_equal_scale
+                        ? 1.0
+                        : panels.main.Aspect(canvas) * (panels.main_view.y1 - panels.main_view.y0) /
+                              (panels.main_view.x1 - panels.main_view.x0);
   if (panels.overview) out.overview = view(panels.overview_view);
   out.outside = panels.outside;
   out.width_px = static_cast<int>(std::lround(canvas.width_px));

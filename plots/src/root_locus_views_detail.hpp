@@ -20,6 +20,17 @@ struct View {
   double Width() const { return x1 - x0; }
 };
 
+/// The axes of a root-locus panel are equally scaled when that widens the shorter range (the
+/// dominant or given view) by at most this factor; beyond it (tall, narrow data such as the
+/// paper's Fig. 11, 10 wide and 66 tall, which equal scales would draw 160 wide) the axes are
+/// scaled separately and the ranges hug the data.
+inline constexpr double kMaxEqualScaleStretch = 2.0;
+
+/// Widens `v` about its centre to `aspect` (width / height of the plotting area) when that needs
+/// a factor of at most `max_stretch` on one axis, and says whether it did (equal scales); else
+/// leaves `v` as it is.
+bool FitEqualScale(double aspect, double max_stretch, View* v);
+
 /// "NAME = value": 4 significant digits, or 10^{n} for a power of ten outside 1e-3..1e5; the one
 /// format of every gain on the figure.
 std::string GainText(const std::string& name, double k);
@@ -35,10 +46,12 @@ RootLocusKey RootLocusKeyTitles(const RootLocusPlot& p);
 struct RootLocusPanels {
   Layout main;  ///< the main panel's plotting area and the key (below both panels)
   View main_view;
+  bool main_equal_scale = true;  ///< false: the axes are scaled separately (kMaxEqualScaleStretch)
   bool automatic = true;
   bool overview = false;
   Layout overview_area;  ///< no key
   View overview_view;
+  bool overview_equal_scale = true;
   std::vector<std::string> outside;
 };
 

@@ -176,6 +176,47 @@ TEST(RootLocusViews, ComparisonBranchesDashedWithOneKeyEntryEach) {
   ExpectTexts(svg, {"Padé(3)", "exact delay", "Open-loop poles"});
 }
 
+TEST(RootLocusViews, TallNarrowDataGetSeparateScalesThatHugIt) {
+  // The paper's Fig. 11 constellation: poles at -5 and -7.5 +- 7j, a zero at 0, closed-loop
+  // poles at -9.6 +- 33j, asymptote centroid -9.57. Equal scales on the 4:3 plotting area would
+  // draw the real axis about 160 wide for data 9.6 wide (the old -80..70); past a widening of 2
+  // the axes are scaled separately, each with a quarter of its own span as margin.
+  RootLocusPlot p;
+  p.open_loop_poles = {C(-5.0, 0.0), C(-7.5, 7.0), C(-7.5, -7.0)};
+  p.open_loop_zeros = {C(0.0, 0.0)};
+  p.asymptotes = RootLocusAsymptotes{-9.57, {90.0, 270.0}};
+  p.closed_loop_poles = {{10.0, {C(-9.6, 33.0), C(-9.6, -33.0), C(-0.44, 0.0)}}};
+  const RootLocusViews v = PlanRootLocusViews(p);
+  EXPECT_FALSE(v.main_equal_scale);
+  EXPECT_FALSE(v.overview.has_value());
+  EXPECT_NEAR(v.main.real_1_s.min, -9.6 - 0.25 * 9.6, 1e-12);
+  EXPECT_NEAR(v.main.real_1_s.max, 0.25 * 9.6, 1e-12);
+  EXPECT_NEAR(v.main.imag_rad_s.max, 33.0 + 0.25 * 66.0, 1e-12);
+  EXPECT_DOUBLE_EQ(v.main.imag_rad_s.min, -v.main.imag_rad_s.max);
+  // A unit of Re is drawn several times as long as a unit of Im (the figure is 12 wide and 99
+  // high on a plotting area wider than high).
+  EXPECT_GT(v.scale_ratio, 99.0 / 12.0);
+  EXPECT_EQ(PlanRootLocusViews(Loop3Locus()).scale_ratio, 1.0);
+  const std::string script = GnuplotScript(p, ImageFormat::kPng);
+  EXPECT_NE(script.find("set size noratio"), std::string::npos);
+  EXPECT_EQ(script.find("set size ratio -1"), std::string::npos);
+  // A given view of the same shape is drawn exactly as given; one close to the plotting area's
+  // shape is widened to equal scales (as the square-ish loop's default view is).
+  RootLocusPlot given = p;
+  given.real_range_1_s = AxisRange{-12.0, 2.0};
+  given.imag_range_rad_s = AxisRange{-40.0, 40.0};
+  const RootLocusViews g = PlanRootLocusViews(given);
+  EXPECT_FALSE(g.main_equal_scale);
+  EXPECT_DOUBLE_EQ(g.main.real_1_s.min, -12.0);
+  EXPECT_DOUBLE_EQ(g.main.real_1_s.max, 2.0);
+  EXPECT_DOUBLE_EQ(g.main.imag_rad_s.max, 40.0);
+  given.real_range_1_s = AxisRange{-80.0, 40.0};
+  EXPECT_TRUE(PlanRootLocusViews(given).main_equal_scale);
+  EXPECT_TRUE(PlanRootLocusViews(Loop3Locus()).main_equal_scale);
+  EXPECT_NE(GnuplotScript(Loop3Locus(), ImageFormat::kPng).find("set size ratio -1"),
+            std::string::npos);
+}
+
 TEST(RootLocusViews, OverviewImageDraws) {
   // The two-panel image is drawn (PNG 1080 x 600 and SVG), with the overview's title.
   RootLocusPlot locus = Loop3Locus();

@@ -106,6 +106,7 @@ Fig11Study StudyFig11(const PaperStudyOptions& options) {
   lo.gain_max = r.gain_max;
   lo.at_gain = r.gain_max;
   lo.keep_all_points = true;  // the claim checks every traced point of the real branch
+  r.options = lo;
   r.locus = RootLocus(r.gain_function, lo);
 
   const ClosedLoopPolesAtGain at = ClosedLoopPoles(r.gain_function, r.gain_max);

@@ -171,16 +171,18 @@ struct ClosedLoopPoleSet {
   std::vector<std::complex<double>> poles;
 };
 
-/// The root locus in the s plane, axes equally scaled ("Real axis sigma (1/s)", "Imaginary axis
-/// j omega (rad/s)"). Branches are coloured by branch (colour-blind-safe palette, cycling after
-/// eight) and have no key entries (as MATLAB's and python-control's loci). The default view
-/// frames the dominant region: with j omega crossings, omega_c is the highest of the crossings
-/// whose gain is at most 3 times the lowest crossing gain (at most 3 of them), and the view
-/// covers those crossings, the open-loop poles and zeros, breakaway points and the asymptote
-/// centroid within 3 omega_c, the closed-loop poles within 1.5 omega_c and the branches up to the
-/// largest gain among those points inside that box; without crossings, every such point. It is
-/// symmetric about the real axis, includes the imaginary axis, has a margin of a quarter of its
-/// extent and is widened to the plotting area's aspect ratio. Every gain is written
+/// The root locus in the s plane ("Real axis sigma (1/s)", "Imaginary axis j omega (rad/s)"),
+/// axes equally scaled unless that would widen the shorter range more than twice (tall, narrow
+/// data): then each axis hugs its data (root_locus_views.hpp). Branches are coloured by branch
+/// (colour-blind-safe palette, cycling after eight) and have no key entries (as MATLAB's and
+/// python-control's loci). The default view frames the dominant region: with j omega crossings,
+/// omega_c is the highest of the crossings whose gain is at most 3 times the lowest crossing gain
+/// (at most 3 of them), and the view covers those crossings, the open-loop poles and zeros,
+/// breakaway points and the asymptote centroid within 3 omega_c, the closed-loop poles within 1.5
+/// omega_c and the branches up to the largest gain among those points inside that box; without
+/// crossings, every such point. It is symmetric about the real axis, includes the imaginary axis,
+/// has a margin of a quarter of its extent and is widened to the plotting area's aspect ratio (or,
+/// past that factor of 2, a margin of a quarter of each range's own span). Every gain is written
 /// "<gain_name> = <value>" in one format (4 significant digits; 10^n for powers of ten outside
 /// 1e-3..1e5). Labels (crossing gains, gain ticks, ζ and ωn) are placed where they overlap no
 /// marker and no other label; one that finds no such place is left out (gain ticks right on a
@@ -202,7 +204,8 @@ struct RootLocusPlot {
   std::string gain_name = "K";
   std::string title;
   /// Both or neither; default: as described above. Given ranges are widened about their centre
-  /// to the plotting area's aspect ratio (the axes are equally scaled).
+  /// to the plotting area's aspect ratio (equal scales) when that takes at most a factor of 2,
+  /// else drawn exactly as given.
   std::optional<AxisRange> real_range_1_s;
   std::optional<AxisRange> imag_range_rad_s;
   /// A second locus drawn over the first for comparison (the Pade(N) branches over the

@@ -3,12 +3,14 @@
 // exactly these; tests and callers read them here instead of parsing the gnuplot script.
 //
 // Main view: the plot's ranges when given (widened about their centre to the plotting area's
-// aspect ratio, as the axes are equally scaled), else the dominant region (see RootLocusPlot).
+// aspect ratio when that takes at most a factor of 2, so that the axes are equally scaled; else
+// exactly as given, the axes scaled separately), else the dominant region (see RootLocusPlot).
 // Overview, only for the default view and RootLocusPlot::overview: the box of every open-loop
 // pole and zero, breakaway point, j omega crossing (+- j omega), closed-loop pole, the asymptote
 // centroid and the branch points up to the largest gain among the breakaway, crossing and
 // closed-loop gains (and each branch's first point), joined with the main view, with a margin of
-// a tenth of its extent, symmetric about the real axis, fitted to its panel's aspect ratio. It
+// a tenth of its extent, symmetric about the real axis, fitted to its panel's aspect ratio (or,
+// when that would widen it more than twice, with a tenth of each range's own span). It
 // is drawn when one of those points lies outside the main view. With it the image is 1.35 times
 // as wide (the main panel keeps its size; the overview column is on the right), unless
 // RenderOptions sets the width.
@@ -31,6 +33,15 @@ struct RootLocusView {
 struct RootLocusViews {
   RootLocusView main;
   bool main_automatic = true;  ///< false: the plot's own ranges
+  /// Whether the main panel's axes are equally scaled: when that widens the shorter range by at
+  /// most a factor of 2; else the axes are scaled separately and the ranges hug the data (or are
+  /// the given ranges exactly).
+  bool main_equal_scale = true;
+  bool overview_equal_scale = true;  ///< the same for the overview panel
+  /// The main panel's pixels per unit of Re over its pixels per unit of Im: 1 at equal scales.
+  /// A curve's turn between two points looks up to max(scale_ratio, 1 / scale_ratio) times
+  /// sharper than it is.
+  double scale_ratio = 1.0;
   /// The full view of the second panel; empty when everything is inside the main view.
   std::optional<RootLocusView> overview;
   /// What lies outside the main view, in words: "open-loop poles", "open-loop zeros",

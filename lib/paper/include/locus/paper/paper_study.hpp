@@ -120,6 +120,7 @@ inline constexpr double kFig13RolloffOmega = 5.0;
 struct Fig11Study {
   TransferFunction gain_function;          ///< G_inner (K2 = 1)
   double gain_max = 0.0;                   ///< K2 at which the poles are marked (10)
+  RootLocusOptions options;                ///< those of `locus` (for a figure's own trace)
   RootLocusResult locus;                   ///< 0 <= K2 <= gain_max, at_gain = gain_max
   std::vector<Complex> closed_loop_poles;  ///< at K2 = gain_max, ascending real part
   double real_root = 0.0;                  ///< the real closed-loop pole at K2 = gain_max
