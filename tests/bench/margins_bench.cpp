@@ -121,7 +121,8 @@ void BM_Margins(benchmark::State& state) {
   locus::MarginReport r;
   for (auto _ : state) {
     r = locus::Margins(g);
-    benchmark::DoNotOptimize(r.gain_margin);
+    benchmark::DoNotOptimize(r);  // the whole report: libbenchmark 1.7.1's "+m,r" on a double
+                                  // member gave GCC 12 garbage (gm = 6.95e-310)
   }
   Check(state, Locus(r), DenseGrid(g, r.range.lo_rad_s, r.range.hi_rad_s, kGridPoints));
 }
@@ -134,7 +135,8 @@ void BM_MarginsCoefficients(benchmark::State& state) {
   locus::MarginReport r;
   for (auto _ : state) {
     r = locus::Margins(g);
-    benchmark::DoNotOptimize(r.gain_margin);
+    benchmark::DoNotOptimize(r);  // the whole report: libbenchmark 1.7.1's "+m,r" on a double
+                                  // member gave GCC 12 garbage (gm = 6.95e-310)
   }
   Check(state, Locus(r), DenseGrid(g, r.range.lo_rad_s, r.range.hi_rad_s, kGridPoints));
 }
@@ -146,7 +148,8 @@ void BM_MarginsNoPoles(benchmark::State& state) {
   locus::MarginReport r;
   for (auto _ : state) {
     r = locus::Margins(g, options);
-    benchmark::DoNotOptimize(r.gain_margin);
+    benchmark::DoNotOptimize(r);  // the whole report: libbenchmark 1.7.1's "+m,r" on a double
+                                  // member gave GCC 12 garbage (gm = 6.95e-310)
   }
   Check(state, Locus(r), DenseGrid(g, r.range.lo_rad_s, r.range.hi_rad_s, kGridPoints));
 }

@@ -92,7 +92,8 @@ void BM_PeerMargins(benchmark::State& state) {
   locus::MarginReport r;
   for (auto _ : state) {
     r = locus::Margins(g);
-    benchmark::DoNotOptimize(r.gain_margin);
+    benchmark::DoNotOptimize(r);  // the whole report: libbenchmark 1.7.1's "+m,r" on a double
+                                  // member gave GCC 12 garbage (gm = 6.95e-310)
   }
   state.counters["gm"] = r.gain_margin;
   state.counters["pm_deg"] = r.phase_margin_deg;

@@ -107,7 +107,8 @@ struct LoopData {
   double scale = 1.0;        ///< R: largest modulus of a pole, zero or the centroid (1 if none)
   double scale_floor = 1.0;  ///< smallest non-zero modulus of a pole or zero (R if none)
   std::vector<std::string> notes;
-  double LocalScale(Complex s) const;
+  /// max(|s|, scale_floor) (inline: called on every corrector step and acceptance test).
+  double LocalScale(Complex s) const { return std::max(Modulus(s), scale_floor); }
   /// K = -D(s) e^(sT) / N(s) (infinite at a zero, 0 at a pole).
   Complex GainAt(Complex s) const;
 };
@@ -141,8 +142,11 @@ struct CharValue {
   Complex f2;   ///< (D'' + K N'') / S
   Complex kn1;  ///< K N' / S
   bool finite = true;
-  int exponent = 0;         ///< S = 2^exponent
-  double Residual() const;  ///< |f| / (|d| + |kn|)
+  int exponent = 0;          ///< S = 2^exponent
+  double Residual() const {  ///< |f| / (|d| + |kn|)
+    const double denom = Modulus(d) + Modulus(kn);
+    return denom > 0.0 ? Modulus(f) / denom : 0.0;
+  }
 };
 CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain);
 /// `near` with d, kn and f replaced by their values at s (same scale S; D and N only, no

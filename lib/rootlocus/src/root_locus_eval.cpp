@@ -19,9 +19,22 @@ namespace {
 constexpr double kRenormHigh = 0x1p200;
 constexpr double kRenormLow = 0x1p-200;
 
-// Moves the binary exponent of max(|re|, |im|) into *exponent (the slow path, out of line).
+// Moves the binary exponent of max(|re|, |im|) into *exponent (the slow path, out of line): e
+// as frexp gives it, read from the bits of a normal mag, and the product by 2^-e exact (or
+// correctly rounded where a part becomes subnormal), as ldexp's, while 2^-e is a normal double;
+// frexp and ldexp beyond (subnormal mag, e > 1022).
 [[gnu::noinline]] void Rescale(double* re, double* im, int* exponent, double mag) {
   if (!(mag > 0.0) || !std::isfinite(mag)) return;
+  if (mag >= std::numeric_limits<double>::min()) {
+    const int e = static_cast<int>((std::bit_cast<std::uint64_t>(mag) >> 52) & 0x7ff) - 1022;
+    if (e <= 1022) {
+      const double p = std::bit_cast<double>(static_cast<std::uint64_t>(1023 - e) << 52);
+      *re *= p;
+      *im *= p;
+      *exponent += e;
+      return;
+    }
+  }
   int e = 0;
   std::frexp(mag, &e);
   *re = std::ldexp(*re, -e);
@@ -217,10 +230,6 @@ std::vector<Complex> Factored::All() const {
   return out;
 }
 
-double LoopData::LocalScale(Complex s) const {
-  return std::max(Modulus(s), scale_floor);
-}
-
 Complex LoopData::GainAt(Complex s) const {
   ScaledComplex d = fden.Value(s);
   const ScaledComplex nv = fnum.Value(s);
@@ -327,11 +336,6 @@ bool IsMultipleRoot(const LoopData& loop, Complex s) {
     scale += Modulus(term);
   }
   return std::isfinite(scale) && std::abs(gap) <= tol::kLocusMultipleRoot * scale;
-}
-
-double CharValue::Residual() const {
-  const double denom = Modulus(d) + Modulus(kn);
-  return denom > 0.0 ? Modulus(f) / denom : 0.0;
 }
 
 namespace {

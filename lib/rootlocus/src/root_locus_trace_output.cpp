@@ -46,6 +46,7 @@ std::vector<LocusPoint> Tracer::OutputPoints(const Branch& b) {
   // and monotone there: dK/ds = 0 only at a breakaway point, which is a special node), so
   // an interior real node is dropped unless it is special or a repair placed it.
   std::vector<const Node*> in;
+  in.reserve(b.nodes.size());
   for (const Node& n : b.nodes) {
     if (n.special && !std::isfinite(n.t)) {
       if (set_.gain_min <= 0.0) in.push_back(&n);
@@ -56,6 +57,7 @@ std::vector<LocusPoint> Tracer::OutputPoints(const Branch& b) {
     if (!n.special) diag_->max_residual = std::max(diag_->max_residual, n.residual);
   }
   std::vector<LocusPoint> pts;
+  pts.reserve(in.size());
   for (std::size_t k = 0; k < in.size(); ++k) {
     const Node& n = *in[k];
     // A branch within rounding of its start pole for decades of gain (its move below the double
@@ -91,6 +93,8 @@ TraceOutput Tracer::Output(double gmax) {
     for (const auto& [j, s] : located) out.gain_marks[j].push_back({Gain(mag), s});
   }
   int abandoned = 0;
+  out.branches.reserve(branches_.size());
+  out.ends.reserve(branches_.size());
   for (const Branch& b : branches_) {
     std::vector<LocusPoint> pts = OutputPoints(b);
     diag_->points += static_cast<int>(pts.size());

@@ -1,7 +1,9 @@
-// The tracer's orchestration: branch starts at the poles, breakaway and escape events, the
-// checkpoints that prove the branches continuous, repairs, and the automatic end of the range.
+// The tracer's orchestration: branch starts at the poles, breakaway and escape events, and the
+// automatic end of the range (the checkpoints are in root_locus_checkpoints.cpp).
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
 #include <limits>
 #include <numbers>
@@ -21,12 +23,6 @@ double Factorial(int n) {
   double f = 1.0;
   for (int k = 2; k <= n; ++k) f *= k;
   return f;
-}
-
-std::string BranchList(const std::vector<std::size_t>& idx) {
-  std::string out;
-  for (std::size_t i : idx) out += (out.empty() ? "" : ", ") + std::to_string(i);
-  return out;
 }
 
 // Radius around a special point s0 (a pole where branches start, a breakaway point) within which
@@ -67,6 +63,37 @@ void Tracer::ComputeConvergenceBounds() {
   conv_hi_ = set_.branch_point_max;
 }
 
+std::optional<std::vector<Complex>> Tracer::OtherRoots(
+    const Polynomial& c, const std::vector<BreakawayPoint>& breakaways, std::size_t first,
+    std::size_t last) {
+  // The roots of C = D + K_b N that BuildEvents measures distances to: C with the group's
+  // multiple roots divided out, (s - s_b)^mu for each, is rooted (a polynomial without clusters)
+  // and the group's points are added back, each once (a distance to a point is the distance to
+  // its cluster). The full re-solve of C with its multiple roots instead when the divisor is
+  // not real (a complex point without its conjugate) or leaves a remainder above the rounding
+  // (nullopt: the caller re-solves).
+  std::vector<Complex> points, multiple;
+  for (std::size_t k = first; k < last; ++k) {
+    points.push_back(breakaways[k].s);
+    for (int m = 0; m < breakaways[k].multiplicity; ++m) multiple.push_back(breakaways[k].s);
+  }
+  if (static_cast<int>(multiple.size()) > c.Degree()) return std::nullopt;
+  for (Complex z : points) {
+    if (z.imag() == 0.0) continue;
+    if (std::find(points.begin(), points.end(), std::conj(z)) == points.end()) return std::nullopt;
+  }
+  const Polynomial::DivMod qr = c.Divide(Polynomial::FromRoots(multiple));
+  double size = 0.0, rest = 0.0;
+  for (double a : c.Ascending()) size = std::max(size, std::abs(a));
+  for (double a : qr.remainder.Ascending()) rest = std::max(rest, std::abs(a));
+  if (!(rest <= 1e-8 * size)) return std::nullopt;
+  Spend(loop_.n, Gain(std::abs(breakaways[first].gain)));  // as a re-solve
+  std::vector<Complex> out =
+      qr.quotient.Degree() > 0 ? LocusRoots(qr.quotient).All() : std::vector<Complex>{};
+  out.insert(out.end(), points.begin(), points.end());
+  return out;
+}
+
 void Tracer::BuildEvents(const std::vector<BreakawayPoint>& breakaways, double gain_min) {
   const double radius = tol::kLocusStartRadius * std::sqrt(set_.chord);
   for (std::size_t i = 0; i < breakaways.size();) {
@@ -78,8 +105,9 @@ void Tracer::BuildEvents(const std::vector<BreakawayPoint>& breakaways, double g
     for (std::size_t k = i; k < j; ++k) sum += std::abs(breakaways[k].gain);
     e.gain = Gain(sum / static_cast<double>(j - i));
     e.delta = 0.1 * std::abs(e.gain);
-    const std::vector<Complex> roots = Resolve(std::abs(e.gain), true);
     const Polynomial c = loop_.den + e.gain * loop_.num;
+    const std::optional<std::vector<Complex>> others = OtherRoots(c, breakaways, i, j);
+    const std::vector<Complex> roots = others ? *others : Resolve(std::abs(e.gain), true);
     for (std::size_t k = i; k < j; ++k) {
       const BreakawayPoint& bp = breakaways[k];
       const Complex cmu = c.Derivative(bp.multiplicity).Evaluate(bp.s);
@@ -93,8 +121,10 @@ void Tracer::BuildEvents(const std::vector<BreakawayPoint>& breakaways, double g
       std::vector<double> dist;
       for (Complex r : roots) dist.push_back(std::abs(r - bp.s));
       std::sort(dist.begin(), dist.end());
-      const auto mu = static_cast<std::size_t>(bp.multiplicity);
-      const double d = dist.size() > mu ? dist[mu] : loop_.scale;
+      // The nearest root outside bp's own cluster: bp itself is in `others` once, at distance
+      // 0; a re-solve has the cluster's mu roots nearest.
+      const std::size_t own = others ? 1 : static_cast<std::size_t>(bp.multiplicity);
+      const double d = dist.size() > own ? dist[own] : loop_.scale;
       // The branches through s_b: u = s - s_b with u^mu = -(K - K_b) coeff to first order.
       const Complex gamma =
           c.Derivative(bp.multiplicity + 1).Evaluate(bp.s) / Factorial(bp.multiplicity + 1);
@@ -216,237 +246,6 @@ void Tracer::Start(double first_sync_mag) {
       branches_.push_back(std::move(b));
     }
   }
-}
-
-std::optional<double> Tracer::Certify(double mag, const std::vector<Complex>& at) const {
-  // Weierstrass corrections W_i = C(z_i) / (lead(C) prod_{j != i} (z_i - z_j)) of C = D + K N
-  // at the located points, C(z_i) in the factored form with its rounding bound; the discs
-  // |s - z_i| <= n |W_i|, when pairwise disjoint, hold one root each (root_locus_roots.cpp).
-  const int n = loop_.n;
-  if (n < 1 || static_cast<int>(at.size()) != n) return std::nullopt;
-  const double eps = tol::kEps;
-  const double gain = Gain(mag);
-  const bool proper = loop_.m == n;
-  const double lead = proper ? loop_.fden.lead + gain * loop_.fnum.lead : loop_.fden.lead;
-  const double lead_err =
-      proper ? 2.0 * eps * (std::abs(loop_.fden.lead) + std::abs(gain * loop_.fnum.lead)) : 0.0;
-  if (!(std::abs(lead) > 2.0 * lead_err) || !std::isfinite(lead)) return std::nullopt;
-  const double slack = (1.0 + 8.0 * n * eps) / (1.0 - lead_err / std::abs(lead));
-  std::vector<double> radius(at.size());
-  for (std::size_t i = 0; i < at.size(); ++i) {
-    const Complex z = at[i];
-    const ScaledComplex dv = loop_.fden.Value(z);
-    ScaledComplex kv = loop_.fnum.Value(z);
-    kv.mantissa *= gain;
-    int e = dv.exponent;
-    if (kv.mantissa != 0.0) e = dv.mantissa != 0.0 ? std::max(e, kv.exponent) : kv.exponent;
-    const Complex d = dv.mantissa * std::ldexp(1.0, dv.exponent - e);
-    const Complex k =
-        kv.mantissa == 0.0 ? Complex(0.0) : kv.mantissa * std::ldexp(1.0, kv.exponent - e);
-    ScaledComplex num;
-    num.mantissa = Modulus(d + k) + 4.0 * (n + 2) * eps * (Modulus(d) + Modulus(k));
-    num.exponent = e;
-    ScaledComplex prod;
-    prod.mantissa = lead;
-    for (std::size_t j = 0; j < at.size(); ++j) {
-      if (j == i) continue;
-      if (at[j] == z) return std::nullopt;
-      prod.Multiply(z - at[j]);
-    }
-    if (prod.mantissa == 0.0) return std::nullopt;
-    radius[i] = n * Modulus(num.Ratio(prod)) * slack;
-    if (!std::isfinite(radius[i])) return std::nullopt;
-  }
-  if (!DiscsDisjoint(at, radius)) return std::nullopt;
-  double worst = 0.0;
-  for (std::size_t i = 0; i < at.size(); ++i)
-    worst = std::max(worst, radius[i] / loop_.LocalScale(at[i]));
-  return worst;
-}
-
-std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(double mag) const {
-  const double t = std::log(mag);
-  std::vector<std::pair<std::size_t, Complex>> out;
-  for (std::size_t i = 0; i < branches_.size(); ++i) {
-    const Branch& b = branches_[i];
-    if (b.nodes.empty() || b.Last().t < t) continue;
-    if (const std::optional<Complex> s = Locate(b, t, mag)) out.emplace_back(i, *s);
-  }
-  return out;
-}
-
-std::vector<std::size_t> Tracer::Check(double mag, bool resolve, int decade) {
-  const std::vector<std::pair<std::size_t, Complex>> located = LocateAll(mag);
-  if (decade != kNoDecade) marks_[decade] = located;
-  std::vector<std::size_t> who;
-  std::vector<Complex> at;
-  for (const auto& [i, s] : located) {
-    who.push_back(i);
-    at.push_back(s);
-  }
-  ++diag_->checkpoints;
-  // The inclusion certificate: each located point in its own disc that provably holds exactly
-  // one root of D + K N, so the branches sit on n distinct roots; the radii bound the distance
-  // to those roots. Otherwise the distinctness test and the full re-solve below decide.
-  if (const std::optional<double> bound = Certify(mag, at)) {
-    ++diag_->certified;
-    diag_->max_match_distance = std::max(diag_->max_match_distance, *bound);
-    return {};
-  }
-  std::vector<char> dup(who.size(), 0);
-  for (std::size_t i = 0; i < at.size(); ++i) {
-    for (std::size_t j = i + 1; j < at.size(); ++j) {
-      const double scale = std::max(loop_.LocalScale(at[i]), loop_.LocalScale(at[j]));
-      if (Modulus(at[i] - at[j]) <= tol::kLocusDistinct * scale) dup[i] = dup[j] = 1;
-    }
-  }
-  // The located points being pairwise distinct roots proves that no branch sits on another's;
-  // the full re-solve measures how well they match and is what a repair draws on.
-  const bool any_dup = std::find(dup.begin(), dup.end(), 1) != dup.end();
-  const std::vector<Complex> roots = (resolve || any_dup) ? Resolve(mag) : std::vector<Complex>{};
-  if (!roots.empty()) ++diag_->resolves;
-  double match = 0.0;
-  if (!roots.empty() && !at.empty()) {
-    const std::size_t size = std::max(roots.size(), at.size());
-    std::vector<std::vector<double>> cost(size, std::vector<double>(size, 0.0));
-    double big = 0.0;
-    for (std::size_t i = 0; i < at.size(); ++i)
-      for (std::size_t j = 0; j < roots.size(); ++j) {
-        cost[i][j] = Modulus(at[i] - roots[j]) / loop_.LocalScale(at[i]);
-        big = std::max(big, cost[i][j]);
-      }
-    for (std::size_t i = 0; i < size; ++i)
-      for (std::size_t j = 0; j < size; ++j)
-        if (i >= at.size() || j >= roots.size()) cost[i][j] = 2.0 * big + 1.0;
-    const std::vector<int> col = Assign(cost);
-    for (std::size_t i = 0; i < at.size(); ++i) {
-      const auto j = static_cast<std::size_t>(col[i]);
-      if (j < roots.size()) match = std::max(match, cost[i][j]);
-    }
-  }
-  std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < who.size(); ++i)
-    if (dup[i]) out.push_back(who[i]);
-  if (out.empty()) diag_->max_match_distance = std::max(diag_->max_match_distance, match);
-  return out;
-}
-
-void Tracer::Rollback(Branch& b, double t_keep) {
-  if (!diag_->complete) return;
-  while (b.nodes.size() > 1 && b.Last().t > t_keep && !b.Last().special) b.nodes.pop_back();
-  b.law_failed_at = std::numeric_limits<std::size_t>::max();
-  b.h = std::min(b.h, 0.5);
-  if (b.end.kind != BranchEnd::Kind::kInfinity) b.active = true;
-}
-
-void Tracer::HardRepair(const std::vector<std::size_t>& dups, double t_prev, double mag_cp,
-                        double t_to, double mag_to) {
-  const double t_cp = std::log(mag_cp);
-  std::vector<Complex> pool = Resolve(mag_cp);
-  // Roots claimed by the branches that are not in question.
-  for (std::size_t i = 0; i < branches_.size(); ++i) {
-    if (std::find(dups.begin(), dups.end(), i) != dups.end()) continue;
-    const Branch& b = branches_[i];
-    if (b.nodes.empty() || b.Last().t < t_cp || pool.empty()) continue;
-    const std::optional<Complex> s = Locate(b, t_cp, mag_cp);
-    if (!s) continue;
-    auto it = std::min_element(pool.begin(), pool.end(), [&](Complex x, Complex y) {
-      return std::abs(x - *s) < std::abs(y - *s);
-    });
-    pool.erase(it);
-  }
-  std::vector<Complex> at;
-  for (std::size_t i : dups) at.push_back(Locate(branches_[i], t_cp, mag_cp).value_or(0.0));
-  const std::size_t size = std::max(pool.size(), at.size());
-  if (pool.empty()) return;
-  std::vector<std::vector<double>> cost(size, std::vector<double>(size, 1e300));
-  for (std::size_t i = 0; i < at.size(); ++i)
-    for (std::size_t j = 0; j < pool.size(); ++j) cost[i][j] = std::abs(at[i] - pool[j]);
-  const std::vector<int> col = Assign(cost);
-  for (std::size_t i = 0; i < at.size(); ++i) {
-    const auto j = static_cast<std::size_t>(col[i]);
-    if (j >= pool.size()) continue;
-    if (std::abs(at[i] - pool[j]) <= tol::kLocusDistinct * loop_.LocalScale(at[i])) continue;
-    if (!diag_->complete) return;
-    Branch& b = branches_[dups[i]];
-    Rollback(b, t_prev);
-    const Complex r = pool[j];
-    const bool real = r.imag() == 0.0;
-    std::optional<Node> n = Correct(r, t_cp, Gain(mag_cp), real, 1e-6 * loop_.LocalScale(r));
-    if (!n)
-      n = MakeNode(r, t_cp, Gain(mag_cp), real, EvaluateCharacteristic(loop_, r, Gain(mag_cp)));
-    n->jump = true;
-    b.nodes.push_back(*n);
-    ++diag_->discontinuities;
-    Note("branch " + std::to_string(dups[i]) + " was moved to the unclaimed root " +
-         locus::Format(r) + " at K = " + locus::Format(Gain(mag_cp)) +
-         " (a discontinuity in the trace)");
-    Advance(b, t_to, mag_to);
-  }
-}
-
-void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from) {
-  const double t_to = std::log(mag_to);
-  std::vector<double> cps;
-  std::vector<int> decades;
-  const double ln10 = std::numbers::ln10;
-  // The decade marks start no lower than the smallest normal double: a t_from of -inf (a
-  // start at gain 0) would never end this loop.
-  const double t_lo = std::max(t_from, std::log(std::numeric_limits<double>::min()));
-  for (double j = std::floor(t_lo / ln10) + 1.0; j * ln10 < t_to; j += 1.0) {
-    const double mag = std::pow(10.0, j);
-    if (std::log(mag) > t_from && std::log(mag) < t_to) {
-      cps.push_back(mag);
-      decades.push_back(static_cast<int>(j));
-    }
-  }
-  cps.push_back(mag_to);
-  const double j_to = std::round(std::log10(mag_to));
-  decades.push_back(std::abs(j_to) < 400.0 && std::pow(10.0, j_to) == mag_to
-                        ? static_cast<int>(j_to)
-                        : kNoDecade);
-  std::vector<int> rounds(cps.size(), 0);
-  for (std::size_t c = 0; c < cps.size();) {
-    if (Spend(1, Gain(cps[c]))) break;
-    const bool sync = c + 1 == cps.size();
-    const bool resolve = sync || (++decade_checks_ % kResolveEvery == 0);
-    const std::vector<std::size_t> dups = Check(cps[c], resolve, decades[c]);
-    if (dups.empty()) {
-      if (rounds[c] > 0) {
-        ++diag_->jumps_repaired;
-        rounds[c] = 0;
-      }
-      ++c;
-      continue;
-    }
-    if (rounds[c] == 0) {
-      ++diag_->jumps_detected;
-      Note("branches " + BranchList(dups) + " were on one root at K = " +
-           locus::Format(Gain(cps[c])) + "; traced again with tighter steps");
-    }
-    const double t_prev = c == 0 ? t_from : std::log(cps[c - 1]);
-    if (rounds[c] < kRepairRounds) {
-      ++rounds[c];
-      for (std::size_t i : dups) {
-        Branch& b = branches_[i];
-        b.tighten = rounds[c];
-        Rollback(b, t_prev);
-        Advance(b, t_to, mag_to);
-      }
-      if (c > 0) {
-        rounds[c - 1] = 0;
-        --c;
-      }
-      continue;
-    }
-    HardRepair(dups, t_prev, cps[c], t_to, mag_to);
-    // The repaired branches moved: their marks are located again.
-    if (decades[c] != kNoDecade) marks_[decades[c]] = LocateAll(cps[c]);
-    rounds[c] = 0;
-    ++c;
-  }
-  for (Branch& b : branches_) b.tighten = 0;
-  Separate(std::min(t_from, t_separate_from), t_to);
 }
 
 void Tracer::ProcessEvent(const Event& e) {

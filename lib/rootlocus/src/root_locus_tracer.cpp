@@ -86,13 +86,14 @@ std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, do
   if (!(cv.Residual() <= set_.residual) &&
       !(Modulus(cv.f * Reciprocal(cv.f1)) <= 8.0 * tol::kEps * loop_.LocalScale(s)))
     return std::nullopt;
+  corrected_ = cv;
   return MakeNode(s, t, gain, real, cv);
 }
 
 bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, bool law, int tighten,
                     double* factor) const {
   // A repair (tighten > 0) starts from the defaults when the settings are looser.
-  const double shrink = std::ldexp(1.0, -tighten);
+  const double shrink = tighten == 0 ? 1.0 : std::ldexp(1.0, -tighten);
   const bool repair = tighten > 0;
   const double chord_tol =
       (repair ? std::min(set_.chord, tol::kLocusChord) : set_.chord) * shrink * shrink;
@@ -119,6 +120,29 @@ bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, boo
                       1.0 / std::sqrt(std::max(r_pc, 1e-12))});
   *factor = std::clamp(f, 0.2, 2.5);
   return r_chord <= 1.0 && r_turn <= 1.0 && r_pc <= 1.0;
+}
+
+bool Tracer::LeapRejected(const Node& n0, Complex guess, int tighten, double* factor) const {
+  // Accept's tolerances (a repair starts from the defaults when the settings are looser).
+  const double shrink = tighten == 0 ? 1.0 : std::ldexp(1.0, -tighten);
+  const bool repair = tighten > 0;
+  const double chord_tol =
+      (repair ? std::min(set_.chord, tol::kLocusChord) : set_.chord) * shrink * shrink;
+  const double pc_tol =
+      (repair ? std::min(set_.pc, tol::kLocusPredictorCorrector) : set_.pc) * shrink;
+  const double c0 = Curvature(n0);
+  if (!(pc_tol < 1.0) || !(c0 > 0.0)) return false;
+  // Any corrected n1 that passes the predictor-corrector test, |n1 - guess| <= pc_tol ell +
+  // 1e-13 scale, is at ell = |n1 - n0| >= ell_lo from n0, and scale <= L0 + ell with L0 the
+  // local scale at n0 (|n1| <= |n0| + ell); the leap's chord estimate is at least c0 ell^2 / 8,
+  // so its chord ratio at least c0 ell^2 / (8 chord_tol (L0 + ell)), increasing in ell.
+  const double l0 = loop_.LocalScale(n0.s);
+  const double ell_lo = (Modulus(guess - n0.s) - 1e-13 * l0) / (1.0 + pc_tol + 1e-13);
+  if (!(ell_lo > 0.0)) return false;
+  const double r_lo = c0 * ell_lo * ell_lo / (8.0 * chord_tol * (l0 + ell_lo));
+  if (!(r_lo > 1.01)) return false;  // a margin far above the rounding of these bounds
+  *factor = std::clamp(0.9 / std::sqrt(r_lo), 0.2, 2.5);
+  return true;
 }
 
 std::optional<double> Tracer::OnAsymptote(Complex s, double mag) const {
@@ -230,7 +254,9 @@ void Tracer::Advance(Branch& b, double t_target, double mag_target) {
           const double gain1 = Gain(leap_mag);
           const Complex guess = law->Predict(n0.s, n0.gain, gain1);
           const double move = Modulus(guess - n0.s) + 1e-12 * scale;
-          std::optional<Node> n1 = Correct(guess, t1, gain1, n0.real, move);
+          std::optional<Node> n1;
+          if (!LeapRejected(n0, guess, b.tighten, &factor))
+            n1 = Correct(guess, t1, gain1, n0.real, move);
           if (n1 && Accept(n0, *n1, guess, t1 - n0.t, true, b.tighten, &factor)) {
             n1->law = *law;
             b.nodes.push_back(*n1);
@@ -264,11 +290,19 @@ void Tracer::Advance(Branch& b, double t_target, double mag_target) {
     if (n1 && Accept(n0, *n1, guess, h, false, b.tighten, &factor)) {
       b.nodes.push_back(*n1);
       ++diag_->steps_accepted;
+      // No growth on the step that follows a rejection (the rejected length is known to be
+      // too long; growing again at once is what made steps alternate between rejected and
+      // half as long).
+      if (b.rejected) factor = std::min(factor, 1.0);
+      b.rejected = false;
       if (!clipped || factor < 1.0) b.h = h * factor;
       continue;
     }
     ++diag_->steps_rejected;
-    b.h = h * std::min(factor, 0.5);
+    // Retried at the length the failed tests allow (their factor, at most 0.9), not halved: a
+    // test missed by a few percent costs one retry, not a step of half the length.
+    b.h = h * std::min(factor, 0.9);
+    b.rejected = true;
     if (b.h < kMinStep) Stall(b, t_target, mag_target);
   }
 }
@@ -334,7 +368,8 @@ std::vector<Complex> Tracer::Resolve(double mag, bool multiple) {
   return LocusRoots(c).All();
 }
 
-std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag) const {
+std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag,
+                                      PointValue* value) const {
   const std::optional<Interpolant> ip = Interpolate(b, t, mag);
   if (!ip) return std::nullopt;
   if (ip->exact) return ip->s;
@@ -343,6 +378,7 @@ std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag) con
   const double move = Modulus(n1.s - n0.s) + 1e-12 * loop_.LocalScale(n0.s);
   const std::optional<Node> n = Correct(ip->s, t, Gain(mag), n0.real && n1.real, move);
   if (!n) return std::nullopt;
+  if (value) *value = {corrected_.d, corrected_.kn, corrected_.exponent, true};
   return n->s;
 }
 
@@ -380,6 +416,7 @@ void Tracer::Separate(double t_from, double t_to) {
   // first point's gain: a step longer than kSeparation times that distance is split in two.
   constexpr double kSeparation = 0.8;
   constexpr int kMaxSplits = 40;
+  constexpr double kNearSlack = 0.1;
   struct Box {
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
     // Whether s is farther than d from the box (squared distances: no hypot in this loop).
@@ -420,6 +457,8 @@ void Tracer::Separate(double t_from, double t_to) {
   std::vector<char> have_ip(branches_.size()), have_at(branches_.size());
   std::vector<std::optional<Interpolant>> ips(branches_.size());
   std::vector<std::optional<Complex>> ats(branches_.size());
+  std::vector<std::pair<double, std::size_t>> near;  // (lower bound of the distance, branch)
+  near.reserve(branches_.size());
   for (std::size_t i = 0; i < branches_.size(); ++i) {
     Branch& b = branches_[i];
     int splits = 0;
@@ -452,9 +491,10 @@ void Tracer::Separate(double t_from, double t_to) {
         if (other.nodes[0].special && other.nodes[1].t > n0.t && other.pole >= 0) {
           // Not started yet at this gain: on its start expansion from the pole.
           const Factor& p = loop_.fden.factors[static_cast<std::size_t>(other.pole)];
+          const double ratio = std::abs(n0.gain / other.nodes[1].gain);
           const Complex s =
               p.root + (other.nodes[1].s - p.root) *
-                           std::pow(std::abs(n0.gain / other.nodes[1].gain), 1.0 / p.multiplicity);
+                           (p.multiplicity == 1 ? ratio : std::pow(ratio, 1.0 / p.multiplicity));
           dmin = std::min(dmin, Modulus(s - n0.s));
           continue;
         }
@@ -487,12 +527,23 @@ void Tracer::Separate(double t_from, double t_to) {
           local.y1 = std::max(local.y1, n->s.imag() + pad);
         }
         if (local.Farther(n0.s, ell / kSeparation)) continue;
+        near.emplace_back(far, j);
+      }
+      // The branches that need their corrected point, nearest first by the lower bound `far`:
+      // one whose bound is beyond both the nearest located distance and 1.25 ell changes neither
+      // dmin where it decides anything (it is then not the nearest, or too far to split or to
+      // move the split) nor the split test, so it is not polished (kNearSlack ell of margin for
+      // interpolants off by more than the chord margin, law leaps along an asymptote).
+      std::sort(near.begin(), near.end());
+      for (const auto& [far, j] : near) {
+        if (far - kNearSlack * ell >= std::min(dmin, ell / kSeparation)) break;
         if (!have_at[j]) {
-          ats[j] = Locate(other, n0.t, std::abs(n0.gain));
+          ats[j] = Locate(branches_[j], n0.t, std::abs(n0.gain));
           have_at[j] = 1;
         }
         if (const std::optional<Complex>& s = ats[j]) dmin = std::min(dmin, Modulus(*s - n0.s));
       }
+      near.clear();
       if (ell <= kSeparation * dmin) {
         ++k;
         splits = 0;

@@ -58,6 +58,7 @@ struct Branch {
   bool active = true;
   int tighten = 0;
   int stalls = 0;
+  bool rejected = false;   // the last Taylor step was rejected (the next one does not grow)
   bool abandoned = false;  // given up after kMaxStalls stalls: ends kStopped
   std::size_t law_failed_at = std::numeric_limits<std::size_t>::max();
   int pole = -1;  // start pole (index into fden.factors); -1: came back from infinity
@@ -145,6 +146,11 @@ class Tracer {
   Node MakeNode(Complex s, double t, double gain, bool real, const CharValue& cv) const;
   bool Accept(const Node& n0, const Node& n1, Complex guess, double h, bool law, int tighten,
               double* factor) const;
+  /// Whether Accept must reject a law leap from n0 predicted at `guess` whatever the corrector
+  /// gives (its chord test fails for every point that passes the predictor-corrector test, from
+  /// n0's curvature alone): the corrector is then not run. *factor: the step factor Accept's
+  /// chord test would at most allow.
+  bool LeapRejected(const Node& n0, Complex guess, int tighten, double* factor) const;
   void Advance(Branch& b, double t_target, double mag_target);
   void Stall(Branch& b, double t_target, double mag_target);
   std::optional<Law> ZoneLaw(const Branch& b, double mag_target, double* leap_mag) const;
@@ -159,22 +165,39 @@ class Tracer {
   };
   std::optional<Interpolant> Interpolate(const Branch& b, double t, double mag) const;
   /// The corrected point of branch b at t (the interpolant polished by Newton at that gain).
-  std::optional<Complex> Locate(const Branch& b, double t, double mag) const;
+  /// D and K N at a located point, over a common power of two 2^exponent, when the corrector
+  /// evaluated them there (known), for Certify.
+  struct PointValue {
+    Complex d;
+    Complex kn;
+    int exponent = 0;
+    bool known = false;
+  };
+  std::optional<Complex> Locate(const Branch& b, double t, double mag,
+                                PointValue* value = nullptr) const;
   /// All roots of D + K N at |K| = mag (multiple: a multiple root is expected there).
   std::vector<Complex> Resolve(double mag, bool multiple = false);
 
   void ComputeConvergenceBounds();
   void BuildEvents(const std::vector<BreakawayPoint>& breakaways, double gain_min);
+  /// The roots of c = D + K_b N at the common gain of breakaways[first, last), those points
+  /// once each and the other roots (c with their multiple roots divided out, rooted); nullopt
+  /// when the division is not clean (then the caller re-solves c).
+  std::optional<std::vector<Complex>> OtherRoots(const Polynomial& c,
+                                                 const std::vector<BreakawayPoint>& breakaways,
+                                                 std::size_t first, std::size_t last);
   void Start(double first_sync_mag);
   /// The inclusion certificate of a checkpoint: the largest disc radius relative to the local
   /// scale when the n located points `at` lie in pairwise disjoint inclusion discs of D + K N.
-  std::optional<double> Certify(double mag, const std::vector<Complex>& at) const;
+  std::optional<double> Certify(double mag, const std::vector<Complex>& at,
+                                const std::vector<PointValue>* values = nullptr) const;
   /// Locates every branch at |K| = mag and checks them distinct; returns the branches found on
   /// another's root. decade != kNoDecade: mag = 10^decade, the located points are kept as
   /// that gain's marks (TraceOutput::gain_marks).
   std::vector<std::size_t> Check(double mag, bool resolve, int decade);
   /// Every branch that reaches |K| = mag, located there: (branch index, point).
-  std::vector<std::pair<std::size_t, Complex>> LocateAll(double mag) const;
+  std::vector<std::pair<std::size_t, Complex>> LocateAll(
+      double mag, std::vector<PointValue>* values = nullptr) const;
   /// The output points of branch b: every node, or (keep_all_points false) without the interior
   /// nodes of straight real-axis stretches.
   std::vector<LocusPoint> OutputPoints(const Branch& b);
@@ -204,6 +227,7 @@ class Tracer {
   std::map<int, std::vector<std::pair<std::size_t, Complex>>> marks_;
   std::map<std::string, int> note_count_;
   mutable std::vector<Complex> asym_unit_;  // unit directions of the asymptotes (OnAsymptote)
+  mutable CharValue corrected_;             // the last successful corrector's values at its point
 };
 
 }  // namespace locus::detail::trace
