@@ -15,8 +15,9 @@
 // CLOCK_THREAD_CPUTIME_ID, what one core spends whatever the machine's load) and wall time per
 // frequency; the factor's nonzeros (L + U) and the kernel's flops per frequency (FactorFlops),
 // both per nonzero; the fallback counts; the largest relative difference from the fresh
-// factorization and of each from the modal closed form (long double, as in
-// tests/sparse/refactor_test.cpp), where |G| >= 1e-8 of its peak.
+// factorization and of each from the modal closed form (long double), where |G| >= 1e-8 of its
+// peak. The chains and the closed form: tests/support/mass_chain_modal.hpp (shared with
+// tests/sparse/refactor_test.cpp).
 //
 // Run: build/<preset>/bin/sparse_bench (--benchmark_filter=Refactor for the one-thread table)
 #include <benchmark/benchmark.h>
@@ -32,10 +33,10 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <numbers>
 #include <string>
 #include <vector>
 
+#include "../support/mass_chain_modal.hpp"
 #include "locus/model/state_space.hpp"
 #include "locus/sparse/sparse_state_space.hpp"
 
@@ -46,13 +47,7 @@ using locus::Complex;
 constexpr int kFrequencies = 1000;
 
 locus::SparseStateSpace Chain(int states) {
-  locus::MassChainOptions o;
-  o.masses = states / 2;
-  o.mass_kg = 1.0;
-  o.stiffness_n_m = 1.0;
-  o.damping_n_s_m = 0.02;
-  o.mass_coupling = 1.0 / 6.0;
-  return locus::MassChain(o);
+  return locus::MassChain(locus::testing::BenchChain(states / 2));
 }
 
 std::vector<double> Frequencies() {
@@ -165,36 +160,6 @@ double ThreadSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// The chain's modal closed form in long double (tests/sparse/refactor_test.cpp).
-Complex ModalResponse(const locus::MassChainOptions& o, double w) {
-  using LComplex = std::complex<long double>;
-  const int n = o.masses;
-  const long double pi = std::numbers::pi_v<long double>;
-  const LComplex s(0.0L, w);
-  LComplex sum = 0.0L;
-  for (int j = o.free_ends ? 0 : 1; j <= (o.free_ends ? n - 1 : n); ++j) {
-    long double phi1 = 0.0L, phin = 0.0L, theta = 0.0L;
-    if (o.free_ends) {
-      theta = j * pi / n;
-      const long double scale = std::sqrt((j == 0 ? 1.0L : 2.0L) / n);
-      phi1 = scale * std::cos(0.5L * theta);
-      phin = scale * std::cos((n - 0.5L) * theta);
-    } else {
-      theta = j * pi / (n + 1);
-      const long double scale = std::sqrt(2.0L / (n + 1));
-      phi1 = scale * std::sin(theta);
-      phin = scale * std::sin(n * theta);
-    }
-    const long double sn = std::sin(theta / 2.0L);
-    const long double l = 4.0L * sn * sn;
-    const long double mj = o.mass_kg * (1.0L - o.mass_coupling * l);
-    sum += phi1 * phin / (mj * s * s + o.damping_n_s_m * l * s + o.stiffness_n_m * l);
-  }
-  if (o.velocity_output) sum *= s;
-  sum *= o.gain;
-  return {static_cast<double>(sum.real()), static_cast<double>(sum.imag())};
-}
-
 struct RefactorRow {
   double fresh_cpu = 0.0, fresh_wall = 0.0, refactor_cpu = 0.0, refactor_wall = 0.0;
   double diff = 0.0, fresh_err = 0.0, refactor_err = 0.0, resolved_diff = 0.0;
@@ -208,18 +173,10 @@ std::map<int, RefactorRow>& RefactorRows() {
 
 void BM_SparseRefactor(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
-  locus::MassChainOptions o;
   std::vector<double> w = Frequencies();
-  o.masses = 5000;
-  if (which == 0) {
-    o.damping_n_s_m = 0.02;
-    o.mass_coupling = 1.0 / 6.0;
-  } else {
-    o.mass_kg = 0.0002;
-    o.stiffness_n_m = 455945.4;
-    o.damping_n_s_m = 607.9;
-    o.free_ends = true;
-    o.velocity_output = true;
+  const locus::MassChainOptions o =
+      which == 0 ? locus::testing::BenchChain(5000) : locus::testing::ReadmeChain();
+  if (which == 1) {
     for (int i = 0; i < kFrequencies; ++i) {
       w[i] = std::pow(10.0, -2.0 + 5.0 * i / (kFrequencies - 1));
     }
@@ -253,7 +210,7 @@ void BM_SparseRefactor(benchmark::State& state) {
   for (const Complex& f : fresh) top = std::max(top, std::abs(f));
   for (std::size_t i = 0; i < w.size(); ++i) {
     if (std::abs(fresh[i]) < 1e-8 * top) continue;
-    const Complex modal = ModalResponse(o, w[i]);
+    const Complex modal = locus::testing::MassChainModalResponse(o, w[i]);
     row.diff = std::max(row.diff, std::abs(refactored[i] - fresh[i]) / std::abs(fresh[i]));
     row.fresh_err = std::max(row.fresh_err, std::abs(fresh[i] - modal) / std::abs(modal));
     row.refactor_err =

@@ -5,56 +5,22 @@
 // any factorization), for independence of order, grouping and thread count, and on a model
 // where the anchor's pivots must be given up (the fallback path).
 //
-// Modal form of the chain (sparse_state_space.hpp): with orthonormal eigenvectors phi_j of the
-// Laplacian (fixed ends: sqrt(2/(n+1)) sin(i j pi/(n+1)), j = 1..n; free ends: sqrt(1/n) for
-// j = 0, else sqrt(2/n) cos((i - 1/2) j pi/n), j = 0..n-1), l_j = 4 sin^2(theta_j/2),
-// m_j = m (1 - mu l_j), c_j = c l_j, k_j = k l_j:
-//   G(s) = gain s^r sum_j phi_j(1) phi_j(n) / (m_j s^2 + c_j s + k_j)   (r = 1: velocity output),
-// summed here in long double.
+// The chain's modal closed form: tests/support/mass_chain_modal.hpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <numbers>
 #include <string>
 #include <vector>
 
 #include "locus/sparse/sparse_state_space.hpp"
+#include "mass_chain_modal.hpp"
 
 namespace locus {
 namespace {
 
-using LComplex = std::complex<long double>;
-
-Complex ModalResponse(const MassChainOptions& o, double w) {
-  const int n = o.masses;
-  const long double pi = std::numbers::pi_v<long double>;
-  const LComplex s(0.0L, w);
-  LComplex sum = 0.0L;
-  const int first = o.free_ends ? 0 : 1, last = o.free_ends ? n - 1 : n;
-  for (int j = first; j <= last; ++j) {
-    long double phi1 = 0.0L, phin = 0.0L, theta = 0.0L;
-    if (o.free_ends) {
-      theta = j * pi / n;
-      const long double scale = std::sqrt((j == 0 ? 1.0L : 2.0L) / n);
-      phi1 = scale * std::cos(0.5L * theta);
-      phin = scale * std::cos((n - 0.5L) * theta);
-    } else {
-      theta = j * pi / (n + 1);
-      const long double scale = std::sqrt(2.0L / (n + 1));
-      phi1 = scale * std::sin(theta);
-      phin = scale * std::sin(n * theta);
-    }
-    const long double sn = std::sin(theta / 2.0L);
-    const long double l = 4.0L * sn * sn;
-    const long double mj = o.mass_kg * (1.0L - o.mass_coupling * l);
-    sum += phi1 * phin / (mj * s * s + o.damping_n_s_m * l * s + o.stiffness_n_m * l);
-  }
-  if (o.velocity_output) sum *= s;
-  sum *= o.gain;
-  return {static_cast<double>(sum.real()), static_cast<double>(sum.imag())};
-}
+using testing::MassChainModalResponse;
 
 double RelErr(Complex a, Complex b) {
   return std::abs(a - b) / std::abs(b);
@@ -76,10 +42,7 @@ SparseResponseOptions Threads(int threads, bool refactor = true) {
 // 200 masses (400 states), consistent mass matrix, light damping (the benchmark's chain,
 // smaller); 120 frequencies over its band 0.01 .. 3 rad/s (top mode 3.46 rad/s).
 TEST(SparseRefactor, EqualsFreshFactorizationAndTheModalClosedFormOnTheChain) {
-  MassChainOptions o;
-  o.masses = 200;
-  o.damping_n_s_m = 0.02;
-  o.mass_coupling = 1.0 / 6.0;
+  const MassChainOptions o = testing::BenchChain(200);
   const SparseFrequencyEvaluator ev(MassChain(o));
   const std::vector<double> w = LogGrid(0.01, 3.0, 120);
   const std::vector<Complex> fresh = ev.Responses(w, Threads(1, /*refactor=*/false));
@@ -93,11 +56,11 @@ TEST(SparseRefactor, EqualsFreshFactorizationAndTheModalClosedFormOnTheChain) {
   // Anchors: 0.01 .. 3 spans buckets [10^(-4/2), 10^(1/2)): 5 of them.
   EXPECT_EQ(counts.fresh - before.fresh, 5 + counts.fallbacks);
   double top = 0.0;
-  for (double x : w) top = std::max(top, std::abs(ModalResponse(o, x)));
+  for (double x : w) top = std::max(top, std::abs(MassChainModalResponse(o, x)));
   int compared = 0;
   for (std::size_t i = 0; i < w.size(); ++i) {
     SCOPED_TRACE("w = " + std::to_string(w[i]));
-    const Complex modal = ModalResponse(o, w[i]);
+    const Complex modal = MassChainModalResponse(o, w[i]);
     // The response falls to 1e-12 of its peak near the top of the band, below which the modal
     // sum in long double cancels: compare where |G| is at least 1e-6 of the peak.
     if (std::abs(modal) < 1e-6 * top) continue;
@@ -163,8 +126,69 @@ TEST(SparseRefactor, FallsBackWherePivotsMustChange) {
     // fresh factorization is up to 2.8e-8 from the closed form there, so the two are held to
     // ten times kRefactorAgreement (measured: 1.9e-8).
     EXPECT_LT(RelErr(refactored[i], fresh[i]), 10.0 * tol::kRefactorAgreement);
-    EXPECT_LT(RelErr(refactored[i], ModalResponse(o, w[i])), 1e-7);
-    EXPECT_LT(RelErr(fresh[i], ModalResponse(o, w[i])), 1e-7);
+    EXPECT_LT(RelErr(refactored[i], MassChainModalResponse(o, w[i])), 1e-7);
+    EXPECT_LT(RelErr(fresh[i], MassChainModalResponse(o, w[i])), 1e-7);
+  }
+}
+
+// A general descriptor model, not a chain: A and E sparse, nonsymmetric, with real,
+// imaginary and complex entries of jwE - A in the same rows and row scales that change with w;
+// B and C dense, D and a delay. The refactored response equals a dense complex LU of jwE - A
+// (Eigen, partial pivoting: independent of KLU and of the kernel) and the fresh path, and is the
+// same bit for bit in any grouping of the frequencies (lanes of one refactorization).
+TEST(SparseRefactor, GeneralDescriptorModelEqualsDenseSolve) {
+  const int n = 90;
+  std::vector<Eigen::Triplet<double>> ta, te;
+  unsigned state = 12345;
+  auto uniform = [&]() {  // a fixed linear congruential sequence in [-1, 1)
+    state = state * 1103515245u + 12345u;
+    return static_cast<double>((state >> 8) & 0xFFFF) / 32768.0 - 1.0;
+  };
+  for (int i = 0; i < n; ++i) {
+    ta.emplace_back(i, i, -3.0 - std::abs(uniform()));
+    te.emplace_back(i, i, 1.0 + 0.5 * uniform());
+    for (int d : {1, 7, 31}) {
+      ta.emplace_back(i, (i + d) % n, uniform());
+      if (d == 7) te.emplace_back((i + d) % n, i, 0.2 * uniform());
+    }
+  }
+  SparseMatrixD a(n, n), e(n, n);
+  a.setFromTriplets(ta.begin(), ta.end());
+  e.setFromTriplets(te.begin(), te.end());
+  Eigen::VectorXd b(n);
+  Eigen::RowVectorXd c(n);
+  for (int i = 0; i < n; ++i) {
+    b(i) = uniform();
+    c(i) = uniform();
+  }
+  const SparseStateSpace g(a, e, b, c, 0.3, 0.05);
+  const SparseFrequencyEvaluator ev(g);
+  const std::vector<double> w = LogGrid(1e-2, 1e3, 37);
+  const std::vector<Complex> refactored = ev.Responses(w, Threads(1));
+  const std::vector<Complex> fresh = ev.Responses(w, Threads(1, /*refactor=*/false));
+  EXPECT_GT(ev.Counts().refactored, 30);
+  const Eigen::MatrixXcd ad = Eigen::MatrixXd(a).cast<Complex>();
+  const Eigen::MatrixXcd ed = Eigen::MatrixXd(e).cast<Complex>();
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    SCOPED_TRACE("w = " + std::to_string(w[i]));
+    const Eigen::MatrixXcd m = Complex(0.0, w[i]) * ed - ad;
+    const Eigen::VectorXcd x = m.partialPivLu().solve(b.cast<Complex>());
+    const Complex want = ((c.cast<Complex>() * x)(0) + 0.3) * std::exp(Complex(0.0, -0.05 * w[i]));
+    EXPECT_LT(RelErr(refactored[i], want), 1e-12);
+    EXPECT_LT(RelErr(refactored[i], fresh[i]), 1e-12);
+    EXPECT_EQ(refactored[i], ev.Response(w[i]));
+  }
+  std::vector<double> odd;  // another grouping: every third frequency, descending
+  std::vector<std::size_t> index;
+  for (std::size_t i = w.size(); i-- > 0;) {
+    if (i % 3 == 1) {
+      odd.push_back(w[i]);
+      index.push_back(i);
+    }
+  }
+  const std::vector<Complex> again = ev.Responses(odd, Threads(2));
+  for (std::size_t k = 0; k < odd.size(); ++k) {
+    EXPECT_EQ(again[k], refactored[index[k]]) << "w = " << odd[k];
   }
 }
 
@@ -185,7 +209,7 @@ TEST(SparseRefactor, TwoMassChainClosedForm) {
     const Complex want =
         (k + c * s) / ((m * s * s + c * s + k) * (m * s * s + 3.0 * c * s + 3.0 * k));
     EXPECT_LT(RelErr(got[i], want), 1e-13) << "w = " << w[i];
-    EXPECT_LT(RelErr(got[i], ModalResponse(o, w[i])), 1e-13) << "w = " << w[i];
+    EXPECT_LT(RelErr(got[i], MassChainModalResponse(o, w[i])), 1e-13) << "w = " << w[i];
   }
 }
 

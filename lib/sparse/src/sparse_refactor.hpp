@@ -1,254 +1,122 @@
-// The numeric LU of the pencil jwE - A with a fixed pattern and fixed pivots (library-internal,
-// for the frequency response, sparse_response.cpp).
+// The transfer function c^T (jwE - A)^-1 b of a sparse pencil at several frequencies at once,
+// through an LU with fixed pattern and fixed pivots (library-internal, for the frequency
+// response, sparse_response.cpp; the kernel is in sparse_refactor.cpp).
 //
 // KLU (klu_z_factor, analysed without block triangular form: one block) chooses the pivots at
 // some frequency: row permutation P (partial pivoting on the row-scaled matrix, KLU's tol = 1),
-// column permutation Q (AMD) and with them the patterns of L and U. Capture() takes those;
-// Factor(w) then computes P M Q = L U for M = jwE - A by a left-looking sparse LU on that
-// pattern: per column j, x = (P M Q)(:, j) scattered into a dense work vector, x -= L(:, k) x_k
-// for the rows k of U(:, j) in ascending order, U(:, j) = x at those rows, L(:, j) = x / u_jj.
-// No pivot search, no symbolic work, no allocation; KLU's row scaling; complex arithmetic is
-// spelled out in real parts (std::complex's product checks its result for NaN).
+// column permutation Q (AMD) and with them the patterns of L and U. Capture() takes those and
+// lays the factor out as one array of slots, column after column (U's rows ascending, the
+// diagonal, L's rows ascending), with every entry of jwE - A mapped to its slot and every update
+// of the left-looking LU mapped to the slot it changes. Transfer() then, in one pass over the
+// columns of M = R P (jwE - A) Q (R = diag(1 / r_i): KLU's row scaling, see below):
 //
-// Factor(w, check) accepts the kept pivots only while they are a threshold partial pivoting of
-// the row-scaled matrix at w: every multiplier |l_ij| <= 1 / tol::kRefactorPivotThreshold (row
-// scaling r_i = max_j |m_ij|, KLU's scale = 2, divided into the entries as KLU does). The element
-// growth is then bounded as for KLU's own threshold pivoting and the solve is backward stable;
-// else it returns kPivotsChanged and the caller factors afresh. (Requiring KLU's exact
-// partial-pivoting choice instead fails at nearly every frequency of the mass chain: its
-// candidates tie to 1e-6 and swap as w moves, and inside the band of its modes the Schur
-// complements pass through zero.)
+//   column j:  v = M(:, j) on its slots; for the rows k of U(:, j), ascending:
+//              v -= L(:, k) u_kj (u_kj final when reached); U(:, j) = v above the diagonal,
+//              L(:, j) = v / u_jj below;
+//              z_j = (c^_j - sum_k u_kj z_k) / u_jj     (U^T z = c^ = Q^T c, forward),
+//              y(rows of L(:, j)) -= L(:, j) y_j        (L y = R P b, forward; y_j is final),
+//              G += z_j y_j,
+//
+// so that G = z^T y = c^T Q U^-1 L^-1 R P b = c^T (jwE - A)^-1 b: both triangular solves ride
+// on the factorization while its column is in cache, and no solve or output pass follows. No
+// pivot search, no symbolic work, no allocation.
+//
+// Lanes: one Transfer computes kLanes frequencies of a bucket together, lane by lane in the GCC
+// and clang vector extension (every +, -, *, / and comparison acts on each lane in that lane's
+// own IEEE rounding, no fused multiply-add): a lane's value is what a scalar evaluation of the
+// same expressions gives, whatever the other lanes hold, so the value at w depends on w only.
+// The LU of one frequency is a chain of dependent operations (each pivot's reciprocal waits for
+// the previous column's multipliers); the lanes run kLanes such chains side by side.
+//
+// Row scaling as KLU's (scale = 2): r_i = max_j |m_ij|, the entries divided by it (dividing,
+// not multiplying by 1 / r_i: an entry equal to r_i stays exactly 1 and the exact relations
+// between a row's entries stay, such as the free chain's stiffness rows summing to zero;
+// multiplying by the reciprocal instead cost the stiff chain of the README 2 to 3 digits at
+// 0.1 .. 0.4 rad/s, and factoring unscaled agreed with a fresh factorization to 6.8e-5 instead of
+// 3.6e-6 at 0.065 rad/s). |m| is |re| or |w im| where the other part is zero, else
+// sqrt(re^2 + (w im)^2) (the largest square of a row first, then one root: the same r_i, with
+// the squares of the complex entries only). The scaled entries are written straight into the
+// factor's slots (keeping the real entries' quotients from the last frequency, divided again
+// only where r_i changed, was slower: one more array of 64 bytes per slot to copy).
+//
+// Acceptance: the kept pivots are used at w only while they are a threshold partial pivoting
+// of the row-scaled matrix at w: every multiplier |l_ij| <= 1 / tol::kRefactorPivotThreshold.
+// The element growth is then bounded as for KLU's own threshold pivoting and the solve is
+// backward stable; else the lane is refused and the caller factors w afresh; so it is for a zero
+// or non-finite pivot or an empty row. (Requiring KLU's exact partial-pivoting choice instead
+// fails at nearly every frequency of the mass chain: its candidates tie to 1e-6 and swap as w
+// moves, and inside the band of its modes the Schur complements pass through zero.)
 #pragma once
 
 #include <klu.h>
 
-#include <algorithm>
-#include <cmath>
-#include <complex>
+#include <memory>
 #include <vector>
 
 #include "locus/sparse/sparse_state_space.hpp"
-#include "locus/sparse/tolerances.hpp"
 
 namespace locus::detail {
 
 class PivotedLu {
  public:
-  enum class Status { kFactored, kPivotsChanged, kSingular };
+  /// Frequencies per Transfer.
+  static constexpr int kLanes = 4;
 
   /// Takes P, Q and the patterns of L and U from `numeric` (of the matrix with the pattern
-  /// `ap`/`ai`, `nnz` slots; `re`/`im` are the pencil's real and imaginary parts per slot: the
-  /// entry at slot k is re[k] + j w im[k]). False when KLU's factor has more than one block or
-  /// cannot be extracted.
-  bool Capture(const int* ap, const int* ai, const double* re, const double* im,
-               klu_symbolic* symbolic, klu_numeric* numeric, klu_common* common) {
-    valid_ = false;
-    if (symbolic->nblocks != 1 || numeric->nzoff != 0) return false;
-    const int n = symbolic->n;
-    n_ = n;
-    std::vector<int> lp(static_cast<std::size_t>(n) + 1), up(static_cast<std::size_t>(n) + 1);
-    std::vector<int> li(static_cast<std::size_t>(numeric->lnz));
-    std::vector<int> ui(static_cast<std::size_t>(numeric->unz));
-    p_.resize(static_cast<std::size_t>(n));
-    q_.resize(static_cast<std::size_t>(n));
-    // klu_z_extract fills the patterns of L and U only when their values are asked for too.
-    std::vector<double> lx(li.size()), lz(li.size()), ux(ui.size()), uz(ui.size());
-    if (klu_z_extract(numeric, symbolic, lp.data(), li.data(), lx.data(), lz.data(), up.data(),
-                      ui.data(), ux.data(), uz.data(), nullptr, nullptr, nullptr, nullptr,
-                      p_.data(), q_.data(), nullptr, nullptr, common) != 1) {
-      return false;
-    }
-    // L without its unit diagonal; U's rows ascending, without the diagonal.
-    lp_.assign(static_cast<std::size_t>(n) + 1, 0);
-    up_.assign(static_cast<std::size_t>(n) + 1, 0);
-    li_.clear();
-    ui_.clear();
-    li_.reserve(li.size());
-    ui_.reserve(ui.size());
-    for (int j = 0; j < n; ++j) {
-      for (int k = lp[j]; k < lp[j + 1]; ++k) {
-        if (li[k] != j) li_.push_back(li[k]);
-      }
-      lp_[j + 1] = static_cast<int>(li_.size());
-      const std::size_t first = ui_.size();
-      for (int k = up[j]; k < up[j + 1]; ++k) {
-        if (ui[k] != j) ui_.push_back(ui[k]);
-      }
-      std::sort(ui_.begin() + static_cast<std::ptrdiff_t>(first), ui_.end());
-      up_[j + 1] = static_cast<int>(ui_.size());
-    }
-    lx_.resize(li_.size());
-    ux_.resize(ui_.size());
-    inv_u_.resize(static_cast<std::size_t>(n));
-    x_.assign(static_cast<std::size_t>(n), Complex(0.0, 0.0));
-    // The matrix's columns in the order Q, rows in the order P, with their values.
-    std::vector<int> pinv(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) pinv[p_[i]] = i;
-    ap_.assign(static_cast<std::size_t>(n) + 1, 0);
-    rows_.clear();
-    re_.clear();
-    im_.clear();
-    for (int j = 0; j < n; ++j) {
-      const int c = q_[j];
-      for (int k = ap[c]; k < ap[c + 1]; ++k) {
-        rows_.push_back(pinv[ai[k]]);
-        re_.push_back(re[k]);
-        im_.push_back(im[k]);
-      }
-      ap_[j + 1] = static_cast<int>(rows_.size());
-    }
-    scale_.assign(static_cast<std::size_t>(n), 0.0);
-    long updates = 0;
-    for (int j = 0; j < n; ++j) {
-      for (int t = up_[j]; t < up_[j + 1]; ++t) updates += lp_[ui_[t] + 1] - lp_[ui_[t]];
-    }
-    const long lnz = static_cast<long>(li_.size()), unz = static_cast<long>(ui_.size());
-    const long anz = static_cast<long>(rows_.size());
-    // factor: updates, L and its test, M, 1 / u_jj; solve
-    flops_ = 8 * updates + (6 + 3) * lnz + 5 * anz + 4 * n + 8 * (lnz + unz) + 7 * n;
-    valid_ = true;
-    return true;
-  }
+  /// `ap`/`ai`; `re`/`im` are the pencil's real and imaginary parts per entry: the entry k is
+  /// re[k] + j w im[k]), and the input vector b and output vector c (n real entries each). False
+  /// when KLU's factor has more than one block or cannot be extracted, or its pattern does not
+  /// hold the matrix's.
+  bool Capture(const int* ap, const int* ai, const double* re, const double* im, const double* b,
+               const double* c, klu_symbolic* symbolic, klu_numeric* numeric, klu_common* common);
   bool Valid() const { return valid_; }
   void Invalidate() { valid_ = false; }
   /// Nonzeros of L + U as KLU counts them (lnz + unz: both diagonals, L's unit one included).
-  long Nonzeros() const {
-    return valid_ ? static_cast<long>(li_.size() + ui_.size()) + 2L * n_ : 0;
-  }
-  /// Real floating-point operations of one checked Factor and one Solve: 8 per complex
-  /// multiply-add (the updates x -= l u of the factorization, both triangular solves), 6 per
-  /// complex product (l = x / u_jj by the reciprocal, the diagonal of the solve), 5 per
-  /// multiplier tested (|l|^2), 5 per entry of M (w Im m, its modulus, the division by r_i; a
-  /// square root or division counted as one) and 4 per reciprocal of a pivot.
+  long Nonzeros() const { return valid_ ? nonzeros_ : 0; }
+  /// Real floating-point operations per frequency of Transfer (counted in Capture, for rows
+  /// whose scale r_i did not change; comparisons not counted, a division counted as one).
   long Flops() const { return flops_; }
 
-  /// Pivot threshold of Factor's check (tol::kRefactorPivotThreshold unless set).
-  void SetThreshold(double threshold) { threshold_ = threshold; }
+  /// g[l] = c^T (j w[l] E - A)^-1 b with the captured pivots for l < count (1 <= count <=
+  /// kLanes), ok[l] false (g[l] undefined) where the lane is refused (see the header comment).
+  void Transfer(const double* w, int count, Complex* g, bool* ok);
 
-  /// P R (jwE - A) Q = L U with the captured pivots, R = diag(1 / r_i), r_i = max_j |m_ij|. With
-  /// `check`, kPivotsChanged when a multiplier exceeds |l_ij| > 1 / threshold; kSingular at a
-  /// zero or non-finite pivot or an empty row (kPivotsChanged with `check`). The work vector is
-  /// left zero either way.
-  Status Factor(double w, bool check) {
-    const int n = n_;
-    Complex* x = x_.data();
-    // Row scale factors r_i = max_j |m_ij| (KLU's scale = 2), divided into the entries as KLU
-    // does: dividing (not multiplying by 1 / r_i) keeps an entry equal to r_i exactly 1 and the
-    // exact relations between a row's entries (the free chain's stiffness rows sum to zero);
-    // multiplying by the reciprocal instead cost the stiff chain of the README 2 to 3 digits at
-    // 0.1 .. 0.4 rad/s.
-    std::fill(scale_.begin(), scale_.end(), 0.0);
-    for (std::size_t k = 0; k < rows_.size(); ++k) {
-      const double a = re_[k], b = w * im_[k];
-      const double m = b == 0.0 ? std::abs(a) : std::sqrt(a * a + b * b);
-      double& s = scale_[static_cast<std::size_t>(rows_[k])];
-      s = std::max(s, m);
-    }
-    for (const double s : scale_) {
-      if (!(s > 0.0) || !std::isfinite(s)) {
-        return check ? Status::kPivotsChanged : Status::kSingular;
+  /// The arrays of the kernel (sparse_refactor.cpp): 64-byte blocks, and an array of them
+  /// whose contents are undefined until written (no initialization pass).
+  struct alignas(64) Block {
+    double d[8];
+  };
+  class Scratch {
+   public:
+    void Reserve(std::size_t count) {
+      if (count > size_) {
+        data_ = std::make_unique_for_overwrite<Block[]>(count);
+        size_ = count;
       }
     }
-    // Squared magnitudes are compared: |l_ij|^2 <= 1 / threshold^2.
-    const double keep = 1.0 / (threshold_ * threshold_);
-    for (int j = 0; j < n; ++j) {
-      for (int k = ap_[j]; k < ap_[j + 1]; ++k) {
-        const double r = scale_[static_cast<std::size_t>(rows_[k])];
-        x[rows_[k]] = Complex(re_[k] / r, w * im_[k] / r);
-      }
-      for (int t = up_[j]; t < up_[j + 1]; ++t) {
-        const int k = ui_[t];
-        const double ur = x[k].real(), uim = x[k].imag();
-        ux_[t] = x[k];
-        x[k] = 0.0;
-        if (ur == 0.0 && uim == 0.0) continue;
-        for (int r = lp_[k]; r < lp_[k + 1]; ++r) {
-          const double lr = lx_[r].real(), lim = lx_[r].imag();
-          Complex& d = x[li_[r]];
-          d = Complex(d.real() - (lr * ur - lim * uim), d.imag() - (lr * uim + lim * ur));
-        }
-      }
-      const Complex pivot = x[j];
-      x[j] = 0.0;
-      const double pr = pivot.real(), pim = pivot.imag();
-      // 1 / pivot = conj(pivot) / |pivot|^2, one division; scaled first where |pivot|^2 would
-      // underflow or overflow.
-      double ir = 0.0, ii = 0.0;
-      const double norm2 = pr * pr + pim * pim;
-      if (norm2 > 1e-280 && norm2 < 1e280) {
-        const double d = 1.0 / norm2;
-        ir = pr * d;
-        ii = -pim * d;
-      } else {
-        const double big = std::max(std::abs(pr), std::abs(pim));
-        if (!(big > 0.0) || !std::isfinite(big)) {
-          for (int r = lp_[j]; r < lp_[j + 1]; ++r) x[li_[r]] = 0.0;
-          return check ? Status::kPivotsChanged : Status::kSingular;
-        }
-        const double sr = pr / big, si = pim / big;
-        const double norm = big * (sr * sr + si * si);
-        ir = sr / norm;
-        ii = -si / norm;
-      }
-      inv_u_[static_cast<std::size_t>(j)] = Complex(ir, ii);
-      // L(:, j) = x / pivot; with `check`, the scaled bound above.
-      bool poor = false;
-      for (int r = lp_[j]; r < lp_[j + 1]; ++r) {
-        const int i = li_[r];
-        const Complex v = x[i];
-        const double lr = v.real() * ir - v.imag() * ii, lim = v.real() * ii + v.imag() * ir;
-        lx_[r] = Complex(lr, lim);
-        x[i] = 0.0;
-        poor = poor || lr * lr + lim * lim > keep;
-      }
-      if (check && poor) return Status::kPivotsChanged;
-    }
-    return Status::kFactored;
-  }
+    Block* Data() { return data_.get(); }
 
-  /// out := M^-1 b = Q U^-1 L^-1 P R b for the last kFactored (b real, out complex, size n).
-  void Solve(const double* b, Complex* out) {
-    const int n = n_;
-    Complex* y = x_.data();
-    for (int i = 0; i < n; ++i) y[i] = Complex(b[p_[i]] / scale_[static_cast<std::size_t>(i)], 0.0);
-    for (int j = 0; j < n; ++j) {
-      const double vr = y[j].real(), vi = y[j].imag();
-      if (vr == 0.0 && vi == 0.0) continue;
-      for (int r = lp_[j]; r < lp_[j + 1]; ++r) {
-        const double lr = lx_[r].real(), li = lx_[r].imag();
-        Complex& d = y[li_[r]];
-        d = Complex(d.real() - (lr * vr - li * vi), d.imag() - (lr * vi + li * vr));
-      }
-    }
-    // U is stored by columns: column-oriented back substitution.
-    for (int j = n - 1; j >= 0; --j) {
-      const double ir = inv_u_[static_cast<std::size_t>(j)].real();
-      const double ii = inv_u_[static_cast<std::size_t>(j)].imag();
-      const double vr = y[j].real() * ir - y[j].imag() * ii;
-      const double vi = y[j].real() * ii + y[j].imag() * ir;
-      y[j] = Complex(vr, vi);
-      if (vr == 0.0 && vi == 0.0) continue;
-      for (int t = up_[j]; t < up_[j + 1]; ++t) {
-        const double ur = ux_[t].real(), ui = ux_[t].imag();
-        Complex& d = y[ui_[t]];
-        d = Complex(d.real() - (ur * vr - ui * vi), d.imag() - (ur * vi + ui * vr));
-      }
-    }
-    for (int j = 0; j < n; ++j) {
-      out[q_[j]] = y[j];
-      y[j] = 0.0;  // the work vector stays zero between calls
-    }
-  }
+   private:
+    std::unique_ptr<Block[]> data_;
+    std::size_t size_ = 0;
+  };
 
  private:
   bool valid_ = false;
   int n_ = 0;
-  long flops_ = 0;
-  std::vector<int> p_, q_, lp_, li_, up_, ui_, ap_, rows_;
-  double threshold_ = tol::kRefactorPivotThreshold;
-  std::vector<double> re_, im_;
-  std::vector<double> scale_;  // r_i of the last Factor, rows in the order P
-  std::vector<Complex> lx_, ux_, inv_u_, x_;
+  long nonzeros_ = 0, flops_ = 0;
+  // Slots of the factor, column by column: colp_[j] .. diag_[j] - 1 U's rows, diag_[j] the
+  // diagonal, .. colp_[j + 1] - 1 L's rows (rows in the order P); tgt_ the target slot of every
+  // update, in the order of the factorization.
+  std::vector<int> colp_, diag_, row_, tgt_;
+  std::vector<int> fill_;  // the slots that hold no entry of jwE - A
+  // The pencil's entries by row (rows in the order P): real (im = 0; with real_max_ the largest
+  // |re| of a row), imaginary (re = 0) and complex ones, their slots and values.
+  std::vector<int> real_p_, real_slot_, imag_p_, imag_slot_, both_p_, both_slot_;
+  std::vector<double> real_re_, real_max_, imag_im_, both_re_, both_im_;
+  std::vector<double> pb_, qc_;  // b in the order P, c in the order Q
+  // kLanes complex values per slot (the row-scaled matrix, then the factor) and per row (y, z).
+  Scratch v_, y_, z_;
 };
 
 }  // namespace locus::detail

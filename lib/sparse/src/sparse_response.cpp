@@ -1,6 +1,7 @@
 // Frequency response of sparse models through KLU: one symbolic analysis; per frequency one
-// refactorization with the pivots of its bucket's anchor frequency (sparse_refactor.hpp), a
-// fresh factorization where those pivots are poor; threads over sorted frequencies.
+// refactorization with the pivots of its bucket's anchor frequency, the solves fused into it
+// (sparse_refactor.hpp), a fresh KLU factorization and solve where those pivots are poor;
+// threads over sorted frequencies.
 #include <malloc.h>
 
 #include <algorithm>
@@ -52,15 +53,14 @@ struct SparseFrequencyEvaluator::Impl {
   mutable std::atomic<long> factor_nonzeros{0}, factor_flops{0};
   mutable std::atomic<long> fresh{0}, refactored{0}, fallbacks{0};
 
-  // One thread's factorizations: the anchor's pivots, a fresh factorization's for the
-  // fallback, and KLU's numeric object that chooses them.
+  // One thread's factorizations: the anchor's pivots, and KLU's numeric object that chooses
+  // them (and factors a fallback frequency).
   struct Worker {
     Worker(klu_symbolic* symbolic, const SparseMatrixC& pattern) : klu(symbolic, pattern) {}
     NumericFactor klu;
     double anchor = std::numeric_limits<double>::quiet_NaN();  // NaN: none captured
-    PivotedLu at_anchor, scratch;
-    std::vector<double> b, interleaved;
-    std::vector<Complex> x;
+    PivotedLu at_anchor;
+    std::vector<double> interleaved;
   };
   mutable std::mutex pool_mutex;
   mutable std::vector<std::unique_ptr<Worker>> pool;
@@ -91,18 +91,12 @@ struct SparseFrequencyEvaluator::Impl {
       return false;
     }
     return lu->Capture(pattern.outerIndexPtr(), pattern.innerIndexPtr(), re.data(), im.data(),
-                       symbolic, f.Numeric(), f.Common());
+                       model.B().data(), model.C().data(), symbolic, f.Numeric(), f.Common());
   }
 
-  // C x + D for x interleaved (re, im) or complex, times the delay.
-  template <typename At>
-  Complex Output(const At& x, double w) const {
-    Complex y(model.D(), 0.0);
-    for (int i = 0; i < model.States(); ++i) {
-      const double c = model.C()(i);
-      if (c != 0.0) y += c * x(static_cast<std::size_t>(i));
-    }
-    return y * std::exp(Complex(0.0, -w * model.Delay()));
+  // (C x + D) times the delay, for C x given.
+  Complex Output(Complex cx, double w) const {
+    return (cx + model.D()) * std::exp(Complex(0.0, -w * model.Delay()));
   }
 
   // The method before refactorization: KLU's factorization and solve at w.
@@ -120,38 +114,55 @@ struct SparseFrequencyEvaluator::Impl {
     x.assign(2 * static_cast<std::size_t>(n), 0.0);
     for (int i = 0; i < n; ++i) x[2 * static_cast<std::size_t>(i)] = model.B()(i);
     f.Solve(&x, n);
-    return Output([&](std::size_t i) { return Complex(x[2 * i], x[2 * i + 1]); }, w);
+    Complex cx(0.0, 0.0);
+    for (int i = 0; i < n; ++i) {
+      const double c = model.C()(i);
+      if (c != 0.0) cx += c * Complex(x[2 * static_cast<std::size_t>(i)], x[2 * i + 1]);
+    }
+    return Output(cx, w);
   }
 
-  Complex Evaluate(Worker* worker, double w, bool refactor = true) const {
+  // out[i] = G(j w[i]) for i < count (count <= PivotedLu::kLanes): with `refactor`, the w[i]
+  // must share one anchor (AnchorOf); they are refactored together with its pivots.
+  void Evaluate(Worker* worker, const double* w, int count, Complex* out, bool refactor) const {
     const int n = model.States();
-    if (n == 0) return Output([](std::size_t) { return Complex(0.0, 0.0); }, w);
-    const double inf = std::numeric_limits<double>::infinity();
-    if (!std::isfinite(w)) return {std::numeric_limits<double>::quiet_NaN(), 0.0};
-    if (!refactor) return EvaluateFresh(worker, w);
-    const double anchor = AnchorOf(w);
+    if (n == 0 || !refactor || !std::isfinite(w[0])) {
+      for (int i = 0; i < count; ++i) out[i] = Evaluate(worker, w[i], refactor);
+      return;
+    }
+    const double anchor = AnchorOf(w[0]);
     if (!(worker->anchor == anchor)) {
       worker->anchor = anchor;
       Pivot(worker, anchor, &worker->at_anchor);  // invalid when singular at the anchor
     }
-    PivotedLu* lu = &worker->at_anchor;
-    if (lu->Valid() && lu->Factor(w, /*check=*/true) == PivotedLu::Status::kFactored) {
-      refactored.fetch_add(1, std::memory_order_relaxed);
-    } else {
-      fallbacks.fetch_add(1, std::memory_order_relaxed);
-      lu = &worker->scratch;
-      if (!Pivot(worker, w, lu) || lu->Factor(w, /*check=*/false) != PivotedLu::Status::kFactored) {
-        return {inf, inf};
+    PivotedLu& lu = worker->at_anchor;
+    bool ok[PivotedLu::kLanes] = {};
+    if (lu.Valid()) {
+      lu.Transfer(w, count, out, ok);
+      factor_nonzeros.store(lu.Nonzeros());
+      factor_flops.store(lu.Flops());
+    }
+    for (int i = 0; i < count; ++i) {
+      if (ok[i]) {
+        refactored.fetch_add(1, std::memory_order_relaxed);
+        out[i] = Output(out[i], w[i]);
+      } else {
+        // The anchor's pivots fail at w: KLU's partial pivoting at w itself. The anchor's
+        // factor stays captured in `lu` for the next frequencies of the bucket.
+        fallbacks.fetch_add(1, std::memory_order_relaxed);
+        out[i] = EvaluateFresh(worker, w[i]);
       }
     }
-    factor_nonzeros.store(lu->Nonzeros());
-    factor_flops.store(lu->Flops());
-    if (worker->b.size() != static_cast<std::size_t>(n)) {
-      worker->b.assign(model.B().data(), model.B().data() + n);
-      worker->x.resize(static_cast<std::size_t>(n));
-    }
-    lu->Solve(worker->b.data(), worker->x.data());
-    return Output([&](std::size_t i) { return worker->x[i]; }, w);
+  }
+
+  Complex Evaluate(Worker* worker, double w, bool refactor = true) const {
+    const int n = model.States();
+    if (n == 0) return Output(Complex(0.0, 0.0), w);
+    if (!std::isfinite(w)) return {std::numeric_limits<double>::quiet_NaN(), 0.0};
+    if (!refactor) return EvaluateFresh(worker, w);
+    Complex y;
+    Evaluate(worker, &w, 1, &y, true);
+    return y;
   }
 };
 
@@ -249,8 +260,24 @@ std::vector<Complex> SparseFrequencyEvaluator::Responses(
   auto work = [&](std::size_t begin, std::size_t end) {
     if (begin >= end) return;
     std::unique_ptr<Impl::Worker> worker = impl_->Take(AnchorOf(omega_rad_s[order[begin]]));
-    for (std::size_t i = begin; i < end; ++i) {
-      out[order[i]] = impl_->Evaluate(worker.get(), omega_rad_s[order[i]], options.refactor);
+    // Runs of up to PivotedLu::kLanes frequencies with one anchor, refactored together.
+    double w[PivotedLu::kLanes];
+    Complex y[PivotedLu::kLanes];
+    for (std::size_t i = begin; i < end;) {
+      const double anchor = AnchorOf(omega_rad_s[order[i]]);
+      int count = 0;
+      while (i + static_cast<std::size_t>(count) < end && count < PivotedLu::kLanes &&
+             AnchorOf(omega_rad_s[order[i + static_cast<std::size_t>(count)]]) == anchor) {
+        w[count] = omega_rad_s[order[i + static_cast<std::size_t>(count)]];
+        ++count;
+      }
+      if (count == 0) {  // w is NaN: no anchor equals its own
+        w[0] = omega_rad_s[order[i]];
+        count = 1;
+      }
+      impl_->Evaluate(worker.get(), w, count, y, options.refactor);
+      for (int k = 0; k < count; ++k) out[order[i + static_cast<std::size_t>(k)]] = y[k];
+      i += static_cast<std::size_t>(count);
     }
     impl_->Give(std::move(worker));
   };

@@ -16,15 +16,18 @@
 // every w of the bucket is refactored with the anchor's row pivots, column order and L/U
 // patterns (a left-looking LU on the fixed pattern, no pivot search, no allocation) while every
 // multiplier of the row-scaled factors stays within |l_ij| <= 1 / tol::kRefactorPivotThreshold;
-// else w is factored afresh with partial pivoting (Counts() says how often). Then one solve,
-// G = C x + D. The value at w thus depends on w only: Response(w) equals Responses(...)[i] bit
-// for bit for any thread count and order, and agrees with a fresh factorization at w to
-// tol::kRefactorAgreement where the conditioning allows (tests/sparse/refactor_test.cpp).
-// Responses sorts the frequencies and gives each std::thread worker a contiguous run; workers
-// (their factors and KLU objects) are pooled in the evaluator and reused by later calls. Cost
-// per frequency about the fill of the LU factors (O(n) for banded models such as the mass
-// chain); memory two factors per worker. A singular jwE - A (w on a j omega axis pole) gives
-// inf.
+// else w is factored afresh with partial pivoting and solved by KLU (Counts() says how often).
+// The refactorization computes C (jwE - A)^-1 B in the same pass as the factor (the forward
+// solve with L, and U^T z = C^T instead of the back substitution) and takes four frequencies of
+// a bucket at once, one per vector lane, each lane in its own IEEE rounding. The value at w thus
+// depends on w only: Response(w) equals Responses(...)[i] bit for bit for any thread count,
+// order and grouping, and agrees with a fresh factorization at w to tol::kRefactorAgreement
+// where the conditioning allows (tests/sparse/refactor_test.cpp). Responses sorts the
+// frequencies and gives each std::thread worker a contiguous run; workers (their factors and KLU
+// objects) are pooled in the evaluator and reused by later calls. Cost per frequency about the
+// fill of the LU factors (O(n) for banded models such as the mass chain); memory per worker the
+// anchor's KLU factor and 64 bytes per slot of L + U (four complex values). A singular jwE - A
+// (w on a j omega axis pole) gives inf.
 //
 // Eigenvalues nearest a point (NearestEigenvalues): shift-and-invert Arnoldi (Spectra's
 // GenEigsComplexShiftSolver) on Re[(A - sigma E)^-1 E] for a complex shift sigma, the operator
@@ -154,8 +157,9 @@ class SparseFrequencyEvaluator {
     long fresh = 0, refactored = 0, fallbacks = 0;
   };
   FactorCounts Counts() const;
-  /// Floating-point operations of the last refactorization and its solve (the kernel's count;
-  /// sparse_refactor.hpp), 0 before the first; with FactorNonzeros() the cost per nonzero.
+  /// Floating-point operations per frequency of the last refactorization with its fused solves
+  /// (the kernel's count; sparse_refactor.cpp), 0 before the first; with FactorNonzeros() the
+  /// cost per nonzero.
   long FactorFlops() const;
   const SparseStateSpace& Model() const;
 
