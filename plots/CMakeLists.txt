@@ -43,7 +43,8 @@ install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTA
 install(EXPORT locus-plots-targets NAMESPACE locus::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/locus COMPONENT development)
 
-# The README's example figures (plots/examples/gallery.cpp): locus_plots_gallery DIR [png|svg].
+# Every kind of figure from the C++ API, for closed-form loops (plots/examples/gallery.cpp):
+# locus_plots_gallery DIR [png|svg]. The README's images come from examples/gallery.sh.
 add_executable(locus_plots_gallery examples/gallery.cpp)
 target_link_libraries(locus_plots_gallery PRIVATE locus::plots)
 locus_set_warnings(locus_plots_gallery)

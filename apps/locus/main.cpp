@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "locus/core/error.hpp"
@@ -58,7 +60,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // As every other bad input: "locus: error: ...", exit 2, and where the options are listed.
+    const std::vector<CLI::App*> parsed = app.get_subcommands();
+    const std::string help =
+        parsed.empty() ? "locus --help" : "locus " + parsed.front()->get_name() + " --help";
+    std::cerr << "locus: error: " << e.what() << " (" << help << " lists the options)\n";
     return 2;
   }
 

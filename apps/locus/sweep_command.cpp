@@ -201,7 +201,10 @@ Runner Setup(CLI::App& sub) {
       ->type_name("FILE");
   sub.add_flag("--json", s->json, "JSON on stdout instead of CSV");
   sub.add_flag("--no-progress", s->no_progress, "no progress bar even on a terminal");
-  AddPlotOptions(sub, &s->plot);
+  AddPlotOptions(sub, &s->plot,
+                 {.x = "the first swept parameter (the first -p NAME=RANGE)",
+                  .y = "the first measure (the top panel)",
+                  .log_x = false});
   return [s] { return RunSweep(*s); };
 }
 

@@ -213,8 +213,20 @@ int RunTimeResponse(const TimeResponseCliState& state, ResponseKind kind) {
                               .closed_loop = state.closed_loop,
                               .gain_name = model.gain_name,
                               .gain = gain};
-  const std::string title = std::string(KindName(kind)) + " response of " + model.name +
-                            (state.closed_loop ? " (closed loop)" : " (open loop)");
+  // As the frequency plots: the scenario's description when it has one, and the delay model.
+  const char* kind_title = kind == ResponseKind::kStep      ? "Step response"
+                           : kind == ResponseKind::kImpulse ? "Impulse response"
+                                                            : "Response";
+  const std::string order = std::to_string(chosen.pade_order);
+  const std::string delay_words = !model.loop.HasDelay() ? ""
+                                  : chosen.pade_order == 0
+                                      ? ", exact delay"
+                                      : ", delay as [" + order + "/" + order + "] Pade";
+  const std::string title =
+      std::string(kind_title) + ": " +
+      (input.scenario && !input.scenario->description.empty() ? input.scenario->description
+                                                              : model.name) +
+      (state.closed_loop ? ", closed loop" : ", open loop") + delay_words;
   StagedOutputs outputs;
   if (!state.csv.empty()) {
     outputs.WriteText(state.csv, io::TimeResponseCsv(r, kind == ResponseKind::kInput));

@@ -1,6 +1,7 @@
-// The README's example figures: every kind of locus plot, drawn for loops whose data is
+// Every kind of locus plot from the C++ API (locus::plots), drawn for loops whose data is
 // computed here from closed forms (and, for the delayed loop, TransferFunction's frequency
-// response), so the pictures do not depend on the analyses.
+// response), so the pictures do not depend on the analyses. (The README's images are drawn by
+// the locus command from examples/: examples/gallery.sh.)
 //
 //   locus_plots_gallery DIR [png|svg]    writes DIR/{bode,nyquist,nichols,rlocus,time}.png
 #include <algorithm>

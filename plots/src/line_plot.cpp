@@ -3,9 +3,11 @@
 
 #include <gnuplot-iostream.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "gnuplot_process.hpp"
@@ -77,6 +79,28 @@ bool LinePlot::IsValid(std::string* why) const {
   return true;
 }
 
+namespace {
+/// gnuplot autoscales y over the points inside the x view and fails when there are none (a
+/// --xlim between the samples of a sweep): then the panel's y range is that of all its finite
+/// points, 5 % around (±1 about a single value). Empty when some point lies in the view.
+std::optional<AxisRange> FallbackYRange(const LinePanel& panel,
+                                        const std::optional<AxisRange>& x_range) {
+  if (!x_range) return std::nullopt;
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const auto& series : panel.series) {
+    for (std::size_t i = 0; i < series.x.size() && i < series.y.size(); ++i) {
+      if (!std::isfinite(series.x[i]) || !std::isfinite(series.y[i])) continue;
+      if (series.x[i] >= x_range->min && series.x[i] <= x_range->max) return std::nullopt;
+      lo = std::min(lo, series.y[i]);
+      hi = std::max(hi, series.y[i]);
+    }
+  }
+  if (!(lo <= hi)) return std::nullopt;  // IsValid refuses a panel without finite points
+  const double pad = hi > lo ? 0.05 * (hi - lo) : 1.0;
+  return AxisRange{lo - pad, hi + pad};
+}
+}  // namespace
+
 std::string LinePlotScript(const LinePlot& plot, ImageFormat format, const RenderOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError({.input = "figure"}, "render options: " + why);
@@ -126,6 +150,8 @@ std::string LinePlotScript(const LinePlot& plot, ImageFormat format, const Rende
     out << "set ylabel " << detail::QuoteLiteral(panel.y_label) << "\n";
     if (p == 0 && plot.top_y_range) {
       out << detail::RangeCommand("y", plot.top_y_range->min, plot.top_y_range->max) << "\n";
+    } else if (const auto y = FallbackYRange(panel, plot.x_range)) {
+      out << detail::RangeCommand("y", y->min, y->max) << "\n";
     } else {
       out << "set autoscale y\n";
     }

@@ -205,6 +205,63 @@ Script BuildNyquist(const NyquistPlot& p, const Canvas& canvas) {
   }
   const bool inset = large && !p.real_range && !p.imag_range;
 
+  // The inset: the critical region, 40 % of the plotting area's width and height, on a white
+  // ground that holds its tick labels, in the corner the curve leaves most free. The equal-scale
+  // fit leaves slack on one axis; the slack may go to either side, so the main view and the
+  // corner are chosen together: the inset must hide neither -1 nor the dashed box that shows
+  // its region, and as few curve samples as possible (the mirror curve included).
+  const double area_w = (layout.right - layout.left) * canvas.width_px;
+  const double area_h = (layout.top - layout.bottom) * canvas.height_px;
+  const double w = 0.4 * area_w, h = 0.4 * area_h;
+  const double gap = 10.0, tick_left = 44.0, tick_below = 22.0, edge = 6.0;
+  struct Corner {
+    double x0, y0;  ///< the inset's axes box, lower left, in px of the plotting area
+  };
+  const std::array<Corner, 4> corners = {
+      Corner{area_w - gap - edge - w, area_h - gap - edge - h},  // top right
+      Corner{gap + tick_left, area_h - gap - edge - h},          // top left
+      Corner{area_w - gap - edge - w, gap + tick_below},         // bottom right
+      Corner{gap + tick_left, gap + tick_below}};                // bottom left
+  NyquistView iv = region;
+  Pad(0.15, &iv);
+  FitAspect(w / h, &iv.x0, &iv.x1, &iv.y0, &iv.y1);
+  std::size_t best = 0;
+  if (inset) {
+    NyquistView needed = whole;
+    Pad(0.12, &needed);
+    const double slack_x = std::max(0.0, (v.x1 - v.x0) - (needed.x1 - needed.x0));
+    const double slack_y = std::max(0.0, (v.y1 - v.y0) - (needed.y1 - needed.y0));
+    const NyquistView centred = v;
+    NyquistView best_view = v;
+    double best_score = HUGE_VAL;
+    // The centred view first: it wins ties.
+    for (const double t : {0.5, 0.0, 1.0}) {
+      NyquistView c = centred;
+      const double dx = (t - 0.5) * slack_x, dy = (t - 0.5) * slack_y;
+      c.x0 += dx, c.x1 += dx, c.y0 += dy, c.y1 += dy;
+      const auto px = [&](double x) { return (x - c.x0) / (c.x1 - c.x0) * area_w; };
+      const auto py = [&](double y) { return (y - c.y0) / (c.y1 - c.y0) * area_h; };
+      for (std::size_t k = 0; k < corners.size(); ++k) {
+        const double bx0 = corners[k].x0 - tick_left, bx1 = corners[k].x0 + w + edge;
+        const double by0 = corners[k].y0 - tick_below, by1 = corners[k].y0 + h + edge;
+        const auto covered = [&](double x, double y) {
+          const double a = px(x), b = py(y);
+          return a >= bx0 && a <= bx1 && b >= by0 && b <= by1;
+        };
+        const bool hides_box =
+            px(iv.x0) <= bx1 && px(iv.x1) >= bx0 && py(iv.y0) <= by1 && py(iv.y1) >= by0;
+        double score = (covered(-1.0, 0.0) ? 1e9 : 0.0) + (hides_box ? 1e8 : 0.0);
+        for (std::size_t i = 0; i < curve.re.size(); ++i) {
+          if (!std::isfinite(curve.re[i]) || !std::isfinite(curve.im[i])) continue;
+          score += covered(curve.re[i], curve.im[i]) ? 1.0 : 0.0;
+          if (p.mirror) score += covered(curve.re[i], curve.mirror_im[i]) ? 1.0 : 0.0;
+        }
+        if (score < best_score) best_score = score, best = k, best_view = c;
+      }
+    }
+    v = best_view;
+  }
+
   std::vector<std::vector<double>> circle_rows;
   if (p.unit_circle) {
     for (int k = 0; k <= 360; ++k) {
@@ -232,45 +289,9 @@ Script BuildNyquist(const NyquistPlot& p, const Canvas& canvas) {
     return s;
   }
 
-  // The inset: the critical region, in the corner of the plotting area the curve leaves most
-  // free, 40 % of its width and height, on a white ground that holds its tick labels.
-  const double area_w = (layout.right - layout.left) * canvas.width_px;
-  const double area_h = (layout.top - layout.bottom) * canvas.height_px;
-  const double w = 0.4 * area_w, h = 0.4 * area_h;
-  const double gap = 10.0, tick_left = 44.0, tick_below = 22.0, edge = 6.0;
-  const auto px = [&](double x) { return (x - v.x0) / (v.x1 - v.x0) * area_w; };
-  const auto py = [&](double y) { return (y - v.y0) / (v.y1 - v.y0) * area_h; };
-  struct Corner {
-    double x0, y0;  ///< the inset's axes box, lower left, in px of the plotting area
-  };
-  const std::array<Corner, 4> corners = {
-      Corner{area_w - gap - edge - w, area_h - gap - edge - h},  // top right
-      Corner{gap + tick_left, area_h - gap - edge - h},          // top left
-      Corner{area_w - gap - edge - w, gap + tick_below},         // bottom right
-      Corner{gap + tick_left, gap + tick_below}};                // bottom left
-  std::size_t best = 0;
-  double best_score = HUGE_VAL;
-  for (std::size_t k = 0; k < corners.size(); ++k) {
-    const double bx0 = corners[k].x0 - tick_left, bx1 = corners[k].x0 + w + edge;
-    const double by0 = corners[k].y0 - tick_below, by1 = corners[k].y0 + h + edge;
-    const auto covered = [&](double x, double y) {
-      const double a = px(x), b = py(y);
-      return a >= bx0 && a <= bx1 && b >= by0 && b <= by1;
-    };
-    double score = covered(-1.0, 0.0) ? 1e9 : 0.0;
-    for (std::size_t i = 0; i < curve.re.size(); ++i) {
-      if (!std::isfinite(curve.re[i]) || !std::isfinite(curve.im[i])) continue;
-      score += covered(curve.re[i], curve.im[i]) ? 1.0 : 0.0;
-      if (p.mirror) score += covered(curve.re[i], curve.mirror_im[i]) ? 1.0 : 0.0;
-    }
-    if (score < best_score) best_score = score, best = k;
-  }
   const Corner& c = corners[best];
   const auto sx = [&](double x_px) { return layout.left + x_px / canvas.width_px; };
   const auto sy = [&](double y_px) { return layout.bottom + y_px / canvas.height_px; };
-  NyquistView iv = region;
-  Pad(0.15, &iv);
-  FitAspect(w / h, &iv.x0, &iv.x1, &iv.y0, &iv.y1);
   // Where the inset's region lies in the main view (a dashed box), then the curves.
   s << "set object 1 rect from " + At(iv.x0, iv.y0) + " to " + At(iv.x1, iv.y1) +
            " fs empty border lc rgb locus_color_reference dt (4, 3) lw 1 front";

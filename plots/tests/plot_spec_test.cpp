@@ -171,6 +171,62 @@ TEST(PlotSpec, NyquistOfALargeCurveShowsItWholeWithAnInsetAroundMinusOne) {
   EXPECT_EQ(Count(inset.plot, " title "), 0);
 }
 
+C LagLoop(C s) {  // examples/lag-loop.toml: 10 e^(-0.05 s) / ((2 s + 1)(0.1 s + 1))
+  return 10.0 * std::exp(-0.05 * s) / ((2.0 * s + 1.0) * (0.1 * s + 1.0));
+}
+
+/// How many samples of the curve and its mirror the inset (its axes box with its tick-label
+/// ground: 44 px left, 22 px below, 6 px right and above) hides in the main view, and whether it
+/// hides -1 or the dashed box of its own region.
+struct InsetCover {
+  int samples = 0;
+  bool critical = false, region_box = false;
+};
+InsetCover Covered(const NyquistPlot& p, const ScriptGeometry& g) {
+  const ScriptPanel& main = g.panels[0];
+  const ScriptPanel& inset = g.panels[1];
+  const double bx0 = inset.left * g.width_px - 44, bx1 = inset.right * g.width_px + 6;
+  const double by0 = inset.bottom * g.height_px - 22, by1 = inset.top * g.height_px + 6;
+  const auto hidden = [&](double x, double y) {
+    double px = 0, py = 0;
+    g.ToPixels(main, x, y, &px, &py);
+    return px >= bx0 && px <= bx1 && py >= by0 && py <= by1;
+  };
+  InsetCover c;
+  for (const C z : p.response)
+    c.samples += hidden(z.real(), z.imag()) + hidden(z.real(), -z.imag());
+  c.critical = hidden(-1.0, 0.0);
+  double ax = 0, ay = 0, bx = 0, by = 0;
+  g.ToPixels(main, inset.x0, inset.y0, &ax, &ay);
+  g.ToPixels(main, inset.x1, inset.y1, &bx, &by);
+  c.region_box = ax <= bx1 && bx >= bx0 && ay <= by1 && by >= by0;
+  return c;
+}
+
+TEST(PlotSpec, NyquistInsetHidesNoPartOfTheCurve) {
+  // The equal-scale fit leaves slack beside the curve; the inset goes there, not over the
+  // mirror curve, -1 or the dashed box of its region.
+  // The most samples of the curve and its mirror (1600, log-spaced in w) the inset may hide.
+  // With the view centred on the curve, the inset lay over a stretch of the mirror curve of
+  // 20/(s+1)^3 and over the dashed box of the lag loop.
+  const std::pair<C (*)(C), int> loops[] = {{Cubic20, 60}, {LagLoop, 250}};
+  for (const auto& [loop, most] : loops) {
+    const NyquistPlot p = NyquistOf(loop, -3, 2, 800);
+    const ScriptGeometry g = ReadGeometry(GnuplotScript(p, ImageFormat::kPng, {}));
+    ASSERT_EQ(g.panels.size(), 2u);
+    const InsetCover c = Covered(p, g);
+    EXPECT_LE(c.samples, most);
+    EXPECT_FALSE(c.critical);
+    EXPECT_FALSE(c.region_box);
+    // The whole curve stays in the main view.
+    for (const C z : p.response) {
+      EXPECT_TRUE(z.real() > g.panels[0].x0 && z.real() < g.panels[0].x1 &&
+                  std::abs(z.imag()) < std::min(-g.panels[0].y0, g.panels[0].y1))
+          << z;
+    }
+  }
+}
+
 TEST(PlotSpec, NyquistOfALongDelayJoinsOnlyResolvedSamples) {
   // e^(-1e6 s) / (s + 1): between samples 0.404 % apart in w, the phase turns by 1e6 w 0.00404
   // rad, more than 45 deg above w = 1.94e-4: those samples are dots, not chords across the disc.
@@ -379,6 +435,49 @@ TEST(PlotSpec, RootLocusLabelsOverlapNothing) {
   ExpectLocusLabelsClear(two, false);
 }
 
+TEST(PlotSpec, RootLocusKeyHasNoBranchEntriesAndTakesUnderFifteenPercent) {
+  // Nine branches and the fullest key locus rlocus draws (an exact-delay locus with
+  // --compare-pade, --zeta, --wn, zeros and the closed-loop poles at one gain; no asymptotes):
+  // 10 entries, none per branch.
+  RootLocusPlot p = Loop3Locus();
+  for (int copy = 0; copy < 6; ++copy) p.branches.push_back(p.branches[copy % 3]);
+  p.asymptotes.reset();
+  p.open_loop_zeros = {C(-4.0, 0.0)};
+  p.damping_ratios = {0.5};
+  p.natural_frequencies_rad_s = {1.0};
+  p.closed_loop_poles = {{0.5, {C(-0.3, 0.5)}}};
+  p.comparison_branches = p.branches;
+  p.branches_label = "exact delay";
+  p.comparison_label = "Padé(3)";
+  const std::string script = GnuplotScript(p, ImageFormat::kPng, {});
+  const std::size_t plot_at = script.find("\nplot ");  // the main panel
+  ASSERT_NE(plot_at, std::string::npos);
+  const std::string main_plot = script.substr(plot_at, script.find('\n', plot_at + 1) - plot_at);
+  // The key entries: every plotted item with a title; gnuplot's column is (the longest title in
+  // bytes + 7.5) characters wide, its rows 1.1 characters high (as the layout reckons).
+  std::size_t longest = 0;
+  int titled = 0;
+  for (std::size_t at = main_plot.find(" title \""); at != std::string::npos;
+       at = main_plot.find(" title \"", at + 1)) {
+    const std::size_t q0 = at + 8, q1 = main_plot.find('"', q0);
+    longest = std::max(longest, q1 - q0);
+    ++titled;
+  }
+  EXPECT_EQ(titled, 10) << main_plot;
+  EXPECT_EQ(Count(main_plot, "Branch"), 0);
+  const std::size_t cols_at = script.find(" maxcols ");
+  ASSERT_NE(cols_at, std::string::npos);
+  const int columns = std::atoi(script.c_str() + cols_at + 9);
+  ASSERT_GE(columns, 1);
+  const ScriptGeometry g = ReadGeometry(script);
+  const int rows = (titled + columns - 1) / columns;
+  const double key_w = columns * g.char_w * (static_cast<double>(longest) + 7.5);
+  const double key_h = 1.1 * g.char_h * rows + 8.0;
+  EXPECT_LE(key_w, (g.panels[0].right - g.panels[0].left) * g.width_px);
+  EXPECT_LT(key_w * key_h, 0.15 * g.width_px * g.height_px)
+      << "key " << key_w << " x " << key_h << " px of " << g.width_px << " x " << g.height_px;
+}
+
 // The branches are reserved for the labels (LabelPlacer::AddCurve of each branch, as bode.cpp
 // and nichols.cpp do): without that "ω_n = 1" of Loop2Locus lay on branch 2.
 TEST(PlotSpec, RootLocusLabelsOffTheBranches) {
@@ -461,6 +560,26 @@ TEST(PlotSpec, LinePlotLimitsSetTheSharedXAndTheTopPanel) {
   std::string why;
   EXPECT_FALSE(plot.IsValid(&why));
   EXPECT_NE(why.find("logarithmic"), std::string::npos) << why;
+}
+
+TEST(PlotSpec, LinePlotLimitsBetweenTheSamplesKeepEveryPanel) {
+  // A sweep over K = 1, 1.5, 2 viewed on 1.3..1.4: no sample inside, which gnuplot cannot
+  // autoscale ("all points y value undefined"); each panel gets the range of its data instead.
+  LinePlot plot;
+  plot.x_label = "K";
+  plot.panels.push_back(LinePanel{"a", {{"", {1.0, 1.5, 2.0}, {3.0, 1.0, 2.0}}}});
+  plot.panels.push_back(LinePanel{"b", {{"", {1.0, 1.5, 2.0}, {5.0, 5.0, 5.0}}}});
+  SetAxisLimits(&plot, AxisRange{1.3, 1.4}, std::nullopt);
+  const ScriptGeometry g = ReadGeometry(LinePlotScript(plot, ImageFormat::kPng, {}));
+  ASSERT_EQ(g.panels.size(), 2u);
+  EXPECT_DOUBLE_EQ(g.panels[0].x0, 1.3);
+  EXPECT_NEAR(g.panels[0].y0, 1.0 - 0.1, 1e-12);  // 1..3, 5 % around
+  EXPECT_NEAR(g.panels[0].y1, 3.0 + 0.1, 1e-12);
+  EXPECT_NEAR(g.panels[1].y0, 4.0, 1e-12);  // one value: +-1
+  EXPECT_NEAR(g.panels[1].y1, 6.0, 1e-12);
+  // With a sample in the view, gnuplot autoscales over the samples there.
+  SetAxisLimits(&plot, AxisRange{1.4, 1.6}, std::nullopt);
+  EXPECT_EQ(Count(LinePlotScript(plot, ImageFormat::kPng, {}), "set yrange"), 0);
 }
 
 }  // namespace
