@@ -59,6 +59,16 @@ std::vector<std::vector<double>> AsymptoteRays(const RootLocusAsymptotes& a, dou
   return rays;
 }
 
+/// A tick step of 1, 2 or 5 times a power of ten, at least a fifth of `range` (so 3 to 6 ticks).
+double OverviewTickStep(double range) {
+  const double raw = range / 5.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * decade >= raw) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
 void DrawOverview(Script& s, const RootLocusPlot& p, const RootLocusPanels& panels,
                   const std::string& comparison, const std::string& comparison_style) {
   const View& o = panels.overview_view;
@@ -76,8 +86,10 @@ void DrawOverview(Script& s, const RootLocusPlot& p, const RootLocusPanels& pane
     << "set tmargin at screen " + Num(panels.overview_area.top);
   s << (panels.overview_equal_scale ? "set size ratio -1" : "set size noratio");
   s << RangeCommand("x", o.x0, o.x1) << RangeCommand("y", o.y0, o.y1);
-  s << "set xtics font locus_font_small"
-    << "set ytics font locus_font_small";
+  // At most 6 ticks per axis: the panel is about a quarter of the image wide, and gnuplot's
+  // automatic ticks for -48..48 (every 10) run into each other there.
+  s << "set xtics " + Num(OverviewTickStep(o.x1 - o.x0)) + " font locus_font_small"
+    << "set ytics " + Num(OverviewTickStep(o.y1 - o.y0)) + " font locus_font_small";
   s << "set object 1 rect from " + At(m.x0, m.y0) + " to " + At(m.x1, m.y1) +
            " fs empty border lc rgb locus_color_reference lw 1 dt (3, 2) back";
   std::vector<std::string> plots;
@@ -111,7 +123,10 @@ void DrawOverview(Script& s, const RootLocusPlot& p, const RootLocusPanels& pane
 
 }  // namespace
 
-Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
+Script BuildRootLocus(const RootLocusPlot& given, const Canvas& canvas) {
+  const RootLocusPanels panels = PlanRootLocusPanels(given, canvas);
+  // A single panel draws (and its key lists) only the markers in its view.
+  const RootLocusPlot& p = panels.shown ? *panels.shown : given;
   Script s;
   s.kind = "rlocus";
   // The key's entries, in plot order.
@@ -122,7 +137,6 @@ Script BuildRootLocus(const RootLocusPlot& p, const Canvas& canvas) {
                     t_ticks = "Gain " + p.gain_name + " = 10^n";
   const std::string t_asymptotes =
       p.asymptotes ? "Asymptotes, σ_a = " + Short(p.asymptotes->centroid_1_s) : "";
-  const RootLocusPanels panels = PlanRootLocusPanels(p, canvas);
   const Layout& layout = panels.main;
   const View v = panels.main_view;
   const double far = 4.0 * std::max(v.x1 - v.x0, v.y1 - v.y0) +

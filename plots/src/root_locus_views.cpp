@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "locus/core/error.hpp"
@@ -55,7 +56,7 @@ View DefaultView(const RootLocusPlot& p, double aspect, bool* equal_scale = null
   }
   for (const auto& set : p.closed_loop_poles) {
     for (const auto& z : set.poles)
-      if (near(z, 0.5)) points.push_back(z);
+      if (near(z, 1.0)) points.push_back(z);
     gain_of_interest = std::max(gain_of_interest, set.gain);
   }
   if (p.asymptotes && near({p.asymptotes->centroid_1_s, 0.0}, 1.0)) {
@@ -148,6 +149,55 @@ View GivenView(const RootLocusPlot& p) {
           p.imag_range_rad_s->max};
 }
 
+/// Whether the ray from (x, 0) at angle_deg meets the view (slab method).
+bool RayMeets(double x, double angle_deg, const View& v) {
+  const double a = angle_deg * 3.14159265358979323846 / 180.0;
+  const double dx = std::cos(a), dy = std::sin(a);
+  double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+  const auto slab = [&](double origin, double d, double lo, double hi) {
+    if (std::abs(d) < 1e-15) return origin >= lo && origin <= hi;
+    double ta = (lo - origin) / d, tb = (hi - origin) / d;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    return t0 <= t1;
+  };
+  return slab(x, dx, v.x0, v.x1) && slab(0.0, dy, v.y0, v.y1);
+}
+
+/// `p` with only the markers a single panel `v` shows (the key lists nothing that is not drawn):
+/// open-loop poles and zeros, breakaway points, j omega crossings and closed-loop poles inside
+/// `v`, the asymptotes when a ray meets it. Branches, rays and arcs stay.
+RootLocusPlot ShownIn(const RootLocusPlot& p, const View& v) {
+  RootLocusPlot q = p;
+  const auto keep = [&v](std::vector<C>* zs) {
+    zs->erase(std::remove_if(zs->begin(), zs->end(), [&v](C z) { return !v.Contains(z); }),
+              zs->end());
+  };
+  keep(&q.open_loop_poles);
+  keep(&q.open_loop_zeros);
+  q.breakaway_points.erase(std::remove_if(q.breakaway_points.begin(), q.breakaway_points.end(),
+                                          [&v](const auto& b) { return !v.Contains(b.s); }),
+                           q.breakaway_points.end());
+  q.axis_crossings.erase(std::remove_if(q.axis_crossings.begin(), q.axis_crossings.end(),
+                                        [&v](const auto& c) {
+                                          return !v.Contains(C(0.0, c.omega_rad_s)) &&
+                                                 !v.Contains(C(0.0, -c.omega_rad_s));
+                                        }),
+                         q.axis_crossings.end());
+  for (auto& set : q.closed_loop_poles) keep(&set.poles);
+  q.closed_loop_poles.erase(std::remove_if(q.closed_loop_poles.begin(), q.closed_loop_poles.end(),
+                                           [](const auto& set) { return set.poles.empty(); }),
+                            q.closed_loop_poles.end());
+  if (q.asymptotes) {
+    const auto& a = *q.asymptotes;
+    const bool seen = std::any_of(a.angles_deg.begin(), a.angles_deg.end(),
+                                  [&](double deg) { return RayMeets(a.centroid_1_s, deg, v); });
+    if (!seen) q.asymptotes.reset();
+  }
+  return q;
+}
+
 }  // namespace
 
 bool FitEqualScale(double aspect, double max_stretch, View* v) {
@@ -160,10 +210,21 @@ bool FitEqualScale(double aspect, double max_stretch, View* v) {
 }
 
 std::string GainText(const std::string& name, double k) {
-  const double e = std::round(std::log10(std::abs(k)));
-  const bool power = k > 0.0 && std::abs(k - std::pow(10.0, e)) <= 1e-12 * k;
-  if (power && (k < 1e-3 || k >= 1e5)) return name + " = 10^{" + Short(e, 3) + "}";
-  return name + " = " + Short(k, 4);
+  const double a = std::abs(k);
+  if (!(a > 0.0) || !std::isfinite(a) || (a >= 1e-3 && a < 1e4)) return name + " = " + Short(k, 4);
+  // m x 10^e with m in [1, 10) to 4 significant digits, trailing zeros dropped; "10^e" for m = 1.
+  int e = static_cast<int>(std::floor(std::log10(a)));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", a / std::pow(10.0, e));
+  std::string m = buf;
+  if (m == "10.000") {  // rounded up to the next decade
+    m = "1.000";
+    ++e;
+  }
+  while (m.back() == '0') m.pop_back();
+  if (m.back() == '.') m.pop_back();
+  const std::string power = "10^{" + Short(e, 3) + "}";
+  return name + " = " + (k < 0.0 ? "−" : "") + (m == "1" ? power : m + "·" + power);
 }
 
 RootLocusKey RootLocusKeyTitles(const RootLocusPlot& p) {
@@ -209,21 +270,39 @@ RootLocusPanels PlanRootLocusPanels(const RootLocusPlot& p, const Canvas& canvas
     o.right = out.main.right;
     o.left = o.right - 0.24;
     out.main.right = o.left - 60.0 / w;
+    // The key is centred under both panels but gnuplot fits its columns to the main panel's
+    // width: refit it there (more rows, a higher bottom edge).
+    RefitKey(canvas, RootLocusKeyTitles(p).titles, &out.main);
     o.top = out.main.top - 24.0 / h;
     const double side_px = std::min((o.right - o.left) * w, (o.top - out.main.bottom) * h);
     o.bottom = o.top - side_px / h;
     o.key_columns = 0;
   }
-  if (out.automatic) {
-    out.main_view = DefaultView(p, out.main.Aspect(canvas), &out.main_equal_scale);
-  } else {
-    // The given view, widened about its centre to the plotting area's aspect ratio when that
-    // takes at most kMaxEqualScaleStretch (equal scales); else exactly as given.
-    out.main_view = GivenView(p);
-    out.main_equal_scale =
-        FitEqualScale(out.main.Aspect(canvas), kMaxEqualScaleStretch, &out.main_view);
+  const auto main_view = [&] {
+    if (out.automatic) {
+      out.main_view = DefaultView(p, out.main.Aspect(canvas), &out.main_equal_scale);
+    } else {
+      // The given view, widened about its centre to the plotting area's aspect ratio when that
+      // takes at most kMaxEqualScaleStretch (equal scales); else exactly as given.
+      out.main_view = GivenView(p);
+      out.main_equal_scale =
+          FitEqualScale(out.main.Aspect(canvas), kMaxEqualScaleStretch, &out.main_view);
+    }
+  };
+  main_view();
+  if (!out.overview) {
+    // One panel: the key lists only what it shows (with fewer entries the key may take fewer
+    // rows: the plotting area and so the view are fitted again).
+    RootLocusPlot shown = ShownIn(p, out.main_view);
+    const std::vector<std::string> titles = RootLocusKeyTitles(shown).titles;
+    if (titles != RootLocusKeyTitles(p).titles) {
+      out.main = MakeLayout(canvas, !p.title.empty(), titles);
+      main_view();
+      shown = ShownIn(p, out.main_view);
+    }
+    out.shown = std::move(shown);
+    return out;
   }
-  if (!out.overview) return out;
   out.outside = Outside(p, out.main_view);
   View v = out.main_view;
   for (const auto& [z, what] : FullViewPoints(p)) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,8 +32,9 @@ inline constexpr double kMaxEqualScaleStretch = 2.0;
 /// leaves `v` as it is.
 bool FitEqualScale(double aspect, double max_stretch, View* v);
 
-/// "NAME = value": 4 significant digits, or 10^{n} for a power of ten outside 1e-3..1e5; the one
-/// format of every gain on the figure.
+/// "NAME = value", the one format of every gain on the figure: 4 significant digits for
+/// 1e-3 <= |value| < 1e4 (0.1, 1.813, 1000), else m·10^{n} with m to 4 significant digits
+/// (2.5·10^{6}) and 10^{n} for a power of ten.
 std::string GainText(const std::string& name, double k);
 
 /// The key's entries in plot order; the closed-loop pole sets' entries start at first_closed_loop.
@@ -53,6 +55,9 @@ struct RootLocusPanels {
   View overview_view;
   bool overview_equal_scale = true;
   std::vector<std::string> outside;
+  /// Without an overview: the plot with only the markers the main view shows (what the figure
+  /// draws and its key lists); with one, empty (the plot as given).
+  std::optional<RootLocusPlot> shown;
 };
 
 /// The panels of `p` on `canvas` (canvas.root_locus_overview says whether there is an

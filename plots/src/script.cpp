@@ -131,7 +131,15 @@ Layout MakeLayout(const Canvas& canvas, bool titled, const std::vector<std::stri
   l.left = 80.0 / w;
   l.right = 1.0 - (right_axis ? 100.0 : 30.0) / w;
   l.top = 1.0 - (titled ? 50.0 : 20.0) / h;
+  RefitKey(canvas, key_titles, &l);
+  return l;
+}
+
+void RefitKey(const Canvas& canvas, const std::vector<std::string>& key_titles, Layout* l) {
+  const double w = canvas.width_px, h = canvas.height_px;
   double bottom_px = 52.0;
+  l->key_columns = 0;
+  l->key_top = 0.0;
   if (!key_titles.empty()) {
     // gnuplot's key column: (longest title in bytes + sample length 2.5 + 4 + width 1) character
     // cells; as many columns as fit in the plotting area's width; rows 1.1 cells high (the
@@ -140,14 +148,13 @@ Layout MakeLayout(const Canvas& canvas, bool titled, const std::vector<std::stri
     for (const auto& t : key_titles) bytes = std::max(bytes, t.size());
     const double column_px = canvas.char_width_px * (static_cast<double>(bytes) + 7.5);
     const int entries = static_cast<int>(key_titles.size());
-    l.key_columns = std::clamp(static_cast<int>((l.right - l.left) * w / column_px), 1, entries);
-    const int rows = (entries + l.key_columns - 1) / l.key_columns;
+    l->key_columns = std::clamp(static_cast<int>((l->right - l->left) * w / column_px), 1, entries);
+    const int rows = (entries + l->key_columns - 1) / l->key_columns;
     const double key_px = 1.1 * canvas.char_height_px * rows + 8.0;
-    l.key_top = (key_px + 4.0) / h;  // the key's top edge, its bottom 4 px above the edge
+    l->key_top = (key_px + 4.0) / h;  // the key's top edge, its bottom 4 px above the edge
     bottom_px += key_px + 8.0;
   }
-  l.bottom = bottom_px / h;
-  return l;
+  l->bottom = bottom_px / h;
 }
 
 void ApplyLayout(Script& s, const Layout& l) {

@@ -87,6 +87,9 @@ struct Layout {
 /// `right_axis` for a second y axis.
 Layout MakeLayout(const Canvas& canvas, bool titled, const std::vector<std::string>& key_titles,
                   bool right_axis = false);
+/// Fits the key of `key_titles` to the plotting area's width once a caller has narrowed it
+/// (l->left, l->right): its columns and top, and the area's bottom above it, as MakeLayout does.
+void RefitKey(const Canvas& canvas, const std::vector<std::string>& key_titles, Layout* l);
 /// The margin and key commands of `layout`.
 void ApplyLayout(Script& s, const Layout& layout);
 

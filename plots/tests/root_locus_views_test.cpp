@@ -217,6 +217,45 @@ TEST(RootLocusViews, TallNarrowDataGetSeparateScalesThatHugIt) {
             std::string::npos);
 }
 
+TEST(RootLocusViews, ASinglePanelsKeyListsOnlyWhatItShows) {
+  // Loop3 with a zero at -10 and a second asymptote centroid far left, in a given view around
+  // the poles: the zero, the centroid's rays (vertical at -31) and the closed-loop poles at -30
+  // are outside, so the key names none of them; the poles and crossings it shows stay.
+  RootLocusPlot p = Loop3Locus();
+  p.open_loop_zeros = {C(-10.0, 0.0)};
+  p.asymptotes = RootLocusAsymptotes{-31.0, {90.0, 270.0}};
+  p.closed_loop_poles = {{5.0, {C(-30.0, 0.0)}}};
+  p.real_range_1_s = AxisRange{-3.0, 1.0};
+  p.imag_range_rad_s = AxisRange{-2.0, 2.0};
+  const std::string script = GnuplotScript(p, ImageFormat::kSvg);
+  EXPECT_EQ(script.find("Open-loop zeros"), std::string::npos);
+  EXPECT_EQ(script.find("Asymptotes"), std::string::npos);
+  EXPECT_EQ(script.find("Closed-loop poles, K"), std::string::npos);
+  EXPECT_NE(script.find("title \"Open-loop poles\""), std::string::npos);
+  EXPECT_NE(script.find("jω-axis crossings"), std::string::npos);
+  // Rays at 60 deg from a centroid at -1 cross the view: kept.
+  p.asymptotes = RootLocusAsymptotes{-1.0, {60.0, 180.0, 300.0}};
+  EXPECT_NE(GnuplotScript(p, ImageFormat::kSvg).find("Asymptotes, σ_a = −1"), std::string::npos);
+}
+
+TEST(RootLocusViews, GainsInOneFormat) {
+  // 4 significant digits from 1e-3 to 1e4, m·10^n beyond (10^n for a power of ten).
+  const auto key = [](double k) {
+    RootLocusPlot q = Loop3Locus();
+    q.closed_loop_poles = {{k, {C(-0.5, 0.0)}}};
+    const std::string script = GnuplotScript(q, ImageFormat::kSvg);
+    const std::size_t at = script.find("Closed-loop poles, K = ");
+    return at == std::string::npos ? std::string() : script.substr(at, script.find('"', at) - at);
+  };
+  EXPECT_EQ(key(1000.0), "Closed-loop poles, K = 1000");
+  EXPECT_EQ(key(1e4), "Closed-loop poles, K = 10^{4}");
+  EXPECT_EQ(key(2.5e6), "Closed-loop poles, K = 2.5·10^{6}");
+  EXPECT_EQ(key(1.8132), "Closed-loop poles, K = 1.813");
+  EXPECT_EQ(key(9.99996e5), "Closed-loop poles, K = 10^{6}");
+  EXPECT_EQ(key(4e-4), "Closed-loop poles, K = 4·10^{−4}");
+  EXPECT_EQ(key(0.01234567), "Closed-loop poles, K = 0.01235");
+}
+
 TEST(RootLocusViews, OverviewImageDraws) {
   // The two-panel image is drawn (PNG 1080 x 600 and SVG), with the overview's title.
   RootLocusPlot locus = Loop3Locus();

@@ -178,13 +178,14 @@ struct ClosedLoopPoleSet {
 /// python-control's loci). The default view frames the dominant region: with j omega crossings,
 /// omega_c is the highest of the crossings whose gain is at most 3 times the lowest crossing gain
 /// (at most 3 of them), and the view covers those crossings, the open-loop poles and zeros,
-/// breakaway points and the asymptote centroid within 3 omega_c, the closed-loop poles within 1.5
-/// omega_c and the branches up to the largest gain among those points inside that box; without
+/// breakaway points, the asymptote centroid and the closed-loop poles within 3 omega_c, and the
+/// branches up to the largest gain among those points inside that box; without
 /// crossings, every such point. It is symmetric about the real axis, includes the imaginary axis,
 /// has a margin of a quarter of its extent and is widened to the plotting area's aspect ratio (or,
 /// past that factor of 2, a margin of a quarter of each range's own span). Every gain is written
-/// "<gain_name> = <value>" in one format (4 significant digits; 10^n for powers of ten outside
-/// 1e-3..1e5). Labels (crossing gains, gain ticks, ζ and ωn) are placed where they overlap no
+/// "<gain_name> = <value>" in one format (4 significant digits for 1e-3 <= |K| < 1e4, else
+/// m·10^n, 10^n for a power of ten). A single panel's key lists only the markers in its view.
+/// Labels (crossing gains, gain ticks, ζ and ωn) are placed where they overlap no
 /// marker and no other label; one that finds no such place is left out (gain ticks right on a
 /// marker too), except the crossing gains inside the view, which are always labelled.
 /// Without branches it is a pole-zero map (poles x, zeros o, closed-loop poles squares).
