@@ -498,7 +498,9 @@ void Tracer::Separate(double t_from, double t_to) {
           dmin = std::min(dmin, Modulus(s - n0.s));
           continue;
         }
-        if (boxes[j].Farther(n0.s, ell) || !covers(other, n0.t)) continue;
+        // Farther than ell / kSeparation = 1.25 ell: passes the split test whatever its
+        // located point (a bound of ell let a branch 1 to 1.25 steps away go unchecked).
+        if (boxes[j].Farther(n0.s, ell / kSeparation) || !covers(other, n0.t)) continue;
         // The interpolated position (within the chord tolerance of the branch, margin 4x) is
         // enough where it is clearly far; the corrected one where the test could go either way.
         if (!have_ip[j]) {
