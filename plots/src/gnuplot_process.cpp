@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 
@@ -193,6 +194,41 @@ GnuplotRun RunGnuplot(const std::string& program, const std::vector<std::string>
     run.signal = WTERMSIG(status);
   }
   return run;
+}
+
+GnuplotRun RunGnuplotScript(const std::string& program, const std::vector<std::string>& arguments,
+                            const std::string& script, bool capture_output) {
+  const char* tmp = std::getenv("TMPDIR");
+  const std::string dir = tmp != nullptr && *tmp != '\0' ? tmp : "/tmp";
+  std::string path = dir + "/locus-gnuplot-XXXXXX";
+  const int fd = mkstemp(path.data());
+  if (fd < 0) {
+    throw NumericalError("cannot write gnuplot's script to a temporary file in '" + dir +
+                         "': " + std::strerror(errno));
+  }
+  struct Remove {
+    std::string path;
+    ~Remove() { unlink(path.c_str()); }
+  } remove{path};
+  std::size_t done = 0;
+  while (done < script.size()) {
+    const ssize_t n = write(fd, script.data() + done, script.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int e = errno;
+      close(fd);
+      throw NumericalError("cannot write gnuplot's script to '" + path + "': " + std::strerror(e));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  close(fd);
+  // A single-quoted gnuplot string: a quote inside is written twice.
+  std::string quoted = "'";
+  for (char c : path) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  quoted += "'";
+  return RunGnuplot(
+      program, arguments, [&](gnuplotio::Gnuplot& gp) { gp << "load " << quoted << "\n"; },
+      capture_output);
 }
 
 }  // namespace locus::plots::detail

@@ -187,8 +187,8 @@ RenderReport RenderLinePlot(const LinePlot& plot, const std::string& path,
   if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
     throw InputError({.input = path}, "the directory '" + dir.string() + "' does not exist");
   }
-  const detail::GnuplotRun run = detail::RunGnuplot(
-      options.gnuplot_program, {"-d"}, [&](Gnuplot& gp) { gp << script; }, true);
+  const detail::GnuplotRun run =
+      detail::RunGnuplotScript(options.gnuplot_program, {"-d"}, script, true);
   const bool image = format == ImageFormat::kPng ? run.output.rfind("\x89PNG\r\n\x1a\n", 0) == 0
                                                  : run.output.find("</svg>") != std::string::npos;
   if (run.signal != 0 || run.exit_status != 0 || !image) {

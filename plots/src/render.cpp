@@ -104,16 +104,26 @@ std::vector<std::vector<double>> Sanitised(const detail::DataBlock& block) {
   return rows;
 }
 
-/// Sends variables, style, datablocks (through gnuplot-iostream's send1d, which ends each
-/// with the "e" line the `$name << e` header announces) and commands to gnuplot.
-void Feed(Gnuplot& gp, const detail::Script& script, const std::string& format,
-          const std::string& window_terminal, const detail::Canvas& canvas) {
-  Preamble(gp, script, format, window_terminal, canvas);
+/// The whole script gnuplot runs: variables, style, datablocks (every value to 19 significant
+/// digits, non-finite ones as nan) and commands.
+std::string ScriptText(const detail::Script& script, const std::string& format,
+                       const std::string& window_terminal, const detail::Canvas& canvas) {
+  std::ostringstream out;
+  Preamble(out, script, format, window_terminal, canvas);
+  char buf[32];
   for (const auto& block : script.data) {
-    gp << "$" << block.name << " << e\n";
-    gp.send1d(Sanitised(block));
+    out << "$" << block.name << " << e\n";
+    for (const auto& row : Sanitised(block)) {
+      for (std::size_t i = 0; i < row.size(); ++i) {
+        std::snprintf(buf, sizeof buf, "%.18e", row[i]);
+        out << (i ? " " : "") << (std::isnan(row[i]) ? "nan" : buf);
+      }
+      out << "\n";
+    }
+    out << "e\n";
   }
-  gp << script.commands;
+  out << script.commands;
+  return out.str();
 }
 
 void CheckInputs(const Figure& figure, const RenderOptions& options, const std::string& where) {
@@ -207,9 +217,8 @@ RenderReport Render(const Figure& figure, const std::string& path, const RenderO
   const detail::Canvas canvas = detail::CanvasFor(figure, format_name, options);
   const detail::Script script = BuildScript(figure, canvas);
 
-  const detail::GnuplotRun run = detail::RunGnuplot(
-      options.gnuplot_program, {"-d"},
-      [&](Gnuplot& gp) { Feed(gp, script, format_name, "", canvas); }, true);
+  const detail::GnuplotRun run = detail::RunGnuplotScript(
+      options.gnuplot_program, {"-d"}, ScriptText(script, format_name, "", canvas), true);
   if (run.signal != 0 || run.exit_status != 0 || !LooksLike(format, run.output)) {
     throw NumericalError("cannot draw '" + path + "': " + GnuplotFailure(run));
   }
@@ -239,23 +248,7 @@ std::string GnuplotScript(const Figure& figure, ImageFormat format, const Render
   CheckInputs(figure, options, "figure");
   const std::string format_name = format == ImageFormat::kPng ? "png" : "svg";
   const detail::Canvas canvas = detail::CanvasFor(figure, format_name, options);
-  const detail::Script script = BuildScript(figure, canvas);
-  std::ostringstream out;
-  Preamble(out, script, format_name, "", canvas);
-  char buf[32];
-  for (const auto& block : script.data) {
-    out << "$" << block.name << " << e\n";
-    for (const auto& row : Sanitised(block)) {
-      for (std::size_t i = 0; i < row.size(); ++i) {
-        std::snprintf(buf, sizeof buf, "%.18e", row[i]);
-        out << (i ? " " : "") << (std::isnan(row[i]) ? "nan" : buf);
-      }
-      out << "\n";
-    }
-    out << "e\n";
-  }
-  out << script.commands;
-  return out.str();
+  return ScriptText(BuildScript(figure, canvas), format_name, "", canvas);
 }
 
 RenderReport Show(const Figure& figure, const RenderOptions& options) {
@@ -293,9 +286,9 @@ RenderReport Show(const Figure& figure, const RenderOptions& options) {
 
   const detail::Canvas canvas = detail::CanvasFor(figure, "png", options);
   const detail::Script script = BuildScript(figure, canvas);
-  const detail::GnuplotRun run = detail::RunGnuplot(
-      options.gnuplot_program, {"-d", "-persist"},
-      [&](Gnuplot& gp) { Feed(gp, script, "window", terminal, canvas); }, false);
+  const detail::GnuplotRun run =
+      detail::RunGnuplotScript(options.gnuplot_program, {"-d", "-persist"},
+                               ScriptText(script, "window", terminal, canvas), false);
   if (run.signal != 0 || run.exit_status != 0) {
     throw NumericalError("cannot open the plot window: " + GnuplotFailure(run));
   }

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -97,6 +99,46 @@ TEST(RenderFailures, CurveWithoutFinitePointsIsInputError) {
   const std::string what = Expect([&] { Render(bode, dir.File("bode.png")); }, true);
   EXPECT_NE(what.find("magnitude_db has 1 finite points"), std::string::npos) << what;
   EXPECT_TRUE(dir.Entries().empty());
+}
+
+TEST(Render, ScriptFileInTmpdirIsRemovedAndLargeDataIsFast) {
+  // gnuplot loads the script from a temporary file in $TMPDIR (it reads a pipe a byte at a time):
+  // the file is gone afterwards, on success and on failure, and 200,000 points draw in seconds
+  // (through the pipe they took about 30 s on this machine).
+  ScratchDir out;
+  ScratchDir tmp;
+  if (out.Kept() || tmp.Kept()) GTEST_SKIP() << "needs empty directories";
+  const char* old = std::getenv("TMPDIR");
+  const std::string saved = old != nullptr ? old : "";
+  setenv("TMPDIR", tmp.File("").c_str(), 1);
+  BodePlot big = Loop3Bode();
+  const std::size_t n = 200000;
+  big.omega_rad_s.resize(n);
+  big.magnitude_db.resize(n);
+  big.phase_deg.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double w = std::pow(10.0, -2.0 + 4.0 * static_cast<double>(i) / (n - 1));
+    big.omega_rad_s[i] = w;
+    big.magnitude_db[i] = -20.0 * std::log10(w);
+    big.phase_deg[i] = -90.0;
+  }
+  big.gain_crossovers.clear();
+  big.phase_crossovers.clear();
+  const auto start = std::chrono::steady_clock::now();
+  Render(big, out.File("big.png"));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 20.0);
+  EXPECT_TRUE(tmp.Entries().empty());
+  RenderOptions failing;
+  failing.gnuplot_program = "true";
+  EXPECT_THROW(Render(Loop3Bode(), out.File("none.png"), failing), NumericalError);
+  EXPECT_TRUE(tmp.Entries().empty());
+  if (old != nullptr) {
+    setenv("TMPDIR", saved.c_str(), 1);
+  } else {
+    unsetenv("TMPDIR");
+  }
 }
 
 TEST(RenderFailures, GnuplotThatDrawsNothingIsAnError) {
