@@ -1,8 +1,6 @@
 // Stacked line plots of measures against a parameter (line_plot.hpp).
 #include "locus/plots/line_plot.hpp"
 
-#include <gnuplot-iostream.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

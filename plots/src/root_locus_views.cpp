@@ -20,6 +20,22 @@ bool Finite(C z) {
   return std::isfinite(z.real()) && std::isfinite(z.imag());
 }
 
+/// `box` with a margin of `fraction` of its larger extent, widened to `aspect` when that keeps
+/// within kMaxEqualScaleStretch (*equal_scale true); else with a margin of `fraction` of each
+/// range's own span, the axes scaled separately (*equal_scale false).
+View Frame(const View& box, double fraction, double aspect, bool* equal_scale) {
+  double extent = std::max(box.x1 - box.x0, box.y1 - box.y0);
+  if (!(extent > 0.0)) extent = 1.0;
+  const double margin = fraction * extent;
+  View equal{box.x0 - margin, box.x1 + margin, box.y0 - margin, box.y1 + margin};
+  const bool fits = FitEqualScale(aspect, kMaxEqualScaleStretch, &equal);
+  if (equal_scale != nullptr) *equal_scale = fits;
+  if (fits) return equal;
+  const double mx = fraction * (box.x1 - box.x0 > 0.0 ? box.x1 - box.x0 : extent);
+  const double my = fraction * (box.y1 - box.y0 > 0.0 ? box.y1 - box.y0 : extent);
+  return {box.x0 - mx, box.x1 + mx, box.y0 - my, box.y1 + my};
+}
+
 /// The default view (see RootLocusPlot): the dominant region around the lowest j omega
 /// crossings, or every special point when there is none; `equal_scale` says whether its axes are
 /// equally scaled (kMaxEqualScaleStretch).
@@ -77,23 +93,7 @@ View DefaultView(const RootLocusPlot& p, double aspect, bool* equal_scale = null
     v.y1 = std::max(v.y1, std::abs(z.imag()));
   }
   v.y0 = -v.y1;
-  double extent = std::max(v.x1 - v.x0, v.y1 - v.y0);
-  if (!(extent > 0.0)) extent = 1.0;
-  View equal = v;
-  const double margin = 0.25 * extent;
-  equal.x0 -= margin;
-  equal.x1 += margin;
-  equal.y0 -= margin;
-  equal.y1 += margin;
-  if (FitEqualScale(aspect, kMaxEqualScaleStretch, &equal)) {
-    if (equal_scale != nullptr) *equal_scale = true;
-    return equal;
-  }
-  // Separate scales: each range with a margin of a quarter of its own span.
-  if (equal_scale != nullptr) *equal_scale = false;
-  const double mx = 0.25 * (v.x1 - v.x0 > 0.0 ? v.x1 - v.x0 : extent);
-  const double my = 0.25 * (v.y1 - v.y0 > 0.0 ? v.y1 - v.y0 : extent);
-  return {v.x0 - mx, v.x1 + mx, v.y0 - my, v.y1 + my};
+  return Frame(v, 0.25, aspect, equal_scale);
 }
 
 /// The points the full view shows, each with what it is (RootLocusViews::outside's words).
@@ -259,7 +259,8 @@ bool RootLocusWantsOverview(const RootLocusPlot& p, const Canvas& canvas) {
 
 RootLocusPanels PlanRootLocusPanels(const RootLocusPlot& p, const Canvas& canvas) {
   RootLocusPanels out;
-  out.main = MakeLayout(canvas, !p.title.empty(), RootLocusKeyTitles(p).titles);
+  const std::vector<std::string> titles = RootLocusKeyTitles(p).titles;
+  out.main = MakeLayout(canvas, !p.title.empty(), titles);
   out.automatic = Automatic(p);
   out.overview = canvas.root_locus_overview && out.automatic;
   if (out.overview) {
@@ -272,7 +273,7 @@ RootLocusPanels PlanRootLocusPanels(const RootLocusPlot& p, const Canvas& canvas
     out.main.right = o.left - 60.0 / w;
     // The key is centred under both panels but gnuplot fits its columns to the main panel's
     // width: refit it there (more rows, a higher bottom edge).
-    RefitKey(canvas, RootLocusKeyTitles(p).titles, &out.main);
+    RefitKey(canvas, titles, &out.main);
     o.top = out.main.top - 24.0 / h;
     const double side_px = std::min((o.right - o.left) * w, (o.top - out.main.bottom) * h);
     o.bottom = o.top - side_px / h;
@@ -294,9 +295,9 @@ RootLocusPanels PlanRootLocusPanels(const RootLocusPlot& p, const Canvas& canvas
     // One panel: the key lists only what it shows (with fewer entries the key may take fewer
     // rows: the plotting area and so the view are fitted again).
     RootLocusPlot shown = ShownIn(p, out.main_view);
-    const std::vector<std::string> titles = RootLocusKeyTitles(shown).titles;
-    if (titles != RootLocusKeyTitles(p).titles) {
-      out.main = MakeLayout(canvas, !p.title.empty(), titles);
+    const std::vector<std::string> shown_titles = RootLocusKeyTitles(shown).titles;
+    if (shown_titles != titles) {
+      out.main = MakeLayout(canvas, !p.title.empty(), shown_titles);
       main_view();
       shown = ShownIn(p, out.main_view);
     }
@@ -313,22 +314,7 @@ RootLocusPanels PlanRootLocusPanels(const RootLocusPlot& p, const Canvas& canvas
   }
   v.y1 = std::max(v.y1, -v.y0);
   v.y0 = -v.y1;
-  const double extent = std::max(v.x1 - v.x0, v.y1 - v.y0);
-  View equal = v;
-  const double margin = 0.1 * extent;
-  equal.x0 -= margin;
-  equal.x1 += margin;
-  equal.y0 -= margin;
-  equal.y1 += margin;
-  out.overview_equal_scale =
-      FitEqualScale(out.overview_area.Aspect(canvas), kMaxEqualScaleStretch, &equal);
-  if (out.overview_equal_scale) {
-    out.overview_view = equal;
-  } else {
-    const double mx = 0.1 * (v.x1 - v.x0 > 0.0 ? v.x1 - v.x0 : extent);
-    const double my = 0.1 * (v.y1 - v.y0 > 0.0 ? v.y1 - v.y0 : extent);
-    out.overview_view = {v.x0 - mx, v.x1 + mx, v.y0 - my, v.y1 + my};
-  }
+  out.overview_view = Frame(v, 0.1, out.overview_area.Aspect(canvas), &out.overview_equal_scale);
   return out;
 }
 

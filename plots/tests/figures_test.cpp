@@ -7,18 +7,6 @@
 namespace locus::plots::testing {
 namespace {
 
-void ExpectPng(const std::string& path, unsigned width, unsigned height) {
-  const PngInfo png = ReadPng(path);
-  EXPECT_TRUE(png.signature_ok) << path;
-  ASSERT_TRUE(png.ihdr_ok) << path;
-  EXPECT_EQ(png.width, width) << path;
-  EXPECT_EQ(png.height, height) << path;
-}
-
-void ExpectTexts(const SvgInfo& svg, const std::vector<std::string>& texts) {
-  for (const auto& t : texts) EXPECT_TRUE(svg.HasText(t)) << "missing text: " << t;
-}
-
 TEST(Figures, BodeWithMarginsPngAndSvg) {
   ScratchDir dir;
   const BodePlot bode = Loop3Bode();

@@ -150,6 +150,20 @@ inline RenderReport Draw(const ScratchDir& dir, const Figure& figure, const std:
 }
 
 /// w logarithmically spaced from 10^a to 10^b.
+/// A PNG of width x height pixels (checks the signature and the IHDR chunk).
+inline void ExpectPng(const std::string& path, unsigned width, unsigned height) {
+  const PngInfo png = ReadPng(path);
+  EXPECT_TRUE(png.signature_ok) << path;
+  ASSERT_TRUE(png.ihdr_ok) << path;
+  EXPECT_EQ(png.width, width) << path;
+  EXPECT_EQ(png.height, height) << path;
+}
+
+/// Every one of `texts` is a text element of the SVG.
+inline void ExpectTexts(const SvgInfo& svg, const std::vector<std::string>& texts) {
+  for (const auto& t : texts) EXPECT_TRUE(svg.HasText(t)) << "missing text: " << t;
+}
+
 inline std::vector<double> LogSpace(double a, double b, int n) {
   std::vector<double> w;
   for (int i = 0; i < n; ++i) w.push_back(std::pow(10.0, a + (b - a) * i / (n - 1)));

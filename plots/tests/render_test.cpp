@@ -108,8 +108,13 @@ TEST(Render, ScriptFileInTmpdirIsRemovedAndLargeDataIsFast) {
   ScratchDir out;
   ScratchDir tmp;
   if (out.Kept() || tmp.Kept()) GTEST_SKIP() << "needs empty directories";
-  const char* old = std::getenv("TMPDIR");
-  const std::string saved = old != nullptr ? old : "";
+  // TMPDIR restored however the test ends (later tests draw through it too).
+  struct RestoreTmpdir {
+    bool had;
+    std::string value;
+    ~RestoreTmpdir() { had ? setenv("TMPDIR", value.c_str(), 1) : unsetenv("TMPDIR"); }
+  } restore{std::getenv("TMPDIR") != nullptr,
+            std::getenv("TMPDIR") != nullptr ? std::getenv("TMPDIR") : ""};
   setenv("TMPDIR", tmp.File("").c_str(), 1);
   BodePlot big = Loop3Bode();
   const std::size_t n = 200000;
@@ -134,11 +139,6 @@ TEST(Render, ScriptFileInTmpdirIsRemovedAndLargeDataIsFast) {
   failing.gnuplot_program = "true";
   EXPECT_THROW(Render(Loop3Bode(), out.File("none.png"), failing), NumericalError);
   EXPECT_TRUE(tmp.Entries().empty());
-  if (old != nullptr) {
-    setenv("TMPDIR", saved.c_str(), 1);
-  } else {
-    unsetenv("TMPDIR");
-  }
 }
 
 TEST(RenderFailures, GnuplotThatDrawsNothingIsAnError) {

@@ -11,18 +11,6 @@
 namespace locus::plots::testing {
 namespace {
 
-void ExpectPng(const std::string& path, unsigned width, unsigned height) {
-  const PngInfo png = ReadPng(path);
-  EXPECT_TRUE(png.signature_ok) << path;
-  ASSERT_TRUE(png.ihdr_ok) << path;
-  EXPECT_EQ(png.width, width) << path;
-  EXPECT_EQ(png.height, height) << path;
-}
-
-void ExpectTexts(const SvgInfo& svg, const std::vector<std::string>& texts) {
-  for (const auto& t : texts) EXPECT_TRUE(svg.HasText(t)) << "missing text: " << t;
-}
-
 bool Inside(const RootLocusView& outer, const RootLocusView& inner) {
   return outer.real_1_s.min <= inner.real_1_s.min && inner.real_1_s.max <= outer.real_1_s.max &&
          outer.imag_rad_s.min <= inner.imag_rad_s.min &&
