@@ -5,9 +5,9 @@
 // phase margins. A summary table by default (the curve at two points per decade); --csv FILE
 // writes the whole curve (omega_rad_s,alpha,gain_margin_lo,gain_margin_hi,gain_margin_lo_db,
 // gain_margin_hi_db,phase_margin_deg); --json prints locus/io/closed_loop_io.hpp's schema; --plot
-// draws alpha(w), the gain margins (dB) and the phase margin over frequency (no --show). The
-// closed-loop verdict comes from `margins`' Nyquist count: an unstable closed loop has disk margin
-// 0. Bad options exit 2 naming the option; no file is written when the command fails.
+// draws alpha(w), the gain margins (dB) and the phase margin over frequency (--show: in a window).
+// The closed-loop verdict comes from `margins`' Nyquist count: an unstable closed loop has disk
+// margin 0. Bad options exit 2 naming the option; no file is written when the command fails.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -70,10 +70,6 @@ plots::LinePlot DiskMarginFigure(const DiskMarginReport& d, const std::string& t
 int RunDiskMargin(const DiskMarginState& state) {
   const FrequencyCommandOptions& st = state.frequency;
   const double skew = ParseSkew(state.skew);
-  if (st.plot.show) {
-    throw InputError({.input = "--show"},
-                     "diskmargin draws its curve to a file only: use --plot FILE");
-  }
   const FrequencyModel m =
       ResolveFrequencyModel(st, /*uses_points=*/false, /*accepts_sparse=*/true);
   DiskMarginOptions o;
@@ -103,7 +99,7 @@ int RunDiskMargin(const DiskMarginState& state) {
   StagedOutputs out;
   if (!st.csv.empty()) out.WriteText(st.csv, io::DiskMarginCsv(report));
 #if LOCUS_HAVE_PLOTS
-  if (!st.plot.path.empty()) out.LinePlot(st.plot, DiskMarginFigure(report, title));
+  if (st.plot.Requested()) out.LinePlot(st.plot, DiskMarginFigure(report, title));
 #endif
   out.Commit();
   if (st.json) {

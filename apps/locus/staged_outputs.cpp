@@ -97,6 +97,12 @@ void StagedOutputs::Plot(const PlotRequest& request, const plots::Figure& given)
 void StagedOutputs::LinePlot(const PlotRequest& request, const plots::LinePlot& given) {
   plots::LinePlot plot = given;
   ApplyAxisLimits(request.xlim, request.ylim, "--xlim", "--ylim", &plot);
+  if (request.show) {
+    // Checked now, so that a --show-only command fails before printing anything.
+    std::string why;
+    if (!plot.IsValid(&why)) throw InputError({.input = "--show"}, why);
+    line_windows_.push_back(plot);
+  }
   if (!request.path.empty()) LinePlot(request.path, plot);
 }
 
@@ -169,6 +175,11 @@ void StagedOutputs::Commit() {
     if (!report.notice.empty()) std::cerr << "locus: note: " << report.notice << "\n";
   }
   windows_.clear();
+  for (const plots::LinePlot& p : line_windows_) {
+    const plots::RenderReport report = plots::ShowLinePlot(p);
+    if (!report.notice.empty()) std::cerr << "locus: note: " << report.notice << "\n";
+  }
+  line_windows_.clear();
 #endif
 }
 

@@ -36,7 +36,7 @@ class StagedOutputs {
   /// Stages the line plot `plot` for `path` (locus::plots::RenderLinePlot), as given.
   void LinePlot(const std::string& path, const plots::LinePlot& plot);
   /// Stages the line plot `plot` with the request's --xlim/--ylim applied for request.path
-  /// (nothing when it is empty; a line plot has no window).
+  /// (nothing when it is empty) and remembers whether a window was asked for (opened by Commit).
   void LinePlot(const PlotRequest& request, const plots::LinePlot& plot);
 #endif
   /// Moves every staged file into place, then opens the windows asked for with --show. Throws
@@ -54,6 +54,7 @@ class StagedOutputs {
   std::vector<std::pair<std::string, std::string>> staged_;  ///< (temporary, final)
 #if LOCUS_HAVE_PLOTS
   std::vector<plots::Figure> windows_;
+  std::vector<plots::LinePlot> line_windows_;
 #endif
 };
 

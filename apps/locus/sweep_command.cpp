@@ -105,10 +105,6 @@ plots::LinePlot SweepFigure(const study::SweepResult& r) {
 #endif
 
 int RunSweep(const State& s) {
-  if (s.plot.show) {
-    throw InputError({.input = "--show"},
-                     "locus sweep draws its plot into a file only: use --plot FILE.png");
-  }
   // -p NAME=START:STOP:COUNT[:log] is a grid axis, -p NAME=VALUE (or --set) a fixed value.
   std::vector<study::ParameterAxis> axes;
   std::vector<std::string> fixed_assignments;
@@ -156,7 +152,7 @@ int RunSweep(const State& s) {
   // All or nothing: the output file and the plot are staged and moved into place together.
   StagedOutputs outputs;
 #if LOCUS_HAVE_PLOTS
-  if (!s.plot.path.empty()) outputs.LinePlot(s.plot, SweepFigure(result));
+  if (s.plot.Requested()) outputs.LinePlot(s.plot, SweepFigure(result));
 #endif
   if (!s.out.empty()) outputs.WriteText(s.out, text);
   outputs.Commit();

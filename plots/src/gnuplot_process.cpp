@@ -10,10 +10,13 @@
 
 #include <gnuplot-iostream.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
+#include <sstream>
 #include <thread>
 
 #include "locus/core/error.hpp"
@@ -229,6 +232,61 @@ GnuplotRun RunGnuplotScript(const std::string& program, const std::vector<std::s
   return RunGnuplot(
       program, arguments, [&](gnuplotio::Gnuplot& gp) { gp << "load " << quoted << "\n"; },
       capture_output);
+}
+
+std::string TrimmedMessages(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
+  }
+  const std::size_t first = lines.size() > 20 ? lines.size() - 20 : 0;
+  std::string out;
+  for (std::size_t i = first; i < lines.size(); ++i) {
+    if (!out.empty()) out += "\n";
+    out += lines[i];
+  }
+  return out;
+}
+
+std::string FailureText(const GnuplotRun& run) {
+  std::string how;
+  if (run.signal != 0) {
+    how = "gnuplot was killed by signal " + std::to_string(run.signal);
+  } else if (run.exit_status != 0) {
+    how = "gnuplot exited with status " + std::to_string(run.exit_status);
+  } else {
+    how = "gnuplot produced no image";
+  }
+  const std::string message = TrimmedMessages(run.errors);
+  return message.empty() ? how : how + ":\n" + message;
+}
+
+std::string WindowTerminal(const std::string& program, std::string* notice) {
+  const char* display = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if ((display == nullptr || *display == '\0') && (wayland == nullptr || *wayland == '\0')) {
+    *notice = "no display (DISPLAY is not set), so no plot window was opened";
+    return "";
+  }
+  const GnuplotRun query = RunGnuplot(
+      program, {"-d"},
+      [](gnuplotio::Gnuplot& gp) { gp << "set print '-'\nprint GPVAL_TERMINALS\n"; }, true);
+  if (query.exit_status != 0) {
+    throw NumericalError("cannot query gnuplot's terminals: " + FailureText(query));
+  }
+  std::istringstream names(query.output);
+  const std::vector<std::string> terminals{std::istream_iterator<std::string>(names), {}};
+  for (const char* candidate : {"qt", "wxt", "x11"}) {
+    if (std::find(terminals.begin(), terminals.end(), candidate) != terminals.end()) {
+      return candidate;
+    }
+  }
+  *notice =
+      "this gnuplot has no window terminal (qt, wxt or x11), so no plot window was opened; "
+      "install gnuplot-qt or gnuplot-x11 for --show";
+  return "";
 }
 
 }  // namespace locus::plots::detail

@@ -35,4 +35,16 @@ GnuplotRun RunGnuplot(const std::string& program, const std::vector<std::string>
 GnuplotRun RunGnuplotScript(const std::string& program, const std::vector<std::string>& arguments,
                             const std::string& script, bool capture_output);
 
+/// gnuplot's messages without blank lines, the last 20 lines (the ones that matter).
+std::string TrimmedMessages(const std::string& text);
+
+/// How a run failed: "gnuplot was killed by signal N", "gnuplot exited with status N" or
+/// "gnuplot produced no image", then its trimmed standard error after a colon and a newline.
+std::string FailureText(const GnuplotRun& run);
+
+/// The terminal for a plot window: the first of qt, wxt and x11 that `program` has. Empty, with
+/// *notice saying why, when there is no display (DISPLAY and WAYLAND_DISPLAY unset) or no window
+/// terminal. Throws NumericalError when gnuplot cannot be asked for its terminals.
+std::string WindowTerminal(const std::string& program, std::string* notice);
+
 }  // namespace locus::plots::detail

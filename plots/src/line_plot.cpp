@@ -99,15 +99,24 @@ std::optional<AxisRange> FallbackYRange(const LinePanel& panel,
 }
 }  // namespace
 
-std::string LinePlotScript(const LinePlot& plot, ImageFormat format, const RenderOptions& options) {
+namespace {
+
+void CheckLinePlot(const LinePlot& plot, const RenderOptions& options, const std::string& where) {
   std::string why;
-  if (!options.IsValid(&why)) throw InputError({.input = "figure"}, "render options: " + why);
-  if (!plot.IsValid(&why)) throw InputError({.input = "figure"}, "line plot: " + why);
+  if (!options.IsValid(&why)) throw InputError({.input = where}, "render options: " + why);
+  if (!plot.IsValid(&why)) throw InputError({.input = where}, "line plot: " + why);
+}
+
+/// The script for `format_name` "png", "svg" or "window" (then drawn on `window_terminal`, at
+/// the PNG size).
+std::string Script(const LinePlot& plot, const std::string& format_name,
+                   const std::string& window_terminal, const RenderOptions& options) {
   int width = 0, height = 0;
-  Size(plot, format, options, &width, &height);
+  Size(plot, format_name == "svg" ? ImageFormat::kSvg : ImageFormat::kPng, options, &width,
+       &height);
   std::ostringstream out;
-  out << "locus_format = '" << (format == ImageFormat::kPng ? "png" : "svg") << "'\n";
-  out << "locus_window_terminal = ''\n";
+  out << "locus_format = '" << format_name << "'\n";
+  out << "locus_window_terminal = '" << window_terminal << "'\n";
   out << "locus_kind = 'time'\n";
   out << "locus_width = " << width << "\nlocus_height = " << height << "\n";
   out << detail::kStyle << "\n";
@@ -173,12 +182,32 @@ std::string LinePlotScript(const LinePlot& plot, ImageFormat format, const Rende
   return out.str();
 }
 
+}  // namespace
+
+std::string LinePlotScript(const LinePlot& plot, ImageFormat format, const RenderOptions& options) {
+  CheckLinePlot(plot, options, "figure");
+  return Script(plot, format == ImageFormat::kPng ? "png" : "svg", "", options);
+}
+
+RenderReport ShowLinePlot(const LinePlot& plot, const RenderOptions& options) {
+  CheckLinePlot(plot, options, "--show");
+  RenderReport report;
+  const std::string terminal = detail::WindowTerminal(options.gnuplot_program, &report.notice);
+  if (terminal.empty()) return report;
+  const detail::GnuplotRun run =
+      detail::RunGnuplotScript(options.gnuplot_program, {"-d", "-persist"},
+                               Script(plot, "window", terminal, options), false);
+  if (run.signal != 0 || run.exit_status != 0) {
+    throw NumericalError("cannot open the plot window: " + detail::FailureText(run));
+  }
+  report.window_opened = true;
+  report.gnuplot_warnings = detail::TrimmedMessages(run.errors);
+  return report;
+}
+
 RenderReport RenderLinePlot(const LinePlot& plot, const std::string& path,
                             const RenderOptions& options) {
   const ImageFormat format = FormatFromPath(path);
-  if (options.show) {
-    throw InputError({.input = path}, "a line plot is drawn to a file only (no --show)");
-  }
   const std::string script = LinePlotScript(plot, format, options);
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   std::error_code ec;
@@ -195,7 +224,17 @@ RenderReport RenderLinePlot(const LinePlot& plot, const std::string& path,
   }
   io::WriteFileAtomic(path, run.output);
   RenderReport report;
-  report.gnuplot_warnings = run.errors;
+  report.gnuplot_warnings = detail::TrimmedMessages(run.errors);
+  if (options.show) {
+    // The file is written: a window that cannot be opened is a notice, not a failure.
+    try {
+      const RenderReport shown = ShowLinePlot(plot, options);
+      report.window_opened = shown.window_opened;
+      report.notice = shown.notice;
+    } catch (const NumericalError& e) {
+      report.notice = std::string("the plot window could not be opened: ") + e.what();
+    }
+  }
   return report;
 }
 

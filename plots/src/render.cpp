@@ -66,23 +66,6 @@ std::string Lower(std::string s) {
   return s;
 }
 
-std::string Trimmed(const std::string& text) {
-  // gnuplot's messages, without blank lines; the last 20 lines are the ones that matter.
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
-  }
-  const std::size_t first = lines.size() > 20 ? lines.size() - 20 : 0;
-  std::string out;
-  for (std::size_t i = first; i < lines.size(); ++i) {
-    if (!out.empty()) out += "\n";
-    out += lines[i];
-  }
-  return out;
-}
-
 /// The variables the style expects, then the style itself.
 void Preamble(std::ostream& out, const detail::Script& script, const std::string& format,
               const std::string& window_terminal, const detail::Canvas& canvas) {
@@ -130,19 +113,6 @@ void CheckInputs(const Figure& figure, const RenderOptions& options, const std::
   std::string why;
   if (!options.IsValid(&why)) throw InputError({.input = where}, "render options: " + why);
   if (!IsValid(figure, &why)) throw InputError({.input = where}, "figure: " + why);
-}
-
-std::string GnuplotFailure(const detail::GnuplotRun& run) {
-  std::string how;
-  if (run.signal != 0) {
-    how = "gnuplot was killed by signal " + std::to_string(run.signal);
-  } else if (run.exit_status != 0) {
-    how = "gnuplot exited with status " + std::to_string(run.exit_status);
-  } else {
-    how = "gnuplot produced no image";
-  }
-  const std::string message = Trimmed(run.errors);
-  return message.empty() ? how : how + ":\n" + message;
 }
 
 bool LooksLike(ImageFormat format, const std::string& bytes) {
@@ -220,12 +190,12 @@ RenderReport Render(const Figure& figure, const std::string& path, const RenderO
   const detail::GnuplotRun run = detail::RunGnuplotScript(
       options.gnuplot_program, {"-d"}, ScriptText(script, format_name, "", canvas), true);
   if (run.signal != 0 || run.exit_status != 0 || !LooksLike(format, run.output)) {
-    throw NumericalError("cannot draw '" + path + "': " + GnuplotFailure(run));
+    throw NumericalError("cannot draw '" + path + "': " + detail::FailureText(run));
   }
   io::WriteFileAtomic(path, run.output);
 
   RenderReport report;
-  report.gnuplot_warnings = Trimmed(run.errors);
+  report.gnuplot_warnings = detail::TrimmedMessages(run.errors);
   if (options.show) {
     // The file is written: a window that cannot be opened is a notice, not a failure.
     RenderReport shown;
@@ -254,35 +224,8 @@ std::string GnuplotScript(const Figure& figure, ImageFormat format, const Render
 RenderReport Show(const Figure& figure, const RenderOptions& options) {
   CheckInputs(figure, options, "--show");
   RenderReport report;
-  const char* display = std::getenv("DISPLAY");
-  const char* wayland = std::getenv("WAYLAND_DISPLAY");
-  if ((display == nullptr || *display == '\0') && (wayland == nullptr || *wayland == '\0')) {
-    report.notice = "no display (DISPLAY is not set), so no plot window was opened";
-    return report;
-  }
-
-  // Which window terminal this gnuplot has.
-  const detail::GnuplotRun query = detail::RunGnuplot(
-      options.gnuplot_program, {"-d"},
-      [](Gnuplot& gp) { gp << "set print '-'\nprint GPVAL_TERMINALS\n"; }, true);
-  if (query.exit_status != 0) {
-    throw NumericalError("cannot query gnuplot's terminals: " + GnuplotFailure(query));
-  }
-  std::istringstream names(query.output);
-  std::vector<std::string> terminals{std::istream_iterator<std::string>(names), {}};
-  std::string terminal;
-  for (const char* candidate : {"qt", "wxt", "x11"}) {
-    if (std::find(terminals.begin(), terminals.end(), candidate) != terminals.end()) {
-      terminal = candidate;
-      break;
-    }
-  }
-  if (terminal.empty()) {
-    report.notice =
-        "this gnuplot has no window terminal (qt, wxt or x11), so no plot window was opened; "
-        "install gnuplot-qt or gnuplot-x11 for --show";
-    return report;
-  }
+  const std::string terminal = detail::WindowTerminal(options.gnuplot_program, &report.notice);
+  if (terminal.empty()) return report;
 
   const detail::Canvas canvas = detail::CanvasFor(figure, "png", options);
   const detail::Script script = BuildScript(figure, canvas);
@@ -290,10 +233,10 @@ RenderReport Show(const Figure& figure, const RenderOptions& options) {
       detail::RunGnuplotScript(options.gnuplot_program, {"-d", "-persist"},
                                ScriptText(script, "window", terminal, canvas), false);
   if (run.signal != 0 || run.exit_status != 0) {
-    throw NumericalError("cannot open the plot window: " + GnuplotFailure(run));
+    throw NumericalError("cannot open the plot window: " + detail::FailureText(run));
   }
   report.window_opened = true;
-  report.gnuplot_warnings = Trimmed(run.errors);
+  report.gnuplot_warnings = detail::TrimmedMessages(run.errors);
   return report;
 }
 

@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "locus/core/error.hpp"
+#include "locus/plots/line_plot.hpp"
 #include "plot_test_util.hpp"
 
 namespace locus::plots::testing {
@@ -232,6 +233,32 @@ TEST(Show, WithoutDisplaySaysSoAndStillWritesTheFile) {
   EXPECT_FALSE(alone.notice.empty());
 }
 
+LinePlot SmallLinePlot() {
+  LinePlot plot;
+  plot.x_label = "K";
+  LinePanel panel;
+  panel.y_label = "Phase margin (deg)";
+  panel.series.push_back({"", {1.0, 2.0, 3.0}, {50.0, 40.0, 30.0}});
+  plot.panels.push_back(panel);
+  return plot;
+}
+
+TEST(Show, LinePlotWithoutDisplaySaysSoAndStillWritesTheFile) {
+  ScopedEnv display("DISPLAY", nullptr);
+  ScopedEnv wayland("WAYLAND_DISPLAY", nullptr);
+  ScratchDir dir;
+  RenderOptions options;
+  options.show = true;
+  const RenderReport report = RenderLinePlot(SmallLinePlot(), dir.File("pm.png"), options);
+  EXPECT_FALSE(report.window_opened);
+  EXPECT_NE(report.notice.find("DISPLAY is not set"), std::string::npos) << report.notice;
+  EXPECT_TRUE(ReadPng(dir.File("pm.png")).signature_ok);
+  const RenderReport alone = ShowLinePlot(SmallLinePlot());
+  EXPECT_FALSE(alone.window_opened);
+  EXPECT_NE(alone.notice.find("DISPLAY is not set"), std::string::npos) << alone.notice;
+  EXPECT_THROW(ShowLinePlot(LinePlot{}), InputError);  // no panel: refused before gnuplot
+}
+
 TEST(Show, DisplayButNoWindowTerminalSaysSo) {
   // Only meaningful where gnuplot has no window terminal (gnuplot-nox, as in CI).
   const int has_window_terminal = std::system(
@@ -240,6 +267,17 @@ TEST(Show, DisplayButNoWindowTerminalSaysSo) {
   if (has_window_terminal == 0) GTEST_SKIP() << "this gnuplot has a window terminal";
   ScopedEnv display("DISPLAY", ":99");
   const RenderReport report = Show(Loop2Locus(), {});
+  EXPECT_FALSE(report.window_opened);
+  EXPECT_NE(report.notice.find("no window terminal"), std::string::npos) << report.notice;
+}
+
+TEST(Show, LinePlotWithDisplayButNoWindowTerminalSaysSo) {
+  const int has_window_terminal = std::system(
+      "gnuplot -d -e \"exit status (strstrt(GPVAL_TERMINALS, ' qt ') + strstrt(GPVAL_TERMINALS, "
+      "' wxt ') + strstrt(GPVAL_TERMINALS, ' x11 ') > 0 ? 0 : 1)\" 2>/dev/null");
+  if (has_window_terminal == 0) GTEST_SKIP() << "this gnuplot has a window terminal";
+  ScopedEnv display("DISPLAY", ":99");
+  const RenderReport report = ShowLinePlot(SmallLinePlot());
   EXPECT_FALSE(report.window_opened);
   EXPECT_NE(report.notice.find("no window terminal"), std::string::npos) << report.notice;
 }

@@ -44,9 +44,13 @@ struct LinePlot {
 std::string LinePlotScript(const LinePlot& plot, ImageFormat format,
                            const RenderOptions& options = {});
 
-/// Draws `plot` into `path` (.png or .svg, as Render). Throws like Render; options.show is not
-/// supported here and is refused (InputError).
+/// Draws `plot` into `path` (.png or .svg, as Render). Throws like Render; with options.show the
+/// plot is also opened in a window (ShowLinePlot; a window that cannot be opened is a notice).
 RenderReport RenderLinePlot(const LinePlot& plot, const std::string& path,
                             const RenderOptions& options = {});
+
+/// Opens `plot` in a gnuplot window (qt, wxt or x11), as Show does for a figure: a notice, and
+/// no window, when there is no display or no window terminal.
+RenderReport ShowLinePlot(const LinePlot& plot, const RenderOptions& options = {});
 
 }  // namespace locus::plots
