@@ -1,4 +1,4 @@
-// `locus damp MODEL [--closed-loop] [--gain K] [--csv FILE] [--json FILE]`: MATLAB's damp table
+// `locus damp MODEL [--closed-loop] [--gain K] [--csv FILE] [--json[=FILE]]`: MATLAB's damp table
 // (natural frequency, damping ratio, time constant, damped frequency of every pole) of the open
 // loop's poles, or of the closed loop's at the model's gain or at K (locus/io/damp_io.hpp; the
 // closed-loop poles of a delay loop as locus/delay/closed_loop_poles.hpp finds them).
@@ -11,6 +11,7 @@
 
 #include "command.hpp"
 #include "delay_option.hpp"
+#include "json_option.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/closed_loop_poles.hpp"
@@ -28,7 +29,7 @@ struct State {
   std::optional<double> gain;
   std::vector<std::string> parameters;
   std::string csv;
-  std::string json;
+  JsonTarget json;
   std::string delay;
 };
 
@@ -72,7 +73,8 @@ int Run(const State& s) {
   const std::vector<io::DampEntry> table = io::DampTable(poles);
   StagedOutputs outputs;
   if (!s.csv.empty()) outputs.WriteText(s.csv, io::DampCsv(table));
-  if (!s.json.empty()) {
+  std::string json_text;
+  if (s.json.Requested()) {
     nlohmann::json j = io::DampToJson(table);
     j["model"] = model.name;
     j["closed_loop"] = closed;
@@ -80,10 +82,15 @@ int Run(const State& s) {
     j["gain"] = gain;
     j["notes"] = notes;
     if (model.loop.HasDelay()) j["delay_model"] = chosen.ModelName();
-    outputs.WriteText(s.json, j.dump(2) + "\n");
+    json_text = j.dump(2) + "\n";
+    StageJson(s.json, json_text, &outputs);
   }
   const std::vector<std::string> written = outputs.Paths();
   outputs.Commit();
+  if (s.json.ToStdout()) {
+    std::cout << json_text;
+    return 0;
+  }
   std::cout << "model  " << model.name << "  (" << model.kind << ")\n"
             << "poles  of the " << (closed ? "closed loop 1 + L = 0" : "open loop L") << ", "
             << model.gain_name << " = " << locus::Format(gain, 10) << "\n";
@@ -116,7 +123,7 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("-p,--param", s->parameters, "NAME=VALUE: a value for a name used in MODEL");
   sub.add_option("--csv", s->csv,
                  "write re_1_s,im_rad_s,wn_rad_s,zeta,time_constant_s,damped_frequency_rad_s");
-  sub.add_option("--json", s->json, "write {\"poles\": [...], ...} to FILE");
+  AddJsonOption(sub, &s->json, "{\"poles\": [...], ...}");
   AddDelayOption(sub, &s->delay);
   return [s] { return Run(*s); };
 }

@@ -1,6 +1,6 @@
 // `locus impulse MODEL [--closed-loop] [--gain K] [--time T] [--step DT] [--csv FILE]
-// [--json FILE] [--plot FILE]`: the impulse response of a loop, open or closed, delays exact, with
-// its peak (locus/sim/time_response.hpp; options in time_response_cli.hpp).
+// [--json[=FILE]] [--plot FILE]`: the impulse response of a loop, open or closed, delays exact,
+// with its peak (locus/sim/time_response.hpp; options in time_response_cli.hpp).
 #include <memory>
 
 #include "command.hpp"

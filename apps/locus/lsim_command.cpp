@@ -1,6 +1,6 @@
 // `locus lsim MODEL --input FILE.csv [--closed-loop] [--gain K] [--csv FILE]
-// [--json FILE] [--plot FILE]`: the response of a loop, open or closed, delays exact, to a sampled
-// input (columns time_s,u; linear between samples) (locus/sim/time_response.hpp; options in
+// [--json[=FILE]] [--plot FILE]`: the response of a loop, open or closed, delays exact, to a
+// sampled input (columns time_s,u; linear between samples) (locus/sim/time_response.hpp; options in
 // time_response_cli.hpp).
 #include <memory>
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "json_option.hpp"
 #include "locus/core/error.hpp"
 #include "vocabulary.hpp"
 
@@ -64,7 +65,9 @@ int main(int argc, char** argv) {
     const std::vector<CLI::App*> parsed = app.get_subcommands();
     const std::string help =
         parsed.empty() ? "locus --help" : "locus " + parsed.front()->get_name() + " --help";
-    std::cerr << "locus: error: " << e.what() << " (" << help << " lists the options)\n";
+    const std::string hint = JsonSpaceHint(argc, argv);
+    std::cerr << "locus: error: " << e.what() << (hint.empty() ? "" : "; " + hint) << " (" << help
+              << " lists the options)\n";
     return 2;
   }
 

@@ -1,7 +1,7 @@
-// `locus pzmap MODEL [--gain K] [--delay exact|pade:N] [--plot FILE] [--json FILE]`: the pole-zero
-// map of the open loop (poles x, zeros o) and, with --gain K, the closed-loop poles at K (squares;
-// for a delay loop those that locus/delay/closed_loop_poles.hpp lists). Prints the three lists; the
-// plot is the root-locus figure without branches.
+// `locus pzmap MODEL [--gain K] [--delay exact|pade:N] [--plot FILE] [--json[=FILE]]`: the
+// pole-zero map of the open loop (poles x, zeros o) and, with --gain K, the closed-loop poles at K
+// (squares; for a delay loop those that locus/delay/closed_loop_poles.hpp lists). Prints the three
+// lists; the plot is the root-locus figure without branches.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -11,6 +11,7 @@
 
 #include "command.hpp"
 #include "delay_option.hpp"
+#include "json_option.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/closed_loop_poles.hpp"
@@ -27,7 +28,7 @@ struct State {
   std::string model;
   std::optional<double> gain;
   std::vector<std::string> parameters;
-  std::string json;
+  JsonTarget json;
   std::string delay;
   PlotRequest plot;
 };
@@ -71,7 +72,8 @@ int Run(const State& s) {
   if (s.gain) closed = ClosedLoopPoles(loop.Scaled(*s.gain / model.nominal_gain));
 
   StagedOutputs outputs;
-  if (!s.json.empty()) {
+  std::string json_text;
+  if (s.json.Requested()) {
     nlohmann::json j = {{"model", model.name},
                         {"poles", io::ToJson(poles)},
                         {"zeros", io::ToJson(zeros)},
@@ -83,7 +85,8 @@ int Run(const State& s) {
                           {"poles", io::ToJson(closed->poles)},
                           {"notes", closed->notes}};
     }
-    outputs.WriteText(s.json, j.dump(2) + "\n");
+    json_text = j.dump(2) + "\n";
+    StageJson(s.json, json_text, &outputs);
   }
 #if LOCUS_HAVE_PLOTS
   if (s.plot.Requested()) {
@@ -99,6 +102,10 @@ int Run(const State& s) {
 #endif
   const std::vector<std::string> written = outputs.Paths();
   outputs.Commit();
+  if (s.json.ToStdout()) {
+    std::cout << json_text;
+    return 0;
+  }
   std::cout << "model  " << model.name << "  (" << model.kind << ")\n"
             << "L(s)   " << loop.ToString() << "\n";
   if (chosen.pade_order > 0) std::cout << "delay  " << chosen.Describe(model.loop) << "\n";
@@ -123,8 +130,7 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("--gain", s->gain,
                  "also the closed-loop poles (1 + L = 0) at this value of the model's loop gain");
   sub.add_option("-p,--param", s->parameters, "NAME=VALUE: a value for a name used in MODEL");
-  sub.add_option("--json", s->json,
-                 "write {\"poles\", \"zeros\", \"delay_s\", \"closed_loop\"} to FILE");
+  AddJsonOption(sub, &s->json, "{\"poles\", \"zeros\", \"delay_s\", \"closed_loop\"}");
   AddDelayOption(sub, &s->delay);
   AddPlotOptions(sub, &s->plot, LocusAxes());
   return [s] { return Run(*s); };

@@ -1,5 +1,5 @@
 // `locus step MODEL [--closed-loop] [--gain K] [--time T] [--step DT] [--csv FILE]
-// [--json FILE] [--plot FILE]`: the step response of a loop, open or closed, delays exact, with
+// [--json[=FILE]] [--plot FILE]`: the step response of a loop, open or closed, delays exact, with
 // MATLAB's stepinfo (locus/sim/time_response.hpp; options in time_response_cli.hpp).
 #include <memory>
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "delay_option.hpp"
+#include "json_option.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/delay/closed_loop_poles.hpp"
@@ -160,10 +161,9 @@ void AddTimeResponseOptions(CLI::App& sub, TimeResponseCliState* s, ResponseKind
                  kind == ResponseKind::kInput ? "write time_s,u,response to FILE"
                                               : "write time_s,response to FILE");
   AddDelayOption(sub, &s->delay);
-  sub.add_option("--json", s->json,
-                 kind == ResponseKind::kInput
-                     ? "write {\"time_s\", \"input\", \"response\", ...} to FILE"
-                     : "write {\"time_s\", \"response\", \"info\", ...} to FILE");
+  AddJsonOption(sub, &s->json,
+                kind == ResponseKind::kInput ? "{\"time_s\", \"input\", \"response\", ...}"
+                                             : "{\"time_s\", \"response\", \"info\", ...}");
   AddPlotOptions(sub, &s->plot, TimeAxes());
 }
 
@@ -231,16 +231,22 @@ int RunTimeResponse(const TimeResponseCliState& state, ResponseKind kind) {
   if (!state.csv.empty()) {
     outputs.WriteText(state.csv, io::TimeResponseCsv(r, kind == ResponseKind::kInput));
   }
-  if (!state.json.empty()) {
+  std::string json_text;
+  if (state.json.Requested()) {
     nlohmann::json j = io::TimeResponseToJson(r, label);
     if (model.loop.HasDelay()) j["delay_model"] = chosen.ModelName();
-    outputs.WriteText(state.json, j.dump(2) + "\n");
+    json_text = j.dump(2) + "\n";
+    StageJson(state.json, json_text, &outputs);
   }
 #if LOCUS_HAVE_PLOTS
   if (state.plot.Requested()) outputs.Plot(state.plot, MakePlot(r, kind, title));
 #endif
   const std::vector<std::string> written = outputs.Paths();
   outputs.Commit();
+  if (state.json.ToStdout()) {
+    std::cout << json_text;
+    return 0;
+  }
 
   std::cout << "model     " << model.name << "  (" << model.kind << ")\n"
             << "loop      " << loop.ToString() << "   (" << model.gain_name << " = "

@@ -1,6 +1,6 @@
 // Options and output shared by `locus step`, `locus impulse` and `locus lsim`
 // (locus/sim/time_response.hpp): MODEL, --closed-loop, --gain K, --time T, --step DT, -p,
-// --csv FILE, --json FILE, --plot FILE. Every output is staged and written all or nothing.
+// --csv FILE, --json[=FILE], --plot FILE. Every output is staged and written all or nothing.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "json_option.hpp"
 #include "plot_option.hpp"
 
 namespace locus::cli {
@@ -24,7 +25,7 @@ struct TimeResponseCliState {
   std::vector<std::string> parameters;
   std::string input;  ///< lsim --input FILE.csv
   std::string csv;
-  std::string json;
+  JsonTarget json;    ///< --json[=FILE]
   std::string delay;  ///< --delay exact|pade:N
   PlotRequest plot;
 };

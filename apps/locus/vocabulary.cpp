@@ -69,9 +69,21 @@ std::string_view Lookup(std::string_view name) {
 
 class HelpFormatter : public CLI::Formatter {
  public:
+  std::string make_option_name(const CLI::Option* opt, bool positional) const override {
+    // A flag's default value ("--json{-}") is not part of its name.
+    std::string name = CLI::Formatter::make_option_name(opt, positional);
+    for (std::size_t open = name.find('{'); open != std::string::npos; open = name.find('{')) {
+      const std::size_t close = name.find('}', open);
+      if (close == std::string::npos) break;
+      name.erase(open, close - open + 1);
+    }
+    return name;
+  }
   std::string make_option_opts(const CLI::Option* opt) const override {
     std::ostringstream out;
-    if (!opt->get_option_text().empty()) return " " + opt->get_option_text();
+    const std::string& text = opt->get_option_text();
+    if (text.rfind("[=", 0) == 0) return text;  // an optional value: --json[=FILE]
+    if (!text.empty()) return " " + text;
     // A flag (CLI11 gives it expected(0) but a type size of 1) takes no value: no placeholder.
     if (opt->get_type_size() != 0 && opt->get_expected_max() != 0) {
       // A positional is named by its own name (MODEL, T, N): no second placeholder.
