@@ -120,7 +120,7 @@ Runner Setup(CLI::App& sub) {
                "the poles of the unity negative-feedback loop, roots of 1 + L = 0");
   sub.add_option("--gain", s->gain,
                  "the closed loop at this value of the model's loop gain (implies --closed-loop)");
-  sub.add_option("-p,--param", s->parameters, "NAME=VALUE: a value for a name used in MODEL");
+  sub.add_option("-p,--param", s->parameters, "a value for a name used in MODEL");
   sub.add_option("--csv", s->csv,
                  "write re_1_s,im_rad_s,wn_rad_s,zeta,time_constant_s,damped_frequency_rad_s");
   AddJsonOption(sub, &s->json, "{\"poles\": [...], ...}");

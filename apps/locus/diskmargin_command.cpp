@@ -116,7 +116,7 @@ Runner Setup(CLI::App& sub) {
   auto state = std::make_shared<DiskMarginState>();
   AddFrequencyOptions(
       sub, &state->frequency,
-      {.range = "WMIN:WMAX in rad/s of the search (default: from the poles, zeros and delay)",
+      {.range = "the frequencies in rad/s of the search (default: from the poles, zeros and delay)",
        .points = false,
        .json = "print JSON: the disk margin and the whole curve",
        .csv = "write the curve to FILE: omega_rad_s,alpha,gain_margin_lo,gain_margin_hi,"

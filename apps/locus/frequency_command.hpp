@@ -44,7 +44,7 @@ struct FrequencyCommandOptions {
 /// The help texts that differ between the commands.
 struct FrequencyOptionHelp {
   std::string model = "open loop L(s): an expression, a built-in scenario or a scenario file";
-  std::string range = "WMIN:WMAX in rad/s (default: from the model)";
+  std::string range = "the frequencies in rad/s (default: from the model)";
   bool points = true;  ///< the command takes --points (margins has no grid)
   std::string json = "print JSON";
   std::string csv{};     ///< what --csv FILE writes

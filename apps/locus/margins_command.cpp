@@ -182,7 +182,7 @@ Runner Setup(CLI::App& sub) {
       sub, &state->frequency,
       {.model = "open loop L(s): an expression such as \"2*exp(-0.3*s)/(s*(s+1))\", a built-in "
                 "scenario or a scenario file",
-       .range = "WMIN:WMAX in rad/s for the listed crossovers (default: from the poles, zeros "
+       .range = "the frequencies in rad/s of the listed crossovers (default: from the poles, zeros "
                 "and delay); the stability verdict always covers every frequency",
        .points = false,
        .json = "print JSON instead of a table",

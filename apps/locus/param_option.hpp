@@ -14,7 +14,7 @@ namespace locus::cli {
 /// Adds the repeatable option -p,--param to `sub`; the raw assignments go to *assignments.
 void AddParamOption(CLI::App& sub, std::vector<std::string>* assignments,
                     const std::string& help =
-                        "NAME=VALUE: a value for a name used in MODEL, or an override of a "
+                        "a value for a name used in MODEL, or an override of a "
                         "scenario parameter (repeatable)");
 
 /// Parses NAME=VALUE assignments; VALUE is any constant expression ("0.5", "1/3", "0x1p-2").

@@ -165,8 +165,7 @@ Runner Setup(CLI::App& sub) {
          "after --")
       ->required();
   sub.add_flag("--json", state->json, "print {\"gain\", \"delay_s\", \"poles\", \"zeros\"}");
-  sub.add_option("-p,--param", state->parameters,
-                 "NAME=VALUE: a value for a name used in MODEL (repeatable)");
+  sub.add_option("-p,--param", state->parameters, "a value for a name used in MODEL (repeatable)");
   sub.add_option("--csv", state->csv,
                  "write one row per distinct root to FILE: "
                  "kind,re_1_s,im_rad_s,wn_rad_s,zeta,multiplicity");

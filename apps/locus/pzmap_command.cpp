@@ -129,7 +129,7 @@ Runner Setup(CLI::App& sub) {
       ->required();
   sub.add_option("--gain", s->gain,
                  "also the closed-loop poles (1 + L = 0) at this value of the model's loop gain");
-  sub.add_option("-p,--param", s->parameters, "NAME=VALUE: a value for a name used in MODEL");
+  sub.add_option("-p,--param", s->parameters, "a value for a name used in MODEL");
   AddJsonOption(sub, &s->json, "{\"poles\", \"zeros\", \"delay_s\", \"closed_loop\"}");
   AddDelayOption(sub, &s->delay);
   AddPlotOptions(sub, &s->plot, LocusAxes());

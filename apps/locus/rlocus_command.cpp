@@ -384,34 +384,33 @@ Runner Setup(CLI::App& sub) {
                  "file; the locus is in its gain variable (K for an expression)")
       ->required();
   sub.add_option("--delay", state->delay,
-                 "exact|pade:N: a delay loop's locus with the exact delay (default: the branches "
+                 "a delay loop's locus with the exact delay (default: the branches "
                  "of the quasi-polynomial inside a window) or with the delay replaced by its [N/N] "
                  "Pade approximant");
-  sub.add_option("--pade", state->pade, "N: the same as --delay pade:N");
+  sub.add_option("--pade", state->pade, "the same as --delay pade:N");
   sub.add_option("--window", state->window,
-                 "RE_MIN:RE_MAX,IM_MIN:IM_MAX: the s-plane window of the exact-delay locus "
+                 "the s-plane window of the exact-delay locus "
                  "(default: the dominant region: crossings, breakaway points, nearby poles and "
                  "zeros, the closed-loop poles at the nominal gain)");
   sub.add_option("--compare-pade", state->compare_pade,
-                 "N: trace the [N/N] Pade model beside the exact-delay locus and list its "
+                 "trace the [N/N] Pade model beside the exact-delay locus and list its "
                  "crossings too");
   sub.add_option("--gains", state->gains,
-                 "KMIN:KMAX, the |K| range (default: from 0 until every branch is at its zero or "
+                 "the |K| range (default: from 0 until every branch is at its zero or "
                  "asymptote)");
   sub.add_flag("--negative", state->negative, "the 0-degree locus, K <= 0");
   sub.add_option("--at-gain", state->at_gain,
                  "closed-loop poles at this K (default: the model's nominal gain)");
   sub.add_option("--at-point", state->at_point,
-                 "RE,IM: the gain that puts a closed-loop pole at s = RE + j IM");
+                 "the gain that puts a closed-loop pole at s = RE + j IM");
   sub.add_flag("--json", state->json, "print everything as JSON");
   sub.add_option("--csv", state->csv, "write the traced points to FILE: branch,gain,re,im");
-  sub.add_option("-p,--param", state->parameters,
-                 "NAME=VALUE: a value for a name used in MODEL (repeatable)");
+  sub.add_option("-p,--param", state->parameters, "a value for a name used in MODEL (repeatable)");
   AddPlotOptions(sub, &state->plot, LocusAxes());
   sub.add_option("--zeta", state->zeta,
-                 "Z1,Z2,...: constant-damping lines on the plot, each in (0, 1), e.g. 0.2,0.5,0.7");
+                 "constant-damping lines on the plot, each in (0, 1), e.g. 0.2,0.5,0.7");
   sub.add_option("--wn", state->wn,
-                 "W1,W2,...: constant natural-frequency circles on the plot, rad/s, e.g. 1,2");
+                 "constant natural-frequency circles on the plot, rad/s, e.g. 1,2");
   sub.add_flag("--no-gain-ticks", state->no_gain_ticks,
                "leave out the gain marks at K = 10^n along the branches");
   sub.add_flag("--all-points", state->all_points,

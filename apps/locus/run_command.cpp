@@ -219,7 +219,7 @@ Runner Setup(CLI::App& sub) {
   auto state = std::make_shared<State>();
   sub.add_option("SCENARIO", state->scenario, "a scenario file (*.toml)")->required();
   sub.add_option("-p,--param", state->parameters,
-                 "NAME=VALUE: override a [parameters] value of the scenario (repeatable)");
+                 "override a [parameters] value of the scenario (repeatable)");
   sub.add_option("--delay", state->delay,
                  "exact or pade:N for the margins and every [[plot]] without its own delay key "
                  "(default: the file's analysis.delay)");

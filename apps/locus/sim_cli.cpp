@@ -73,7 +73,7 @@ void AddSimOptions(CLI::App& sub, SimCliState* s, const std::string& csv_help,
   sub.add_option("--csv", s->csv, csv_help);
   AddPlotOptions(sub, &s->plot, plot_axes);
   sub.add_option("-p,--param", s->parameters,
-                 "NAME=VALUE: override a scenario parameter (repeatable), e.g. P1=0");
+                 "override a scenario parameter (repeatable), e.g. P1=0");
   sub.add_option("--remnant-rms", s->remnant_rms,
                  "remnant standard deviation at the pilot's output (default 0: none)");
   sub.add_option("--remnant-filter", s->remnant_filter,
@@ -85,7 +85,7 @@ void AddSimOptions(CLI::App& sub, SimCliState* s, const std::string& csv_help,
   sub.add_option("--rate-limit", s->rate_limit,
                  "manipulator rate limit |du_v/dt| <= X per s (default none)");
   sub.add_option("--components", s->components, "sines in the command (default 10)");
-  sub.add_option("--band", s->band, "WMIN:WMAX of the sines in rad/s (default 0.3:15)");
+  sub.add_option("--band", s->band, "the frequency band of the sines in rad/s (default 0.3:15)");
   sub.add_option("--shelf", s->shelf_rad_s,
                  "sines above this frequency (rad/s) get 1/10 of the amplitude (default 1.5)");
   if (allow_forcing_csv) {

@@ -127,12 +127,11 @@ Runner Setup(CLI::App& sub) {
                  "MEASURE=VALUE: a measure column of locus sweep and its target")
       ->required();
   sub.add_option("--bracket", s->bracket,
-                 "LO:HI with a sign change of MEASURE - VALUE (default: searched around the "
+                 "an interval with a sign change of MEASURE - VALUE (default: searched around the "
                  "parameter's nominal value)");
   sub.add_option("-p,--param", s->params,
-                 "NAME=VALUE, repeatable: another parameter fixed, as in every command");
-  sub.add_option("--set", s->set, "NAME=VALUE, repeatable: the same as -p NAME=VALUE")
-      ->type_name("NAME=VALUE");
+                 "repeatable: another parameter fixed, as in every command");
+  sub.add_option("--set", s->set, "repeatable: the same as -p NAME=VALUE")->type_name("NAME=VALUE");
   sub.add_option("--delay", s->delay, "exact (default) or pade:N for the loop's delay");
   sub.add_option("--rel-tol", s->rel_tol,
                  "stop when the bracket is below this times max(|LO|, |HI|) (default 1e-12)");

@@ -186,12 +186,12 @@ Runner Setup(CLI::App& sub) {
   sub.add_option("--measure", s->measures, "comma-separated measures (default all): " + names)
       ->type_name("LIST");
   sub.add_option("--set", s->set,
-                 "NAME=VALUE, repeatable: a parameter fixed at every point (the same as -p "
+                 "repeatable: a parameter fixed at every point (the same as -p "
                  "NAME=VALUE)")
       ->type_name("NAME=VALUE");
   sub.add_option("--delay", s->delay, "exact (default) or pade:N for the loop's delay");
   sub.add_option("--jobs", s->jobs, "threads (default: all cores)")->check(CLI::Range(0, 4096));
-  sub.add_option("--shard", s->shard, "I/N: evaluate only the I-th of N disjoint slices")
+  sub.add_option("--shard", s->shard, "evaluate only the I-th of N disjoint slices")
       ->type_name("I/N");
   sub.add_option("--out", s->out, "write FILE.csv or FILE.json (default: CSV on stdout)")
       ->type_name("FILE");

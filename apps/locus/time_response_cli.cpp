@@ -155,8 +155,7 @@ void AddTimeResponseOptions(CLI::App& sub, TimeResponseCliState* s, ResponseKind
                    "sample step in s (default: automatic); the samples are exact at any step; "
                    "with a delay in a closed loop the step is T/ceil(T/DT)");
   }
-  sub.add_option("-p,--param", s->parameters,
-                 "NAME=VALUE: a value for a name used in MODEL (repeatable)");
+  sub.add_option("-p,--param", s->parameters, "a value for a name used in MODEL (repeatable)");
   sub.add_option("--csv", s->csv,
                  kind == ResponseKind::kInput ? "write time_s,u,response to FILE"
                                               : "write time_s,response to FILE");

@@ -15,6 +15,20 @@ for c in $commands; do
   bad=$(grep -E '^ +(-|[A-Z])' <<<"$help" | grep -oE ' (TEXT|INT|UINT|FLOAT|BOOLEAN)( |$)|([A-Z]+):\3' || true)
   check '[ -z "$bad" ]' "$c --help names its values ($bad)"
 done
+# A description does not repeat its option's placeholder ("--range LO:HI  WMIN:WMAX in rad/s").
+for c in $commands; do
+  repeated=$("$locus" "$c" --help | /usr/bin/python3 -c '
+import re, sys
+lines = sys.stdin.read().splitlines()
+for i, line in enumerate(lines):
+    if re.match(r"^ +-\S+ \S+$", line) and i + 1 < len(lines):
+        line += "  " + lines[i + 1].strip()  # a long placeholder: the description wraps
+    m = re.match(r"^ +(-\S+) (\S+)(?: \.\.\.)? {2,}(\S+)", line.rstrip())
+    if m and re.match(r"^[A-Z][A-Z0-9_]*[=:,/|(]", m.group(3)) and m.group(3)[:2] != "MODEL":
+        print(m.group(1), m.group(3))
+')
+  check '[ -z "$repeated" ]' "$c --help: a description starts with a placeholder ($repeated)"
+done
 plot_help=$("$locus" bode --help)
 check 'grep -qE -- "--plot FILE +" <<<"$plot_help"' "bode --help: --plot FILE"
 check 'grep -qE -- "--range LO:HI +" <<<"$plot_help"' "bode --help: --range LO:HI"
