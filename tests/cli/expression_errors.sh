@@ -5,14 +5,7 @@
 # Usage: expression_errors.sh path/to/locus
 set -u
 locus="$1"
-failures=0
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib.sh"
 
 # bad EXPRESSION POSITION [EXTRA-ARGS...]
 bad() {
@@ -127,8 +120,4 @@ rc=$?
 [[ $rc -eq 2 ]] || fail "--param K=1e: exit $rc, expected 2"
 grep -q "position 0" "$tmp/err" || fail "--param K=1e: no position: $(cat "$tmp/err")"
 
-if [[ $failures -ne 0 ]]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "all expression CLI checks passed"
+finish expression_errors

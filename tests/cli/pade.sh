@@ -9,14 +9,7 @@ data="${LOCUS_TEST_DATA_DIR:?LOCUS_TEST_DATA_DIR must name tests/data}"
 # Only the standard library is needed; /usr/bin/python3 starts faster than a pyenv shim.
 python=python3
 [[ -x /usr/bin/python3 ]] && python=/usr/bin/python3
-failures=0
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib.sh"
 
 # json_check ARGS... -- PYTHON: runs `locus pade --json ARGS`, then PYTHON with d = the JSON.
 json_check() {
@@ -148,8 +141,4 @@ bad "--phase-error-deg" 0.5 3 --phase-error-deg 100
 bad "--phase-error-deg" 0.5 3 --phase-error-deg nan
 bad "N" 0.5
 
-if [[ $failures -ne 0 ]]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "pade CLI: all checks passed"
+finish pade

@@ -6,14 +6,7 @@
 # Usage: rlocus.sh path/to/locus
 set -u
 locus="$1"
-failures=0
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib.sh"
 
 # run NAME PYTHON-CHECK ARGS...: runs `locus rlocus ARGS --json`, then the check on the JSON (d).
 run() {
@@ -214,8 +207,4 @@ bad MODEL "1/(s+"
 bad "$tmp/no/such/dir/x.csv" "$third" --csv "$tmp/no/such/dir/x.csv"
 [[ -e "$tmp/no/such/dir/x.csv" ]] && fail "a csv file was left behind"
 
-if [[ $failures -ne 0 ]]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "rlocus: all checks passed"
+finish rlocus

@@ -5,15 +5,7 @@
 # Usage: sparse.sh path/to/locus
 set -u
 locus="$1"
-py=/usr/bin/python3
-failures=0
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib.sh"
 
 # 1. The generator with Hess's pilot in series, margins as JSON: issue 3's schema, a crossover.
 if ! "$locus" margins "mass-chain:200,c=0.05,ends=free,output=velocity,pilot=hess-row6" --json \
@@ -113,8 +105,4 @@ if [[ $rc -ne 2 ]] || ! grep -q "ends" "$tmp/err"; then
   fail "mass-chain:10,ends=hinged: exit $rc, stderr $(cat "$tmp/err")"
 fi
 
-if [[ $failures -gt 0 ]]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "sparse CLI: all passed"
+finish sparse

@@ -9,15 +9,7 @@
 # Usage: sparse_sweep.sh path/to/locus
 set -u
 locus="$1"
-py=/usr/bin/python3
-failures=0
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib.sh"
 
 chain="mass-chain:60,m=0.016667,c=2.43,ends=free,output=velocity,pilot=hess-row6"
 measures="gain_margin,phase_margin_deg,delay_margin_s,crossover_rad_s,closed_loop_stable"
@@ -123,8 +115,4 @@ for x in json.load(open('$tmp/p.json'))['rows']:
 " || fail "pole measures: an empty cell without an error, or an unstable dominant pole: $(head -c 1500 "$tmp/p.json")"
 fi
 
-if [[ $failures -gt 0 ]]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "sparse sweep CLI: all passed"
+finish sparse_sweep

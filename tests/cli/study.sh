@@ -7,14 +7,7 @@
 set -u
 locus="$1"
 root="$(cd "$(dirname "$0")/../.." && pwd)"
-py=/usr/bin/python3
-failures=0
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+source "$(dirname "$0")/lib.sh"
 
 # --jobs 1 and --jobs 3 write the same bytes (CSV and JSON).
 for ext in csv json; do
@@ -100,5 +93,4 @@ else
   fail "example study"
 fi
 
-[ $failures -eq 0 ] || { echo "$failures failure(s)"; exit 1; }
-echo "study: all passed"
+finish study
