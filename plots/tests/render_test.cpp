@@ -218,6 +218,15 @@ class ScopedEnv {
   std::string old_;
 };
 
+// Whether this gnuplot has a window terminal (the "no window terminal" notices are testable only
+// where it has none: gnuplot-nox, as in CI).
+bool GnuplotHasWindowTerminal() {
+  return std::system(
+             "gnuplot -d -e \"exit status (strstrt(GPVAL_TERMINALS, ' qt ') + "
+             "strstrt(GPVAL_TERMINALS, ' wxt ') + strstrt(GPVAL_TERMINALS, ' x11 ') > 0 ? 0 : "
+             "1)\" 2>/dev/null") == 0;
+}
+
 TEST(Show, WithoutDisplaySaysSoAndStillWritesTheFile) {
   ScopedEnv display("DISPLAY", nullptr);
   ScopedEnv wayland("WAYLAND_DISPLAY", nullptr);
@@ -260,11 +269,7 @@ TEST(Show, LinePlotWithoutDisplaySaysSoAndStillWritesTheFile) {
 }
 
 TEST(Show, DisplayButNoWindowTerminalSaysSo) {
-  // Only meaningful where gnuplot has no window terminal (gnuplot-nox, as in CI).
-  const int has_window_terminal = std::system(
-      "gnuplot -d -e \"exit status (strstrt(GPVAL_TERMINALS, ' qt ') + strstrt(GPVAL_TERMINALS, "
-      "' wxt ') + strstrt(GPVAL_TERMINALS, ' x11 ') > 0 ? 0 : 1)\" 2>/dev/null");
-  if (has_window_terminal == 0) GTEST_SKIP() << "this gnuplot has a window terminal";
+  if (GnuplotHasWindowTerminal()) GTEST_SKIP() << "this gnuplot has a window terminal";
   ScopedEnv display("DISPLAY", ":99");
   const RenderReport report = Show(Loop2Locus(), {});
   EXPECT_FALSE(report.window_opened);
@@ -272,10 +277,7 @@ TEST(Show, DisplayButNoWindowTerminalSaysSo) {
 }
 
 TEST(Show, LinePlotWithDisplayButNoWindowTerminalSaysSo) {
-  const int has_window_terminal = std::system(
-      "gnuplot -d -e \"exit status (strstrt(GPVAL_TERMINALS, ' qt ') + strstrt(GPVAL_TERMINALS, "
-      "' wxt ') + strstrt(GPVAL_TERMINALS, ' x11 ') > 0 ? 0 : 1)\" 2>/dev/null");
-  if (has_window_terminal == 0) GTEST_SKIP() << "this gnuplot has a window terminal";
+  if (GnuplotHasWindowTerminal()) GTEST_SKIP() << "this gnuplot has a window terminal";
   ScopedEnv display("DISPLAY", ":99");
   const RenderReport report = ShowLinePlot(SmallLinePlot());
   EXPECT_FALSE(report.window_opened);
