@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <numbers>
 
 #include "locus/core/detail/vector_math.hpp"
 #include "locus/core/tolerances.hpp"
+#include "polynomial_aberth_starts.hpp"
+#include "polynomial_roots_detail.hpp"
 
 namespace locus::detail {
 
@@ -107,13 +110,6 @@ bool MakeConjugateSymmetric(std::vector<Complex>* z) {
   return true;
 }
 
-// Conditioning of given starting points (ConditionedStarts, SymmetricStarts): a move of
-// kStartOffset relative to max(|z|, kStartFloor) (the scaled roots' moduli have geometric mean 1),
-// for a start within kStartSame of an earlier one.
-constexpr double kStartOffset = 1e-3;
-constexpr double kStartFloor = 1e-3;
-constexpr double kStartSame = 1e-8;
-
 // Given approximations made usable as starting points: a real one is moved off the real axis
 // (alternately up and down, so that two of them can become a conjugate pair), and one that
 // coincides with an earlier one is moved aside (the corrections divide by z_i - z_j).
@@ -142,37 +138,32 @@ std::vector<Complex> ConditionedStarts(std::span<const Complex> given) {
 // sweep changes z[i] only at i's own turn, so each value is the one the turn would evaluate.
 class SweepRatios {
  public:
-  explicit SweepRatios(std::size_t m) : nr_(m) {
-    points_.reserve(m);
-    which_.reserve(m);
-    batch_.resize(m);
-  }
-  void Compute(std::span<const double> q, const std::vector<Complex>& z,
-               const std::vector<bool>& done) {
-    points_.clear();
-    which_.clear();
+  explicit SweepRatios(std::size_t m) : nr_(m), points_(m), which_(m), batch_(m) {}
+  void Compute(std::span<const double> q, const std::vector<Complex>& z, const char* done) {
+    std::size_t count = 0;
     for (std::size_t i = 0; i < z.size(); ++i) {
       if (done[i]) continue;
-      points_.push_back(z[i]);
-      which_.push_back(i);
+      points_[count] = z[i];
+      which_[count++] = i;
     }
-    NewtonRatios(q, 1.0, points_, batch_.data());
-    for (std::size_t k = 0; k < which_.size(); ++k) nr_[which_[k]] = batch_[k];
+    NewtonRatios(q, 1.0, std::span<const Complex>(points_.data(), count), batch_.data());
+    for (std::size_t k = 0; k < count; ++k) nr_[which_[k]] = batch_[k];
   }
   const Newton& operator[](std::size_t i) const { return nr_[i]; }
 
  private:
-  std::vector<Newton> nr_;
-  std::vector<Complex> points_;
-  std::vector<std::size_t> which_;
-  std::vector<Newton> batch_;
+  SmallBuffer<Newton, 16> nr_;
+  SmallBuffer<Complex, 16> points_;
+  SmallBuffer<std::size_t, 16> which_;
+  SmallBuffer<Newton, 16> batch_;
 };
 
 bool Iterate(std::span<const double> q, std::vector<Complex> z, std::vector<Complex>* roots) {
   const int n = static_cast<int>(q.size());
   if (n < 1 || q[0] == 0.0) return false;
   if (static_cast<int>(z.size()) != n) return false;
-  std::vector<bool> done(z.size(), false);
+  SmallBuffer<char, 64> done_buffer(z.size());
+  char* const done = done_buffer.data();
   const double stop = tol::kAberthStopFactor * n * std::numeric_limits<double>::epsilon();
   int remaining = n;
   SweepRatios ratios(z.size());
@@ -240,9 +231,11 @@ bool IterateSymmetric(std::span<const double> q, int reals, int max_sweeps,
   const int m = static_cast<int>(z.size());
   const int n = static_cast<int>(q.size());
   if (n < 1 || q[0] == 0.0 || reals + 2 * (m - reals) != n) return false;
-  std::vector<bool> done(z.size(), false);
-  std::vector<double> xr(z.size());  // z as arrays, for the vectorised sums
-  std::vector<double> xi(z.size());
+  SmallBuffer<char, 64> done_buffer(z.size());
+  SmallBuffer<double, 64> parts(2 * z.size());  // z as arrays, for the vectorised sums
+  char* const done = done_buffer.data();
+  double* const xr = parts.data();
+  double* const xi = xr + z.size();
   for (std::size_t j = 0; j < z.size(); ++j) {
     xr[j] = z[j].real();
     xi[j] = z[j].imag();
@@ -263,7 +256,7 @@ bool IterateSymmetric(std::span<const double> q, int reals, int max_sweeps,
       }
       if (!nr.ok) return false;
       // sum over every other root approximation of 1/(zi - zj), mirror images included.
-      const Complex s = SymmetricAberthSum(m, reals, i, zi.real(), zi.imag(), xr.data(), xi.data());
+      const Complex s = SymmetricAberthSum(m, reals, i, zi.real(), zi.imag(), xr, xi);
       const Complex sum(s.real(), i < reals ? 0.0 : s.imag());
       const Complex ratio = i < reals ? Complex(nr.ratio.real(), 0.0) : nr.ratio;
       const Complex denom = 1.0 - ratio * sum;
@@ -290,29 +283,32 @@ bool IterateSymmetric(std::span<const double> q, int reals, int max_sweeps,
 // moved apart (as ConditionedStarts does, keeping reals real and upper members above the axis);
 // *reals gets their count. False when the set is not symmetric.
 bool SymmetricStarts(std::span<const Complex> given, std::vector<Complex>* z, int* reals) {
-  std::vector<Complex> upper;
-  std::vector<Complex> lower;
-  upper.reserve(given.size() / 2);
-  lower.reserve(given.size() / 2);
   z->clear();
   z->reserve(given.size());  // room for the mirror images the caller appends
+  std::size_t uppers = 0, lowers = 0;
   for (const Complex& v : given) {
     if (v.imag() == 0.0) {
       z->push_back(v);
     } else {
-      (v.imag() > 0.0 ? upper : lower).push_back(v);
+      ++(v.imag() > 0.0 ? uppers : lowers);
     }
   }
-  if (upper.size() != lower.size()) return false;
+  if (uppers != lowers) return false;
   *reals = static_cast<int>(z->size());
   constexpr double kPairing2 = tol::kAberthPairing * tol::kAberthPairing;
-  std::vector<bool> used(lower.size(), false);
-  for (const Complex& u : upper) {
-    std::size_t j = 0;
-    while (j < lower.size() && (used[j] || !(Abs2(u - std::conj(lower[j])) <= kPairing2 * Abs2(u))))
+  // Each upper member (in order) with the first unused lower one that mirrors it; the scan
+  // starts past the prefix of used or non-lower entries (the same first match).
+  SmallBuffer<char, 64> used(given.size());
+  std::size_t first = 0;
+  for (const Complex& u : given) {
+    if (!(u.imag() > 0.0)) continue;
+    while (first < given.size() && (!(given[first].imag() < 0.0) || used[first])) ++first;
+    std::size_t j = first;
+    while (j < given.size() && (!(given[j].imag() < 0.0) || used[j] ||
+                                !(Abs2(u - std::conj(given[j])) <= kPairing2 * Abs2(u))))
       ++j;
-    if (j == lower.size()) return false;
-    used[j] = true;
+    if (j == given.size()) return false;
+    used[j] = 1;
     z->push_back(u);
   }
   for (std::size_t i = 0; i < z->size(); ++i) {
@@ -498,7 +494,10 @@ bool AberthRoots(std::span<const double> q, std::span<const Complex> starts,
   std::vector<Complex> z;
   std::vector<Newton> at_z;
   int reals = 0;
-  if (SymmetricStarts(starts, &z, &reals) &&
+  std::vector<Complex> patterned;
+  const std::span<const Complex> symmetric_starts =
+      RealPatternStarts(q, starts, &patterned) ? std::span<const Complex>(patterned) : starts;
+  if (SymmetricStarts(symmetric_starts, &z, &reals) &&
       IterateSymmetric(q, reals, tol::kAberthSymmetricSweeps, &z, &at_z)) {
     // The set is conjugate-symmetric by construction: what MakeConjugateSymmetric would return,
     // in its order, without its pairing search: the reals, the upper members within

@@ -10,7 +10,8 @@
 //  2. The rest, of degree n, is scaled s = alpha x with alpha = |a0/an|^(1/n) (a power of two
 //     near it, so the scaling is exact) and made monic. For n >= tol::kAberthMinDegree the
 //     Aberth-Ehrlich iteration gives the starting values (polynomial_aberth.hpp), from
-//     RootsOptions::starting_points when there is one per root (then already for n >= 3), else
+//     RootsOptions::starting_points when there is one per root (then already for n >= 3, after
+//     the closed form of a cubic), else
 //     from circles of the Newton polygon's radii; otherwise, or
 //     when it does not settle, the companion matrix is balanced (Parlett-Reinsch, radix 2) and
 //     its eigenvalues come from Eigen's real Schur solver. A degree-2 rest uses the closed form,
@@ -81,36 +82,40 @@ void PolishAll(const Polynomial& p, int iterations, std::vector<PolishJob>* jobs
   }
   const std::vector<double>& a = p.Ascending();
   const std::span<const double> q(a.data(), a.size() - 1);
-  std::vector<Complex> points;
-  std::vector<detail::Newton> values(js.size());
-  std::vector<std::size_t> pending;
-  points.reserve(js.size());
-  pending.reserve(js.size());
-  for (std::size_t k = 0; k < js.size(); ++k) {
+  const std::size_t m = js.size();
+  detail::SmallBuffer<Complex, 16> points(m);
+  detail::SmallBuffer<detail::Newton, 16> values(m);
+  detail::SmallBuffer<std::size_t, 32> indices(2 * m);  // the pending ones, then the active ones
+  std::size_t* pending = indices.data();
+  std::size_t* active = pending + m;
+  std::size_t pending_count = 0;
+  for (std::size_t k = 0; k < m; ++k) {
     if (js[k].known) continue;
-    pending.push_back(k);
-    points.push_back(js[k].s);
+    points[pending_count] = js[k].s;
+    pending[pending_count++] = k;
   }
-  detail::NewtonRatios(q, a.back(), points, values.data());
-  for (std::size_t t = 0; t < pending.size(); ++t) js[pending[t]].here = values[t];
-  std::vector<std::size_t> active(js.size());
-  std::iota(active.begin(), active.end(), 0);
-  for (int it = 0; it < iterations && !active.empty(); ++it) {
-    pending.clear();
-    points.clear();
-    for (std::size_t k : active) {
+  detail::NewtonRatios(q, a.back(), std::span<const Complex>(points.data(), pending_count),
+                       values.data());
+  for (std::size_t t = 0; t < pending_count; ++t) js[pending[t]].here = values[t];
+  std::size_t active_count = m;
+  std::iota(active, active + m, 0);
+  for (int it = 0; it < iterations && active_count > 0; ++it) {
+    pending_count = 0;
+    for (std::size_t i = 0; i < active_count; ++i) {
+      const std::size_t k = active[i];
       const PolishJob& j = js[k];
       if (!(j.here.backward > tol::kPolishBackwardFloor && j.here.ok)) continue;
       const Complex step = j.real ? Complex(j.here.ratio.real(), 0.0) : j.here.ratio;
       if (std::norm(step) <= tol::kEps * tol::kEps * std::norm(j.s)) continue;
       const Complex next = j.s - step;
       if (!std::isfinite(next.real()) || !std::isfinite(next.imag())) continue;
-      pending.push_back(k);
-      points.push_back(next);
+      points[pending_count] = next;
+      pending[pending_count++] = k;
     }
-    detail::NewtonRatios(q, a.back(), points, values.data());
-    active.clear();
-    for (std::size_t t = 0; t < pending.size(); ++t) {
+    detail::NewtonRatios(q, a.back(), std::span<const Complex>(points.data(), pending_count),
+                         values.data());
+    active_count = 0;
+    for (std::size_t t = 0; t < pending_count; ++t) {
       PolishJob& j = js[pending[t]];
       const detail::Newton& there = values[t];
       if (!(there.backward < j.here.backward)) {
@@ -119,7 +124,7 @@ void PolishAll(const Polynomial& p, int iterations, std::vector<PolishJob>* jobs
       }
       j.s = points[t];
       j.here = there;
-      active.push_back(pending[t]);
+      active[active_count++] = pending[t];
     }
   }
 }
@@ -167,7 +172,7 @@ void Balance(Eigen::MatrixXd& a) {
 }
 
 // starts: approximations of p's roots (used when there are Degree() of them).
-std::vector<Complex> CompanionEigenvalues(const Polynomial& p, const std::vector<Complex>& starts,
+std::vector<Complex> CompanionEigenvalues(const Polynomial& p, std::vector<Complex> starts,
                                           double* alpha_out, std::vector<detail::Newton>* at_z) {
   at_z->clear();
   const int n = p.Degree();
@@ -179,18 +184,23 @@ std::vector<Complex> CompanionEigenvalues(const Polynomial& p, const std::vector
   const double alpha = std::ldexp(1.0, exponent - 1);
   *alpha_out = alpha;
   // Monic scaled coefficients q_k = a_k alpha^k / (a_n alpha^n).
-  std::vector<double> q(static_cast<std::size_t>(n));
+  detail::SmallBuffer<double, 32> q(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     q[static_cast<std::size_t>(k)] =
         a[static_cast<std::size_t>(k)] / a.back() * std::ldexp(1.0, (exponent - 1) * (k - n));
   }
   std::vector<Complex> z;
-  // Given starting points serve from degree 3 (below, the closed form): near their roots already,
-  // the iteration needs a few sweeps where the companion matrix's QR costs far more.
+  // A cubic in closed form first (a few hundred instructions, less than one Aberth sweep from any
+  // starts). Given starting points serve from degree 3 (below, the closed form): near their roots
+  // already, the iteration needs a few sweeps where the companion matrix's QR costs far more.
+  if (Complex c[3]; n == 3 && detail::CubicRoots(q.data(), c)) {
+    z = {alpha * c[0], alpha * c[1], alpha * c[2]};
+    return z;
+  }
   if (n >= 3 && static_cast<int>(starts.size()) == n) {
-    std::vector<Complex> x(starts);
+    std::vector<Complex>& x = starts;
     for (Complex& v : x) v /= alpha;
-    if (detail::AberthRoots(q, x, &z, at_z)) {
+    if (detail::AberthRoots(q.Span(), x, &z, at_z)) {
       for (Complex& v : z) v *= alpha;
       // The data are q's at x = s / alpha: p(s) / p'(s) = alpha q(x) / q'(x); the backward
       // error and the condition number are the same for p at s as for q at x.
@@ -198,11 +208,7 @@ std::vector<Complex> CompanionEigenvalues(const Polynomial& p, const std::vector
       return z;
     }
   }
-  if (Complex c[3]; n == 3 && detail::CubicRoots(q.data(), c)) {
-    for (const Complex& v : c) z.push_back(alpha * v);
-    return z;
-  }
-  if (n >= tol::kAberthMinDegree && detail::AberthRoots(q, &z)) {
+  if (n >= tol::kAberthMinDegree && detail::AberthRoots(q.Span(), &z)) {
     for (Complex& v : z) v *= alpha;
     return z;
   }
@@ -252,7 +258,7 @@ LOCUS_AVX2_CLONES int ClusterCloseCount(const double* re, const double* im, cons
 ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
   const std::size_t n = z.size();
   // One buffer: the union-find parents, then each cluster's number by root, then the labels.
-  std::vector<std::size_t> work(3 * n);
+  detail::SmallBuffer<std::size_t, 48> work(3 * n);
   const std::span<std::size_t> parent(work.data(), n);
   const std::span<std::size_t> index(work.data() + n, n);
   const std::span<std::size_t> label(work.data() + 2 * n, n);
@@ -264,7 +270,7 @@ ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
   // |z_i - z_j| <= cluster max(|z_i|, |z_j|), compared in squares (no hypot in the O(n^2) loop).
   // Most values have no close neighbour: a vectorised count of the close ones after i decides
   // whether row i needs the union-find pass at all.
-  std::vector<double> parts(3 * n);  // Re z, Im z, |z|^2
+  detail::SmallBuffer<double, 48> parts(3 * n);  // Re z, Im z, |z|^2
   double* re = parts.data();
   double* im = re + n;
   double* abs2 = im + n;
@@ -386,16 +392,18 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
   // 1. Exact zeros, then negligible leading terms.
   result.zero_roots = LowestPower();
   Polynomial p = Polynomial(std::vector<double>(a_.begin() + result.zero_roots, a_.end()));
-  const TrimResult trim = p.Trimmed(options.leading_trim);
-  result.trimmed_leading = static_cast<int>(trim.removed.size());
-  p = trim.polynomial;
-  result.degree = p.Degree() + result.zero_roots;
-  if (result.trimmed_leading > 0) {
-    result.message = "trimmed " + std::to_string(result.trimmed_leading) +
-                     " negligible leading coefficient(s) (largest " +
-                     locus::Format(trim.removed.front(), 3) +
-                     "): their roots would lie more than 1/leading_trim beyond all others";
+  if (options.leading_trim > 0.0) {  // Trimmed(0) removes nothing
+    TrimResult trim = p.Trimmed(options.leading_trim);
+    result.trimmed_leading = static_cast<int>(trim.removed.size());
+    p = std::move(trim.polynomial);
+    if (result.trimmed_leading > 0) {
+      result.message = "trimmed " + std::to_string(result.trimmed_leading) +
+                       " negligible leading coefficient(s) (largest " +
+                       locus::Format(trim.removed.front(), 3) +
+                       "): their roots would lie more than 1/leading_trim beyond all others";
+    }
   }
+  result.degree = p.Degree() + result.zero_roots;
   if (result.zero_roots > 0) result.roots.push_back({0.0, result.zero_roots, 0.0, false});
 
   const int n = p.Degree();

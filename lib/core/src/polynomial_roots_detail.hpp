@@ -3,8 +3,10 @@
 // of the root clustering and of the factor merging.
 #pragma once
 
+#include <array>
 #include <complex>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "locus/core/polynomial.hpp"
@@ -24,6 +26,30 @@ bool CubicRoots(const double q[3], std::complex<double> z[3]);
 /// (whose roots vector is reused: cleared, not reallocated). False leaves the case to the
 /// general path.
 bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult* out);
+
+/// Scratch storage for n values: in place for n <= N, else on the heap. The root finder's
+/// per-call work arrays are small (a few per root), and a malloc/free pair costs more than a
+/// Newton step of a low-degree polynomial. The values start default-constructed.
+template <class T, std::size_t N>
+class SmallBuffer {
+ public:
+  explicit SmallBuffer(std::size_t n) : n_(n) {
+    if (n > N) heap_.resize(n);
+  }
+  SmallBuffer(const SmallBuffer&) = delete;
+  SmallBuffer& operator=(const SmallBuffer&) = delete;
+  T* data() { return n_ > N ? heap_.data() : local_.data(); }
+  const T* data() const { return n_ > N ? heap_.data() : local_.data(); }
+  T& operator[](std::size_t i) { return data()[i]; }
+  const T& operator[](std::size_t i) const { return data()[i]; }
+  std::size_t size() const { return n_; }
+  std::span<T> Span() { return {data(), n_}; }
+
+ private:
+  std::size_t n_;
+  std::array<T, N> local_{};
+  std::vector<T> heap_;
+};
 
 /// How many k < n have |x_k - v|^2 <= c2 max(|x_k|^2, |v|^2), the x_k given as their real parts,
 /// imaginary parts and squared moduli, v as vr, vi and va = |v|^2: the test of Clusters

@@ -6,6 +6,7 @@
 
 #include "locus/core/detail/vector_math.hpp"
 #include "locus/frequency/tolerances.hpp"
+#include "log_response.hpp"
 
 namespace locus::detail::crossing {
 
@@ -201,7 +202,7 @@ int NodeStore::Add(double w, int side) {
   // The coefficient-based response as a second opinion, unless the root sums are proven
   // accurate (tol::kRootSumTrust).
   if (side == 0 && !(f_.root_sum_error <= tol::kRootSumTrust)) {
-    const Complex le = ev_.Loop().LogEvaluate(Complex(0.0, w));
+    const Complex le = LogResponseAtJw(ev_.Loop(), w);
     const double corr = Remainder2Pi(le.imag() - root_ph);
     max_correction_ = std::max(max_correction_, std::abs(corr));
     logmag_.push_back(le.real());

@@ -10,6 +10,7 @@
 #include "locus/core/format.hpp"
 #include "locus/core/tolerances.hpp"
 #include "locus/frequency/tolerances.hpp"
+#include "log_response.hpp"
 #include "loop_factors.hpp"
 
 namespace locus::detail {
@@ -63,7 +64,7 @@ class Search {
 Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, double phase_lo,
                                  double phase_hi, double rational_lo, double rational_hi) const {
   Point p;
-  const Complex le = ev_.Loop().LogEvaluate(Complex(0.0, w));
+  const Complex le = LogResponseAtJw(ev_.Loop(), w);
   p.log_magnitude = le.real();
   if (phase && phase_hi - phase_lo < kPi) {
     // |phase - mid| <= pi/2: the representative of the principal value nearest mid is it.
@@ -384,6 +385,9 @@ SearchResult Search::Run() {
                             }),
              grid.end());
   nodes_.Reserve(2 * grid.size() + 8 * axis.size() + 64);
+  out_.gain.reserve(8);
+  out_.phase.reserve(16);
+  stack_.reserve(64);
   std::vector<int> grid_id(grid.size());
   for (std::size_t i = 0; i < grid.size(); ++i) grid_id[i] = nodes_.Add(grid[i], 0);
 
@@ -456,7 +460,7 @@ SearchResult Search::Run() {
                          std::to_string(tol::kSearchMaxIntervals) +
                          " intervals: the crossover lists may be incomplete");
   }
-  return out_;
+  return std::move(out_);  // Run is called once per Search
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
 #include "locus/frequency/tolerances.hpp"
+#include "log_response.hpp"
 #include "loop_factors.hpp"
 
 namespace locus {
@@ -49,7 +50,7 @@ Complex FrequencyEvaluator::Response(double omega_rad_s) const {
 }
 
 double FrequencyEvaluator::LogMagnitude(double omega_rad_s) const {
-  return loop_.LogEvaluate(Complex(0.0, omega_rad_s)).real();
+  return detail::LogResponseAtJw(loop_, omega_rad_s).real();
 }
 
 double FrequencyEvaluator::MagnitudeDb(double omega_rad_s) const {
@@ -59,7 +60,7 @@ double FrequencyEvaluator::MagnitudeDb(double omega_rad_s) const {
 double FrequencyEvaluator::PhaseRad(double omega_rad_s) const {
   const double root = detail::RootPhase(*factors_, omega_rad_s);
   if (factors_->zero_loop) return root;
-  const Complex le = loop_.LogEvaluate(Complex(0.0, omega_rad_s));
+  const Complex le = detail::LogResponseAtJw(loop_, omega_rad_s);
   if (!std::isfinite(le.real())) return root;
   return root + std::remainder(le.imag() - root, 2.0 * kPi);
 }
@@ -77,7 +78,9 @@ int FrequencyEvaluator::DcPhaseQuarterTurns() const {
 }
 
 std::vector<Complex> FrequencyEvaluator::Zeros() const {
-  std::vector<Complex> out(static_cast<std::size_t>(factors_->origin_zeros), Complex(0.0, 0.0));
+  std::vector<Complex> out;
+  out.reserve(static_cast<std::size_t>(factors_->origin_zeros) + factors_->terms.size());
+  out.assign(static_cast<std::size_t>(factors_->origin_zeros), Complex(0.0, 0.0));
   for (const auto& t : factors_->terms) {
     if (t.sign > 0) out.emplace_back(t.re, t.im);
   }
@@ -85,7 +88,9 @@ std::vector<Complex> FrequencyEvaluator::Zeros() const {
 }
 
 std::vector<Complex> FrequencyEvaluator::Poles() const {
-  std::vector<Complex> out(static_cast<std::size_t>(factors_->origin_poles), Complex(0.0, 0.0));
+  std::vector<Complex> out;
+  out.reserve(static_cast<std::size_t>(factors_->origin_poles) + factors_->terms.size());
+  out.assign(static_cast<std::size_t>(factors_->origin_poles), Complex(0.0, 0.0));
   for (const auto& t : factors_->terms) {
     if (t.sign < 0) out.emplace_back(t.re, t.im);
   }
@@ -116,7 +121,7 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
   }
   FrequencyRange& r = out.range;
   const double decades = std::pow(10.0, tol::kRangeDecades);
-  const std::string dec = locus::Format(decades);
+  static const std::string dec = locus::Format(std::pow(10.0, tol::kRangeDecades));  // a constant
   if (f.zero_loop) {
     r.lo_rad_s = 1.0 / decades;
     r.hi_rad_s = decades;
@@ -126,9 +131,12 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
   if (!nat.empty()) {
     r.lo_rad_s = nat.front() / decades;
     r.hi_rad_s = nat.back() * decades;
-    r.rule = "1/" + dec + " x the smallest (" + locus::Format(nat.front()) + " rad/s) to " + dec +
-             " x the largest (" + locus::Format(nat.back()) +
-             " rad/s) natural frequency of the poles and zeros";
+    std::string& rule = r.rule;  // one buffer, appended to (the sums' temporaries cost more)
+    rule.reserve(256);
+    rule.append("1/").append(dec).append(" x the smallest (").append(locus::Format(nat.front()));
+    rule.append(" rad/s) to ").append(dec).append(" x the largest (");
+    rule.append(locus::Format(nat.back()))
+        .append(" rad/s) natural frequency of the poles and zeros");
   } else {
     std::vector<double> refs;
     std::string why;

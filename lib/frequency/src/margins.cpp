@@ -6,6 +6,7 @@
 #include <map>
 #include <mutex>
 #include <numbers>
+#include <optional>
 
 #include "crossing_search.hpp"
 #include "crossover_accuracy.hpp"
@@ -83,6 +84,50 @@ int SecondOpinionPadeOrder(double delay_s, double omega_top, double* band) {
   return std::min(order, tol::kStabilityPadeMaxOrder);
 }
 
+// The coefficients of p(s) q(a s) (ascending) into *out, with the operations of
+// p * q.Scaled(a) (Polynomial::Scaled, then operator*, trailing zeros dropped after each) without
+// the product's list of factors; empty when either is zero.
+void ScaledProduct(const std::vector<double>& p, const std::vector<double>& q, double a,
+                   std::vector<double>* scratch, std::vector<double>* out) {
+  std::vector<double>& qs = *scratch;
+  qs.assign(q.begin(), q.end());
+  double f = 1.0;
+  for (double& x : qs) {
+    x *= f;
+    f *= a;
+  }
+  while (!qs.empty() && qs.back() == 0.0) qs.pop_back();
+  out->clear();
+  if (p.empty() || qs.empty()) return;
+  out->assign(p.size() + qs.size() - 1, 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = 0; j < qs.size(); ++j) (*out)[i + j] += p[i] * qs[j];
+  }
+  while (!out->empty() && out->back() == 0.0) out->pop_back();
+}
+
+// D(s) Q(T s) + N(s) P(T s) for the Pade approximant P/Q of exp(-x): the same coefficients as
+// loop.Den() * unit.den.Scaled(T) + loop.Num() * unit.num.Scaled(T) (operator+'s cancellation
+// rule, tol::kCancellation, included).
+Polynomial PadeClosedLoop(const TransferFunction& loop, const PadeApproximant& unit) {
+  std::vector<double> scratch, dq, np;
+  ScaledProduct(loop.Den().Ascending(), unit.den.Ascending(), loop.Delay(), &scratch, &dq);
+  ScaledProduct(loop.Num().Ascending(), unit.num.Ascending(), loop.Delay(), &scratch, &np);
+  if (dq.size() < np.size()) dq.resize(np.size(), 0.0);
+  for (std::size_t k = 0; k < dq.size(); ++k) {
+    const double x = dq[k];
+    const double y = k < np.size() ? np[k] : 0.0;
+    const double sum = x + y;
+    dq[k] = std::abs(sum) <= tol::kCancellation * (std::abs(x) + std::abs(y)) ? 0.0 : sum;
+  }
+  while (!dq.empty() && dq.back() == 0.0) dq.pop_back();
+  if (!std::all_of(dq.begin(), dq.end(), [](double c) { return std::isfinite(c); })) {
+    // Overflowed coefficients: the operators themselves (whatever they make of them).
+    return loop.Den() * unit.den.Scaled(loop.Delay()) + loop.Num() * unit.num.Scaled(loop.Delay());
+  }
+  return Polynomial::FromAscending(std::move(dq));
+}
+
 // open_loop_poles: the roots of loop.Den(), the starting points for the closed-loop poles (with
 // the Pade denominator's poles when the delay is replaced).
 ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex> open_loop_poles,
@@ -94,9 +139,10 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex>
     const int order = SecondOpinionPadeOrder(loop.Delay(), omega_top, &band);
     const PadeApproximant& unit = UnitPade(order);
     // L = N/D e^(-sT) with e^(-sT) ~ P(s)/Q(s): the closed-loop polynomial D Q + N P.
-    cl = loop.Den() * unit.den.Scaled(loop.Delay()) + loop.Num() * unit.num.Scaled(loop.Delay());
+    cl = PadeClosedLoop(loop, unit);
     out.model = "pade:" + std::to_string(order);
     out.pade_band_rad_s = band;
+    open_loop_poles.reserve(open_loop_poles.size() + unit.poles.size());
     for (const Complex& p : unit.poles) open_loop_poles.push_back(p / loop.Delay());
     if (band < omega_top) {
       out.reason = "the Pade-" + std::to_string(order) + " substitute is accurate only up to " +
@@ -119,7 +165,9 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex>
     options.leading_trim = 0.0;
     options.starting_points = std::move(open_loop_poles);
     const RootsResult roots = cl.Roots(options);
-    out.poles = roots.All();
+    out.poles.reserve(static_cast<std::size_t>(cl.Degree()));
+    for (const Root& r : roots.roots)  // RootsResult::All(), into storage of the right size
+      out.poles.insert(out.poles.end(), static_cast<std::size_t>(r.multiplicity), r.value);
     if (!roots.converged) {
       out.reason += std::string(out.reason.empty() ? "" : "; ") + "roots: " + roots.message;
     }
@@ -189,13 +237,16 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   std::string why;
   if (!options.IsValid(&why)) throw InputError({.input = "MarginOptions"}, why);
   MarginReport rep;
+  rep.notes.reserve(4);  // most reports have one to four
   rep.delay_s = loop_in.Delay();
-  TransferFunction loop = loop_in;
+  std::optional<TransferFunction> substituted;  // the loop with the Pade approximant, if asked
+  const TransferFunction* analysed = &loop_in;
   if (options.pade_order > 0) {
     rep.delay_model = "pade:" + std::to_string(options.pade_order);
     if (loop_in.HasDelay()) {
       const PadeApproximant pade = Pade(loop_in.Delay(), options.pade_order);
-      loop = SubstitutePade(loop_in, options.pade_order);
+      substituted = SubstitutePade(loop_in, options.pade_order);
+      analysed = &*substituted;
       Note(&rep, "the delay " + locus::Format(loop_in.Delay()) + " s is replaced by its [" +
                      std::to_string(options.pade_order) + "/" + std::to_string(options.pade_order) +
                      "] Pade approximant, accurate to " + locus::Format(pade.band_rad_s) +
@@ -204,6 +255,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
       Note(&rep, "the loop has no delay: the Pade option changes nothing");
     }
   }
+  const TransferFunction& loop = *analysed;
   const FrequencyEvaluator ev(loop);
   const detail::LoopFactors& f = detail::FactorsAccess::Of(ev);
   const bool default_range = !(options.omega_min_rad_s > 0.0);
@@ -300,6 +352,8 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   // Crossover lists.
   const double lo = rep.range.lo_rad_s;
   const double hi = rep.range.hi_rad_s;
+  rep.gain_crossovers.reserve(found.gain.size());
+  rep.phase_crossovers.reserve(found.phase.size() + 1);
   for (const detail::Crossing& c : found.gain) {
     if (c.omega_rad_s >= lo && c.omega_rad_s <= hi) {
       rep.gain_crossovers.push_back(MakeGainCrossover(c));
