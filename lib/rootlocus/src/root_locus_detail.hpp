@@ -92,6 +92,7 @@ struct Factored {
   std::vector<Factor> singles;  ///< set by Pair()
   std::vector<Factor> pairs;    ///< the upper root of each pair, set by Pair()
   bool paired = false;
+  bool simple = false;  ///< set by Pair(): every factor of multiplicity 1
 };
 
 /// Everything about the (reduced) loop G = N/D exp(-sT) the parts of the unit share.
@@ -149,10 +150,15 @@ struct CharValue {
   }
 };
 CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain);
+/// The same into *out (every field set: no copy of the result in a corrector loop).
+void EvaluateCharacteristic(const LoopData& loop, Complex s, double gain, CharValue* out);
 /// `near` with d, kn and f replaced by their values at s (same scale S; D and N only, no
 /// derivative sums): the residual at s with the derivatives of a nearby evaluation.
 CharValue EvaluateCharacteristicValue(const LoopData& loop, Complex s, double gain,
                                       const CharValue& near);
+/// The same in place: *cv's d, kn and f replaced by their values at s (its scale and
+/// derivatives kept).
+void EvaluateCharacteristicValue(const LoopData& loop, Complex s, double gain, CharValue* cv);
 
 /// Minimum-cost perfect assignment of rows to columns of a square cost matrix (Hungarian method,
 /// O(n^3)). Returns column[row].

@@ -1,5 +1,5 @@
-// Factored evaluation of D and N for the root locus, the shared loop data, and the assignment
-// solver used to match branches to re-solved roots.
+// Factored evaluation of D and N for the root locus and the shared loop data (the assignment
+// solver is in root_locus_assign.cpp).
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -19,35 +19,36 @@ namespace {
 constexpr double kRenormHigh = 0x1p200;
 constexpr double kRenormLow = 0x1p-200;
 
-// Moves the binary exponent of max(|re|, |im|) into *exponent (the slow path, out of line): e
-// as frexp gives it, read from the bits of a normal mag, and the product by 2^-e exact (or
-// correctly rounded where a part becomes subnormal), as ldexp's, while 2^-e is a normal double;
-// frexp and ldexp beyond (subnormal mag, e > 1022).
-[[gnu::noinline]] void Rescale(double* re, double* im, int* exponent, double mag) {
-  if (!(mag > 0.0) || !std::isfinite(mag)) return;
+// Moves the binary exponent of max(|re|, |im|) into *exponent (the slow path, out of line, the
+// parts by value so that the caller's stay in registers): e as frexp gives it, read from the bits
+// of a normal mag, and the product by 2^-e exact (or correctly rounded where a part becomes
+// subnormal), as ldexp's, while 2^-e is a normal double; frexp and ldexp beyond (subnormal mag,
+// e > 1022).
+[[gnu::noinline]] Complex Rescale(double re, double im, int* exponent, double mag) {
+  if (!(mag > 0.0) || !std::isfinite(mag)) return {re, im};
   if (mag >= std::numeric_limits<double>::min()) {
     const int e = static_cast<int>((std::bit_cast<std::uint64_t>(mag) >> 52) & 0x7ff) - 1022;
     if (e <= 1022) {
       const double p = std::bit_cast<double>(static_cast<std::uint64_t>(1023 - e) << 52);
-      *re *= p;
-      *im *= p;
       *exponent += e;
-      return;
+      return {re * p, im * p};
     }
   }
   int e = 0;
   std::frexp(mag, &e);
-  *re = std::ldexp(*re, -e);
-  *im = std::ldexp(*im, -e);
   *exponent += e;
+  return {std::ldexp(re, -e), std::ldexp(im, -e)};
 }
 
 // Keeps re + j im within [2^-200, 2^200] by moving a power of two into *exponent (inline: two
 // comparisons per factor on the common path).
 inline void Renormalize(double* re, double* im, int* exponent) {
   const double mag = std::max(std::abs(*re), std::abs(*im));
-  if (mag > kRenormHigh || mag < kRenormLow) [[unlikely]]
-    Rescale(re, im, exponent, mag);
+  if (mag > kRenormHigh || mag < kRenormLow) [[unlikely]] {
+    const Complex z = Rescale(*re, *im, exponent, mag);
+    *re = z.real();
+    *im = z.imag();
+  }
 }
 
 void Renormalize(ScaledComplex* z) {
@@ -57,14 +58,24 @@ void Renormalize(ScaledComplex* z) {
   z->mantissa = Complex(re, im);
 }
 
-// (re + j im) *= (qr + j qi)^m in real arithmetic (no __muldc3), then renormalised.
-void MultiplyPower(double* re, double* im, int* exponent, double qr, double qi, int m) {
-  for (int k = 0; k < m; ++k) {
-    const double r = *re * qr - *im * qi;
-    *im = *re * qi + *im * qr;
-    *re = r;
+// (re + j im) *= (qr + j qi)^m in real arithmetic (no __muldc3), then renormalised (inline, with
+// the simple factor, m = 1, without the loop).
+inline void MultiplyPower(double* re, double* im, int* exponent, double qr, double qi, int m) {
+  double r = *re, i = *im;
+  if (m == 1) [[likely]] {
+    const double t = r * qr - i * qi;
+    i = r * qi + i * qr;
+    r = t;
+  } else {
+    for (int k = 0; k < m; ++k) {
+      const double t = r * qr - i * qi;
+      i = r * qi + i * qr;
+      r = t;
+    }
   }
-  Renormalize(re, im, exponent);
+  Renormalize(&r, &i, exponent);
+  *re = r;
+  *im = i;
 }
 
 Complex Ldexp(Complex z, int e) {
@@ -119,13 +130,32 @@ ScaledComplex Factored::Value(Complex s) const {
   if (!paired) return ValueWithout(s, factors.size());
   double re = lead, im = 0.0;
   int exponent = 0;
-  for (const Factor& f : singles) {
-    MultiplyPower(&re, &im, &exponent, s.real() - f.root.real(), s.imag() - f.root.imag(),
-                  f.multiplicity);
+  const double sr = s.real(), si = s.imag();
+  if (simple) {
+    // Every factor simple: the loops below without multiplicities (the same arithmetic).
+    for (const Factor& f : singles) {
+      const double dr = sr - f.root.real(), di = si - f.root.imag();
+      const double r = re * dr - im * di;
+      im = re * di + im * dr;
+      re = r;
+      Renormalize(&re, &im, &exponent);
+    }
+    for (const Factor& f : pairs) {
+      const double a = sr - f.root.real();
+      const double b = si - f.root.imag(), c = si + f.root.imag();
+      const double qr = a * a - b * c, qi = a * (b + c);
+      const double r = re * qr - im * qi;
+      im = re * qi + im * qr;
+      re = r;
+      Renormalize(&re, &im, &exponent);
+    }
+    return {Complex(re, im), exponent};
   }
+  for (const Factor& f : singles)
+    MultiplyPower(&re, &im, &exponent, sr - f.root.real(), si - f.root.imag(), f.multiplicity);
   for (const Factor& f : pairs) {  // (s - r)(s - conj r), as in Evaluate
-    const double a = s.real() - f.root.real();
-    const double b = s.imag() - f.root.imag(), c = s.imag() + f.root.imag();
+    const double a = sr - f.root.real();
+    const double b = si - f.root.imag(), c = si + f.root.imag();
     MultiplyPower(&re, &im, &exponent, a * a - b * c, a * (b + c), f.multiplicity);
   }
   return {Complex(re, im), exponent};
@@ -181,8 +211,15 @@ void Factored::Pair() {
     singles.push_back(f);
   }
   paired = true;
+  simple = std::all_of(factors.begin(), factors.end(),
+                       [](const Factor& f) { return f.multiplicity == 1; });
 }
 
+#if defined(__GNUC__) && !defined(__clang__)
+// GCC's SLP vectorizer packs pieces of the pair loop into vector registers with as many shuffles
+// as it saves (measured: 85 instructions per pair with it, fewer without).
+__attribute__((optimize("no-tree-slp-vectorize")))
+#endif
 void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex* second) const {
   if (!paired) {
     *value = Value(s);
@@ -192,31 +229,91 @@ void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex
   double re = lead, im = 0.0;
   int exponent = 0;
   double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
+  const double sr = s.real(), si = s.imag();
+  if (simple) {
+    // Every factor simple: the loops below without multiplicities (the same arithmetic).
+    for (const Factor& f : singles) {
+      const double dr = sr - f.root.real(), di = si - f.root.imag();
+      const double r = re * dr - im * di;
+      im = re * di + im * dr;
+      re = r;
+      Renormalize(&re, &im, &exponent);
+      const double inv = 1.0 / (dr * dr + di * di);
+      const double cr = dr * inv, ci = -di * inv;
+      ar += cr;
+      ai += ci;
+      br += cr * cr - ci * ci;
+      bi += 2.0 * cr * ci;
+    }
+    for (const Factor& f : pairs) {
+      const double a = sr - f.root.real();
+      const double b = si - f.root.imag(), c = si + f.root.imag();
+      const double bc = b + c;
+      const double qr = a * a - b * c, qi = a * bc;
+      const double r = re * qr - im * qi;
+      im = re * qi + im * qr;
+      re = r;
+      Renormalize(&re, &im, &exponent);
+      const double inv = 1.0 / (qr * qr + qi * qi);
+      const double pr = qr * inv, pi = -qi * inv;
+      const double a2 = 2.0 * a;
+      const double lr = a2 * pr - bc * pi;
+      const double li = a2 * pi + bc * pr;
+      ar += lr;
+      ai += li;
+      br += lr * lr - li * li - 2.0 * pr;
+      bi += 2.0 * lr * li - 2.0 * pi;
+    }
+    *value = {Complex(re, im), exponent};
+    *first = Complex(ar, ai);
+    *second = Complex(br, bi);
+    return;
+  }
+  // A simple factor (m = 1) adds its terms unscaled (m * x = x exactly).
   for (const Factor& f : singles) {
-    const double dr = s.real() - f.root.real(), di = s.imag() - f.root.imag();
+    const double dr = sr - f.root.real(), di = si - f.root.imag();
     MultiplyPower(&re, &im, &exponent, dr, di, f.multiplicity);
     const double inv = 1.0 / (dr * dr + di * di);
     const double cr = dr * inv, ci = -di * inv;
-    const double m = static_cast<double>(f.multiplicity);
-    ar += m * cr;
-    ai += m * ci;
-    br += m * (cr * cr - ci * ci);
-    bi += m * (2.0 * cr * ci);
+    const double tr = cr * cr - ci * ci, ti = 2.0 * cr * ci;
+    if (f.multiplicity == 1) [[likely]] {
+      ar += cr;
+      ai += ci;
+      br += tr;
+      bi += ti;
+    } else {
+      const double m = static_cast<double>(f.multiplicity);
+      ar += m * cr;
+      ai += m * ci;
+      br += m * tr;
+      bi += m * ti;
+    }
   }
   for (const Factor& f : pairs) {
-    const double a = s.real() - f.root.real();
-    const double b = s.imag() - f.root.imag(), c = s.imag() + f.root.imag();
-    const double qr = a * a - b * c, qi = a * (b + c);  // (s - r)(s - conj r)
+    const double a = sr - f.root.real();
+    const double b = si - f.root.imag(), c = si + f.root.imag();
+    const double bc = b + c;
+    const double qr = a * a - b * c, qi = a * bc;  // (s - r)(s - conj r)
     MultiplyPower(&re, &im, &exponent, qr, qi, f.multiplicity);
     const double inv = 1.0 / (qr * qr + qi * qi);
-    const double pr = qr * inv, pi = -qi * inv;     // P = 1/q
-    const double lr = 2.0 * a * pr - (b + c) * pi;  // L = (2a + j(b + c)) P
-    const double li = 2.0 * a * pi + (b + c) * pr;
-    const double m = static_cast<double>(f.multiplicity);
-    ar += m * lr;
-    ai += m * li;
-    br += m * (lr * lr - li * li - 2.0 * pr);  // L^2 - 2 P
-    bi += m * (2.0 * lr * li - 2.0 * pi);
+    const double pr = qr * inv, pi = -qi * inv;  // P = 1/q
+    const double a2 = 2.0 * a;
+    const double lr = a2 * pr - bc * pi;  // L = (2a + j(b + c)) P
+    const double li = a2 * pi + bc * pr;
+    const double tr = lr * lr - li * li - 2.0 * pr;  // L^2 - 2 P
+    const double ti = 2.0 * lr * li - 2.0 * pi;
+    if (f.multiplicity == 1) [[likely]] {
+      ar += lr;
+      ai += li;
+      br += tr;
+      bi += ti;
+    } else {
+      const double m = static_cast<double>(f.multiplicity);
+      ar += m * lr;
+      ai += m * li;
+      br += m * tr;
+      bi += m * ti;
+    }
   }
   *value = {Complex(re, im), exponent};
   *first = Complex(ar, ai);
@@ -364,11 +461,18 @@ bool DerivativesAtRoot(const Factored& f, Complex s, ScaledComplex* first, Scale
 
 CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain) {
   CharValue out;
-  ScaledComplex dv, kv;
-  Complex ld1, ld2, ln1 = 0.0, ln2 = 0.0;
-  loop.fden.Evaluate(s, &dv, &ld1, &ld2);
-  loop.fnum.Evaluate(s, &kv, &ln1, &ln2);
-  kv.mantissa *= gain;
+  EvaluateCharacteristic(loop, s, gain, &out);
+  return out;
+}
+
+namespace {
+
+// EvaluateCharacteristic where D(s) or K N(s) is zero (out of line: the common path stays short).
+[[gnu::noinline]] void EvaluateAtRoot(const LoopData& loop, Complex s, double gain,
+                                      const ScaledComplex& dv, const ScaledComplex& kv, Complex ld1,
+                                      Complex ld2, Complex ln1, Complex ln2, CharValue* into) {
+  CharValue& out = *into;
+  out.finite = true;
   // s exactly at a pole (a branch that has not moved off its start pole by a representable
   // amount) or a zero: the derivatives from the remaining factors, not 0 times an infinite sum.
   ScaledComplex dd1, dd2, nd1, nd2;
@@ -396,79 +500,54 @@ CharValue EvaluateCharacteristic(const LoopData& loop, Complex s, double gain) {
   for (Complex z : {out.f, out.f1, out.f2, out.kn1}) {
     if (!std::isfinite(z.real()) || !std::isfinite(z.imag())) out.finite = false;
   }
-  return out;
+}
+
+}  // namespace
+
+void EvaluateCharacteristic(const LoopData& loop, Complex s, double gain, CharValue* into) {
+  ScaledComplex dv, kv;
+  Complex ld1, ld2, ln1, ln2;
+  loop.fden.Evaluate(s, &dv, &ld1, &ld2);
+  loop.fnum.Evaluate(s, &kv, &ln1, &ln2);
+  kv.mantissa *= gain;
+  if (dv.mantissa == 0.0 || kv.mantissa == 0.0) [[unlikely]] {
+    EvaluateAtRoot(loop, s, gain, dv, kv, ld1, ld2, ln1, ln2, into);
+    return;
+  }
+  // s at no pole or zero: EvaluateAtRoot's arithmetic without its root cases.
+  CharValue& out = *into;
+  const int e = std::max(dv.exponent, kv.exponent);
+  out.d = Ldexp(dv.mantissa, dv.exponent - e);
+  out.kn = Ldexp(kv.mantissa, kv.exponent - e);
+  if (out.kn == 0.0) ln1 = ln2 = 0.0;
+  out.f = out.d + out.kn;
+  const Complex d1 = out.d * ld1;
+  const Complex n1 = out.kn * ln1;
+  out.f1 = d1 + n1;
+  out.f2 = out.d * (ld1 * ld1 - ld2) + out.kn * (ln1 * ln1 - ln2);
+  out.kn1 = n1;
+  out.exponent = e;
+  out.finite = std::isfinite(out.f.real()) && std::isfinite(out.f.imag()) &&
+               std::isfinite(out.f1.real()) && std::isfinite(out.f1.imag()) &&
+               std::isfinite(out.f2.real()) && std::isfinite(out.f2.imag()) &&
+               std::isfinite(n1.real()) && std::isfinite(n1.imag());
 }
 
 CharValue EvaluateCharacteristicValue(const LoopData& loop, Complex s, double gain,
                                       const CharValue& near) {
   CharValue out = near;
-  const ScaledComplex dv = loop.fden.Value(s);
-  ScaledComplex kv = loop.fnum.Value(s);
-  kv.mantissa *= gain;
-  out.d = Ldexp(dv.mantissa, dv.exponent - near.exponent);
-  out.kn = kv.mantissa == 0.0 ? Complex(0.0) : Ldexp(kv.mantissa, kv.exponent - near.exponent);
-  out.f = out.d + out.kn;
-  if (!std::isfinite(out.f.real()) || !std::isfinite(out.f.imag())) out.finite = false;
+  EvaluateCharacteristicValue(loop, s, gain, &out);
   return out;
 }
 
-std::vector<int> Assign(const std::vector<std::vector<double>>& cost) {
-  // Kuhn-Munkres with potentials (1-based internally).
-  const int n = static_cast<int>(cost.size());
-  if (n == 0) return {};
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> u(static_cast<std::size_t>(n) + 1, 0.0), v(u);
-  std::vector<int> p(static_cast<std::size_t>(n) + 1, 0), way(p);
-  auto at = [&](int i, int j) {
-    return cost[static_cast<std::size_t>(i - 1)][static_cast<std::size_t>(j - 1)];
-  };
-  for (int i = 1; i <= n; ++i) {
-    p[0] = i;
-    int j0 = 0;
-    std::vector<double> minv(static_cast<std::size_t>(n) + 1, inf);
-    std::vector<char> used(static_cast<std::size_t>(n) + 1, 0);
-    do {
-      used[static_cast<std::size_t>(j0)] = 1;
-      const int i0 = p[static_cast<std::size_t>(j0)];
-      double delta = inf;
-      int j1 = 0;
-      for (int j = 1; j <= n; ++j) {
-        const auto ju = static_cast<std::size_t>(j);
-        if (used[ju]) continue;
-        const double cur = at(i0, j) - u[static_cast<std::size_t>(i0)] - v[ju];
-        if (cur < minv[ju]) {
-          minv[ju] = cur;
-          way[ju] = j0;
-        }
-        if (minv[ju] < delta) {
-          delta = minv[ju];
-          j1 = j;
-        }
-      }
-      LOCUS_ASSERT(j1 != 0, "assignment: cost matrix must be finite");
-      for (int j = 0; j <= n; ++j) {
-        const auto ju = static_cast<std::size_t>(j);
-        if (used[ju]) {
-          u[static_cast<std::size_t>(p[ju])] += delta;
-          v[ju] -= delta;
-        } else {
-          minv[ju] -= delta;
-        }
-      }
-      j0 = j1;
-    } while (p[static_cast<std::size_t>(j0)] != 0);
-    do {
-      const int j1 = way[static_cast<std::size_t>(j0)];
-      p[static_cast<std::size_t>(j0)] = p[static_cast<std::size_t>(j1)];
-      j0 = j1;
-    } while (j0 != 0);
-  }
-  std::vector<int> column(static_cast<std::size_t>(n), -1);
-  for (int j = 1; j <= n; ++j) {
-    const int row = p[static_cast<std::size_t>(j)];
-    if (row > 0) column[static_cast<std::size_t>(row - 1)] = j - 1;
-  }
-  return column;
+void EvaluateCharacteristicValue(const LoopData& loop, Complex s, double gain, CharValue* cv) {
+  const ScaledComplex dv = loop.fden.Value(s);
+  ScaledComplex kv = loop.fnum.Value(s);
+  kv.mantissa *= gain;
+  cv->d = Ldexp(dv.mantissa, dv.exponent - cv->exponent);
+  cv->kn = kv.mantissa == 0.0 ? Complex(0.0) : Ldexp(kv.mantissa, kv.exponent - cv->exponent);
+  cv->f = cv->d + cv->kn;
+  if (!std::isfinite(cv->f.real()) || !std::isfinite(cv->f.imag())) cv->finite = false;
 }
 
 double NormalizeDeg(double deg) {

@@ -148,9 +148,14 @@ double BackwardError(const std::vector<double>& a, Complex z) {
 bool DiscsDisjoint(const std::vector<Complex>& centre, const std::vector<double>& radius) {
   for (std::size_t i = 0; i < centre.size(); ++i) {
     if (!(radius[i] < std::numeric_limits<double>::infinity())) return false;
-    for (std::size_t j = i + 1; j < centre.size(); ++j)
-      if (!(Modulus(centre[i] - centre[j]) > (radius[i] + radius[j]) * (1.0 + 4.0 * kEps)))
-        return false;
+    for (std::size_t j = i + 1; j < centre.size(); ++j) {
+      const Complex d = centre[i] - centre[j];
+      const double apart = (radius[i] + radius[j]) * (1.0 + 4.0 * kEps);
+      // |d| >= max(|Re d|, |Im d|) as Modulus rounds it too (sqrt(fl(x^2) + y^2) >= |x|): the
+      // test passes without the square root when a component alone exceeds the sum.
+      if (std::max(std::abs(d.real()), std::abs(d.imag())) > apart) continue;
+      if (!(Modulus(d) > apart)) return false;
+    }
   }
   return true;
 }

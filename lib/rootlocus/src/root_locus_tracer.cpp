@@ -52,9 +52,9 @@ std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, do
   const Complex start = s;
   CharValue last;
   for (int it = 0; it < kNewtonIterations; ++it) {
-    const CharValue cv = EvaluateCharacteristic(loop_, s, gain);
+    EvaluateCharacteristic(loop_, s, gain, &last);
+    const CharValue& cv = last;
     if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
-    last = cv;
     // Halley's step (f'' is at hand): delta = (f/f') / (1 - (f/f') f''/(2 f')), cubically
     // convergent; Newton's step where the correction term is not small.
     const Complex inv = Reciprocal(cv.f1);
@@ -79,7 +79,8 @@ std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, do
   // The residual at the final s, from the values of D and N there; the tangent and curvature
   // from the derivatives at the last iterate (one step away, a relative error of the order of
   // |f''/f'| times that step: far below anything the step control resolves).
-  const CharValue cv = EvaluateCharacteristicValue(loop_, s, gain, last);
+  EvaluateCharacteristicValue(loop_, s, gain, &last);
+  const CharValue& cv = last;
   if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
   // Accepted on the residual, or when s is a root to within its own rounding (next to a zero at
   // a large gain |s - z| is tiny and the double grid of s limits the residual).
@@ -104,8 +105,6 @@ bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, boo
   const double scale = std::max(loop_.LocalScale(n0.s), loop_.LocalScale(n1.s));
   const double ell = Modulus(n1.s - n0.s);
   const double pc = Modulus(n1.s - guess);
-  double turn = 0.0;
-  if (n0.v != 0.0 && n1.v != 0.0) turn = std::abs(std::arg(n1.v * std::conj(n0.v)));
   double chord = std::max(Curvature(n0), Curvature(n1)) * ell * ell / 8.0;
   if (!law && ell > 0.0) {
     const Complex mid = h * (n0.v - n1.v) / 8.0;
@@ -113,11 +112,23 @@ bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, boo
     chord = std::max(chord, std::abs((mid * std::conj(u)).imag()));
   }
   const double r_chord = chord / (chord_tol * scale);
-  const double r_turn = turn / turn_tol;
   const double r_pc = pc / (pc_tol * ell + 1e-13 * scale);
-  const double f =
-      0.9 * std::min({1.0 / std::sqrt(std::max(r_chord, 1e-12)), 1.0 / std::max(r_turn, 1e-12),
-                      1.0 / std::sqrt(std::max(r_pc, 1e-12))});
+  const double f_chord = 1.0 / std::sqrt(std::max(r_chord, 1e-12));
+  const double f_pc = 1.0 / std::sqrt(std::max(r_pc, 1e-12));
+  // The turning angle |arg w|, w = v1 conj(v0). It is at most |Im w| / Re w where Re w > 0
+  // (atan x <= x): when that bound (with 1e-12 of margin for the rounding of the bound and of
+  // atan2) passes the turn test and its factor exceeds the chord's and the predictor's, the
+  // angle decides neither the test nor the factor (the minimum below) and atan2 is not called.
+  double r_turn = 0.0;
+  if (n0.v != 0.0 && n1.v != 0.0) {
+    const Complex w = n1.v * std::conj(n0.v);
+    const double bound = w.real() > 0.0 ? std::abs(w.imag()) / w.real() / turn_tol * (1.0 + 1e-12)
+                                        : std::numeric_limits<double>::infinity();
+    r_turn = bound <= 1.0 && 1.0 / std::max(bound, 1e-12) > std::min(f_chord, f_pc)
+                 ? 0.0
+                 : std::abs(std::arg(w)) / turn_tol;
+  }
+  const double f = 0.9 * std::min({f_chord, 1.0 / std::max(r_turn, 1e-12), f_pc});
   *factor = std::clamp(f, 0.2, 2.5);
   return r_chord <= 1.0 && r_turn <= 1.0 && r_pc <= 1.0;
 }
@@ -384,13 +395,20 @@ std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag,
 
 std::optional<Tracer::Interpolant> Tracer::Interpolate(const Branch& b, double t,
                                                        double mag) const {
-  // The last node at or before t that is not special (nodes are in ascending t): binary search,
-  // then back over special nodes.
+  // The first node after t (nodes are in ascending t): binary search.
   const auto& nodes = b.nodes;
-  std::size_t i =
+  const auto after =
       static_cast<std::size_t>(std::upper_bound(nodes.begin(), nodes.end(), t,
                                                 [](double x, const Node& n) { return x < n.t; }) -
                                nodes.begin());
+  return InterpolateFrom(b, after, t, mag);
+}
+
+std::optional<Tracer::Interpolant> Tracer::InterpolateFrom(const Branch& b, std::size_t after,
+                                                           double t, double mag) const {
+  // The last node at or before t that is not special: back from `after` over special nodes.
+  const auto& nodes = b.nodes;
+  std::size_t i = after;
   while (i > 0 && nodes[i - 1].special) --i;
   if (i == 0) return std::nullopt;
   --i;
@@ -409,175 +427,6 @@ std::optional<Tracer::Interpolant> Tracer::Interpolate(const Branch& b, double t
             (-2 * tau3 + 3 * tau2) * n1.s + (tau3 - tau2) * h * n1.v;
   }
   return Interpolant{guess, false, &n0, &n1};
-}
-
-void Tracer::Separate(double t_from, double t_to) {
-  // Consecutive points of a branch must be closer to each other than to any other branch at the
-  // first point's gain: a step longer than kSeparation times that distance is split in two.
-  constexpr double kSeparation = 0.8;
-  constexpr int kMaxSplits = 40;
-  constexpr double kNearSlack = 0.1;
-  struct Box {
-    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-    // Whether s is farther than d from the box (squared distances: no hypot in this loop).
-    bool Farther(Complex s, double d) const {
-      const double dx = std::max({x0 - s.real(), 0.0, s.real() - x1});
-      const double dy = std::max({y0 - s.imag(), 0.0, s.imag() - y1});
-      return dx * dx + dy * dy > d * d;
-    }
-  };
-  auto first_index = [&](const Branch& b) {
-    std::size_t k = 0;
-    while (k + 1 < b.nodes.size() && b.nodes[k + 1].t <= t_from) ++k;
-    return k;
-  };
-  std::vector<Box> boxes(branches_.size());
-  for (std::size_t i = 0; i < branches_.size(); ++i) {
-    const Branch& b = branches_[i];
-    double pad = 0.0;
-    for (std::size_t k = first_index(b); k < b.nodes.size() && b.nodes[k].t <= t_to; ++k) {
-      const Complex s = b.nodes[k].s;
-      boxes[i].x0 = std::min(boxes[i].x0, s.real());
-      boxes[i].x1 = std::max(boxes[i].x1, s.real());
-      boxes[i].y0 = std::min(boxes[i].y0, s.imag());
-      boxes[i].y1 = std::max(boxes[i].y1, s.imag());
-      pad = std::max(pad, 4.0 * set_.chord * loop_.LocalScale(s));
-    }
-    boxes[i].x0 -= pad;
-    boxes[i].x1 += pad;
-    boxes[i].y0 -= pad;
-    boxes[i].y1 += pad;
-  }
-  auto covers = [&](const Branch& b, double t) {
-    if (b.nodes.empty() || b.Last().t < t) return false;
-    for (const Node& n : b.nodes)
-      if (!n.special && n.t <= t) return true;
-    return false;
-  };
-  std::vector<char> have_ip(branches_.size()), have_at(branches_.size());
-  std::vector<std::optional<Interpolant>> ips(branches_.size());
-  std::vector<std::optional<Complex>> ats(branches_.size());
-  std::vector<std::pair<double, std::size_t>> near;  // (lower bound of the distance, branch)
-  near.reserve(branches_.size());
-  for (std::size_t i = 0; i < branches_.size(); ++i) {
-    Branch& b = branches_[i];
-    int splits = 0;
-    // The other branches at n0's gain, interpolated and located, kept while n0 stays the same
-    // node (a split shortens the step but moves neither n0 nor the other branches): the same
-    // values a repeated Interpolate or Locate would give.
-    std::size_t cached_k = std::numeric_limits<std::size_t>::max();
-    for (std::size_t k = first_index(b); k + 1 < b.nodes.size() && b.nodes[k + 1].t <= t_to;) {
-      if (Spend(1, b.nodes[k].gain)) return;
-      if (k != cached_k) {
-        std::fill(have_ip.begin(), have_ip.end(), 0);
-        std::fill(have_at.begin(), have_at.end(), 0);
-        cached_k = k;
-      }
-      const Node n0 = b.nodes[k], n1 = b.nodes[k + 1];
-      const double ell = Modulus(n1.s - n0.s);
-      if (n0.special || n1.special || n1.jump || ell == 0.0 || splits >= kMaxSplits) {
-        if (splits >= kMaxSplits) {
-          Note("a step at K = " + locus::Format(n0.gain) +
-               " could not be split until it was shorter than the distance to the next branch");
-        }
-        ++k;
-        splits = 0;
-        continue;
-      }
-      double dmin = std::numeric_limits<double>::infinity();
-      for (std::size_t j = 0; j < branches_.size(); ++j) {
-        const Branch& other = branches_[j];
-        if (j == i || other.nodes.size() < 2) continue;
-        if (other.nodes[0].special && other.nodes[1].t > n0.t && other.pole >= 0) {
-          // Not started yet at this gain: on its start expansion from the pole.
-          const Factor& p = loop_.fden.factors[static_cast<std::size_t>(other.pole)];
-          const double ratio = std::abs(n0.gain / other.nodes[1].gain);
-          const Complex s =
-              p.root + (other.nodes[1].s - p.root) *
-                           (p.multiplicity == 1 ? ratio : std::pow(ratio, 1.0 / p.multiplicity));
-          dmin = std::min(dmin, Modulus(s - n0.s));
-          continue;
-        }
-        // Farther than ell / kSeparation = 1.25 ell: passes the split test whatever its
-        // located point (a bound of ell let a branch 1 to 1.25 steps away go unchecked).
-        if (boxes[j].Farther(n0.s, ell / kSeparation) || !covers(other, n0.t)) continue;
-        // The interpolated position (within the chord tolerance of the branch, margin 4x) is
-        // enough where it is clearly far; the corrected one where the test could go either way.
-        if (!have_ip[j]) {
-          ips[j] = Interpolate(other, n0.t, std::abs(n0.gain));
-          have_ip[j] = 1;
-        }
-        const std::optional<Interpolant>& ip = ips[j];
-        if (!ip) continue;  // nothing to locate there either
-        const double margin = 4.0 * set_.chord * loop_.LocalScale(ip->s);
-        const double far = Modulus(ip->s - n0.s) - margin;
-        if (ip->exact || far * kSeparation >= 1.25 * ell) {
-          dmin = std::min(dmin, ip->exact ? Modulus(ip->s - n0.s) : far);
-          continue;
-        }
-        // The other branch is, between its two nodes around n0's gain, within its chord error
-        // (at most chord * scale) of their segment: when the padded box of that segment is
-        // farther than ell / kSeparation from n0, so is the located point, and a distance of at
-        // least 1.25 ell changes neither the split test nor where a split goes (0.7 dmin >
-        // 0.5 ell): no Newton polish needed.
-        Box local;
-        for (const Node* n : {ip->n0, ip->n1}) {
-          const double pad = 4.0 * set_.chord * loop_.LocalScale(n->s);
-          local.x0 = std::min(local.x0, n->s.real() - pad);
-          local.x1 = std::max(local.x1, n->s.real() + pad);
-          local.y0 = std::min(local.y0, n->s.imag() - pad);
-          local.y1 = std::max(local.y1, n->s.imag() + pad);
-        }
-        if (local.Farther(n0.s, ell / kSeparation)) continue;
-        near.emplace_back(far, j);
-      }
-      // The branches that need their corrected point, nearest first by the lower bound `far`:
-      // one whose bound is beyond both the nearest located distance and 1.25 ell changes neither
-      // dmin where it decides anything (it is then not the nearest, or too far to split or to
-      // move the split) nor the split test, so it is not polished (kNearSlack ell of margin for
-      // interpolants off by more than the chord margin, law leaps along an asymptote).
-      std::sort(near.begin(), near.end());
-      for (const auto& [far, j] : near) {
-        if (far - kNearSlack * ell >= std::min(dmin, ell / kSeparation)) break;
-        if (!have_at[j]) {
-          ats[j] = Locate(branches_[j], n0.t, std::abs(n0.gain));
-          have_at[j] = 1;
-        }
-        if (const std::optional<Complex>& s = ats[j]) dmin = std::min(dmin, Modulus(*s - n0.s));
-      }
-      near.clear();
-      if (ell <= kSeparation * dmin) {
-        ++k;
-        splits = 0;
-        continue;
-      }
-      // Split where the predicted curve is 0.7 dmin away from n0 (bisection on the predictor).
-      auto predict = [&](double t) {
-        if (n1.law) return n1.law->Predict(n0.s, n0.gain, Gain(std::exp(t)));
-        const double h = n1.t - n0.t, tau = (t - n0.t) / h;
-        const double tau2 = tau * tau, tau3 = tau2 * tau;
-        return (2 * tau3 - 3 * tau2 + 1) * n0.s + (tau3 - 2 * tau2 + tau) * h * n0.v +
-               (-2 * tau3 + 3 * tau2) * n1.s + (tau3 - tau2) * h * n1.v;
-      };
-      const double want = std::min(0.7 * dmin, 0.5 * ell);
-      double lo = n0.t, hi = n1.t;
-      for (int it = 0; it < 50; ++it) {
-        const double t = 0.5 * (lo + hi);
-        (Modulus(predict(t) - n0.s) < want ? lo : hi) = t;
-      }
-      const double t_mid = lo > n0.t ? lo : 0.5 * (n0.t + n1.t);
-      const double mag_mid = std::exp(t_mid);
-      const Complex guess = predict(t_mid);
-      std::optional<Node> mid = Correct(guess, t_mid, Gain(mag_mid), n0.real && n1.real, ell);
-      if (!mid) {
-        splits = kMaxSplits;
-        continue;
-      }
-      mid->law = n1.law;
-      b.nodes.insert(b.nodes.begin() + static_cast<long>(k) + 1, *mid);
-      ++splits;
-    }
-  }
 }
 
 }  // namespace locus::detail::trace

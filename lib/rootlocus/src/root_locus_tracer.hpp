@@ -164,6 +164,14 @@ class Tracer {
     const Node* n1 = nullptr;
   };
   std::optional<Interpolant> Interpolate(const Branch& b, double t, double mag) const;
+  /// Interpolate with the index of b's first node after t given (`after`: nodes[after - 1].t
+  /// <= t < nodes[after].t).
+  std::optional<Interpolant> InterpolateFrom(const Branch& b, std::size_t after, double t,
+                                             double mag) const;
+  /// Whether Separate may skip branch b at t (first node after t: `after`) for a point s and
+  /// split distance d: its interpolant, less Separate's margin, and the branch between the two
+  /// nodes around t are both provably farther than d from s (false: not decided).
+  bool FarBetween(const Branch& b, std::size_t after, Complex s, double d) const;
   /// The corrected point of branch b at t (the interpolant polished by Newton at that gain).
   /// D and K N at a located point, over a common power of two 2^exponent, when the corrector
   /// evaluated them there (known), for Certify.
