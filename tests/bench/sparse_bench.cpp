@@ -6,18 +6,20 @@
 // difference printed). Peak memory: each case runs once more in a forked child and reports the
 // child's peak resident set (getrusage ru_maxrss) minus that of a child that does nothing.
 //
-// BM_SparseRefactor (one thread, 10,000 states): the response as computed since issue 25 (each
-// frequency refactored with its bucket's anchor pivots, SparseResponseOptions::refactor = true)
-// against the method before (a fresh KLU factorization and solve per frequency, refactor =
-// false), in the same run, on two chains: "bench" (the chain above, 1e-3 .. 3 rad/s) and
-// "README" (mass-chain:5000,m=0.0002,k=455945.4,c=607.9,ends=free,output=velocity, the
-// README's 10,000-state chain, on 1e-2 .. 1e3 rad/s). Thread CPU time (clock_gettime
-// CLOCK_THREAD_CPUTIME_ID, what one core spends whatever the machine's load) and wall time per
-// frequency; the factor's nonzeros (L + U) and the kernel's flops per frequency (FactorFlops),
-// both per nonzero; the fallback counts; the largest relative difference from the fresh
-// factorization and of each from the modal closed form (long double), where |G| >= 1e-8 of its
-// peak. The chains and the closed form: tests/support/mass_chain_modal.hpp (shared with
-// tests/sparse/refactor_test.cpp).
+// BM_SparseRefactor (one thread, 10,000 states): four methods in the same run, each on a new
+// evaluator: a fresh KLU factorization and solve per frequency (SparseResponseOptions::refactor
+// = false, the method before issue 25) and the refactorization with its bucket's anchor pivots
+// (refactor = true), each without and with iterative refinement (refine = false / true; true
+// is the default), on two chains: "bench" (the chain above, 1e-3 .. 3 rad/s) and "README"
+// (mass-chain:5000,m=0.0002,k=455945.4,c=607.9,ends=free,output=velocity, the README's
+// 10,000-state chain, on 1e-2 .. 1e3 rad/s). Thread CPU time (clock_gettime
+// CLOCK_THREAD_CPUTIME_ID, what one core spends whatever the machine's load) and wall time;
+// the factor's nonzeros (L + U), time and the kernel's flops per nonzero (FactorFlops); the
+// counts (fallbacks, refinement residuals, unconverged frequencies); the largest relative error
+// of each method from the chain's recurrence closed form (long double; it stays accurate where
+// the modal sum cancels) where |G| >= 1e-8 of its peak, and the errors at 0.01, 0.1 and 0.356
+// rad/s. The chains and the closed forms: tests/support/mass_chain_modal.hpp (shared with
+// tests/sparse/refactor_test.cpp and refine_test.cpp).
 //
 // Run: build/<preset>/bin/sparse_bench (--benchmark_filter=Refactor for the one-thread table)
 #include <benchmark/benchmark.h>
@@ -160,11 +162,30 @@ double ThreadSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+// The four ways of computing the response: a fresh factorization per frequency or the
+// refactorization, each without and with iterative refinement (SparseResponseOptions).
+constexpr int kMethods = 4;
+constexpr const char* kMethodNames[kMethods] = {"fresh", "fresh+IR", "refactor", "refactor+IR"};
+locus::SparseResponseOptions MethodOptions(int method) {
+  locus::SparseResponseOptions o;
+  o.threads = 1;
+  o.refactor = method >= 2;
+  o.refine = method % 2 == 1;
+  return o;
+}
+
+// The three frequencies at which README.md quotes the errors of the stiff chain.
+constexpr double kQuoted[3] = {0.01, 0.1, 0.356};
+
 struct RefactorRow {
-  double fresh_cpu = 0.0, fresh_wall = 0.0, refactor_cpu = 0.0, refactor_wall = 0.0;
-  double diff = 0.0, fresh_err = 0.0, refactor_err = 0.0, resolved_diff = 0.0;
-  long nnz = 0, flops = 0, resolved = 0, unresolved = 0;
-  locus::SparseFrequencyEvaluator::FactorCounts counts;
+  double cpu[kMethods] = {}, wall[kMethods] = {};
+  // max relative error from the closed form (the recurrence, long double) over the grid where
+  // |G| >= 1e-8 of its peak, and at kQuoted.
+  double err[kMethods] = {}, quoted[kMethods][3] = {};
+  double diff = 0.0;  // max |refactor - fresh| / |fresh| (both unrefined), as before
+  long nnz = 0, flops = 0;
+  locus::SparseFrequencyEvaluator::FactorCounts counts;  // of refactor+IR
+  locus::SparseResponseAccuracy accuracy;                // of refactor+IR
 };
 std::map<int, RefactorRow>& RefactorRows() {
   static std::map<int, RefactorRow> rows;
@@ -182,60 +203,49 @@ void BM_SparseRefactor(benchmark::State& state) {
     }
   }
   const locus::SparseStateSpace g = locus::MassChain(o);
-  locus::SparseResponseOptions fresh_options, refactor_options;
-  fresh_options.threads = refactor_options.threads = 1;
-  fresh_options.refactor = false;
   RefactorRow& row = RefactorRows()[which];
-  std::vector<Complex> fresh, refactored;
+  std::vector<Complex> values[kMethods];
   for (auto _ : state) {
-    const locus::SparseFrequencyEvaluator ev(g);
-    auto c0 = ThreadSeconds();
-    auto t0 = std::chrono::steady_clock::now();
-    fresh = ev.Responses(w, fresh_options);
-    row.fresh_cpu = ThreadSeconds() - c0;
-    row.fresh_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const locus::SparseFrequencyEvaluator::FactorCounts before = ev.Counts();
-    c0 = ThreadSeconds();
-    t0 = std::chrono::steady_clock::now();
-    refactored = ev.Responses(w, refactor_options);
-    row.refactor_cpu = ThreadSeconds() - c0;
-    row.refactor_wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    row.counts = ev.Counts();
-    row.counts.fresh -= before.fresh;
-    row.nnz = ev.FactorNonzeros();
-    row.flops = ev.FactorFlops();
-  }
-  double top = 0.0;
-  for (const Complex& f : fresh) top = std::max(top, std::abs(f));
-  for (std::size_t i = 0; i < w.size(); ++i) {
-    if (std::abs(fresh[i]) < 1e-8 * top) continue;
-    const Complex modal = locus::testing::MassChainModalResponse(o, w[i]);
-    row.diff = std::max(row.diff, std::abs(refactored[i] - fresh[i]) / std::abs(fresh[i]));
-    row.fresh_err = std::max(row.fresh_err, std::abs(fresh[i] - modal) / std::abs(modal));
-    row.refactor_err =
-        std::max(row.refactor_err, std::abs(refactored[i] - modal) / std::abs(modal));
-    // Where the fresh factorization itself is within 1e-6 of the closed form: the frequencies
-    // at which double precision determines the response (the stiff free chain's pencil is
-    // singular at w = 0, and at its lowest frequencies neither path has 6 digits).
-    if (std::abs(fresh[i] - modal) <= 1e-6 * std::abs(modal)) {
-      row.resolved_diff =
-          std::max(row.resolved_diff, std::abs(refactored[i] - fresh[i]) / std::abs(fresh[i]));
-      ++row.resolved;
-    } else {
-      ++row.unresolved;
+    for (int m = 0; m < kMethods; ++m) {
+      const locus::SparseFrequencyEvaluator ev(g);
+      const auto c0 = ThreadSeconds();
+      const auto t0 = std::chrono::steady_clock::now();
+      values[m] = ev.Responses(w, MethodOptions(m), m == 3 ? &row.accuracy : nullptr);
+      row.cpu[m] = ThreadSeconds() - c0;
+      row.wall[m] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (m == 3) {
+        row.counts = ev.Counts();
+        row.nnz = ev.FactorNonzeros();
+        row.flops = ev.FactorFlops();
+      }
+      std::vector<double> quoted(std::begin(kQuoted), std::end(kQuoted));
+      const std::vector<Complex> at = ev.Responses(quoted, MethodOptions(m));
+      for (int q = 0; q < 3; ++q) {
+        const Complex exact = locus::testing::MassChainRecurrenceResponse(o, kQuoted[q]);
+        row.quoted[m][q] = std::abs(at[q] - exact) / std::abs(exact);
+      }
     }
   }
-  state.counters["fresh_us_per_freq"] = 1e6 * row.fresh_cpu / kFrequencies;
-  state.counters["refactor_us_per_freq"] = 1e6 * row.refactor_cpu / kFrequencies;
-  state.counters["fresh/refactor"] = row.fresh_cpu / row.refactor_cpu;
+  std::vector<Complex> exact(w.size());
+  double top = 0.0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    exact[i] = locus::testing::MassChainRecurrenceResponse(o, w[i]);
+    top = std::max(top, std::abs(exact[i]));
+  }
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (std::abs(exact[i]) < 1e-8 * top) continue;
+    for (int m = 0; m < kMethods; ++m) {
+      row.err[m] = std::max(row.err[m], std::abs(values[m][i] - exact[i]) / std::abs(exact[i]));
+    }
+    row.diff = std::max(row.diff, std::abs(values[2][i] - values[0][i]) / std::abs(values[0][i]));
+  }
+  state.counters["refactor+IR_us_per_freq"] = 1e6 * row.cpu[3] / kFrequencies;
+  state.counters["refactor_us_per_freq"] = 1e6 * row.cpu[2] / kFrequencies;
+  state.counters["fresh_us_per_freq"] = 1e6 * row.cpu[0] / kFrequencies;
   state.counters["lu_nnz"] = static_cast<double>(row.nnz);
-  state.counters["ns_per_nnz"] =
-      1e9 * row.refactor_cpu / kFrequencies / static_cast<double>(row.nnz);
-  state.counters["flops_per_nnz"] = static_cast<double>(row.flops) / static_cast<double>(row.nnz);
   state.counters["fallbacks"] = static_cast<double>(row.counts.fallbacks);
-  state.counters["max_rel_diff"] = row.diff;
-  state.counters["max_rel_diff_resolved"] = row.resolved_diff;
+  state.counters["ir_steps"] = static_cast<double>(row.counts.refinement_steps);
+  state.counters["max_err_refactor+IR"] = row.err[3];
 }
 
 BENCHMARK(BM_SparseRefactor)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
@@ -278,29 +288,30 @@ int main(int argc, char** argv) {
   }
   if (!RefactorRows().empty()) {
     std::printf(
-        "\n10,000 states, %d frequencies, one thread (thread CPU time; wall in brackets): a "
-        "fresh factorization per frequency vs refactorization\n",
-        kFrequencies);
-    std::printf("%-7s %19s %19s %7s %7s %7s %8s %9s %9s %9s %10s %10s %10s\n", "chain",
-                "fresh_s [wall]", "refactor_s [wall]", "ratio", "lu_nnz", "ns/nnz", "flop/nnz",
-                "refactor", "fallback", "fresh_kl", "diff", "err_fresh", "err_refac");
-    std::printf(
-        "%-7s (diff: max |refactored - fresh| / |fresh|; err_*: max relative error from the "
-        "modal closed form; diff_resolved over the frequencies where err_fresh <= 1e-6)\n",
-        "");
+        "\n10,000 states, %d frequencies, one thread: thread CPU time [wall] of each method (IR: "
+        "iterative refinement), max relative error from the closed form (the recurrence of "
+        "tests/support/mass_chain_modal.hpp, long double) where |G| >= 1e-8 of its peak, and at "
+        "%g, %g, %g rad/s\n",
+        kFrequencies, kQuoted[0], kQuoted[1], kQuoted[2]);
     for (const auto& [which, r] : RefactorRows()) {
       std::printf(
-          "%-7s %8.4f [%7.4f] %8.4f [%7.4f] %7.1f %7ld %7.2f %8.1f %9ld %9ld %9ld %10.2e %10.2e "
-          "%10.2e\n",
-          which == 0 ? "bench" : "README", r.fresh_cpu, r.fresh_wall, r.refactor_cpu,
-          r.refactor_wall, r.fresh_cpu / r.refactor_cpu, r.nnz,
-          1e9 * r.refactor_cpu / kFrequencies / static_cast<double>(r.nnz),
+          "%s chain: L+U nonzeros %ld, %.2f ns and %.1f flops (factor) per nonzero and "
+          "frequency (refactor+IR), refactored %ld, fallbacks %ld, refined %ld in %ld "
+          "residuals, unconverged %ld; refactor vs fresh (unrefined) %.2e\n",
+          which == 0 ? "bench" : "README", r.nnz,
+          1e9 * r.cpu[3] / kFrequencies / static_cast<double>(r.nnz),
           static_cast<double>(r.flops) / static_cast<double>(r.nnz), r.counts.refactored,
-          r.counts.fallbacks, r.counts.fresh, r.diff, r.fresh_err, r.refactor_err);
-      std::printf(
-          "%-7s diff_resolved %.2e over %ld frequencies (%ld where err_fresh > 1e-6; |G| < 1e-8 of "
-          "its peak skipped)\n",
-          "", r.resolved_diff, r.resolved, r.unresolved);
+          r.counts.fallbacks, r.counts.refined, r.counts.refinement_steps, r.counts.unconverged,
+          r.diff);
+      std::printf("  %-12s %9s %9s %10s %10s %10s %10s\n", "method", "cpu_s", "wall_s", "max_err",
+                  "err@0.01", "err@0.1", "err@0.356");
+      for (int m = 0; m < kMethods; ++m) {
+        std::printf("  %-12s %9.4f %9.4f %10.2e %10.2e %10.2e %10.2e\n", kMethodNames[m], r.cpu[m],
+                    r.wall[m], r.err[m], r.quoted[m][0], r.quoted[m][1], r.quoted[m][2]);
+      }
+      std::printf("  refactor+IR: worst estimated error %.2e at %g rad/s%s%s\n",
+                  r.accuracy.worst_estimate, r.accuracy.worst_omega_rad_s,
+                  r.accuracy.message.empty() ? "" : "; ", r.accuracy.message.c_str());
     }
   }
   return 0;

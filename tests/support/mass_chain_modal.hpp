@@ -1,5 +1,6 @@
 // The mass chains of the sparse refactorization tests and of tests/bench/sparse_bench.cpp, and
-// the chain's modal closed form (independent of any factorization), in one place.
+// two closed forms of the chain's response (independent of any factorization): the modal sum
+// and the recurrence of the chain's equations, in one place.
 //
 // Modal form of the chain (locus/sparse/sparse_state_space.hpp): with orthonormal eigenvectors
 // phi_j of the Laplacian (fixed ends: sqrt(2/(n+1)) sin(i j pi/(n+1)), j = 1..n; free ends:
@@ -9,6 +10,7 @@
 // summed in long double.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -69,6 +71,49 @@ inline Complex MassChainModalResponse(const MassChainOptions& o, double w) {
   if (o.velocity_output) sum *= s;
   sum *= o.gain;
   return {static_cast<double>(sum.real()), static_cast<double>(sum.imag())};
+}
+
+/// G(j w) of the chain by the exact recurrence of its equations, in long double: an independent
+/// closed form that stays accurate where the modal sum cancels (above the first modes, where
+/// |G| is many orders below its terms: at 1000 rad/s the README chain's |G| is 2.9e-17 and its
+/// modal sum in long double is off by 3.6e-5). With z = m s^2 and e = c s + k - mu m s^2 the
+/// equations are z q_i + e (L q)_i = f delta_i1 (M s^2 + C s + K = z I + e L). Set q_n = 1 and
+/// march towards the force in the differences d_i = q_i - q_(i+1) (no cancellation when the
+/// masses move nearly together, at low frequency): (L q)_i = d_i - d_(i-1), so row i gives
+/// d_(i-1) = d_i + (z / e) q_i and q_(i-1) = q_i + d_(i-1), from d_n = 0 (free end) or q_n (a
+/// wall: q_(n+1) = 0); row 1 gives f = z q_1 + e (d_1 - d_0), d_0 = 0 (free) or -q_1 (wall).
+/// Then G = gain s^r q_n / f. The marched solution is the one that grows towards the force, so
+/// rounding errors do not grow (relative error about n * 1e-19). Rescaled as it goes (|q| can
+/// pass 1e4932 above the band).
+inline Complex MassChainRecurrenceResponse(const MassChainOptions& o, double w) {
+  using LComplex = std::complex<long double>;
+  const int n = o.masses;
+  const LComplex s(0.0L, w);
+  const long double m = o.mass_kg;
+  const LComplex z = m * s * s;
+  const LComplex e = static_cast<long double>(o.damping_n_s_m) * s +
+                     static_cast<long double>(o.stiffness_n_m) -
+                     static_cast<long double>(o.mass_coupling) * m * s * s;
+  const LComplex ratio = z / e;
+  LComplex q = 1.0L;                              // q_i, from i = n down
+  LComplex d = o.free_ends ? LComplex(0.0L) : q;  // d_i
+  long double log_scale = 0.0L;                   // q_n = exp(-log_scale) after rescaling
+  for (int i = n; i >= 2; --i) {
+    d += ratio * q;  // d_(i-1)
+    q += d;          // q_(i-1)
+    const long double big = std::max(std::abs(q), std::abs(d));
+    if (big > 1e100L) {
+      q /= big;
+      d /= big;
+      log_scale += std::log(big);
+    }
+  }
+  const LComplex d0 = o.free_ends ? LComplex(0.0L) : -q;
+  const LComplex f = z * q + e * (d - d0);
+  LComplex g = std::exp(-log_scale) / f;
+  if (o.velocity_output) g *= s;
+  g *= static_cast<long double>(o.gain);
+  return {static_cast<double>(g.real()), static_cast<double>(g.imag())};
 }
 
 }  // namespace locus::testing

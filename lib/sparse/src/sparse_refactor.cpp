@@ -6,41 +6,16 @@
 #include <cmath>
 #include <limits>
 
+#include "double_double.hpp"
 #include "locus/core/detail/vector_math.hpp"
 #include "locus/sparse/tolerances.hpp"
+#include "sparse_lanes.hpp"
 
 namespace locus::detail {
 
 namespace {
 
-constexpr int kLanes = PivotedLu::kLanes;
-using Block = PivotedLu::Block;
-
-// Four doubles as one value (locus::detail::Double4: one AVX2 register, two SSE2 ones), and
-// a lane mask (-1 where true, 0 where false).
-using V = Double4;
-using Mask = decltype(V{} < V{});
-constexpr int kWidth = 4;
-// kLanes = kGroups x kWidth lanes: kGroups independent chains of vector operations (1 group
-// measured best on the 10,000-state chains: 2 no faster, 3 and 4 slower; README.md).
-constexpr int kGroups = kLanes / kWidth;
-static_assert(kWidth == 4 && kGroups * kWidth == kLanes);
-// kLanes complex numbers, and kLanes reals or masks.
-struct C {
-  V re[kGroups], im[kGroups];
-};
-struct R {
-  V x[kGroups];
-};
-struct B {
-  Mask x[kGroups];
-};
-static_assert(alignof(C) <= alignof(Block));
-// Blocks that hold `count` values of type T.
-template <typename T>
-std::size_t BlocksFor(std::size_t count) {
-  return (count * sizeof(T) + sizeof(Block) - 1) / sizeof(Block);
-}
+using namespace lanes;  // NOLINT: the kernel's lane types
 
 // The captured pattern and arrays, for the kernel.
 struct Pattern {
@@ -51,22 +26,11 @@ struct Pattern {
   const int* fill;
   int fills;
   C *v, *y, *z;
+  R* scale;  // per row, the lanes' r_i (for Refine)
 };
 
 // Lane loops: for every group h (unrolled by the compiler).
 #define LOCUS_LANES for (int h = 0; h < kGroups; ++h)
-
-// Whether any lane, or every lane, of a mask is set (an OR / AND of the lanes, no branches).
-bool Any(const B& m) {
-  Mask t = m.x[0];
-  for (int h = 1; h < kGroups; ++h) t |= m.x[h];
-  return ((t[0] | t[1]) | (t[2] | t[3])) != 0;
-}
-bool All(const B& m) {
-  Mask t = m.x[0];
-  for (int h = 1; h < kGroups; ++h) t &= m.x[h];
-  return ((t[0] & t[1]) & (t[2] & t[3])) != 0;
-}
 
 // The row-scaled matrix M on the factor's slots (v; fill slots zero), and y = R P b. Lanes with an
 // empty row or a scale outside the doubles are set in *bad.
@@ -106,6 +70,7 @@ bool All(const B& m) {
       }
     }
     LOCUS_LANES bad->x[h] |= ~(r.x[h] > 0.0) | ~(r.x[h] <= huge);
+    s.scale[i] = r;
     for (int c = s.real_p[i]; c < s.real_p[i + 1]; ++c) {
       C& m = s.v[s.real_slot[c]];
       LOCUS_LANES {
@@ -201,6 +166,9 @@ bool All(const B& m) {
         }
       }
     }
+    // 1 / u_jj into the diagonal's slot (the pivot is not read again), for Refine's back
+    // substitution.
+    v[diag[j]] = inv;
     const C& yj = y[j];
     LOCUS_LANES {
       const V vr = acc.re[h] * inv.re[h] - acc.im[h] * inv.im[h];
@@ -250,11 +218,6 @@ LOCUS_AVX2_CLONES void Run(const Pattern& s, const double* w, double* g_re, doub
     g_im[l] = g.im[l / kWidth][l % kWidth];
     ok[l] = bad.x[l / kWidth][l % kWidth] == 0;
   }
-}
-
-template <typename T>
-T* As(PivotedLu::Scratch& blocks) {
-  return reinterpret_cast<T*>(blocks.Data());
 }
 
 }  // namespace
@@ -376,6 +339,37 @@ bool PivotedLu::Capture(const int* ap, const int* ai, const double* re, const do
   v_.Reserve(BlocksFor<C>(slots));
   y_.Reserve(BlocksFor<C>(un));
   z_.Reserve(BlocksFor<C>(un));
+  scale_.Reserve(BlocksFor<R>(un));
+  // For Refine: each entry's column and the splits of its values; c's nonzeros.
+  std::vector<int> col_of(slots);
+  for (int j = 0; j < n; ++j) {
+    for (int t = colp_[j]; t < colp_[j + 1]; ++t) col_of[static_cast<std::size_t>(t)] = j;
+  }
+  const auto columns = [&](const std::vector<int>& slot, std::vector<int>* col) {
+    col->resize(slot.size());
+    for (std::size_t k = 0; k < slot.size(); ++k) (*col)[k] = col_of[slot[k]];
+  };
+  columns(real_slot_, &real_col_);
+  columns(imag_slot_, &imag_col_);
+  columns(both_slot_, &both_col_);
+  const auto splits = [](const std::vector<double>& x, std::vector<double>* hi,
+                         std::vector<double>* lo) {
+    hi->resize(x.size());
+    lo->resize(x.size());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const Split<double> sp = SplitOf(x[k]);
+      (*hi)[k] = sp.hi;
+      (*lo)[k] = sp.lo;
+    }
+  };
+  splits(real_re_, &real_hi_, &real_lo_);
+  splits(imag_im_, &imag_hi_, &imag_lo_);
+  splits(both_re_, &both_re_hi_, &both_re_lo_);
+  splits(both_im_, &both_im_hi_, &both_im_lo_);
+  qc_nz_.clear();
+  for (int i = 0; i < n; ++i) {
+    if (qc_[i] != 0.0) qc_nz_.push_back(i);
+  }
   const auto updates = static_cast<long>(tgt_.size());
   // Per real entry its division by r_i (1); per imaginary entry w im (twice) and its division
   // (3); per complex entry w im (twice), |m|^2 and two divisions (7); per row b_i / r_i (1). Per
@@ -416,7 +410,8 @@ void PivotedLu::Transfer(const double* w, int count, Complex* g, bool* ok) {
                   .fills = static_cast<int>(fill_.size()),
                   .v = As<C>(v_),
                   .y = As<C>(y_),
-                  .z = As<C>(z_)};
+                  .z = As<C>(z_),
+                  .scale = As<R>(scale_)};
   Run(s, lanes_w, g_re, g_im, lanes_ok);
   for (int l = 0; l < count; ++l) {
     g[l] = Complex(g_re[l], g_im[l]);

@@ -54,6 +54,7 @@
 #include <vector>
 
 #include "locus/sparse/sparse_state_space.hpp"
+#include "sparse_refine.hpp"
 
 namespace locus::detail {
 
@@ -80,6 +81,16 @@ class PivotedLu {
   /// g[l] = c^T (j w[l] E - A)^-1 b with the captured pivots for l < count (1 <= count <=
   /// kLanes), ok[l] false (g[l] undefined) where the lane is refused (see the header comment).
   void Transfer(const double* w, int count, Complex* g, bool* ok);
+
+  /// Mixed-precision iterative refinement of the lanes of the last Transfer (the same w and
+  /// count; sparse_refine_lanes.hpp): for the lanes l with want[l], x = U^-1 y from the factors,
+  /// the row scales and y that Transfer leaves (1 / u_jj in the diagonal's slots), then up to
+  /// tol::kSparseRefineMaxSteps times the residual r = b - (j w E - A) x in double-double (the
+  /// pencil's own entries), fused with the forward solve t = L^-1 R r and z^T t, and where
+  /// needed d = U^-1 t and x += d, until RefineControl (sparse_refine.hpp) says the estimated
+  /// error of c^T x is within tol::kSparseRefineTolerance. g[l] := c^T x (double-double dot,
+  /// plus a last z^T t) and the lane's outcome in lane[l]. Overwrites y.
+  void Refine(const double* w, int count, const bool* want, Complex* g, RefineOutcome* lane);
 
   /// The arrays of the kernel (sparse_refactor.cpp): 64-byte blocks, and an array of them
   /// whose contents are undefined until written (no initialization pass).
@@ -115,8 +126,16 @@ class PivotedLu {
   std::vector<int> real_p_, real_slot_, imag_p_, imag_slot_, both_p_, both_slot_;
   std::vector<double> real_re_, real_max_, imag_im_, both_re_, both_im_;
   std::vector<double> pb_, qc_;  // b in the order P, c in the order Q
-  // kLanes complex values per slot (the row-scaled matrix, then the factor) and per row (y, z).
-  Scratch v_, y_, z_;
+  // For the residuals of Refine: each entry's column (in the order Q) and the splits of its
+  // values (double_double.hpp), in the order of the lists above; c's nonzeros (order Q).
+  std::vector<int> real_col_, imag_col_, both_col_, qc_nz_;
+  std::vector<double> real_hi_, real_lo_, imag_hi_, imag_lo_;
+  std::vector<double> both_re_hi_, both_re_lo_, both_im_hi_, both_im_lo_;
+  // kLanes complex values per slot (the row-scaled matrix, then the factor, with 1 / u_jj in
+  // the diagonal's slot) and per row (y, z); per row the lanes' scales r_i (kept by Transfer
+  // for Refine); the splits of the iterate x (which Refine keeps in y) and its residual /
+  // correction.
+  Scratch v_, y_, z_, scale_, xs_, r_;
 };
 
 }  // namespace locus::detail

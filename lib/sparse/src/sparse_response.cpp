@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "locus/core/error.hpp"
+#include "locus/core/format.hpp"
 #include "locus/core/tolerances.hpp"
 #include "locus/sparse/sparse_state_space.hpp"
 #include "sparse_klu.hpp"
@@ -50,8 +51,11 @@ struct SparseFrequencyEvaluator::Impl {
   std::vector<double> re, im;  // the pattern's values: jwE - A = re + j w im per slot
   klu_symbolic* symbolic = nullptr;
   klu_common common{};
+  std::unique_ptr<detail::PencilRows> rows;  // for the residuals of KLU's solves
+  std::vector<int> c_nz;                     // C's nonzeros
   mutable std::atomic<long> factor_nonzeros{0}, factor_flops{0};
   mutable std::atomic<long> fresh{0}, refactored{0}, fallbacks{0};
+  mutable std::atomic<long> refined{0}, refinement_steps{0}, unconverged{0};
 
   // One thread's factorizations: the anchor's pivots, and KLU's numeric object that chooses
   // them (and factors a fallback frequency).
@@ -61,6 +65,7 @@ struct SparseFrequencyEvaluator::Impl {
     double anchor = std::numeric_limits<double>::quiet_NaN();  // NaN: none captured
     PivotedLu at_anchor;
     std::vector<double> interleaved;
+    std::vector<Complex> x, r;  // KLU's refinement: the iterate and the residual
   };
   mutable std::mutex pool_mutex;
   mutable std::vector<std::unique_ptr<Worker>> pool;
@@ -99,10 +104,20 @@ struct SparseFrequencyEvaluator::Impl {
     return (cx + model.D()) * std::exp(Complex(0.0, -w * model.Delay()));
   }
 
-  // The method before refactorization: KLU's factorization and solve at w.
-  Complex EvaluateFresh(Worker* worker, double w) const {
+  void Record(const detail::RefineOutcome& outcome, double* estimate) const {
+    refined.fetch_add(1, std::memory_order_relaxed);
+    refinement_steps.fetch_add(outcome.steps, std::memory_order_relaxed);
+    if (!outcome.converged) unconverged.fetch_add(1, std::memory_order_relaxed);
+    *estimate = outcome.estimate;
+  }
+
+  // The method before refactorization: KLU's factorization and solve at w; with `refine`,
+  // refined by double-double residuals and KLU's solves (sparse_refine.hpp).
+  Complex EvaluateFresh(Worker* worker, double w, bool refine, double* estimate) const {
     const int n = model.States();
+    const auto un = static_cast<std::size_t>(n);
     const Complex* z = pattern.valuePtr();
+    *estimate = std::numeric_limits<double>::quiet_NaN();
     fresh.fetch_add(1, std::memory_order_relaxed);
     NumericFactor& f = worker->klu;
     if (!f.Factor([&](std::size_t k) { return Complex(z[k].real(), w * z[k].imag()); })) {
@@ -110,24 +125,68 @@ struct SparseFrequencyEvaluator::Impl {
       return {inf, inf};
     }
     factor_nonzeros.store(f.Nonzeros());
-    std::vector<double>& x = worker->interleaved;
-    x.assign(2 * static_cast<std::size_t>(n), 0.0);
-    for (int i = 0; i < n; ++i) x[2 * static_cast<std::size_t>(i)] = model.B()(i);
-    f.Solve(&x, n);
-    Complex cx(0.0, 0.0);
-    for (int i = 0; i < n; ++i) {
-      const double c = model.C()(i);
-      if (c != 0.0) cx += c * Complex(x[2 * static_cast<std::size_t>(i)], x[2 * i + 1]);
+    std::vector<double>& buffer = worker->interleaved;
+    buffer.assign(2 * un, 0.0);
+    for (int i = 0; i < n; ++i) buffer[2 * static_cast<std::size_t>(i)] = model.B()(i);
+    f.Solve(&buffer, n);
+    std::vector<Complex>& x = worker->x;
+    x.resize(un);
+    for (std::size_t i = 0; i < un; ++i) x[i] = Complex(buffer[2 * i], buffer[2 * i + 1]);
+    const double* c = model.C().data();
+    if (!refine) {
+      Complex cx(0.0, 0.0);
+      for (const int i : c_nz) cx += c[i] * x[static_cast<std::size_t>(i)];
+      return Output(cx, w);
     }
-    return Output(cx, w);
+    std::vector<Complex>& r = worker->r;
+    r.resize(un);
+    detail::RefineOutcome outcome;
+    detail::RefineControl control;
+    double value = std::abs(detail::CompensatedDot(c_nz, c, x.data()));
+    for (;;) {
+      rows->Residual(w, x.data(), model.B().data(), r.data());
+      for (std::size_t i = 0; i < un; ++i) {
+        buffer[2 * i] = r[i].real();
+        buffer[2 * i + 1] = r[i].imag();
+      }
+      f.Solve(&buffer, n);
+      Complex dg(0.0, 0.0), g(0.0, 0.0);
+      for (const int i : c_nz) {
+        const auto k = static_cast<std::size_t>(i);
+        dg += c[i] * Complex(buffer[2 * k], buffer[2 * k + 1]);
+        g += c[i] * x[k];
+      }
+      if (control.Within(std::abs(dg), value, &outcome)) {
+        for (std::size_t i = 0; i < un; ++i) x[i] += Complex(buffer[2 * i], buffer[2 * i + 1]);
+        break;
+      }
+      double dnorm = 0.0, xnorm = 0.0;
+      for (std::size_t i = 0; i < un; ++i) {
+        dnorm = std::max({dnorm, std::abs(buffer[2 * i]), std::abs(buffer[2 * i + 1])});
+        xnorm = std::max({xnorm, std::abs(x[i].real()), std::abs(x[i].imag())});
+      }
+      const double normwise = dnorm == 0.0 ? 0.0 : dnorm / xnorm;
+      const detail::RefineControl::Next next =
+          control.Step(std::abs(dg), value, normwise, &outcome);
+      if (next == detail::RefineControl::Next::kStop) break;
+      for (std::size_t i = 0; i < un; ++i) x[i] += Complex(buffer[2 * i], buffer[2 * i + 1]);
+      value = std::abs(g + dg);
+      if (next == detail::RefineControl::Next::kApplyAndStop) break;
+    }
+    Record(outcome, estimate);
+    return Output(detail::CompensatedDot(c_nz, c, x.data()), w);
   }
 
-  // out[i] = G(j w[i]) for i < count (count <= PivotedLu::kLanes): with `refactor`, the w[i]
-  // must share one anchor (AnchorOf); they are refactored together with its pivots.
-  void Evaluate(Worker* worker, const double* w, int count, Complex* out, bool refactor) const {
+  // out[i] = G(j w[i]) for i < count (count <= PivotedLu::kLanes), estimate[i] its estimated
+  // relative error (SparseResponseAccuracy::estimate): with `refactor`, the w[i] must share one
+  // anchor (AnchorOf); they are refactored together with its pivots.
+  void Evaluate(Worker* worker, const double* w, int count, Complex* out, double* estimate,
+                bool refactor, bool refine) const {
     const int n = model.States();
     if (n == 0 || !refactor || !std::isfinite(w[0])) {
-      for (int i = 0; i < count; ++i) out[i] = Evaluate(worker, w[i], refactor);
+      for (int i = 0; i < count; ++i) {
+        out[i] = Evaluate(worker, w[i], &estimate[i], refactor, refine);
+      }
       return;
     }
     const double anchor = AnchorOf(w[0]);
@@ -137,31 +196,39 @@ struct SparseFrequencyEvaluator::Impl {
     }
     PivotedLu& lu = worker->at_anchor;
     bool ok[PivotedLu::kLanes] = {};
+    detail::RefineOutcome outcome[PivotedLu::kLanes];
     if (lu.Valid()) {
       lu.Transfer(w, count, out, ok);
       factor_nonzeros.store(lu.Nonzeros());
       factor_flops.store(lu.Flops());
+      if (refine && std::any_of(ok, ok + count, [](bool b) { return b; })) {
+        lu.Refine(w, count, ok, out, outcome);
+      }
     }
     for (int i = 0; i < count; ++i) {
       if (ok[i]) {
         refactored.fetch_add(1, std::memory_order_relaxed);
         out[i] = Output(out[i], w[i]);
+        estimate[i] = std::numeric_limits<double>::quiet_NaN();
+        if (refine) Record(outcome[i], &estimate[i]);
       } else {
         // The anchor's pivots fail at w: KLU's partial pivoting at w itself. The anchor's
         // factor stays captured in `lu` for the next frequencies of the bucket.
         fallbacks.fetch_add(1, std::memory_order_relaxed);
-        out[i] = EvaluateFresh(worker, w[i]);
+        out[i] = EvaluateFresh(worker, w[i], refine, &estimate[i]);
       }
     }
   }
 
-  Complex Evaluate(Worker* worker, double w, bool refactor = true) const {
+  Complex Evaluate(Worker* worker, double w, double* estimate, bool refactor = true,
+                   bool refine = true) const {
     const int n = model.States();
+    *estimate = std::numeric_limits<double>::quiet_NaN();
     if (n == 0) return Output(Complex(0.0, 0.0), w);
     if (!std::isfinite(w)) return {std::numeric_limits<double>::quiet_NaN(), 0.0};
-    if (!refactor) return EvaluateFresh(worker, w);
+    if (!refactor) return EvaluateFresh(worker, w, refine, estimate);
     Complex y;
-    Evaluate(worker, &w, 1, &y, true);
+    Evaluate(worker, &w, 1, &y, estimate, true, refine);
     return y;
   }
 };
@@ -194,6 +261,10 @@ SparseFrequencyEvaluator::SparseFrequencyEvaluator(const SparseStateSpace& g)
   impl_->model = g;
   if (g.States() == 0) return;
   impl_->pattern = PencilPattern(g);
+  impl_->rows = std::make_unique<detail::PencilRows>(impl_->pattern);
+  for (int i = 0; i < g.States(); ++i) {
+    if (g.C()(i) != 0.0) impl_->c_nz.push_back(i);
+  }
   const Complex* z = impl_->pattern.valuePtr();
   for (Index k = 0; k < impl_->pattern.nonZeros(); ++k) {
     impl_->re.push_back(z[k].real());
@@ -230,22 +301,62 @@ long SparseFrequencyEvaluator::FactorFlops() const {
 SparseFrequencyEvaluator::FactorCounts SparseFrequencyEvaluator::Counts() const {
   return {.fresh = impl_->fresh.load(),
           .refactored = impl_->refactored.load(),
-          .fallbacks = impl_->fallbacks.load()};
+          .fallbacks = impl_->fallbacks.load(),
+          .refined = impl_->refined.load(),
+          .refinement_steps = impl_->refinement_steps.load(),
+          .unconverged = impl_->unconverged.load()};
 }
 
-Complex SparseFrequencyEvaluator::Response(double omega_rad_s) const {
+Complex SparseFrequencyEvaluator::Response(double omega_rad_s, double* error_estimate) const {
   std::unique_ptr<Impl::Worker> worker = impl_->Take(AnchorOf(omega_rad_s));
-  const Complex y = impl_->Evaluate(worker.get(), omega_rad_s);
+  double estimate = 0.0;
+  const Complex y = impl_->Evaluate(worker.get(), omega_rad_s, &estimate);
   impl_->Give(std::move(worker));
+  if (error_estimate != nullptr) *error_estimate = estimate;
   return y;
 }
 
-std::vector<Complex> SparseFrequencyEvaluator::Responses(
-    const std::vector<double>& omega_rad_s, const SparseResponseOptions& options) const {
+namespace {
+
+void Summarize(const std::vector<double>& omega, SparseResponseAccuracy* accuracy) {
+  accuracy->unconverged = 0;
+  accuracy->worst_estimate = 0.0;
+  accuracy->worst_omega_rad_s = std::numeric_limits<double>::quiet_NaN();
+  accuracy->message.clear();
+  for (std::size_t i = 0; i < omega.size(); ++i) {
+    const double e = accuracy->estimate[i];
+    if (std::isnan(e)) continue;
+    if (!(e <= tol::kSparseRefineTolerance)) ++accuracy->unconverged;
+    if (!(e <= accuracy->worst_estimate)) {
+      accuracy->worst_estimate = e;
+      accuracy->worst_omega_rad_s = omega[i];
+    }
+  }
+  if (accuracy->unconverged > 0) {
+    accuracy->message =
+        "iterative refinement did not reach " + locus::Format(tol::kSparseRefineTolerance, 3) +
+        " at " + std::to_string(accuracy->unconverged) + " of " + std::to_string(omega.size()) +
+        " frequencies; worst estimated relative error " +
+        locus::Format(accuracy->worst_estimate, 3) + " at " +
+        locus::Format(accuracy->worst_omega_rad_s, 6) + " rad/s";
+  }
+}
+
+}  // namespace
+
+std::vector<Complex> SparseFrequencyEvaluator::Responses(const std::vector<double>& omega_rad_s,
+                                                         const SparseResponseOptions& options,
+                                                         SparseResponseAccuracy* accuracy) const {
   std::string why;
   if (!options.IsValid(&why)) throw InputError({.input = "SparseResponseOptions"}, why);
   std::vector<Complex> out(omega_rad_s.size());
-  if (out.empty()) return out;
+  std::vector<double> local_estimate;
+  std::vector<double>& estimate = accuracy != nullptr ? accuracy->estimate : local_estimate;
+  estimate.assign(out.size(), std::numeric_limits<double>::quiet_NaN());
+  if (out.empty()) {
+    if (accuracy != nullptr) Summarize(omega_rad_s, accuracy);
+    return out;
+  }
   int threads =
       options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::clamp(threads, 1, static_cast<int>(out.size()));
@@ -261,7 +372,7 @@ std::vector<Complex> SparseFrequencyEvaluator::Responses(
     if (begin >= end) return;
     std::unique_ptr<Impl::Worker> worker = impl_->Take(AnchorOf(omega_rad_s[order[begin]]));
     // Runs of up to PivotedLu::kLanes frequencies with one anchor, refactored together.
-    double w[PivotedLu::kLanes];
+    double w[PivotedLu::kLanes], e[PivotedLu::kLanes];
     Complex y[PivotedLu::kLanes];
     for (std::size_t i = begin; i < end;) {
       const double anchor = AnchorOf(omega_rad_s[order[i]]);
@@ -275,8 +386,11 @@ std::vector<Complex> SparseFrequencyEvaluator::Responses(
         w[0] = omega_rad_s[order[i]];
         count = 1;
       }
-      impl_->Evaluate(worker.get(), w, count, y, options.refactor);
-      for (int k = 0; k < count; ++k) out[order[i + static_cast<std::size_t>(k)]] = y[k];
+      impl_->Evaluate(worker.get(), w, count, y, e, options.refactor, options.refine);
+      for (int k = 0; k < count; ++k) {
+        out[order[i + static_cast<std::size_t>(k)]] = y[k];
+        estimate[order[i + static_cast<std::size_t>(k)]] = e[k];
+      }
       i += static_cast<std::size_t>(count);
     }
     impl_->Give(std::move(worker));
@@ -284,6 +398,7 @@ std::vector<Complex> SparseFrequencyEvaluator::Responses(
   const std::size_t count = out.size();
   if (threads == 1) {
     work(0, count);
+    if (accuracy != nullptr) Summarize(omega_rad_s, accuracy);
     return out;
   }
   std::vector<std::thread> runners;
@@ -293,6 +408,7 @@ std::vector<Complex> SparseFrequencyEvaluator::Responses(
     runners.emplace_back(work, t * count / t_count, (t + 1) * count / t_count);
   }
   for (auto& th : runners) th.join();
+  if (accuracy != nullptr) Summarize(omega_rad_s, accuracy);
   return out;
 }
 

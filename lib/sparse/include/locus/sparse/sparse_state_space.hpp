@@ -29,6 +29,30 @@
 // anchor's KLU factor and 64 bytes per slot of L + U (four complex values). A singular jwE - A
 // (w on a j omega axis pole) gives inf.
 //
+// Accuracy: both factorizations are backward stable, but jwE - A can be ill-conditioned (the
+// README's stiff free chain at low frequency: entries k/m = 2.3e9 against jw, the rigid-body
+// pivot a difference of large numbers), and then the LU alone is off by cond * u (2.5e-4 at
+// 0.01 rad/s on that chain). So every frequency is refined (SparseResponseOptions::refine, on
+// by default; mixed-precision iterative refinement): x = (LU)^-1 b, then the residual
+// r = b - (jwE - A) x from the model's own entries in double-double (every product's exact
+// error by Dekker's splitting, or by one FMA where the processor has it, the same value either
+// way; two-sum accumulation), the correction with the same LU, x += d, until the estimated
+// relative error of G = c^T x (the last correction of G times the contraction the steps show)
+// is at most tol::kSparseRefineTolerance (1e-10), at most tol::kSparseRefineMaxSteps residuals.
+// It converges while cond * u < 1 (each step multiplies the error by about cond * u); where it
+// does not (no contraction by tol::kSparseRefineContraction, a correction larger than the
+// value, the step cap, a residual that is not finite) the value is the last iterate and the
+// frequency is reported: SparseResponseAccuracy (per frequency estimate, count, worst frequency,
+// message), Response's error_estimate, Counts().unconverged. On the refactorized path the
+// refinement reuses the factors, the row scaling and 1 / u_jj that the kernel leaves, solves
+// x = U^-1 y from the fused forward solve's y, and runs on the kernel's four lanes (each in its
+// own rounding: the value at w still depends on w only). The value returned is c^T x in
+// double-double. The residual is fused with the forward solve L t = R r and with z^T t, the
+// correction of G (z from the kernel), so that a frequency whose first correction is already
+// within the tolerance needs no back substitution. Cost on the README chain: 1,177 residuals
+// for 1,000 frequencies (one at most frequencies, two below about 0.1 rad/s), 0.107 s ->
+// 0.217 s of one core (README.md, "Accuracy of sparse responses").
+//
 // Eigenvalues nearest a point (NearestEigenvalues): shift-and-invert Arnoldi (Spectra's
 // GenEigsComplexShiftSolver) on Re[(A - sigma E)^-1 E] for a complex shift sigma, the operator
 // applied through one KLU complex factorization of A - sigma E (the same symbolic/numeric
@@ -70,6 +94,7 @@
 #include <Eigen/SparseCore>
 #include <complex>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -131,7 +156,29 @@ struct SparseResponseOptions {
   /// false: a fresh KLU factorization (partial pivoting) and KLU's solve at every frequency,
   /// the method before refactorization (for comparisons: tests, sparse_bench).
   bool refactor = true;
+  /// Iterative refinement with double-double residuals (the header comment) at every
+  /// frequency, on either path; false gives the unrefined values of the LU (for comparisons:
+  /// tests, sparse_bench), with no accuracy estimate.
+  bool refine = true;
   bool IsValid(std::string* why) const;
+};
+
+/// How accurate the responses of one Responses call are (the header comment, "Accuracy").
+struct SparseResponseAccuracy {
+  /// Per frequency, in the order given: the estimated relative error of the value (the last
+  /// correction of the refinement relative to the value, which it overestimates by about the
+  /// contraction ratio); NaN where nothing was refined (refine = false, w not finite, jwE - A
+  /// singular at w: the value is inf).
+  std::vector<double> estimate;
+  /// Frequencies whose refinement did not reach tol::kSparseRefineTolerance (a correction that
+  /// did not shrink by tol::kSparseRefineContraction, tol::kSparseRefineMaxSteps reached, or a
+  /// residual that was not finite): their value is the last iterate, `estimate` says how good.
+  long unconverged = 0;
+  double worst_estimate = 0.0;  ///< the largest estimate (0 when none)
+  double worst_omega_rad_s = std::numeric_limits<double>::quiet_NaN();  ///< where
+  /// Empty when every refined frequency converged; else how many did not and the worst one.
+  std::string message;
+  bool Accurate() const { return unconverged == 0; }
 };
 
 /// G(j w) of a sparse model at many frequencies (see the header comment). Thread-safe: every
@@ -144,17 +191,24 @@ class SparseFrequencyEvaluator {
   SparseFrequencyEvaluator(const SparseFrequencyEvaluator&) = delete;
   SparseFrequencyEvaluator& operator=(const SparseFrequencyEvaluator&) = delete;
 
-  Complex Response(double omega_rad_s) const;
+  /// *error_estimate (when given): as SparseResponseAccuracy::estimate.
+  Complex Response(double omega_rad_s, double* error_estimate = nullptr) const;
+  /// *accuracy (when given) receives the accuracy of these values.
   std::vector<Complex> Responses(const std::vector<double>& omega_rad_s,
-                                 const SparseResponseOptions& options = {}) const;
+                                 const SparseResponseOptions& options = {},
+                                 SparseResponseAccuracy* accuracy = nullptr) const;
   /// Nonzeros of the factor L + U of the last factorization (a measure of the fill), 0 before.
   long FactorNonzeros() const;
   /// Factorizations made by this evaluator so far, over all calls: `fresh` KLU factorizations
   /// with partial pivoting (one per anchor a worker takes up, and one per fallback),
   /// `refactored` frequencies computed with their anchor's pivots, `fallbacks` frequencies
-  /// where those pivots failed tol::kRefactorPivotThreshold and that were factored afresh.
+  /// where those pivots failed tol::kRefactorPivotThreshold and that were factored afresh;
+  /// `refined` frequencies iteratively refined, `refinement_steps` their residuals in all,
+  /// `unconverged` those whose refinement did not reach tol::kSparseRefineTolerance (see
+  /// SparseResponseAccuracy).
   struct FactorCounts {
     long fresh = 0, refactored = 0, fallbacks = 0;
+    long refined = 0, refinement_steps = 0, unconverged = 0;
   };
   FactorCounts Counts() const;
   /// Floating-point operations per frequency of the last refactorization with its fused solves

@@ -32,13 +32,41 @@ inline constexpr double kSparseAxisEigenvalue = 1e-9;
 inline constexpr double kRefactorPivotThreshold = 0.01;
 
 /// The refactorized response against a fresh factorization at the same w (KLU, partial
-/// pivoting, SparseResponseOptions::refactor = false): at most this relative difference on
-/// well-conditioned models (tests/sparse/refactor_test.cpp; the 10,000-state benchmark chain:
-/// 1.7e-10). Both are backward stable and differ by rounding amplified by the condition number,
-/// so an ill-conditioned pencil differs more: the README's stiff free 10,000-state chain by up
-/// to 3.6e-6 at 0.356 rad/s, where the fresh factorization's own error from the closed form is
-/// 9e-9 to 4e-7 depending on the pivots (README.md, "Refactorization across frequencies").
+/// pivoting, SparseResponseOptions::refactor = false), both unrefined (refine = false): at
+/// most this relative difference on well-conditioned models (tests/sparse/refactor_test.cpp;
+/// the 10,000-state benchmark chain: 1.7e-10). Both are backward stable and differ by rounding
+/// amplified by the condition number, so an ill-conditioned pencil differs more: the README's
+/// stiff free 10,000-state chain by up to 3.6e-6 at 0.356 rad/s. Refined (the default), both
+/// are within kSparseRefineTolerance of the exact response wherever refinement converges.
 inline constexpr double kRefactorAgreement = 1e-8;
+
+/// Iterative refinement of every sparse frequency response (SparseFrequencyEvaluator, the
+/// refactorized and the fresh path; sparse_state_space.hpp, "Accuracy"): the LU stays in double,
+/// the residual b - (jwE - A) x is computed in double-double from the model's own entries, and
+/// x is corrected with the same LU until the estimated relative error of G = c^T x is at most
+/// this. The estimate is the last correction of G times the contraction rho = cond * u that the
+/// steps show (at the first step the larger of the relative corrections of G and of x). Why
+/// 1e-10: ten digits, what a control engineer reads off a Bode table, and what one step gives at
+/// most frequencies (rho^2 <= 1e-10 for rho <= 1e-5). Measured on the README's stiff free
+/// 10,000-state chain (sparse_bench, 1,000 frequencies 0.01 .. 1000 rad/s, error from the
+/// chain's recurrence closed form in long double): before, the refactorized path was off by
+/// 2.5e-4 at 0.01 rad/s, 7.4e-8 at 0.1 and 9.5e-7 at 0.356 (the fresh factorization 2.5e-4,
+/// 7.4e-8, 2.1e-8), 1.8e-3 at worst; refined, 1.6e-11, 5.5e-15 and 9.0e-13 (fresh: 1.6e-11,
+/// 5.5e-15, 4.7e-16), 9.7e-11 at worst (0.0188 rad/s, where the estimate said 9.7e-11), in
+/// 1,177 residuals for the 1,000 frequencies.
+inline constexpr double kSparseRefineTolerance = 1e-10;
+
+/// At most this many residuals per frequency: the estimate after k of them is about
+/// rho^(k+1), so rho up to about 0.05 converges within the cap (7 residuals); the README chain
+/// at 0.01 rad/s (rho = 2.5e-4) takes 2.
+inline constexpr int kSparseRefineMaxSteps = 8;
+
+/// Refinement stops, not converged, when a correction is above this fraction of the one
+/// before (the contraction of Demmel et al., "Error bounds from extra-precise iterative
+/// refinement", 2006: rho = cond * u is then not small against 1 and further steps are noise),
+/// or when a correction is larger than the value itself. The README chain at 1e-4 rad/s
+/// (unrefined 100 times off) is reported so (tests/sparse/refine_test.cpp).
+inline constexpr double kSparseRefineContraction = 0.5;
 
 /// Shift-and-invert eigenvalues (Spectra): convergence tolerance and iteration cap.
 inline constexpr double kShiftInvertTol = 1e-12;
