@@ -10,11 +10,15 @@
 // 9.5e-7). The closed forms: tests/support/mass_chain_modal.hpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <string>
 #include <vector>
 
+#include "locus/frequency/frequency.hpp"
+#include "locus/frequency/margins.hpp"
+#include "locus/sparse/sparse_loop.hpp"
 #include "locus/sparse/sparse_state_space.hpp"
 #include "mass_chain_modal.hpp"
 
@@ -150,6 +154,48 @@ TEST(SparseRefine, UnrefinedHasNoEstimate) {
   EXPECT_TRUE(std::isnan(accuracy.estimate[1]));
   EXPECT_TRUE(accuracy.Accurate());
   EXPECT_EQ(ev.Counts().refined, 0);
+}
+
+}  // namespace
+}  // namespace locus
+
+namespace locus {
+namespace {
+
+// The loop passes the refinement's verdict on to the analyses: a response-based Bode that
+// reaches down to 1e-4 rad/s on the stiff chain says in a note that some values missed the
+// tolerance (and where the worst is); over 0.01 .. 1000 rad/s nothing is said. Margins says
+// it too when its search met such values (it goes far below and above the listed range for the
+// Nyquist count's tails, where the stiff chain's pencil is beyond double precision): the note
+// is the loop's AccuracyNote.
+TEST(SparseRefine, LoopAnalysesNoteUnconvergedValues) {
+  const SparseLoop below(MassChain(StiffChain()));
+  BodeOptions o;
+  o.omega_min_rad_s = 1e-4;
+  o.omega_max_rad_s = 1e-2;
+  o.points = 9;
+  o.adaptive = false;
+  const BodeData low = Bode(below, o);
+  const auto said = std::find_if(low.notes.begin(), low.notes.end(), [](const std::string& n) {
+    return n.find("iterative refinement did not reach 1e-10") != std::string::npos;
+  });
+  ASSERT_NE(said, low.notes.end()) << "no accuracy note";
+  EXPECT_NE(said->find("at 0.0001 rad/s"), std::string::npos) << *said;
+  EXPECT_EQ(below.AccuracyNote(), *said);
+
+  const SparseLoop in_range(MassChain(StiffChain()));
+  BodeOptions band;
+  band.omega_min_rad_s = 1e-2;
+  band.omega_max_rad_s = 1e3;
+  const BodeData bode = Bode(in_range, band);
+  EXPECT_TRUE(in_range.AccuracyNote().empty()) << in_range.AccuracyNote();
+  for (const std::string& n : bode.notes) {
+    EXPECT_EQ(n.find("iterative refinement"), std::string::npos) << n;
+  }
+  const SparseLoop searched(MassChain(StiffChain()));
+  const MarginReport m = Margins(searched);
+  const std::string note = searched.AccuracyNote();
+  EXPECT_EQ(std::count(m.notes.begin(), m.notes.end(), note), note.empty() ? 0 : 1);
 }
 
 }  // namespace

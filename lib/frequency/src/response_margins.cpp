@@ -248,6 +248,9 @@ BodeData Bode(const ResponseFunction& loop, const BodeOptions& options) {
                         " points: the phase may jump by more than " +
                         locus::Format(tol::kBodeMaxPhaseStepDeg) + " deg between points");
   }
+  if (std::string accuracy = loop.AccuracyNote(); !accuracy.empty()) {
+    out.notes.push_back(std::move(accuracy));
+  }
   return out;
 }
 
@@ -505,6 +508,7 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
         "the closed loop is not stable: the delay margins are the delays at which a crossover "
         "reaches -1 (MATLAB's definition), not margins to instability");
   }
+  if (const std::string accuracy = loop.AccuracyNote(); !accuracy.empty()) note(accuracy);
   return rep;
 }
 

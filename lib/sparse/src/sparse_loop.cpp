@@ -206,6 +206,9 @@ struct SparseLoop::Cache {
   bool plant_known = false;
   std::string plant_method;
   std::vector<Complex> plant_poles, plant_zeros;
+  std::mutex accuracy_mutex;  ///< guards the three below (Evaluate may run on many threads)
+  long values = 0, unconverged = 0;
+  double worst_estimate = 0.0, worst_omega_rad_s = 0.0;
 };
 
 SparseLoop::SparseLoop(SparseStateSpace plant, TransferFunction factor, SparseLoopOptions options)
@@ -220,9 +223,31 @@ SparseLoop::SparseLoop(SparseStateSpace plant, TransferFunction factor, SparseLo
 }
 
 std::vector<Complex> SparseLoop::Evaluate(const std::vector<double>& omega_rad_s) const {
-  std::vector<Complex> out = evaluator_->Responses(omega_rad_s, options_.response);
+  SparseResponseAccuracy accuracy;
+  std::vector<Complex> out = evaluator_->Responses(omega_rad_s, options_.response, &accuracy);
   for (std::size_t i = 0; i < out.size(); ++i) out[i] *= factor_.FrequencyResponse(omega_rad_s[i]);
+  const std::lock_guard<std::mutex> lock(cache_->accuracy_mutex);
+  cache_->values += static_cast<long>(out.size());
+  if (!accuracy.Accurate()) {
+    cache_->unconverged += accuracy.unconverged;
+    if (!(accuracy.worst_estimate <= cache_->worst_estimate)) {
+      cache_->worst_estimate = accuracy.worst_estimate;
+      cache_->worst_omega_rad_s = accuracy.worst_omega_rad_s;
+    }
+  }
   return out;
+}
+
+std::string SparseLoop::AccuracyNote() const {
+  const std::lock_guard<std::mutex> lock(cache_->accuracy_mutex);
+  if (cache_->unconverged == 0) return {};
+  return "the sparse response's iterative refinement did not reach " +
+         locus::Format(tol::kSparseRefineTolerance) + " relative at " +
+         std::to_string(cache_->unconverged) + " of " + std::to_string(cache_->values) +
+         " frequencies (the pencil jwE - A is too ill-conditioned there for double precision); "
+         "the worst estimated relative error is " +
+         locus::Format(cache_->worst_estimate, 3) + " at " +
+         locus::Format(cache_->worst_omega_rad_s) + " rad/s";
 }
 
 double SparseLoop::HighFrequencyGain() const {

@@ -77,6 +77,10 @@ class ResponseFunction {
   virtual std::string Description() const = 0;
   /// The poles and zeros of L with Im in [lo, hi]; by default none are known (not certified).
   virtual ResonanceSet Resonances(double lo_rad_s, double hi_rad_s) const;
+  /// Empty when every value Evaluate has returned so far met the response's own accuracy; else
+  /// a sentence saying how many did not and the worst (the response-based Bode and margins add
+  /// it to their notes). By default the response states no accuracy and this is empty.
+  virtual std::string AccuracyNote() const { return {}; }
 };
 
 /// The base frequencies of the response-based margin search over [lo, hi] (ascending, distinct):

@@ -60,6 +60,10 @@ class SparseLoop : public ResponseFunction {
   /// ([A B; C D], [E 0; 0 0])); above, not certified (shift-and-invert over the band is not
   /// done). Computed once per loop (thread-safe).
   ResonanceSet Resonances(double lo_rad_s, double hi_rad_s) const override;
+  /// Over every Evaluate call of this loop so far: how many values missed the refinement's
+  /// tolerance (SparseResponseAccuracy, tol::kSparseRefineTolerance) and the worst estimate and
+  /// frequency; empty when none did (thread-safe).
+  std::string AccuracyNote() const override;
 
   /// The unity negative-feedback closed loop as a sparse model: the plant in series with the
   /// factor, a delay replaced by its [N/N] Pade approximant (N = pade_order >= 1).
