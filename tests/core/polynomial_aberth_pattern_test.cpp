@@ -13,6 +13,7 @@
 
 #include "locus/core/polynomial.hpp"
 #include "polynomial_aberth.hpp"
+#include "root_distance.hpp"
 
 namespace {
 
@@ -31,16 +32,6 @@ std::vector<Complex> QuarticRoots(long double k) {
   return out;
 }
 
-double WorstRelative(const std::vector<Complex>& want, const std::vector<Complex>& got) {
-  double worst = 0.0;
-  for (const Complex& w : want) {
-    double best = INFINITY;
-    for (const Complex& g : got) best = std::min(best, std::abs(g - w) / std::abs(w));
-    worst = std::max(worst, best);
-  }
-  return worst;
-}
-
 TEST(AberthPattern, BreakawayPairsFromFourRealStartsTakeTheHalfWorkIteration) {
   // K = 8: two breakaways (between 0 and -1, between -4 and -5), no real root left. K = 5: the
   // same pattern closer to the breakaway gain 4. K = 3: four real roots, the starts' own pattern.
@@ -54,7 +45,7 @@ TEST(AberthPattern, BreakawayPairsFromFourRealStartsTakeTheHalfWorkIteration) {
     // Newton data come back only from the half-work iteration (the full one hands over none).
     EXPECT_EQ(at.size(), 4u) << k;
     ASSERT_EQ(got.size(), 4u);
-    EXPECT_LT(WorstRelative(QuarticRoots(k), got), 1e-13) << k;
+    EXPECT_LT(locus::testing::WorstRelativeDistance(QuarticRoots(k), got), 1e-13) << k;
   }
 }
 
@@ -71,7 +62,7 @@ TEST(AberthPattern, RootsFromOpenLoopStartsMatchTheClosedForms) {
     ASSERT_TRUE(r.converged && r.accurate) << r.message;
     const std::vector<Complex> want = QuarticRoots(k);
     const std::vector<Complex> got = r.All();
-    EXPECT_LT(WorstRelative(want, got), 1e-14) << k;
+    EXPECT_LT(locus::testing::WorstRelativeDistance(want, got), 1e-14) << k;
     // The stated forward-error estimates hold (within the factor a first-order estimate needs).
     for (const locus::Root& root : r.roots) {
       double best = INFINITY;
@@ -87,7 +78,9 @@ TEST(AberthPattern, RootsFromOpenLoopStartsMatchTheClosedForms) {
   o.starting_points = {0.0, -1.0, -2.0};
   const locus::RootsResult r = c.Roots(o);
   ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_LT(WorstRelative({-3.0, {0.0, std::sqrt(2.0)}, {0.0, -std::sqrt(2.0)}}, r.All()), 1e-15);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(
+                {-3.0, {0.0, std::sqrt(2.0)}, {0.0, -std::sqrt(2.0)}}, r.All()),
+            1e-15);
 }
 
 }  // namespace

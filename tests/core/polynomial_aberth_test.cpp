@@ -1,6 +1,7 @@
 // The Aberth-Ehrlich starting approximations of Polynomial::Roots (lib/core/src/polynomial_aberth),
 // against polynomials built from known roots.
 #include "polynomial_aberth.hpp"
+#include "root_distance.hpp"
 
 #include <gtest/gtest.h>
 
@@ -33,16 +34,6 @@ std::vector<double> MonicFromRoots(const std::vector<Complex>& roots) {
   return q;
 }
 
-double WorstRelative(const std::vector<Complex>& want, const std::vector<Complex>& got) {
-  double worst = 0.0;
-  for (const Complex& w : want) {
-    double best = INFINITY;
-    for (const Complex& g : got) best = std::min(best, std::abs(g - w) / std::abs(w));
-    worst = std::max(worst, best);
-  }
-  return worst;
-}
-
 bool ConjugateSymmetric(const std::vector<Complex>& z) {
   for (const Complex& v : z) {
     bool found = false;
@@ -67,7 +58,7 @@ TEST(Aberth, RandomConjugatePairsOfDegreeTwentyToForty) {
     ASSERT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), &got)) << degree;
     ASSERT_EQ(got.size(), roots.size());
     EXPECT_TRUE(ConjugateSymmetric(got));
-    EXPECT_LT(WorstRelative(roots, got), 1e-6) << degree;
+    EXPECT_LT(locus::testing::WorstRelativeDistance(roots, got), 1e-6) << degree;
   }
 }
 
@@ -79,7 +70,7 @@ TEST(Aberth, RealRootsOverEightDecadesComeOutReal) {
   ASSERT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), &got));
   ASSERT_EQ(got.size(), roots.size());
   for (const Complex& z : got) EXPECT_EQ(z.imag(), 0.0) << z;
-  EXPECT_LT(WorstRelative(roots, got), 1e-10);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(roots, got), 1e-10);
 }
 
 TEST(Aberth, LightlyDampedModesOverTwoDecades) {
@@ -94,7 +85,7 @@ TEST(Aberth, LightlyDampedModesOverTwoDecades) {
   std::vector<Complex> got;
   ASSERT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), &got));
   EXPECT_TRUE(ConjugateSymmetric(got));
-  EXPECT_LT(WorstRelative(roots, got), 1e-8);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(roots, got), 1e-8);
 }
 
 TEST(Aberth, RootsUsesItAndAgreesWithTheKnownRoots) {
@@ -110,7 +101,7 @@ TEST(Aberth, RootsUsesItAndAgreesWithTheKnownRoots) {
   ASSERT_EQ(p.FactorCount(), 0);
   const locus::RootsResult r = p.Roots();
   ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_LT(WorstRelative(roots, r.All()), 1e-12);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(roots, r.All()), 1e-12);
   std::vector<Complex> got;
   EXPECT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), &got));
 }
@@ -131,7 +122,7 @@ TEST(Aberth, FromGivenStartsNearTheRoots) {
   std::vector<Complex> got;
   ASSERT_TRUE(locus::detail::AberthRoots(MonicFromRoots(roots), starts, &got));
   EXPECT_TRUE(ConjugateSymmetric(got));
-  EXPECT_LT(WorstRelative(roots, got), 1e-8);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(roots, got), 1e-8);
   // One start per root, or the caller's fallback runs.
   starts.pop_back();
   EXPECT_FALSE(locus::detail::AberthRoots(MonicFromRoots(roots), starts, &got));
@@ -190,7 +181,7 @@ TEST(Aberth, NewtonDataAtTheRootsAreThoseOfTheRootsThemselves) {
   ASSERT_TRUE(locus::detail::AberthRoots(q, starts, &got, &at));
   ASSERT_EQ(at.size(), got.size());
   EXPECT_TRUE(ConjugateSymmetric(got));
-  EXPECT_LT(WorstRelative(roots, got), 1e-10);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(roots, got), 1e-10);
   int known = 0;
   for (std::size_t i = 0; i < got.size(); ++i) {
     if (!at[i].ok) continue;

@@ -14,6 +14,7 @@
 #include "locus/core/transfer_function.hpp"
 #include "locus/frequency/frequency.hpp"
 #include "locus/frequency/margins.hpp"
+#include "root_distance.hpp"
 
 namespace {
 
@@ -28,16 +29,6 @@ Polynomial Expanded(const Polynomial& p) {
 }
 
 // Largest relative distance from each expected root to the nearest computed one.
-double WorstRelativeError(const std::vector<Complex>& expected, const std::vector<Complex>& got) {
-  double worst = 0.0;
-  for (const Complex& e : expected) {
-    double best = INFINITY;
-    for (const Complex& g : got) best = std::min(best, std::abs(g - e) / std::abs(e));
-    worst = std::max(worst, best);
-  }
-  return worst;
-}
-
 TEST(StressRoots, SixteenDecadesOfRealRoots) {
   // Roots -1e-8 .. -1e8: the coefficients span 1 .. 1e16 and back.
   std::vector<Complex> roots;
@@ -46,7 +37,7 @@ TEST(StressRoots, SixteenDecadesOfRealRoots) {
   const locus::RootsResult r = p.Roots();
   ASSERT_EQ(r.All().size(), roots.size());
   EXPECT_TRUE(r.converged) << r.message;
-  EXPECT_LT(WorstRelativeError(roots, r.All()), 1e-12);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(roots, r.All()), 1e-12);
 }
 
 TEST(StressRoots, SixteenDecadesOfComplexPairs) {
@@ -58,7 +49,7 @@ TEST(StressRoots, SixteenDecadesOfComplexPairs) {
   }
   const locus::RootsResult r = Expanded(Polynomial::FromRoots(roots)).Roots();
   EXPECT_TRUE(r.converged) << r.message;
-  EXPECT_LT(WorstRelativeError(roots, r.All()), 1e-11);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(roots, r.All()), 1e-11);
 }
 
 TEST(StressRoots, OrderSixtyCrowdedSectorIsRightOrFlagged) {
@@ -79,7 +70,7 @@ TEST(StressRoots, OrderSixtyCrowdedSectorIsRightOrFlagged) {
   // representation: each computed root is an exact root of a polynomial within eps of p
   // (backward stable), but can be far from the root of p. The answer is right to 1e-8, or
   // the result says it is not and its estimate covers the actual error.
-  const double err = WorstRelativeError(roots, r.All());
+  const double err = locus::testing::WorstRelativeDistance(roots, r.All());
   if (r.accurate) {
     EXPECT_LT(err, 1e-8);
   } else {
@@ -103,7 +94,7 @@ TEST(StressRoots, OrderSixtyExactCoefficients) {
   const locus::RootsResult r = p.Roots();
   EXPECT_TRUE(r.converged) << r.message;
   EXPECT_TRUE(r.accurate) << r.message;
-  EXPECT_LT(WorstRelativeError(roots, r.All()), 1e-13);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(roots, r.All()), 1e-13);
 }
 
 TEST(StressRoots, WilkinsonIsFlaggedIllConditioned) {
@@ -117,7 +108,8 @@ TEST(StressRoots, WilkinsonIsFlaggedIllConditioned) {
   const locus::RootsResult r = expanded.Roots();
   EXPECT_FALSE(r.accurate) << r.message;
   EXPECT_GT(r.worst_forward_error_estimate, 1e-6);
-  EXPECT_GT(r.worst_forward_error_estimate, 0.1 * WorstRelativeError(roots, r.All()));
+  EXPECT_GT(r.worst_forward_error_estimate,
+            0.1 * locus::testing::WorstRelativeDistance(roots, r.All()));
 }
 
 TEST(StressRoots, PolesOneBillionthApart) {
@@ -128,7 +120,7 @@ TEST(StressRoots, PolesOneBillionthApart) {
       Polynomial::FromAscending(Polynomial::FromRoots(roots).Ascending()).Roots();
   const std::vector<Complex> all = r.All();
   ASSERT_EQ(all.size(), 3u);
-  EXPECT_LT(WorstRelativeError(roots, all), 1e-7);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(roots, all), 1e-7);
   bool double_root = false;
   for (const locus::Root& root : r.roots) {
     if (root.multiplicity == 2 || root.clustered) double_root = true;
@@ -145,11 +137,11 @@ TEST(StressRoots, FactoredProductsKeepTheirRoots) {
   EXPECT_EQ(w.FactorCount(), 20);
   const locus::RootsResult rw = w.Roots();
   EXPECT_TRUE(rw.accurate) << rw.message;
-  EXPECT_EQ(WorstRelativeError(wilkinson, rw.All()), 0.0);
+  EXPECT_EQ(locus::testing::WorstRelativeDistance(wilkinson, rw.All()), 0.0);
   const std::vector<Complex> pair = {{-1.0, 0.0}, {-1.0 - 1e-9, 0.0}, {-3.0, 0.0}};
   const locus::RootsResult rp = Polynomial::FromRoots(pair).Roots();
   ASSERT_EQ(rp.roots.size(), 3u);
-  EXPECT_LT(WorstRelativeError(pair, rp.All()), 1e-15);
+  EXPECT_LT(locus::testing::WorstRelativeDistance(pair, rp.All()), 1e-15);
   // (s+1)^2 written out, times (s+1), times its own square: one root -1 of multiplicity 5.
   const Polynomial lin = Polynomial::FromAscending({1.0, 1.0});
   const Polynomial p = Polynomial::FromAscending({1.0, 2.0, 1.0}) * lin * lin.Pow(2);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "locus/core/detail/complex_log.hpp"
 #include "locus/core/detail/vector_math.hpp"
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
@@ -114,37 +115,13 @@ Complex TransferFunction::EvaluateRational(Complex s) const {
   return ratio;
 }
 
-namespace {
-
-// n / d as (n conj(d)) / |d|^2 where that is safe, else the library's division (which handles
-// the scaling and the special values).
-Complex Quotient(Complex n, Complex d) {
-  const double d2 = std::norm(d);
-  if (d2 >= std::numeric_limits<double>::min() && d2 <= std::numeric_limits<double>::max()) {
-    const Complex q = n * std::conj(d) / d2;
-    if (std::isfinite(q.real()) && std::isfinite(q.imag())) return q;
-  }
-  return n / d;
-}
-
-// log z as (ln|z|^2 / 2, atan2) where |z|^2 neither overflows nor underflows, else std::log.
-Complex Log(Complex z) {
-  const double z2 = std::norm(z);
-  if (z2 >= std::numeric_limits<double>::min() && z2 <= std::numeric_limits<double>::max()) {
-    return {0.5 * std::log(z2), std::atan2(z.imag(), z.real())};
-  }
-  return std::log(z);
-}
-
-}  // namespace
-
 Complex TransferFunction::LogEvaluate(Complex s) const {
   if (num_.IsZero()) return Complex(-std::numeric_limits<double>::infinity(), 0.0);
   const ScaledValue n = num_.EvaluateScaled(s);
   const ScaledValue d = den_.EvaluateScaled(s);
-  Complex log_ratio = Log(Quotient(n.mantissa, d.mantissa));
+  Complex log_ratio = detail::SafeLog(detail::SafeQuotient(n.mantissa, d.mantissa));
   const int power = n.power - d.power;
-  if (power != 0) log_ratio += static_cast<double>(power) * Log(s);
+  if (power != 0) log_ratio += static_cast<double>(power) * detail::SafeLog(s);
   // Principal argument of the rational part, then the delay's exact phase and gain.
   if (std::abs(log_ratio.imag()) > std::numbers::pi) {
     log_ratio = Complex(log_ratio.real(), detail::Remainder2Pi(log_ratio.imag()));

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <vector>
 
+#include "locus/core/detail/complex_log.hpp"
 #include "locus/core/detail/vector_math.hpp"
 
 namespace locus::detail {
@@ -27,24 +28,6 @@ bool HornerImaginary(const double* c, std::ptrdiff_t stride, std::size_t count, 
   }
   *out = Complex(vr, vi);
   return std::isfinite(vr) && std::isfinite(vi);
-}
-
-// n / d and log z as TransferFunction::LogEvaluate forms them (transfer_function.cpp).
-Complex Quotient(Complex n, Complex d) {
-  const double d2 = std::norm(d);
-  if (d2 >= std::numeric_limits<double>::min() && d2 <= std::numeric_limits<double>::max()) {
-    const Complex q = n * std::conj(d) / d2;
-    if (std::isfinite(q.real()) && std::isfinite(q.imag())) return q;
-  }
-  return n / d;
-}
-
-Complex Log(Complex z) {
-  const double z2 = std::norm(z);
-  if (z2 >= std::numeric_limits<double>::min() && z2 <= std::numeric_limits<double>::max()) {
-    return {0.5 * std::log(z2), std::atan2(z.imag(), z.real())};
-  }
-  return std::log(z);
 }
 
 }  // namespace
@@ -76,7 +59,7 @@ Complex LogResponseAtJw(const TransferFunction& loop, double w) {
     power = num.Degree() - den.Degree();
   }
   if (!finite) return loop.LogEvaluate(Complex(0.0, w));
-  Complex log_ratio = Log(Quotient(n, d));
+  Complex log_ratio = SafeLog(SafeQuotient(n, d));
   if (power != 0) {
     log_ratio += static_cast<double>(power) * Complex(0.5 * std::log(s2), 0.5 * std::numbers::pi);
   }

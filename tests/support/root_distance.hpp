@@ -1,0 +1,25 @@
+// Accepting computed roots by their distance to roots known by construction (shared by the core
+// and frequency tests).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+namespace locus::testing {
+
+/// The largest, over the wanted roots, of the relative distance |got - want| / |want| to the
+/// nearest computed root (every wanted root nonzero).
+inline double WorstRelativeDistance(const std::vector<std::complex<double>>& want,
+                                    const std::vector<std::complex<double>>& got) {
+  double worst = 0.0;
+  for (const std::complex<double>& w : want) {
+    double best = INFINITY;
+    for (const std::complex<double>& g : got) best = std::min(best, std::abs(g - w) / std::abs(w));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+}  // namespace locus::testing
