@@ -28,7 +28,9 @@ void StageJson(const JsonTarget& target, const std::string& text, StagedOutputs*
 
 /// The hint for a parse error caused by --json: `--json FILE.json` written with a space (the
 /// FILE was taken as the MODEL and the MODEL left over), or `--json=FILE` given to a command
-/// whose --json only prints. Empty when argv shows neither.
-std::string JsonSpaceHint(int argc, char** argv);
+/// whose --json only prints. `error` is the parse error's text: the first hint is given only for
+/// an argument that was not expected, the second only for an error about --json. Empty
+/// otherwise.
+std::string JsonSpaceHint(int argc, char** argv, const std::string& error);
 
 }  // namespace locus::cli

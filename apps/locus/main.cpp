@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     const std::vector<CLI::App*> parsed = app.get_subcommands();
     const std::string help =
         parsed.empty() ? "locus --help" : "locus " + parsed.front()->get_name() + " --help";
-    const std::string hint = JsonSpaceHint(argc, argv);
+    const std::string hint = JsonSpaceHint(argc, argv, e.what());
     std::cerr << "locus: error: " << e.what() << (hint.empty() ? "" : "; " + hint) << " (" << help
               << " lists the options)\n";
     return 2;

@@ -58,6 +58,12 @@ rc=0
 "$locus" margins --json="$tmp/m.json" '1/(s*(s+1))' >/dev/null 2>"$tmp/err" || rc=$?
 [[ $rc -eq 2 ]] || fail "margins --json=FILE: exit $rc, want 2"
 grep -q "prints on stdout and takes no file" "$tmp/err" || fail "margins --json=FILE: no hint ($(cat "$tmp/err"))"
+# Another parse error beside a good --json=FILE gets no --json hint.
+rc=0
+"$locus" step --json="$tmp/ok.json" --bogus '1/(s+1)' >/dev/null 2>"$tmp/err" || rc=$?
+[[ $rc -eq 2 ]] || fail "step --bogus: exit $rc, want 2"
+grep -q -- "--bogus" "$tmp/err" || fail "step --bogus: the option is not named ($(cat "$tmp/err"))"
+! grep -q "takes no file\|takes its file" "$tmp/err" || fail "step --bogus: a wrong --json hint ($(cat "$tmp/err"))"
 # A failing command leaves no JSON file.
 rc=0
 "$locus" step --time -1 --json="$tmp/bad.json" '1/(s+1)' >/dev/null 2>&1 || rc=$?
