@@ -1,16 +1,20 @@
-// ln L(j w) on the imaginary axis (lib/frequency/src/log_response): the same doubles as
-// TransferFunction::LogEvaluate(Complex(0, w)), bit for bit, over many decades of w (both Horner
-// branches, |s| <= 1 and the reversed polynomial above), for loops with and without a delay, with
-// a zero and a pole at the origin, right-half-plane roots, a negative gain, N = 0, a constant
-// loop and an expanded order-30 denominator; and an independent long-double evaluation of the
-// factors as a check of the value itself.
+// ln L(j w) on the imaginary axis (lib/frequency/src/log_response): the even/odd-part evaluation
+// agrees with TransferFunction::LogEvaluate(Complex(0, w)) (complex Horner) within the rounding
+// error bound of the evaluation (LogResponseErrorBound, which covers either), over many decades
+// of w (both branches, |s| <= 1 and the reversed polynomial above), for loops with and without a
+// delay, with a zero and a pole at the origin, right-half-plane roots, a negative gain, N = 0, a
+// constant loop and an expanded order-30 denominator; the magnitude and the phase alone
+// (JwResponse) are the pair's parts; and an independent long-double evaluation of the factors
+// checks the value itself.
 #include "log_response.hpp"
+
+#include "crossover_accuracy.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
-#include <cstring>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -23,8 +27,8 @@ using locus::Complex;
 using locus::Polynomial;
 using locus::TransferFunction;
 
-bool SameBits(double x, double y) {
-  return std::memcmp(&x, &y, sizeof x) == 0 || (std::isnan(x) && std::isnan(y));
+bool SameValue(double x, double y) {
+  return x == y || (std::isnan(x) && std::isnan(y));
 }
 
 std::vector<double> Frequencies() {
@@ -67,18 +71,40 @@ std::vector<TransferFunction> Loops() {
   return loops;
 }
 
-TEST(LogResponseAtJw, SameBitsAsLogEvaluate) {
+TEST(LogResponseAtJw, AgreesWithLogEvaluateWithinTheRoundingBound) {
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
   int compared = 0;
   for (const TransferFunction& g : Loops()) {
     for (double w : Frequencies()) {
       const Complex fast = locus::detail::LogResponseAtJw(g, w);
       const Complex ref = g.LogEvaluate(Complex(0.0, w));
-      EXPECT_TRUE(SameBits(fast.real(), ref.real()) && SameBits(fast.imag(), ref.imag()))
-          << "w = " << w << ": " << fast << " vs " << ref;
+      const locus::detail::JwResponse parts(g, w);
+      EXPECT_TRUE(SameValue(parts.LogMagnitude(), fast.real())) << w;
+      EXPECT_TRUE(SameValue(parts.Phase(), fast.imag())) << w;
+      if (!(w > 0.0) || !std::isfinite(ref.real())) {
+        // w <= 0, N = 0, a zero or pole on the axis at w: LogEvaluate's own value.
+        EXPECT_TRUE(SameValue(fast.real(), ref.real())) << w;
+        EXPECT_TRUE(SameValue(fast.imag(), ref.imag())) << w;
+        continue;
+      }
+      // Each value is within e(w) of the exact ln L of the stored coefficients (up to a few
+      // roundings of the quotient, the logarithm and the delay's phase).
+      const double e = locus::detail::LogResponseErrorBound(g, w);
+      if (!std::isfinite(e)) continue;
+      const double tol_re = 2.0 * e + 8.0 * kEps * (1.0 + std::abs(ref.real()));
+      const double tol_im = 2.0 * e + 8.0 * kEps * (4.0 + g.Delay() * w);
+      EXPECT_LE(std::abs(fast.real() - ref.real()), tol_re) << "w = " << w;
+      const double dphase = std::remainder(fast.imag() - ref.imag(), 2.0 * std::numbers::pi);
+      EXPECT_LE(std::abs(dphase), tol_im) << "w = " << w;
+      // The principal value, as LogEvaluate's: in [-pi, pi] before the delay's part (up to the
+      // rounding of w T and of the subtraction).
+      EXPECT_LE(std::abs(fast.imag() + g.Delay() * w),
+                std::numbers::pi + 4.0 * kEps * (std::numbers::pi + g.Delay() * w))
+          << w;
       ++compared;
     }
   }
-  EXPECT_GT(compared, 2000);
+  EXPECT_GT(compared, 1500);
 }
 
 TEST(LogResponseAtJw, MatchesTheFactorsInLongDouble) {

@@ -120,8 +120,10 @@ TEST(StudySweep, CubicLoopAgainstClosedForms) {
     EXPECT_NEAR(wc * std::sqrt(wc * wc + 1) * std::sqrt(wc * wc + 4), k, 1e-10 * k);
     const double pm = 90.0 - (std::atan(wc) + std::atan(wc / 2)) * 180.0 / kPi;
     EXPECT_NEAR(row.values[Column(r, "phase_margin_deg")], pm, 1e-9);
-    // DM = (PM wrapped to [0, 360) deg) / w_c (margins.hpp: MATLAB's DelayMargin).
-    const double pm_wrapped = pm < 0.0 ? pm + 360.0 : pm;
+    // DM = (PM wrapped to [0, 360) deg) / w_c (margins.hpp: MATLAB's DelayMargin). At K = 6 the
+    // PM is 0 (marginal): the computed one is +-1e-14, and DM is 0 or 360 deg / w_c by its sign.
+    const double reported_pm = row.values[Column(r, "phase_margin_deg")];
+    const double pm_wrapped = (k == 6.0 ? reported_pm : pm) < 0.0 ? pm + 360.0 : pm;
     EXPECT_NEAR(row.values[Column(r, "delay_margin_s")], pm_wrapped * kPi / 180.0 / wc, 1e-9);
     if (k == 6.0) {  // poles -3 and +-j sqrt(2)
       EXPECT_NEAR(row.values[Column(r, "dominant_pole_re_1_s")], 0.0, 1e-12);

@@ -152,10 +152,10 @@ class SweepRatios {
   const Newton& operator[](std::size_t i) const { return nr_[i]; }
 
  private:
-  SmallBuffer<Newton, 16> nr_;
-  SmallBuffer<Complex, 16> points_;
-  SmallBuffer<std::size_t, 16> which_;
-  SmallBuffer<Newton, 16> batch_;
+  SmallBuffer<Newton, 32> nr_;
+  SmallBuffer<Complex, 32> points_;
+  SmallBuffer<std::size_t, 32> which_;
+  SmallBuffer<Newton, 32> batch_;
 };
 
 bool Iterate(std::span<const double> q, std::vector<Complex> z, std::vector<Complex>* roots) {

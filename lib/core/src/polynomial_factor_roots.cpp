@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -81,11 +82,24 @@ bool CubicRoots(const double q[3], Complex z[3]) {
   return true;
 }
 
+// |z| as detail::Abs gives it, with the tiny moduli (a residual near a root, whose squares
+// underflow) scaled by an exact power of two instead of glibc's hypot; huge ones still by
+// std::abs.
+double SmallAbs(Complex z) {
+  const double n = z.real() * z.real() + z.imag() * z.imag();
+  if (n > 1e-300 && n < 1e300) return std::sqrt(n);
+  if (!(n < 1e300)) return std::abs(z);
+  const double big = 0x1p600;
+  const double sr = z.real() * big, si = z.imag() * big;
+  return std::sqrt(sr * sr + si * si) * 0x1p-600;
+}
+
 // Roots of a polynomial of degree 1 or 2 without a zero root, when they are simple, well
 // separated and plainly within range: the closed form, one Newton step, and the same acceptance
 // figures as the general path, without its allocations. False leaves the case to the general
-// path (near-double roots, wide ratios that trimming would handle, failed acceptance).
-bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult* out) {
+// path (near-double roots, wide ratios that trimming would handle, failed acceptance). Complex
+// values in real arithmetic (std::complex's division calls __divdc3).
+bool SmallRoots(std::span<const double> a, const RootsOptions& o, RootsResult* out) {
   const int n = static_cast<int>(a.size()) - 1;
   if (n < 1 || n > 2 || a[0] == 0.0) return false;
   for (double c : a) {
@@ -97,13 +111,29 @@ bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult
   } else {
     if (!QuadraticRoots(a[0], a[1], a[2], z)) return false;
     if (z[1].real() > z[0].real()) std::swap(z[0], z[1]);
-    const double big = std::max(detail::Abs(z[0]), detail::Abs(z[1]));
-    const double small = std::min(detail::Abs(z[0]), detail::Abs(z[1]));
-    if (!(detail::Abs(z[0] - z[1]) > o.cluster * big) || !(big <= 1e6 * small)) return false;
+    const double big = std::max(SmallAbs(z[0]), SmallAbs(z[1]));
+    const double small = std::min(SmallAbs(z[0]), SmallAbs(z[1]));
+    if (!(SmallAbs(z[0] - z[1]) > o.cluster * big) || !(big <= 1e6 * small)) return false;
   }
   const double eps = std::numeric_limits<double>::epsilon();
   const bool pair = n == 2 && z[0].imag() != 0.0;
   out->roots.clear();
+  // v = p(x), d = p'(x) by Horner, in real arithmetic.
+  auto eval = [&](double xr, double xi, double* vr, double* vi, double* dr, double* di) {
+    double br = a[static_cast<std::size_t>(n)], bi = 0.0, er = 0.0, ei = 0.0;
+    for (int k = n - 1; k >= 0; --k) {
+      const double ter = er * xr - ei * xi + br;
+      ei = er * xi + ei * xr + bi;
+      er = ter;
+      const double tbr = br * xr - bi * xi + a[static_cast<std::size_t>(k)];
+      bi = br * xi + bi * xr;
+      br = tbr;
+    }
+    *vr = br;
+    *vi = bi;
+    *dr = er;
+    *di = ei;
+  };
   for (int i = 0; i < n; ++i) {
     if (pair && i == 1) {
       Root r = out->roots.front();
@@ -111,34 +141,33 @@ bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult
       out->roots.push_back(r);
       break;
     }
-    Complex r = z[i];
-    auto eval = [&](Complex x, Complex* d) {
-      Complex v = a[static_cast<std::size_t>(n)];
-      Complex dv = 0.0;
-      for (int k = n - 1; k >= 0; --k) {
-        dv = dv * x + v;
-        v = v * x + a[static_cast<std::size_t>(k)];
-      }
-      *d = dv;
-      return v;
-    };
-    Complex d;
-    Complex v = eval(r, &d);
-    if (d != 0.0) {
-      const Complex next = pair ? r - v / d : Complex(r.real() - (v / d).real(), 0.0);
-      Complex dn;
-      const Complex vn = eval(next, &dn);
-      if (detail::Abs(vn) < detail::Abs(v)) {
-        r = next;
-        v = vn;
-        d = dn;
+    double rr = z[i].real(), ri = z[i].imag();
+    double vr, vi, dr, di;
+    eval(rr, ri, &vr, &vi, &dr, &di);
+    const double d2 = dr * dr + di * di;
+    if (d2 > 0.0) {
+      // v / d
+      const double qr = (vr * dr + vi * di) / d2;
+      const double qi = (vi * dr - vr * di) / d2;
+      const double nr = rr - qr;
+      const double ni = pair ? ri - qi : 0.0;
+      double wr, wi, er, ei;
+      eval(nr, ni, &wr, &wi, &er, &ei);
+      if (std::isfinite(qr) && std::isfinite(qi) && SmallAbs({wr, wi}) < SmallAbs({vr, vi})) {
+        rr = nr;
+        ri = ni;
+        vr = wr;
+        vi = wi;
+        dr = er;
+        di = ei;
       }
     }
-    const double ar = detail::Abs(r);
+    const Complex r(rr, ri);
+    const double ar = SmallAbs(r);
     double abs_sum = 0.0;
     for (int k = n; k >= 0; --k) abs_sum = abs_sum * ar + std::abs(a[static_cast<std::size_t>(k)]);
-    const double be = abs_sum > 0.0 ? detail::Abs(v) / abs_sum : 0.0;
-    const double fe = eps * abs_sum / (ar * detail::Abs(d));
+    const double be = abs_sum > 0.0 ? SmallAbs({vr, vi}) / abs_sum : 0.0;
+    const double fe = eps * abs_sum / (ar * SmallAbs({dr, di}));
     if (!(be <= o.backward_error) || !(fe <= tol::kRootForwardErrorWarn)) return false;
     out->roots.push_back({r, 1, be, false, fe});
     out->worst_forward_error_estimate = std::max(out->worst_forward_error_estimate, fe);
@@ -166,20 +195,38 @@ RootsResult Polynomial::RootsFromFactors(const RootsOptions& options, bool* ok) 
   constexpr double kMerge2 = tol::kFactorRootMerge * tol::kFactorRootMerge;
   RootsOptions per_factor = options;
   per_factor.starting_points.clear();  // they are the whole product's
-  // The distinct roots so far as arrays (Re, Im, |r|^2) for the vectorised merge test.
-  std::vector<double> re, im, abs2;
+  // The distinct roots so far as arrays (Re, Im, |r|^2) for the vectorised merge test, in one
+  // buffer (on the stack for up to 32 roots); `distinct` of them are filled.
   const std::size_t most = static_cast<std::size_t>(std::max(Degree(), 0));
-  re.reserve(most);
-  im.reserve(most);
-  abs2.reserve(most);
+  detail::SmallBuffer<double, 96> parts(3 * most);
+  double* const re = parts.data();
+  double* const im = re + most;
+  double* const abs2 = im + most;
+  std::size_t distinct = 0;
   result.roots.reserve(most + 1);  // and the zero root
   RootsResult part;                // one buffer for every factor's roots
   for (const Polynomial& f : *factors_) {
-    // A factor of degree 1 or 2 (most of them) by SmallRoots straight into the buffer.
-    std::vector<Root> buffer = std::move(part.roots);
-    part = RootsResult{};
-    part.roots = std::move(buffer);
-    if (f.factors_ || f.Degree() > 2 || !detail::SmallRoots(f.a_, per_factor, &part)) {
+    // A factor of degree 1 or 2 (most of them) by SmallRoots straight into the buffer, after its
+    // zero roots (as the general path takes them out); a monomial c s^k needs no root finding.
+    // Either gives what f.Roots would (the zero roots are counted, not listed, below).
+    part.roots.clear();
+    part.zero_roots = 0;
+    part.trimmed_leading = 0;
+    part.degree = 0;
+    part.converged = true;
+    part.accurate = true;
+    part.worst_forward_error_estimate = 0.0;
+    part.message.clear();
+    const int low = f.factors_ ? 0 : f.LowestPower();
+    const int rest = f.Degree() - low;
+    const std::span<const double> upper(f.a_.data() + low, f.a_.size() - low);
+    if (!f.factors_ && low < static_cast<int>(f.a_.size()) && rest == 0) {
+      part.zero_roots = low;
+      part.degree = low;
+    } else if (!f.factors_ && rest <= 2 && detail::SmallRoots(upper, per_factor, &part)) {
+      part.zero_roots = low;
+      part.degree += low;
+    } else {
       part = f.Roots(per_factor);
     }
     if (part.trimmed_leading > 0) return result;
@@ -198,8 +245,8 @@ RootsResult Polynomial::RootsFromFactors(const RootsOptions& options, bool* ok) 
       // The first earlier root within kFactorRootMerge (relative to the larger modulus).
       Root* same = nullptr;
       const double rr = r.value.real(), ri = r.value.imag(), ra = rr * rr + ri * ri;
-      if (MergeCloseCount(re.data(), im.data(), abs2.data(), re.size(), rr, ri, ra, kMerge2) > 0) {
-        for (std::size_t k = 0; k < re.size(); ++k) {
+      if (MergeCloseCount(re, im, abs2, distinct, rr, ri, ra, kMerge2) > 0) {
+        for (std::size_t k = 0; k < distinct; ++k) {
           const double dr = re[k] - rr, di = im[k] - ri;
           if (dr * dr + di * di <= kMerge2 * std::max(abs2[k], ra)) {
             same = &result.roots[k];
@@ -214,10 +261,12 @@ RootsResult Polynomial::RootsFromFactors(const RootsOptions& options, bool* ok) 
             std::max(same->forward_error_estimate, r.forward_error_estimate);
         same->clustered = same->clustered || r.clustered;
       } else {
+        if (distinct == most) return result;  // more roots than the degree: not a valid split
         result.roots.push_back(r);
-        re.push_back(rr);
-        im.push_back(ri);
-        abs2.push_back(ra);
+        re[distinct] = rr;
+        im[distinct] = ri;
+        abs2[distinct] = ra;
+        ++distinct;
       }
     }
   }

@@ -83,9 +83,9 @@ void PolishAll(const Polynomial& p, int iterations, std::vector<PolishJob>* jobs
   const std::vector<double>& a = p.Ascending();
   const std::span<const double> q(a.data(), a.size() - 1);
   const std::size_t m = js.size();
-  detail::SmallBuffer<Complex, 16> points(m);
-  detail::SmallBuffer<detail::Newton, 16> values(m);
-  detail::SmallBuffer<std::size_t, 32> indices(2 * m);  // the pending ones, then the active ones
+  detail::SmallBuffer<Complex, 32> points(m);
+  detail::SmallBuffer<detail::Newton, 32> values(m);
+  detail::SmallBuffer<std::size_t, 64> indices(2 * m);  // the pending ones, then the active ones
   std::size_t* pending = indices.data();
   std::size_t* active = pending + m;
   std::size_t pending_count = 0;
@@ -185,9 +185,19 @@ std::vector<Complex> CompanionEigenvalues(const Polynomial& p, std::vector<Compl
   *alpha_out = alpha;
   // Monic scaled coefficients q_k = a_k alpha^k / (a_n alpha^n).
   detail::SmallBuffer<double, 32> q(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    q[static_cast<std::size_t>(k)] =
-        a[static_cast<std::size_t>(k)] / a.back() * std::ldexp(1.0, (exponent - 1) * (k - n));
+  // 2^((exponent - 1) (k - n)) for k = n - 1 down to 0 by exact multiplications with
+  // 2^-(exponent - 1) (the values ldexp(1, (exponent - 1) (k - n)) would give, one call each,
+  // while the power stays within the double range, subnormal ones included; when it overflows
+  // or underflows, ldexp itself).
+  const double step = std::ldexp(1.0, 1 - exponent);
+  double power = 1.0;
+  for (int k = n - 1; k >= 0; --k) {
+    const double next = power * step;
+    power = next != 0.0 && std::isfinite(next) && std::abs(next) >= 0x1p-1022 &&
+                    std::abs(power) >= 0x1p-1022
+                ? next
+                : std::ldexp(1.0, (exponent - 1) * (k - n));
+    q[static_cast<std::size_t>(k)] = a[static_cast<std::size_t>(k)] / a.back() * power;
   }
   std::vector<Complex> z;
   // A cubic in closed form first (a few hundred instructions, less than one Aberth sweep from any
@@ -258,7 +268,7 @@ LOCUS_AVX2_CLONES int ClusterCloseCount(const double* re, const double* im, cons
 ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
   const std::size_t n = z.size();
   // One buffer: the union-find parents, then each cluster's number by root, then the labels.
-  detail::SmallBuffer<std::size_t, 48> work(3 * n);
+  detail::SmallBuffer<std::size_t, 96> work(3 * n);
   const std::span<std::size_t> parent(work.data(), n);
   const std::span<std::size_t> index(work.data() + n, n);
   const std::span<std::size_t> label(work.data() + 2 * n, n);
@@ -270,7 +280,7 @@ ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
   // |z_i - z_j| <= cluster max(|z_i|, |z_j|), compared in squares (no hypot in the O(n^2) loop).
   // Most values have no close neighbour: a vectorised count of the close ones after i decides
   // whether row i needs the union-find pass at all.
-  detail::SmallBuffer<double, 48> parts(3 * n);  // Re z, Im z, |z|^2
+  detail::SmallBuffer<double, 96> parts(3 * n);  // Re z, Im z, |z|^2
   double* re = parts.data();
   double* im = re + n;
   double* abs2 = im + n;

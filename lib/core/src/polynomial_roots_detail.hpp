@@ -6,7 +6,10 @@
 #include <array>
 #include <complex>
 #include <cstddef>
+#include <memory>
+#include <new>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "locus/core/polynomial.hpp"
@@ -25,21 +28,30 @@ bool CubicRoots(const double q[3], std::complex<double> z[3]);
 /// separated and plainly within range, with Polynomial::Roots' acceptance figures, into *out
 /// (whose roots vector is reused: cleared, not reallocated). False leaves the case to the
 /// general path.
-bool SmallRoots(const std::vector<double>& a, const RootsOptions& o, RootsResult* out);
+bool SmallRoots(std::span<const double> a, const RootsOptions& o, RootsResult* out);
 
 /// Scratch storage for n values: in place for n <= N, else on the heap. The root finder's
 /// per-call work arrays are small (a few per root), and a malloc/free pair costs more than a
-/// Newton step of a low-degree polynomial. The values start default-constructed.
+/// Newton step of a low-degree polynomial. The n values start value-initialized (zero); the
+/// in-place storage beyond them is left uninitialized, so a large N costs stack space only.
 template <class T, std::size_t N>
 class SmallBuffer {
+  static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
+
  public:
   explicit SmallBuffer(std::size_t n) : n_(n) {
-    if (n > N) heap_.resize(n);
+    if (n > N) {
+      heap_.resize(n);
+    } else {
+      std::uninitialized_value_construct_n(reinterpret_cast<T*>(storage_), n);
+    }
   }
   SmallBuffer(const SmallBuffer&) = delete;
   SmallBuffer& operator=(const SmallBuffer&) = delete;
-  T* data() { return n_ > N ? heap_.data() : local_.data(); }
-  const T* data() const { return n_ > N ? heap_.data() : local_.data(); }
+  T* data() { return n_ > N ? heap_.data() : std::launder(reinterpret_cast<T*>(storage_)); }
+  const T* data() const {
+    return n_ > N ? heap_.data() : std::launder(reinterpret_cast<const T*>(storage_));
+  }
   T& operator[](std::size_t i) { return data()[i]; }
   const T& operator[](std::size_t i) const { return data()[i]; }
   std::size_t size() const { return n_; }
@@ -47,7 +59,7 @@ class SmallBuffer {
 
  private:
   std::size_t n_;
-  std::array<T, N> local_{};
+  alignas(T) unsigned char storage_[N * sizeof(T)];
   std::vector<T> heap_;
 };
 

@@ -167,16 +167,14 @@ NodeStore::NodeStore(const FrequencyEvaluator& ev)
 }
 
 int NodeStore::Add(double w, int side) {
-  const int id = static_cast<int>(w_.size());
-  w_.push_back(w);
-  t_.push_back(std::log(w));
-  side_.push_back(side);
+  const int id = static_cast<int>(node_.size());
+  const double log_w = std::log(w);
   data_.resize(static_cast<std::size_t>(id + 1) * 4 * static_cast<std::size_t>(n_));
   double* lm = Lm(id);
   double* ph = Ph(id);
   double* dlm = Dlm(id);
   double* dph = Dph(id);
-  double root_lm = log_gain_ + f_.OriginOrder() * t_.back();
+  double root_lm = log_gain_ + f_.OriginOrder() * log_w;
   double root_ph = (f_.gain < 0.0 ? kPi : 0.0) + 0.5 * kPi * f_.OriginOrder() - w * f_.delay_s;
   double sum_lm = 0.0;
   double sum_ph = 0.0;
@@ -205,11 +203,9 @@ int NodeStore::Add(double w, int side) {
     const Complex le = LogResponseAtJw(ev_.Loop(), w);
     const double corr = Remainder2Pi(le.imag() - root_ph);
     max_correction_ = std::max(max_correction_, std::abs(corr));
-    logmag_.push_back(le.real());
-    phase_.push_back(root_ph + corr);
+    node_.push_back({w, log_w, le.real(), root_ph + corr, side});
   } else {
-    logmag_.push_back(root_lm);
-    phase_.push_back(root_ph);
+    node_.push_back({w, log_w, root_lm, root_ph, side});
   }
   return id;
 }

@@ -55,11 +55,7 @@ class NodeStore {
   explicit NodeStore(const FrequencyEvaluator& ev);
 
   void Reserve(std::size_t nodes) {
-    w_.reserve(nodes);
-    t_.reserve(nodes);
-    side_.reserve(nodes);
-    logmag_.reserve(nodes);
-    phase_.reserve(nodes);
+    node_.reserve(nodes);
     data_.reserve(nodes * 4 * static_cast<std::size_t>(n_));
   }
 
@@ -82,13 +78,13 @@ class NodeStore {
   // them (within a few ulp per term: the vectorised arctangent). False where RegularTerms is.
   bool TermSums(double w, double* sums) const;
 
-  double W(int i) const { return w_[static_cast<std::size_t>(i)]; }
-  double T(int i) const { return t_[static_cast<std::size_t>(i)]; }  ///< ln W(i)
-  int Side(int i) const { return side_[static_cast<std::size_t>(i)]; }
-  double LogMag(int i) const { return logmag_[static_cast<std::size_t>(i)]; }
-  double Phase(int i) const { return phase_[static_cast<std::size_t>(i)]; }
+  double W(int i) const { return node_[static_cast<std::size_t>(i)].w; }
+  double T(int i) const { return node_[static_cast<std::size_t>(i)].t; }  ///< ln W(i)
+  int Side(int i) const { return node_[static_cast<std::size_t>(i)].side; }
+  double LogMag(int i) const { return node_[static_cast<std::size_t>(i)].logmag; }
+  double Phase(int i) const { return node_[static_cast<std::size_t>(i)].phase; }
   double Value(Kind k, int i) const { return k == Kind::kGain ? LogMag(i) : Phase(i); }
-  int Count() const { return static_cast<int>(w_.size()); }
+  int Count() const { return static_cast<int>(node_.size()); }
   double MaxCorrection() const { return max_correction_; }
 
   // Bounds over [a, b]; terms for which skip(i) is true are left out.
@@ -175,11 +171,14 @@ class NodeStore {
   };
   const double* Col(Column c) const { return soa_.data() + static_cast<std::size_t>(c) * n_; }
   std::vector<double> soa_;
-  std::vector<double> w_;
-  std::vector<double> t_;
-  std::vector<int> side_;
-  std::vector<double> logmag_;
-  std::vector<double> phase_;
+  struct Node {  // a node's frequency, ln of it, side (Add) and values of ln|L| and arg L
+    double w;
+    double t;
+    double logmag;
+    double phase;
+    int side;
+  };
+  std::vector<Node> node_;
   std::vector<double> data_;
   double max_correction_ = 0.0;
 };

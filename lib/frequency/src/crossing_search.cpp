@@ -29,7 +29,8 @@ class Search {
  private:
   void Process(Kind kind, const std::vector<int>& chain);
   struct Point {
-    double log_magnitude = 0.0;
+    JwResponse response;         // N(jw), D(jw): ln|L| on demand
+    double log_magnitude = 0.0;  // when asked for (EvaluateAt's magnitude), else 0
     double phase_rad = 0.0;
     double dlog_magnitude_dt = 0.0;
     double dphase_dt = 0.0;
@@ -38,8 +39,8 @@ class Search {
   // bracket's end values): its branch then follows from the principal value alone. Else
   // rational_lo..rational_hi, when narrower than pi, brackets the rational part's phase, arg L +
   // w T, which then follows from the principal value (the delay's part -w T is exact).
-  Point EvaluateAt(double w, bool phase, bool dgain, bool dphase, double phase_lo = 0.0,
-                   double phase_hi = kTwoPi, double rational_lo = 0.0,
+  Point EvaluateAt(double w, bool magnitude, bool phase, bool dgain, bool dphase,
+                   double phase_lo = 0.0, double phase_hi = kTwoPi, double rational_lo = 0.0,
                    double rational_hi = kTwoPi) const;
   // monotone: f is proven monotone on [a, b] (then its values between the bracket's ends lie
   // between theirs).
@@ -58,23 +59,25 @@ class Search {
   NodeStore nodes_;
   SearchResult out_;
   std::vector<Item> stack_;  // Process's intervals to examine
+  std::vector<int> chain_;   // Run's chain of nodes for Process (one buffer for every segment)
 };
 
 // ln|L|, the unwrapped phase and their derivatives in t = ln w at w, as far as asked for.
-Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, double phase_lo,
-                                 double phase_hi, double rational_lo, double rational_hi) const {
-  Point p;
-  const Complex le = LogResponseAtJw(ev_.Loop(), w);
-  p.log_magnitude = le.real();
+Search::Point Search::EvaluateAt(double w, bool magnitude, bool phase, bool dgain, bool dphase,
+                                 double phase_lo, double phase_hi, double rational_lo,
+                                 double rational_hi) const {
+  Point p{JwResponse(ev_.Loop(), w)};
+  if (magnitude) p.log_magnitude = p.response.LogMagnitude();
+  const double principal = phase ? p.response.Phase() : 0.0;
   if (phase && phase_hi - phase_lo < kPi) {
     // |phase - mid| <= pi/2: the representative of the principal value nearest mid is it.
     const double mid = 0.5 * (phase_lo + phase_hi);
-    p.phase_rad = mid + Remainder2Pi(le.imag() - mid);
+    p.phase_rad = mid + Remainder2Pi(principal - mid);
     phase = false;
   } else if (phase && rational_hi - rational_lo < kPi) {
     const double mid = 0.5 * (rational_lo + rational_hi);
     const double wt = w * f_.delay_s;
-    p.phase_rad = mid + Remainder2Pi(le.imag() + wt - mid) - wt;
+    p.phase_rad = mid + Remainder2Pi(principal + wt - mid) - wt;
     phase = false;
   }
   double root_phase = 0.0;
@@ -100,7 +103,7 @@ Search::Point Search::EvaluateAt(double w, bool phase, bool dgain, bool dphase, 
       if (dphase) dp += t.sign * TermDPhase(t, w);
     }
   }
-  if (phase) p.phase_rad = root_phase + Remainder2Pi(le.imag() - root_phase);
+  if (phase) p.phase_rad = root_phase + Remainder2Pi(principal - root_phase);
   p.dlog_magnitude_dt = w * dg;
   p.dphase_dt = w * dp;
   return p;
@@ -182,8 +185,13 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
   };
   Point p;
   bool converged = false;
+  double prev_step = 0.0;  // the Newton step that reached t (0: t was not reached by one)
+  double prev_t = 0.0;     // the point before t, and its slopes (when prev_step > 0)
+  double prev_dl = 0.0;
+  double prev_dp = 0.0;
+  double extrapolate = 0.0;  // the Newton step past the last point evaluated (stopped early)
   for (int it = 0; it < 100; ++it) {
-    p = EvaluateAt(std::exp(t), !gain || phase_each, gain, !gain, bracket_lo(), bracket_hi(),
+    p = EvaluateAt(std::exp(t), gain, !gain || phase_each, true, true, bracket_lo(), bracket_hi(),
                    rational_lo, rational_hi);
     const double g = (gain ? p.log_magnitude : p.phase_rad) - level;
     const double dg = gain ? p.dlog_magnitude_dt : p.dphase_dt;
@@ -208,7 +216,31 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
       break;
     }
     double next = t - newton;
-    if (!(next > ta && next < tb)) next = 0.5 * (ta + tb);
+    const bool newton_inside = next > ta && next < tb;
+    // Quadratic convergence seen (the step shrank at least tenfold): the step after this one
+    // would be about C newton^2, C = |newton| / prev_step^2. When that is below a thousandth of
+    // the tolerance, the Newton point is the crossing to rounding: stop there without evaluating
+    // it, provided its values follow from this point's to first order within rounding (the
+    // second-order term newton^2 f''/2 of ln|L| and of the phase, f'' from the slopes at the last
+    // two points, below 1e-17).
+    if (newton_inside && prev_step > 0.0 && std::abs(newton) <= 0.1 * prev_step) {
+      const double r = newton / prev_step;
+      const double dt = std::abs(t - prev_t);
+      const double curvature =
+          std::max(std::abs(p.dlog_magnitude_dt - prev_dl), std::abs(p.dphase_dt - prev_dp)) / dt;
+      if (std::abs(newton) * r * r <= 1e-3 * tol::kCrossoverRelTol &&
+          0.5 * newton * newton * curvature <= 1e-17) {
+        t = next;
+        extrapolate = newton;
+        converged = true;
+        break;
+      }
+    }
+    prev_step = newton_inside ? std::abs(newton) : 0.0;
+    prev_t = t;
+    prev_dl = p.dlog_magnitude_dt;
+    prev_dp = p.dphase_dt;
+    if (!newton_inside) next = 0.5 * (ta + tb);
     const double step = std::abs(next - t);
     t = next;
     if (step <= tol::kCrossoverRelTol || tb - ta <= tol::kCrossoverRelTol) {
@@ -223,11 +255,13 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
   c.converged = converged;
   if (!converged || (gain && !phase_each)) {
     // The phase at a gain crossing whose bracket is too wide; after 100 steps, the last point.
-    p = EvaluateAt(c.omega_rad_s, true, false, false, bracket_lo(), bracket_hi(), rational_lo,
+    p = EvaluateAt(c.omega_rad_s, gain, true, false, false, bracket_lo(), bracket_hi(), rational_lo,
                    rational_hi);
+    extrapolate = 0.0;  // evaluated at the crossing itself
   }
-  c.log_magnitude = p.log_magnitude;
-  c.phase_rad = p.phase_rad;
+  c.log_magnitude =
+      (gain ? p.log_magnitude : p.response.LogMagnitude()) - extrapolate * p.dlog_magnitude_dt;
+  c.phase_rad = p.phase_rad - extrapolate * p.dphase_dt;
   (gain ? out_.gain : out_.phase).push_back(c);
 }
 
@@ -388,6 +422,7 @@ SearchResult Search::Run() {
   out_.gain.reserve(8);
   out_.phase.reserve(16);
   stack_.reserve(64);
+  chain_.reserve(grid.size() + 16);
   std::vector<int> grid_id(grid.size());
   for (std::size_t i = 0; i < grid.size(); ++i) grid_id[i] = nodes_.Add(grid[i], 0);
 
@@ -404,8 +439,8 @@ SearchResult Search::Run() {
     const double s0 = bounds[s];
     const double s1 = bounds[s + 1];
     if (req_.phase) {
-      std::vector<int> chain;
-      chain.reserve(grid.size() + 2);
+      std::vector<int>& chain = chain_;
+      chain.clear();
       if (is_axis(s0)) chain.push_back(nodes_.Add(s0, 1));
       for (std::size_t i = 0; i < grid.size(); ++i) {
         if (grid[i] >= s0 && grid[i] <= s1) chain.push_back(grid_id[i]);
@@ -423,9 +458,8 @@ SearchResult Search::Run() {
       if (g1 == s1 && is_axis(s1)) right = GainChainAt(s1, -1, mode_at(s1), breakpoints);
       const double inner_lo = left.empty() ? g0 : nodes_.W(left.back());
       const double inner_hi = right.empty() ? g1 : nodes_.W(right.front());
-      std::vector<int> chain;
-      chain.reserve(left.size() + grid.size() + right.size());
-      chain = left;
+      std::vector<int>& chain = chain_;
+      chain.assign(left.begin(), left.end());
       for (std::size_t i = 0; i < grid.size(); ++i) {
         const bool inside = left.empty() ? grid[i] >= inner_lo : grid[i] > inner_lo;
         const bool below = right.empty() ? grid[i] <= inner_hi : grid[i] < inner_hi;

@@ -25,11 +25,17 @@
 // the coefficient-based response, FrequencyEvaluator::LogMagnitude / PhaseRad), started at the
 // root of the cubic Hermite interpolant of the bracket's end values and slopes, until the step
 // is below tol::kCrossoverRelTol; a Newton step below it ends the iteration even when it would
-// land on a bracket end (the end is then the crossing to rounding). The crossing's ln|L| and
-// phase are those at the last point evaluated (within that tolerance of the crossing). The per-term
+// land on a bracket end (the end is then the crossing to rounding). The iteration also ends one
+// evaluation early, at the Newton point itself, once quadratic convergence is seen (the step
+// shrank at least tenfold) and predicts a next step below a thousandth of the tolerance, provided
+// the second-order term of the values there (the step squared times the slopes' change per
+// unit t over the last two points) is below 1e-17: the crossing's ln|L| and phase are then the
+// last point's carried to the Newton point by their slopes (first order, exact to rounding);
+// otherwise they are those at the last point evaluated (within the tolerance of the crossing).
+// Each point needs only what the refinement uses there (ln|L| for a gain crossing, the phase for
+// a phase crossing or for a gain crossing's phase margin; log_response.hpp). The per-term
 // logarithms and arctangents at a node are computed four or two at a time (vector_math.hpp,
-// within 4 ulp);
-// the bounds carry tol::kEnvelopeSlack against such rounding.
+// within 4 ulp); the bounds carry tol::kEnvelopeSlack against such rounding.
 //
 // Near a j omega axis pole (zero) |L| -> inf (0): the gain search stops at b (1 -+ eta) once the
 // bound f(b(1 - eta)) - down(others) > 0 (< 0 for a zero) proves there is no crossing closer to

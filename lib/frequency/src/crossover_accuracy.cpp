@@ -4,6 +4,7 @@
 #include <limits>
 #include <vector>
 
+#include "locus/core/detail/vector_math.hpp"
 #include "locus/frequency/tolerances.hpp"
 
 namespace locus::detail {
@@ -39,7 +40,7 @@ AtJw EvaluateAtJw(const Polynomial& p, double w) {
 double RelativeErrorBound(const Polynomial& p, const AtJw& at) {
   const int n = p.Degree();
   if (n <= 0) return n == 0 ? kUnitRoundoff : 0.0;
-  const double value = std::hypot(at.value.real(), at.value.imag());
+  const double value = Abs(at.value);  // sqrt of the squares where they are safe, else hypot
   if (!(value > 0.0)) return kInf;
   return (3.0 * n + 2.0) * kUnitRoundoff * (at.abs_sum / value);
 }

@@ -50,7 +50,7 @@ Complex FrequencyEvaluator::Response(double omega_rad_s) const {
 }
 
 double FrequencyEvaluator::LogMagnitude(double omega_rad_s) const {
-  return detail::LogResponseAtJw(loop_, omega_rad_s).real();
+  return detail::JwResponse(loop_, omega_rad_s).LogMagnitude();
 }
 
 double FrequencyEvaluator::MagnitudeDb(double omega_rad_s) const {

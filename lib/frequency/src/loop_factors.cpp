@@ -162,10 +162,12 @@ LoopFactors Factorize(const TransferFunction& g) {
   }
   GroupAxisRoots(&f);
   MarkMirrorPairs(&f);
-  for (RootTerm& t : f.terms) {
-    t.modulus = Abs(Complex(t.re, t.im));
-    t.phase0 = TermPhase(t, 0.0, 0);
-  }
+  for (RootTerm& t : f.terms) t.modulus = Abs(Complex(t.re, t.im));
+  // theta(0) of every term, the arctangents four or two at a time (TermPhases: the values
+  // AnalyseLowTail's TermPhases at small w tend to).
+  std::vector<double> phase0(f.terms.size());
+  TermPhases(f, 0.0, 0, phase0.data());
+  for (std::size_t i = 0; i < f.terms.size(); ++i) f.terms[i].phase0 = phase0[i];
   return f;
 }
 
@@ -187,9 +189,24 @@ int LoopFactors::HfQuarterTurns() const {
 }
 
 double LoopFactors::LogReducedDcGain() const {
+  // ln|k| + sum sign ln|r| as the logarithm of a running product of the moduli (zeros'
+  // multiplied, poles' divided), flushed into the sum before it could leave [1e-150, 1e150]:
+  // a few logarithms instead of one per term, the same value to rounding.
   double v = std::log(std::abs(gain));
-  for (const RootTerm& t : terms) v += t.sign * std::log(t.modulus);
-  return v;
+  double product = 1.0;
+  for (const RootTerm& t : terms) {
+    const double m = t.modulus;
+    if (!(m >= 1e-150 && m <= 1e150)) {
+      v += t.sign * std::log(m);
+      continue;
+    }
+    product = t.sign > 0 ? product * m : product / m;
+    if (!(product >= 1e-150 && product <= 1e150)) {
+      v += std::log(product);
+      product = 1.0;
+    }
+  }
+  return v + std::log(product);
 }
 
 std::vector<double> LoopFactors::NaturalFrequencies() const {

@@ -1,9 +1,9 @@
 #include "locus/frequency/margins.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <mutex>
 #include <numbers>
 #include <optional>
@@ -64,13 +64,17 @@ PhaseCrossover MakePhaseCrossover(const detail::Crossing& c) {
 
 // Pade approximants of exp(-s) (T = 1), computed once per order and process: the approximant
 // for a delay T is the same in the scaled variable x = s T (num(s) = num_1(T s), band / T).
+// One slot per order up to tol::kPadeMaxOrder, each filled once (std::call_once: no lock once
+// filled); order is 2 .. tol::kStabilityPadeMaxOrder here.
 const PadeApproximant& UnitPade(int order) {
-  static std::mutex mutex;
-  static std::map<int, PadeApproximant> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  auto it = cache.find(order);
-  if (it == cache.end()) it = cache.emplace(order, Pade(1.0, order)).first;
-  return it->second;
+  struct Slot {
+    std::once_flag once;
+    std::optional<PadeApproximant> value;
+  };
+  static std::array<Slot, tol::kPadeMaxOrder + 1> slots;
+  Slot& slot = slots.at(static_cast<std::size_t>(order));
+  std::call_once(slot.once, [&] { slot.value.emplace(Pade(1.0, order)); });
+  return *slot.value;
 }
 
 // The Pade order for the closed-loop-pole second opinion: the smallest >= 2 whose accurate band

@@ -1,6 +1,7 @@
-// The quotient and logarithm TransferFunction::LogEvaluate forms ln(N/D) with, shared with the
-// frequency module's ln L(j w) (lib/frequency/src/log_response.cpp), which must equal it bit for
-// bit (internal; not part of the public API).
+// The quotient and logarithm TransferFunction::LogEvaluate forms ln(N/D) with (internal; not part
+// of the public API). The frequency module's ln L(j w) on the imaginary axis
+// (lib/frequency/src/log_response.cpp) evaluates N and D by their even and odd parts instead and
+// agrees with LogEvaluate to rounding, not bit for bit.
 #pragma once
 
 #include <cmath>
