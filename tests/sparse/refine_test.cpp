@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "locus/core/error.hpp"
 #include "locus/frequency/frequency.hpp"
 #include "locus/frequency/margins.hpp"
 #include "locus/sparse/sparse_loop.hpp"
@@ -196,6 +197,52 @@ TEST(SparseRefine, LoopAnalysesNoteUnconvergedValues) {
   const MarginReport m = Margins(searched);
   const std::string note = searched.AccuracyNote();
   EXPECT_EQ(std::count(m.notes.begin(), m.notes.end(), note), note.empty() ? 0 : 1);
+}
+
+// The loop states each value's error (ResponseFunction::EvaluateWithError) as the evaluator
+// estimates it: large at 1e-4 rad/s, where the refinement fails, within 1e-10 in the band; the
+// values are those of Evaluate.
+TEST(SparseRefine, LoopStatesEachValuesError) {
+  const SparseLoop loop(MassChain(StiffChain()));
+  const std::vector<double> w = {1e-4, 1.0, 100.0};
+  std::vector<double> err;
+  const std::vector<Complex> v = loop.EvaluateWithError(w, &err);
+  ASSERT_EQ(err.size(), w.size());
+  EXPECT_GT(err[0], 1e-10);
+  EXPECT_LE(err[1], 1e-10);
+  EXPECT_LE(err[2], 1e-10);
+  double estimate = 0.0;
+  const Complex g = loop.Evaluator().Response(w[0], &estimate);
+  EXPECT_EQ(err[0], estimate);
+  EXPECT_EQ(v[0], g);
+  EXPECT_EQ(loop.Evaluate(w), v);
+}
+
+// L(s) off the axis (SparseLoop::EvaluateAt, the dominant-pole Newton of sparse sweeps), refined
+// like the frequency response: at a complex s near the rigid-body poles, where the pencil is as
+// ill-conditioned as at 0.01 rad/s, within 1e-10 of the chain's recurrence in long double; the
+// derivative against a central difference of the recurrence; on the axis, the response.
+TEST(SparseRefine, ValueAtComplexFrequency) {
+  const MassChainOptions o = StiffChain();
+  const SparseLoop loop(MassChain(o));
+  for (const Complex s : {Complex(-0.02, 0.01), Complex(-0.5, 0.3), Complex(0.1, 40.0)}) {
+    const SparseLoop::ValueAt v = loop.EvaluateAt(s);
+    const Complex exact = testing::MassChainRecurrenceAt(o, s);
+    EXPECT_TRUE(v.converged) << s;
+    EXPECT_LE(v.relative_error, 1e-10) << s;
+    EXPECT_LE(std::abs(v.value - exact), 1e-10 * std::abs(exact)) << s;
+    const double h = 1e-4 * std::abs(s);
+    const Complex slope =
+        (testing::MassChainRecurrenceAt(o, s + h) - testing::MassChainRecurrenceAt(o, s - h)) /
+        (2.0 * h);
+    EXPECT_LE(std::abs(v.derivative - slope), 1e-6 * std::abs(slope))
+        << s << " rel " << std::abs(v.derivative - slope) / std::abs(slope);
+  }
+  const double w = 0.37;
+  const SparseLoop::ValueAt on_axis = loop.EvaluateAt(Complex(0.0, w));
+  const Complex response = loop.Evaluate({w}).front();
+  EXPECT_LE(std::abs(on_axis.value - response), 1e-10 * std::abs(response));
+  EXPECT_THROW(loop.EvaluateAt(Complex(0.0, 0.0)), NumericalError);  // the rigid-body pole
 }
 
 }  // namespace

@@ -85,10 +85,11 @@ inline Complex MassChainModalResponse(const MassChainOptions& o, double w) {
 /// Then G = gain s^r q_n / f. The marched solution is the one that grows towards the force, so
 /// rounding errors do not grow (relative error about n * 1e-19). Rescaled as it goes (|q| can
 /// pass 1e4932 above the band).
-inline Complex MassChainRecurrenceResponse(const MassChainOptions& o, double w) {
+/// At any complex s (G(s), the same recurrence; MassChainRecurrenceResponse(o, w) is G(j w)).
+inline Complex MassChainRecurrenceAt(const MassChainOptions& o, Complex s_double) {
   using LComplex = std::complex<long double>;
   const int n = o.masses;
-  const LComplex s(0.0L, w);
+  const LComplex s(s_double.real(), s_double.imag());
   const long double m = o.mass_kg;
   const LComplex z = m * s * s;
   const LComplex e = static_cast<long double>(o.damping_n_s_m) * s +
@@ -114,6 +115,10 @@ inline Complex MassChainRecurrenceResponse(const MassChainOptions& o, double w) 
   if (o.velocity_output) g *= s;
   g *= static_cast<long double>(o.gain);
   return {static_cast<double>(g.real()), static_cast<double>(g.imag())};
+}
+
+inline Complex MassChainRecurrenceResponse(const MassChainOptions& o, double w) {
+  return MassChainRecurrenceAt(o, Complex(0.0, w));
 }
 
 }  // namespace locus::testing

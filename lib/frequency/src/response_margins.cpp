@@ -1,4 +1,4 @@
-// Bode data and stability margins of a loop known by its frequency response only
+// Stability margins of a loop known by its frequency response only
 // (ResponseFunction, e.g. a SparseLoop): refined grid, Brent refinement of the crossovers,
 // Nyquist winding of 1 + L with the tail rules of response_function.hpp.
 #include <algorithm>
@@ -14,113 +14,31 @@
 #include "locus/frequency/margins.hpp"
 #include "locus/frequency/response_function.hpp"
 #include "locus/frequency/tolerances.hpp"
+#include "response_grid.hpp"
 
 namespace locus {
 
+using detail::response::Db;
+using detail::response::Grid;
+using detail::response::kPi;
+using detail::response::kRadToDeg;
+using detail::response::OriginOrder;
+using detail::response::Sample;
+using detail::response::UnwrappedPhase;
+using detail::response::Wrap;
+
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kRadToDeg = 180.0 / kPi;
-
-// Principal value of x in (-pi, pi].
-double Wrap(double x) {
-  double r = std::remainder(x, 2.0 * kPi);
-  if (r <= -kPi) r += 2.0 * kPi;
-  return r;
+// How far the stated error of a value can turn arg(1 + L) (radians; pi when 1 + L may vanish).
+double AngleError(const Sample& x) {
+  if (x.error == 0.0) return 0.0;
+  const double e = x.error * std::abs(x.l), m = std::abs(1.0 + x.l);
+  return e < m ? std::asin(e / m) : kPi;
 }
 
-double Db(Complex l) {
-  return 20.0 * std::log10(std::abs(l));
-}
-
-struct Sample {
-  double w = 0.0;
-  Complex l;
-};
-
-// A log grid over [lo, hi], refined where `split` says so (batches of midpoints, evaluated
-// together so that a ResponseFunction can use its threads).
-class Grid {
- public:
-  Grid(const ResponseFunction& f, double lo, double hi, int points)
-      : Grid(f, LogSpaced(lo, hi, points)) {}
-  Grid(const ResponseFunction& f, const std::vector<double>& w) : f_(f) {
-    const std::vector<Complex> l = f_.Evaluate(w);
-    for (std::size_t i = 0; i < w.size(); ++i) samples_.push_back({w[i], l[i]});
-    evaluations_ = static_cast<int>(w.size());
-  }
-
-  static std::vector<double> LogSpaced(double lo, double hi, int points) {
-    std::vector<double> w(static_cast<std::size_t>(points));
-    for (int i = 0; i < points; ++i) {
-      w[static_cast<std::size_t>(i)] =
-          std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * i / (points - 1));
-    }
-    w.back() = hi;
-    return w;
-  }
-
-  template <typename Split>
-  void Refine(const Split& split, int max_points) {
-    for (;;) {
-      std::vector<double> mids;
-      for (std::size_t i = 0; i + 1 < samples_.size(); ++i) {
-        const Sample& a = samples_[i];
-        const Sample& b = samples_[i + 1];
-        if (!split(a, b)) continue;
-        if (b.w / a.w - 1.0 <= tol::kResponseMinRelWidth) {
-          unresolved_ = true;
-          continue;
-        }
-        mids.push_back(std::sqrt(a.w * b.w));
-      }
-      if (mids.empty()) return;
-      if (static_cast<int>(samples_.size() + mids.size()) > max_points) {
-        capped_ = true;
-        return;
-      }
-      const std::vector<Complex> l = f_.Evaluate(mids);
-      evaluations_ += static_cast<int>(mids.size());
-      for (std::size_t i = 0; i < mids.size(); ++i) samples_.push_back({mids[i], l[i]});
-      std::sort(samples_.begin(), samples_.end(),
-                [](const Sample& x, const Sample& y) { return x.w < y.w; });
-    }
-  }
-
-  const std::vector<Sample>& Samples() const { return samples_; }
-  int Evaluations() const { return evaluations_; }
-  bool Capped() const { return capped_; }
-  bool Unresolved() const { return unresolved_; }
-
- private:
-  const ResponseFunction& f_;
-  std::vector<Sample> samples_;
-  int evaluations_ = 0;
-  bool capped_ = false;
-  bool unresolved_ = false;
-};
-
-// Net number of poles at s = 0 (slope of ln|L| in ln w at the bottom), when integer-like.
-std::optional<int> OriginOrder(const std::vector<Sample>& s, double* estimate) {
-  const double slope = (std::log(std::abs(s[1].l)) - std::log(std::abs(s[0].l))) /
-                       (std::log(s[1].w) - std::log(s[0].w));
-  *estimate = -slope;
-  if (!std::isfinite(slope)) return std::nullopt;
-  const double q = std::round(-slope);
-  if (std::abs(-slope - q) > tol::kResponseOriginSlope) return std::nullopt;
-  return static_cast<int>(q);
-}
-
-// The unwrapped phase along the grid (radians): the first sample on the branch nearest
-// -q pi/2, then principal steps.
-std::vector<double> UnwrappedPhase(const std::vector<Sample>& s, int q) {
-  std::vector<double> phi(s.size());
-  const double target = -q * kPi / 2.0;
-  phi[0] = target + Wrap(std::arg(s[0].l) - target);
-  for (std::size_t i = 1; i < s.size(); ++i) {
-    phi[i] = phi[i - 1] + Wrap(std::arg(s[i].l) - std::arg(s[i - 1].l));
-  }
-  return phi;
+// How far the stated error of a value can move ln|L| (inf when |L| may vanish).
+double LogMagnitudeError(const Sample& x) {
+  return x.error < 1.0 ? -std::log1p(-x.error) : std::numeric_limits<double>::infinity();
 }
 
 bool Tracked(const Sample& a, const Sample& b) {
@@ -151,12 +69,6 @@ bool LightlyDamped(Complex p, double lo, double hi) {
 
 }  // namespace
 
-ResonanceSet ResponseFunction::Resonances(double, double) const {
-  ResonanceSet out;
-  out.method = "the loop gives no poles and zeros";
-  return out;
-}
-
 std::vector<double> ResponseSearchGrid(double lo, double hi, const std::vector<Complex>& resonant) {
   const double decades = std::log10(hi / lo);
   const int base =
@@ -175,83 +87,6 @@ std::vector<double> ResponseSearchGrid(double lo, double hi, const std::vector<C
   std::sort(w.begin(), w.end());
   w.erase(std::unique(w.begin(), w.end()), w.end());
   return w;
-}
-
-BodeData Bode(const ResponseFunction& loop, const BodeOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw InputError({.input = "BodeOptions"}, why);
-  BodeData out;
-  if (options.omega_min_rad_s > 0.0) {
-    out.range.lo_rad_s = options.omega_min_rad_s;
-    out.range.hi_rad_s = options.omega_max_rad_s;
-    out.range.rule = "given";
-  } else {
-    out.range = loop.DefaultRange();
-  }
-  const int points = options.points > 0 ? options.points : tol::kBodeDefaultPoints;
-  Grid grid(loop, out.range.lo_rad_s, out.range.hi_rad_s, points);
-  if (options.adaptive) {
-    double peak = 0.0;
-    for (const Sample& x : grid.Samples()) {
-      if (std::isfinite(std::abs(x.l))) peak = std::max(peak, std::abs(x.l));
-    }
-    const double floor = tol::kResponseBodeFloor * peak;
-    grid.Refine(
-        [floor](const Sample& a, const Sample& b) {
-          const double ma = std::abs(a.l), mb = std::abs(b.l);
-          if (!(ma > 0.0) || !(mb > 0.0) || !std::isfinite(ma) || !std::isfinite(mb)) {
-            return false;
-          }
-          if (ma < floor && mb < floor) return false;
-          return std::abs(Wrap(std::arg(b.l) - std::arg(a.l))) * kRadToDeg >
-                     tol::kBodeMaxPhaseStepDeg ||
-                 std::abs(Db(b.l) - Db(a.l)) > tol::kBodeMaxMagnitudeStepDb;
-        },
-        tol::kBodeMaxPoints);
-  }
-  const std::vector<Sample>& s = grid.Samples();
-  double q_estimate = 0.0;
-  const std::optional<int> q = OriginOrder(s, &q_estimate);
-  const std::vector<double> phi = UnwrappedPhase(s, q.value_or(0));
-  int dropped = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (!std::isfinite(std::abs(s[i].l)) || std::abs(s[i].l) == 0.0) {
-      ++dropped;
-      continue;
-    }
-    out.omega_rad_s.push_back(s[i].w);
-    out.magnitude_db.push_back(Db(s[i].l));
-    out.phase_deg.push_back(phi[i] * kRadToDeg);
-  }
-  out.base_points = points;
-  out.added_points = static_cast<int>(s.size()) - points;
-  out.notes.push_back("response-based Bode of " + loop.Description() +
-                      ": the phase is unwrapped along the grid from the branch nearest " +
-                      locus::Format(-90.0 * q.value_or(0)) + " deg at the lowest frequency");
-  if (!q) {
-    out.notes.push_back("the low-frequency slope " + locus::Format(-q_estimate) +
-                        " is not an integer: the range does not reach the asymptote, the phase "
-                        "branch may be off by a multiple of 90 deg");
-  }
-  if (options.adaptive) {
-    out.notes.push_back("no refinement where |L| is below " +
-                        locus::Format(tol::kResponseBodeFloor) +
-                        " x its largest base-grid value (the phase there may step more than " +
-                        locus::Format(tol::kBodeMaxPhaseStepDeg) + " deg)");
-  }
-  if (dropped > 0) {
-    out.notes.push_back(std::to_string(dropped) +
-                        " points where |L| is 0 or infinite in double precision are left out");
-  }
-  if (grid.Capped()) {
-    out.notes.push_back("refinement stopped at " + std::to_string(tol::kBodeMaxPoints) +
-                        " points: the phase may jump by more than " +
-                        locus::Format(tol::kBodeMaxPhaseStepDeg) + " deg between points");
-  }
-  if (std::string accuracy = loop.AccuracyNote(); !accuracy.empty()) {
-    out.notes.push_back(std::move(accuracy));
-  }
-  return out;
 }
 
 MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options) {
@@ -307,13 +142,43 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
   grid.Refine(
       [max_step](const Sample& a, const Sample& b) {
         if (!Tracked(a, b)) return false;
+        // An interval with a value beyond its trusted error is not refined: its steps say
+        // nothing (the Nyquist count then checks whether the error can matter).
+        if (a.error > tol::kResponseTrustedError || b.error > tol::kResponseTrustedError) {
+          return false;
+        }
         const double dl = std::abs(Wrap(std::arg(b.l) - std::arg(a.l))) * kRadToDeg;
         const double df = std::abs(Wrap(std::arg(1.0 + b.l) - std::arg(1.0 + a.l))) * kRadToDeg;
         return dl > max_step || df > max_step ||
                std::abs(Db(b.l) - Db(a.l)) > tol::kBodeMaxMagnitudeStepDb;
       },
       tol::kResponseMaxPoints);
-  const std::vector<Sample>& s = grid.Samples();
+  // The bottom of the search where the response is not accurate (a pencil beyond double
+  // precision far below the loop's dynamics) is left out: the low-frequency rules need values.
+  // It starts at the first value from which a whole decade of values is within
+  // tol::kResponseTrustedError (the error estimates of an ill-conditioned pencil fluctuate).
+  std::size_t first = 0;
+  {
+    const std::vector<Sample>& g = grid.Samples();
+    std::vector<std::size_t> next_bad(g.size() + 1, g.size());  // first untrusted at >= i
+    for (std::size_t i = g.size(); i-- > 0;) {
+      next_bad[i] = g[i].error > tol::kResponseTrustedError ? i : next_bad[i + 1];
+    }
+    while (first + 16 < g.size() && next_bad[first] < g.size() &&
+           g[next_bad[first]].w <= 10.0 * g[first].w) {
+      ++first;
+    }
+  }
+  const std::vector<Sample> s(grid.Samples().begin() + static_cast<std::ptrdiff_t>(first),
+                              grid.Samples().end());
+  if (first > 0) {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < first; ++i) worst = std::max(worst, grid.Samples()[i].error);
+    note("the search starts at " + locus::Format(s.front().w) + " rad/s, not " + locus::Format(lo) +
+         ": the " + std::to_string(first) + " value(s) below have stated relative errors above " +
+         locus::Format(tol::kResponseTrustedError) + " (up to " + locus::Format(worst, 3) + ")");
+    lo = s.front().w;
+  }
   double q_estimate = 0.0;
   const std::optional<int> q = OriginOrder(s, &q_estimate);
   const std::vector<double> phi = UnwrappedPhase(s, q.value_or(0));
@@ -425,11 +290,43 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
   std::string undecided;
   double min_f = std::numeric_limits<double>::infinity();
   double winding = 0.0;
+  // The values' stated errors (EvaluateWithError): the count is a sum of principal steps of
+  // arg(1 + L) closed by the limits at both ends, so the values enter only through which branch
+  // each step and each limit takes. It is proven when every branch is certain for every value
+  // within its error: |step| + doubt(a) + doubt(b) < pi.
+  std::string inaccurate;
+  double worst_doubt = 0.0, worst_error = 0.0, worst_error_w = 0.0;
+  bool errors_stated = false;
+  // A value's doubt, capped where the model bounds |L| below 1 (MagnitudeBoundAbove): the true
+  // 1 + L then lies within asin(bound) of the real axis, whatever the value (a chain's response
+  // far above its band underflows to 0, and its refinement has no estimate).
+  std::vector<double> doubt(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Sample& x = s[i];
+    if (x.error > 0.0) errors_stated = true;
+    if (!(x.error <= worst_error)) worst_error = x.error, worst_error_w = x.w;
+    double d = AngleError(x);
+    if (d > 1e-9) {
+      const double bound = loop.MagnitudeBoundAbove(x.w);
+      if (bound < 1.0) d = std::min(d, std::asin(bound) + std::abs(std::arg(1.0 + x.l)));
+    }
+    doubt[i] = d;
+    worst_doubt = std::max(worst_doubt, d);
+  }
+  auto not_accurate = [&](const Sample& x, const std::string& what) {
+    if (!inaccurate.empty()) return;
+    inaccurate = "the response at " + locus::Format(x.w) + " rad/s (estimated relative error " +
+                 locus::Format(x.error, 3) + ") is not accurate enough to fix " + what;
+  };
   for (std::size_t i = 0; i + 1 < s.size(); ++i) {
     const double step = Wrap(std::arg(1.0 + s[i + 1].l) - std::arg(1.0 + s[i].l));
     if (Tracked(s[i], s[i + 1]) && std::abs(step) * kRadToDeg > max_step) {
       undecided = "the Nyquist curve passes too close to -1 near " + locus::Format(s[i].w) +
                   " rad/s to resolve its winding";
+    }
+    const double da = doubt[i], db = doubt[i + 1];
+    if (std::abs(step) + da + db >= kPi) {
+      not_accurate(da >= db ? s[i] : s[i + 1], "the winding of 1 + L there");
     }
     winding += step;
     min_f = std::min(min_f, std::abs(1.0 + s[i].l));
@@ -438,12 +335,20 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
     undecided = "the low-frequency slope of |L| (" + locus::Format(-q_estimate) +
                 " per decade of w, in powers) is not an integer at " + locus::Format(lo) +
                 " rad/s: the origin behaviour is not known";
+  } else if (std::abs(q_estimate - *q) +
+                 (LogMagnitudeError(s[0]) + LogMagnitudeError(s[1])) / std::log(s[1].w / s[0].w) >
+             tol::kResponseOriginSlope) {
+    not_accurate(s[0].error >= s[1].error ? s[0] : s[1], "the low-frequency slope of |L|");
   }
   const int qq = q.value_or(0);
   const double f0 = std::arg(1.0 + s.front().l);
   const double base_angle = qq > 0 ? -qq * kPi / 2.0 : 0.0;
   const double period = qq > 0 ? kPi : (qq == 0 ? kPi : 2.0 * kPi);
   const double f0_limit = base_angle + period * std::round((f0 - base_angle) / period);
+  if (std::abs(f0 - f0_limit) <= kPi / 6.0 &&
+      std::abs(f0 - f0_limit) + doubt.front() > period / 2.0) {
+    not_accurate(s.front(), "the low-frequency limit of arg(1 + L)");
+  }
   if (undecided.empty() && std::abs(f0 - f0_limit) > kPi / 6.0) {
     undecided = "arg(1 + L) at " + locus::Format(lo) +
                 " rad/s is not near its low-frequency limit: widen the range downwards";
@@ -458,7 +363,11 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
     }
   } else if (loop.Delay() == 0.0 || loop.HighFrequencyGain() == 0.0) {
     high = Wrap(std::arg(1.0 + loop.HighFrequencyGain()) - std::arg(1.0 + s.back().l));
+    if (std::abs(high) + doubt.back() >= kPi) {
+      not_accurate(s.back(), "the high-frequency end of the winding");
+    }
   }
+  if (undecided.empty() && !inaccurate.empty()) undecided = inaccurate;
   if (undecided.empty() && grid.Capped()) undecided = "the grid was capped";
   const double total = 2.0 * (low + winding + high) + indentation;
   const double turns = -total / (2.0 * kPi);  // clockwise encirclements of -1
@@ -508,7 +417,16 @@ MarginReport Margins(const ResponseFunction& loop, const MarginOptions& options)
         "the closed loop is not stable: the delay margins are the delays at which a crossover "
         "reaches -1 (MATLAB's definition), not margins to instability");
   }
-  if (const std::string accuracy = loop.AccuracyNote(); !accuracy.empty()) note(accuracy);
+  if (const std::string accuracy = loop.AccuracyNote(); !accuracy.empty()) {
+    note(accuracy);
+    if (errors_stated && inaccurate.empty()) {
+      note("the Nyquist count does not depend on those errors: the largest on its grid, " +
+           locus::Format(worst_error, 3) + " at " + locus::Format(worst_error_w) +
+           " rad/s, turns arg(1 + L) by at most " + locus::Format(worst_doubt * kRadToDeg, 3) +
+           " deg at any grid value (where the model bounds |L| below 1, by that bound), and no "
+           "step of the winding changes its branch within them");
+    }
+  }
   return rep;
 }
 

@@ -223,9 +223,18 @@ SparseLoop::SparseLoop(SparseStateSpace plant, TransferFunction factor, SparseLo
 }
 
 std::vector<Complex> SparseLoop::Evaluate(const std::vector<double>& omega_rad_s) const {
+  return EvaluateWithError(omega_rad_s, nullptr);
+}
+
+std::vector<Complex> SparseLoop::EvaluateWithError(const std::vector<double>& omega_rad_s,
+                                                   std::vector<double>* relative_error) const {
   SparseResponseAccuracy accuracy;
   std::vector<Complex> out = evaluator_->Responses(omega_rad_s, options_.response, &accuracy);
   for (std::size_t i = 0; i < out.size(); ++i) out[i] *= factor_.FrequencyResponse(omega_rad_s[i]);
+  if (relative_error != nullptr) {
+    *relative_error = accuracy.estimate;
+    relative_error->resize(out.size(), std::numeric_limits<double>::quiet_NaN());
+  }
   const std::lock_guard<std::mutex> lock(cache_->accuracy_mutex);
   cache_->values += static_cast<long>(out.size());
   if (!accuracy.Accurate()) {

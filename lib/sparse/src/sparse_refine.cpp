@@ -15,6 +15,7 @@
 #include "double_double.hpp"
 #include "locus/core/detail/vector_math.hpp"
 #include "locus/sparse/tolerances.hpp"
+#include "sparse_klu.hpp"
 #include "sparse_lanes.hpp"
 #include "sparse_refactor.hpp"
 #include "sparse_refine_lanes.hpp"
@@ -162,9 +163,16 @@ PencilRows::PencilRows(const Eigen::SparseMatrix<Complex>& pattern)
 }
 
 void PencilRows::Residual(double w, const Complex* x, const double* b, Complex* r) const {
-  const Split<double> ws = SplitOf(w);
+  Residual(Complex(0.0, w), x, b, nullptr, r);
+}
+
+void PencilRows::Residual(Complex s, const Complex* x, const double* b_re, const double* b_im,
+                          Complex* r) const {
+  const double w = s.imag(), sigma = s.real();
+  const Split<double> ws = SplitOf(w), ss = SplitOf(sigma);
   for (int i = 0; i < n_; ++i) {
-    Accumulator<double> s1r{b[i], 0.0}, s1i{0.0, 0.0}, s2r{0.0, 0.0}, s2i{0.0, 0.0};
+    Accumulator<double> s1r{b_re[i], 0.0}, s1i{b_im != nullptr ? b_im[i] : 0.0, 0.0}, s2r{0.0, 0.0},
+        s2i{0.0, 0.0};
     for (int k = p_[i]; k < p_[i + 1]; ++k) {
       const Complex xk = x[col_[k]];
       const Split<double> xr = SplitOf(xk.real()), xi = SplitOf(xk.imag());
@@ -177,11 +185,62 @@ void PencilRows::Residual(double w, const Complex* x, const double* b, Complex* 
         s_i->Add(-pi, -ProductError(pi, sa, xi));
       }
     }
+    // s2 = -E x: r = s1 + s s2 = s1 + (sigma + j w)(s2r + j s2i).
     const double a = w * s2i.hi, bb = w * s2r.hi;
     s1r.Add(-a, -(ProductError(a, ws, SplitOf(s2i.hi)) + w * s2i.lo));
     s1i.Add(bb, ProductError(bb, ws, SplitOf(s2r.hi)) + w * s2r.lo);
+    if (sigma != 0.0) {
+      const double cr = sigma * s2r.hi, ci = sigma * s2i.hi;
+      s1r.Add(cr, ProductError(cr, ss, SplitOf(s2r.hi)) + sigma * s2r.lo);
+      s1i.Add(ci, ProductError(ci, ss, SplitOf(s2i.hi)) + sigma * s2i.lo);
+    }
     r[i] = Complex(s1r.Value(), s1i.Value());
   }
+}
+
+RefineOutcome RefineSolve(NumericFactor* factor, const PencilRows& rows, Complex s,
+                          const double* b_re, const double* b_im, const std::vector<int>& c_nz,
+                          const double* c, std::vector<Complex>* xv, std::vector<double>* bufferv,
+                          std::vector<Complex>* rv) {
+  std::vector<Complex>& x = *xv;
+  std::vector<double>& buffer = *bufferv;
+  std::vector<Complex>& r = *rv;
+  const std::size_t un = x.size();
+  const int n = static_cast<int>(un);
+  r.resize(un);
+  RefineOutcome outcome;
+  RefineControl control;
+  double value = std::abs(CompensatedDot(c_nz, c, x.data()));
+  for (;;) {
+    rows.Residual(s, x.data(), b_re, b_im, r.data());
+    for (std::size_t i = 0; i < un; ++i) {
+      buffer[2 * i] = r[i].real();
+      buffer[2 * i + 1] = r[i].imag();
+    }
+    factor->Solve(&buffer, n);
+    Complex dg(0.0, 0.0), g(0.0, 0.0);
+    for (const int i : c_nz) {
+      const auto k = static_cast<std::size_t>(i);
+      dg += c[i] * Complex(buffer[2 * k], buffer[2 * k + 1]);
+      g += c[i] * x[k];
+    }
+    if (control.Within(std::abs(dg), value, &outcome)) {
+      for (std::size_t i = 0; i < un; ++i) x[i] += Complex(buffer[2 * i], buffer[2 * i + 1]);
+      break;
+    }
+    double dnorm = 0.0, xnorm = 0.0;
+    for (std::size_t i = 0; i < un; ++i) {
+      dnorm = std::max({dnorm, std::abs(buffer[2 * i]), std::abs(buffer[2 * i + 1])});
+      xnorm = std::max({xnorm, std::abs(x[i].real()), std::abs(x[i].imag())});
+    }
+    const double normwise = dnorm == 0.0 ? 0.0 : dnorm / xnorm;
+    const RefineControl::Next next = control.Step(std::abs(dg), value, normwise, &outcome);
+    if (next == RefineControl::Next::kStop) break;
+    for (std::size_t i = 0; i < un; ++i) x[i] += Complex(buffer[2 * i], buffer[2 * i + 1]);
+    value = std::abs(g + dg);
+    if (next == RefineControl::Next::kApplyAndStop) break;
+  }
+  return outcome;
 }
 
 Complex CompensatedDot(const std::vector<int>& nz, const double* c, const Complex* x) {

@@ -67,6 +67,10 @@ class PencilRows {
   explicit PencilRows(const Eigen::SparseMatrix<Complex>& pattern);
   /// r = b - (j w E - A) x in double-double, rounded to double (n entries each).
   void Residual(double w, const Complex* x, const double* b, Complex* r) const;
+  /// r = b - (s E - A) x likewise, at a complex s (the same values as Residual(Im s) when
+  /// Re s = 0), b = b_re + j b_im (b_im null: real b).
+  void Residual(Complex s, const Complex* x, const double* b_re, const double* b_im,
+                Complex* r) const;
 
  private:
   int n_ = 0;
@@ -76,5 +80,16 @@ class PencilRows {
 
 /// sum c_i x_i in double-double over the nonzero c_i (listed in nz), rounded.
 Complex CompensatedDot(const std::vector<int>& nz, const double* c, const Complex* x);
+
+class NumericFactor;
+
+/// Refines x (a solve of (s E - A) x = b, b = b_re + j b_im (b_im null: real), with `factor`,
+/// n entries) by double-double residuals
+/// (`rows`) and corrections solved with `factor`, under RefineControl's rule for G = c^T x (c's
+/// nonzeros listed in c_nz). `buffer` (2n doubles) and `r` (n) are scratch. Returns the outcome.
+RefineOutcome RefineSolve(NumericFactor* factor, const PencilRows& rows, Complex s,
+                          const double* b_re, const double* b_im, const std::vector<int>& c_nz,
+                          const double* c, std::vector<Complex>* x, std::vector<double>* buffer,
+                          std::vector<Complex>* r);
 
 }  // namespace locus::detail

@@ -138,41 +138,8 @@ struct SparseFrequencyEvaluator::Impl {
       for (const int i : c_nz) cx += c[i] * x[static_cast<std::size_t>(i)];
       return Output(cx, w);
     }
-    std::vector<Complex>& r = worker->r;
-    r.resize(un);
-    detail::RefineOutcome outcome;
-    detail::RefineControl control;
-    double value = std::abs(detail::CompensatedDot(c_nz, c, x.data()));
-    for (;;) {
-      rows->Residual(w, x.data(), model.B().data(), r.data());
-      for (std::size_t i = 0; i < un; ++i) {
-        buffer[2 * i] = r[i].real();
-        buffer[2 * i + 1] = r[i].imag();
-      }
-      f.Solve(&buffer, n);
-      Complex dg(0.0, 0.0), g(0.0, 0.0);
-      for (const int i : c_nz) {
-        const auto k = static_cast<std::size_t>(i);
-        dg += c[i] * Complex(buffer[2 * k], buffer[2 * k + 1]);
-        g += c[i] * x[k];
-      }
-      if (control.Within(std::abs(dg), value, &outcome)) {
-        for (std::size_t i = 0; i < un; ++i) x[i] += Complex(buffer[2 * i], buffer[2 * i + 1]);
-        break;
-      }
-      double dnorm = 0.0, xnorm = 0.0;
-      for (std::size_t i = 0; i < un; ++i) {
-        dnorm = std::max({dnorm, std::abs(buffer[2 * i]), std::abs(buffer[2 * i + 1])});
-        xnorm = std::max({xnorm, std::abs(x[i].real()), std::abs(x[i].imag())});
-      }
-      const double normwise = dnorm == 0.0 ? 0.0 : dnorm / xnorm;
-      const detail::RefineControl::Next next =
-          control.Step(std::abs(dg), value, normwise, &outcome);
-      if (next == detail::RefineControl::Next::kStop) break;
-      for (std::size_t i = 0; i < un; ++i) x[i] += Complex(buffer[2 * i], buffer[2 * i + 1]);
-      value = std::abs(g + dg);
-      if (next == detail::RefineControl::Next::kApplyAndStop) break;
-    }
+    const detail::RefineOutcome outcome = detail::RefineSolve(
+        &f, *rows, Complex(0.0, w), model.B().data(), nullptr, c_nz, c, &x, &buffer, &worker->r);
     Record(outcome, estimate);
     return Output(detail::CompensatedDot(c_nz, c, x.data()), w);
   }

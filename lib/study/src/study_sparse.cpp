@@ -1,7 +1,6 @@
 // The measures of a sparse study point (study.hpp, "Sparse targets"; study_sparse.hpp).
 #include "study_sparse.hpp"
 
-#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -22,76 +21,37 @@ namespace locus::study::detail {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-using SparseMatrixZ = Eigen::SparseMatrix<Complex>;
 
 bool Wants(const std::vector<std::string>& measures, const char* name) {
   return std::find(measures.begin(), measures.end(), name) != measures.end();
 }
 
-/// L(s) and dL/ds of the loop at a complex s: the plant by a sparse complex LU of sE - A,
-/// G' = -C (sE - A)^-1 E (sE - A)^-1 B, the factor and both delays exact.
-struct LoopValue {
-  Complex l, dl;
-};
-LoopValue EvaluateLoop(const SparseLoop& loop, Complex s) {
-  const SparseStateSpace& g = loop.Plant();
-  const auto n = static_cast<Eigen::Index>(g.States());
-  SparseMatrixZ e(n, n);
-  if (g.HasDescriptor()) {
-    e = g.E().cast<Complex>();
-  } else {
-    e.setIdentity();
-  }
-  const SparseMatrixZ m = SparseMatrixZ(s * e) - SparseMatrixZ(g.A().cast<Complex>());
-  Eigen::SparseLU<SparseMatrixZ> lu;
-  lu.compute(m);
-  if (lu.info() != Eigen::Success) {
-    throw NumericalError("sE - A is singular at s = " + locus::Format(s) + " (an open-loop pole)");
-  }
-  const Eigen::VectorXcd x = lu.solve(g.B().cast<Complex>());
-  const Eigen::VectorXcd ex = e * x;
-  const Eigen::VectorXcd y = lu.solve(ex);
-  const Eigen::RowVectorXcd c = g.C().cast<Complex>();
-  const Complex plant_delay = std::exp(-s * g.Delay());
-  const Complex gv = (c * x)(0) + g.D();
-  const Complex gd = -(c * y)(0);
-  const Complex gfull = gv * plant_delay;
-  const Complex gfull_d = (gd - g.Delay() * gv) * plant_delay;
-  const TransferFunction& f = loop.Factor();
-  const Complex num = f.Num().Evaluate(s), den = f.Den().Evaluate(s);
-  const Complex dnum = f.Num().Derivative().Evaluate(s), dden = f.Den().Derivative().Evaluate(s);
-  const Complex fd_delay = std::exp(-s * f.Delay());
-  const Complex fv = num / den * fd_delay;
-  const Complex fd = (dnum * den - num * dden) / (den * den) * fd_delay - f.Delay() * fv;
-  return {fv * gfull, fd * gfull + fv * gfull_d};
-}
-
 /// Newton on 1 + L(s) = 0 with the exact delay from the Pade estimate s0: the quasi-polynomial
-/// D + N e^(-sT) divided by D, with L evaluated by a sparse LU rather than from polynomials, so
+/// D + N e^(-sT) divided by D, with L evaluated by SparseLoop::EvaluateAt (a sparse LU refined
+/// by double-double residuals to tol::kSparseRefineTolerance) rather than from polynomials, so
 /// it is not QuasiPolynomialRoot; it shares that iteration's stop rule (NewtonStepConverged),
 /// its tolerances (QuasiPolynomialNewtonOptions' defaults) and its acceptance (RelativeResidual,
 /// here |1 + L| / (1 + |L|)). Stops when the step is below the stop rule, or after
-/// max_iterations steps at the iterate with the smallest residual (a sparse LU evaluates L to a
-/// few ulps times its condition, so the step may never get that small); either way the relative
-/// residual must be at most the options' residual.
+/// max_iterations steps at the iterate with the smallest residual (where the refinement does
+/// not converge, L is only accurate to about its condition times u, and the step may never get
+/// that small); either way the relative residual must be at most the options' residual.
 Complex RefineOnLoop(const SparseLoop& loop, Complex s0) {
   const QuasiPolynomialNewtonOptions o;
   Complex s = s0;
   Complex best = s0;
   double best_residual = std::numeric_limits<double>::infinity();
   for (int it = 0; it < o.max_iterations; ++it) {
-    const LoopValue v = EvaluateLoop(loop, s);
-    const double residual = RelativeResidual(1.0, v.l);
+    const SparseLoop::ValueAt v = loop.EvaluateAt(s);
+    const double residual = RelativeResidual(1.0, v.value);
     if (residual < best_residual) {
       best_residual = residual;
       best = s;
     }
-    if (v.dl == Complex(0.0, 0.0)) break;
-    const Complex step = (1.0 + v.l) / v.dl;
+    if (v.derivative == Complex(0.0, 0.0)) break;
+    const Complex step = (1.0 + v.value) / v.derivative;
     s -= step;
     if (NewtonStepConverged(step, s, o.step_rel)) {
-      const LoopValue w = EvaluateLoop(loop, s);
-      const double r = RelativeResidual(1.0, w.l);
+      const double r = RelativeResidual(1.0, loop.EvaluateAt(s).value);
       if (r < best_residual) {
         best_residual = r;
         best = s;

@@ -65,6 +65,13 @@ class ResponseFunction {
   virtual ~ResponseFunction() = default;
   /// L(j w) at every frequency (implementations may use threads).
   virtual std::vector<Complex> Evaluate(const std::vector<double>& omega_rad_s) const = 0;
+  /// L(j w) as Evaluate gives it, and in *relative_error (resized to one per frequency) each
+  /// value's estimated relative error |L~ - L|/|L~|, as the response estimates it; NaN where it
+  /// states none. The default calls Evaluate and states none: such a response is taken at full
+  /// double accuracy, as the analyses always have. The response-based Margins use the estimates
+  /// to prove that the Nyquist count cannot depend on the values' errors, or to say that it does.
+  virtual std::vector<Complex> EvaluateWithError(const std::vector<double>& omega_rad_s,
+                                                 std::vector<double>* relative_error) const;
   /// The default analysis range with its rule (see SparseLoop::DefaultRange).
   virtual FrequencyRange DefaultRange() const = 0;
   /// An upper bound of |L(j w')| valid for every w' >= omega_rad_s; +inf when none is known.

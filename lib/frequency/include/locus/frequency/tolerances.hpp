@@ -144,6 +144,14 @@ inline constexpr double kResonanceScreenMagnitude = 0.1;
 /// this of an integer, else the Nyquist count is undecided.
 inline constexpr double kResponseOriginSlope = 0.05;
 
+/// Response-based margins: the values at the bottom of the search whose stated relative error
+/// (ResponseFunction::EvaluateWithError) exceeds this are left out, from the lowest frequency up
+/// to the first value from which a whole decade of values is within it, and the search starts
+/// there (the low-frequency rules above then decide whether that is low enough); intervals with
+/// such a value are not refined. Values above it elsewhere stay, and the Nyquist count checks
+/// that their errors cannot change it.
+inline constexpr double kResponseTrustedError = 1e-3;
+
 // --- Closed-loop frequency quantities and disk margins (closed_loop.hpp, disk_margins.hpp) -------
 /// The search grid of |S|, |T| and the disk margin is the Bode grid of L, then bisected (in ln w)
 /// while the principal phase step of 1 + L exceeds this many degrees ...

@@ -33,6 +33,10 @@ class SparseLoop : public ResponseFunction {
   const SparseFrequencyEvaluator& Evaluator() const { return *evaluator_; }
 
   std::vector<Complex> Evaluate(const std::vector<double>& omega_rad_s) const override;
+  /// With the refinement's estimate per value (SparseResponseAccuracy::estimate; NaN with
+  /// refine = false or where jwE - A is singular); the factor's own rounding is not added.
+  std::vector<Complex> EvaluateWithError(const std::vector<double>& omega_rad_s,
+                                         std::vector<double>* relative_error) const override;
   /// From 10^-kRangeDecades times the smallest to 10^kRangeDecades times the largest nonzero
   /// natural frequency: of the factor's poles and zeros and of the plant's eigenvalues (dense
   /// eigenvalues up to tol::kSparseDenseEigenMaxStates states; above, the shift-and-invert
@@ -64,6 +68,19 @@ class SparseLoop : public ResponseFunction {
   /// tolerance (SparseResponseAccuracy, tol::kSparseRefineTolerance) and the worst estimate and
   /// frequency; empty when none did (thread-safe).
   std::string AccuracyNote() const override;
+
+  /// L(s) and dL/ds at a complex s with the exact delays (the dominant-pole Newton of sparse
+  /// sweeps): one KLU factorization of sE - A, the solve refined as the frequency response is
+  /// (double-double residuals, tol::kSparseRefineTolerance on G), dG/ds = -C (sE - A)^-1 E x from
+  /// one more solve, refined likewise (E x rounded to double first). Throws
+  /// NumericalError when sE - A is singular (s is an open-loop pole) or KLU cannot analyse it.
+  struct ValueAt {
+    Complex value;                ///< L(s)
+    Complex derivative;           ///< dL/ds
+    double relative_error = 0.0;  ///< the refinement's estimate for G(s) (SparseResponseAccuracy)
+    bool converged = false;       ///< relative_error <= tol::kSparseRefineTolerance
+  };
+  ValueAt EvaluateAt(Complex s) const;
 
   /// The unity negative-feedback closed loop as a sparse model: the plant in series with the
   /// factor, a delay replaced by its [N/N] Pade approximant (N = pade_order >= 1).
