@@ -1,10 +1,8 @@
 // The tracer's checkpoints: every branch located at a common gain, the count of roots certified
-// (Weierstrass/Gershgorin inclusion discs), rollback and repair when two branches meet, and the
-// verification of a traced segment against the branches around it.
+// (Weierstrass/Gershgorin inclusion discs, root_locus_certify.cpp), rollback and repair when two
+// branches meet, and the verification of a traced segment against the branches around it.
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 
 #include "locus/core/error.hpp"
@@ -18,13 +16,6 @@ namespace locus::detail::trace {
 
 namespace {
 
-// 2^k as std::ldexp(1.0, k) gives it (from its bits where it is a normal double).
-double Pow2(int k) {
-  if (k >= -1022 && k <= 1023)
-    return std::bit_cast<double>(static_cast<std::uint64_t>(k + 1023) << 52);
-  return std::ldexp(1.0, k);
-}
-
 std::string BranchList(const std::vector<std::size_t>& idx) {
   std::string out;
   for (std::size_t i : idx) out += (out.empty() ? "" : ", ") + std::to_string(i);
@@ -32,62 +23,6 @@ std::string BranchList(const std::vector<std::size_t>& idx) {
 }
 
 }  // namespace
-
-std::optional<double> Tracer::Certify(double mag, const std::vector<Complex>& at,
-                                      const std::vector<PointValue>* values) const {
-  // Weierstrass corrections W_i = C(z_i) / (lead(C) prod_{j != i} (z_i - z_j)) of C = D + K N
-  // at the located points, C(z_i) in the factored form with its rounding bound; the discs
-  // |s - z_i| <= n |W_i|, when pairwise disjoint, hold one root each (root_locus_roots.cpp).
-  const int n = loop_.n;
-  if (n < 1 || static_cast<int>(at.size()) != n) return std::nullopt;
-  const double eps = tol::kEps;
-  const double gain = Gain(mag);
-  const bool proper = loop_.m == n;
-  const double lead = proper ? loop_.fden.lead + gain * loop_.fnum.lead : loop_.fden.lead;
-  const double lead_err =
-      proper ? 2.0 * eps * (std::abs(loop_.fden.lead) + std::abs(gain * loop_.fnum.lead)) : 0.0;
-  if (!(std::abs(lead) > 2.0 * lead_err) || !std::isfinite(lead)) return std::nullopt;
-  const double slack = (1.0 + 8.0 * n * eps) / (1.0 - lead_err / std::abs(lead));
-  std::vector<double> radius(at.size());
-  for (std::size_t i = 0; i < at.size(); ++i) {
-    const Complex z = at[i];
-    // D(z) and K N(z) over 2^e: the corrector's values at z where it located z (the same
-    // numbers up to an exact power of two), else evaluated here.
-    Complex d, k;
-    int e = 0;
-    if (values && i < values->size() && (*values)[i].known) {
-      d = (*values)[i].d;
-      k = (*values)[i].kn;
-      e = (*values)[i].exponent;
-    } else {
-      const ScaledComplex dv = loop_.fden.Value(z);
-      ScaledComplex kv = loop_.fnum.Value(z);
-      kv.mantissa *= gain;
-      e = dv.exponent;
-      if (kv.mantissa != 0.0) e = dv.mantissa != 0.0 ? std::max(e, kv.exponent) : kv.exponent;
-      d = dv.mantissa * Pow2(dv.exponent - e);
-      k = kv.mantissa == 0.0 ? Complex(0.0) : kv.mantissa * Pow2(kv.exponent - e);
-    }
-    ScaledComplex num;
-    num.mantissa = Modulus(d + k) + 4.0 * (n + 2) * eps * (Modulus(d) + Modulus(k));
-    num.exponent = e;
-    ScaledComplex prod;
-    prod.mantissa = lead;
-    for (std::size_t j = 0; j < at.size(); ++j) {
-      if (j == i) continue;
-      if (at[j] == z) return std::nullopt;
-      prod.Multiply(z - at[j]);
-    }
-    if (prod.mantissa == 0.0) return std::nullopt;
-    radius[i] = n * Modulus(num.Ratio(prod)) * slack;
-    if (!std::isfinite(radius[i])) return std::nullopt;
-  }
-  if (!DiscsDisjoint(at, radius)) return std::nullopt;
-  double worst = 0.0;
-  for (std::size_t i = 0; i < at.size(); ++i)
-    worst = std::max(worst, radius[i] / loop_.LocalScale(at[i]));
-  return worst;
-}
 
 std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
     double mag, std::vector<PointValue>* values) const {

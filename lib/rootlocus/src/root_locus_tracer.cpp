@@ -20,6 +20,78 @@
 
 namespace locus::detail::trace {
 
+namespace {
+
+// Locate's corrector: the root of D + K N near `guess`, without the tangent and curvature that
+// Correct's nodes carry. Halley's step from one full evaluation, as CorrectWith's first; where
+// CorrectWith would iterate again, value-only Newton steps with the derivative at the current
+// point from that evaluation to first order (f1 - f2 u, u = guess - s) when they are expected to
+// finish at once, with CorrectWith's stopping rule (the estimated error after a step below
+// 1e-17 of the local scale) and acceptance. nullopt: not decided here, *resume set to the point
+// CorrectWith's iteration continues from (the guess where the first step was not taken).
+std::optional<Complex> PolishPoint(const LoopData& loop, double residual_tolerance, Complex guess,
+                                   double gain, bool real, double max_move, CharValue* out,
+                                   Complex* resume) {
+  const Complex start = real ? Complex(guess.real(), 0.0) : guess;
+  *resume = guess;
+  CharValue& cv = *out;
+  EvaluateCharacteristic(loop, start, gain, &cv);
+  if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
+  const Complex f1 = cv.f1, f2 = cv.f2;
+  const Complex inv = Reciprocal(f1);
+  const Complex newton = cv.f * inv;
+  const Complex half_curv = 0.5 * f2 * inv;
+  const Complex corr = newton * half_curv;
+  if (!(Norm2(corr) <= 0.0625)) return std::nullopt;  // |corr| > 1/4: Newton's step first
+  Complex u = newton * Reciprocal(1.0 - corr);
+  if (real) u = u.real();
+  if (!std::isfinite(u.real()) || !std::isfinite(u.imag())) return std::nullopt;
+  const double move2 = max_move * max_move;
+  if (!(Norm2(u) <= move2)) return std::nullopt;
+  Complex s = start - u;
+  const double hc2 = Norm2(half_curv);
+  // After Halley's step, CorrectWith's estimate: |f''/(2 f')|^2 |u|^3. A value-only step
+  // multiplies the error by about the relative error of its derivative, |f'''/f'| |u|^2 / 2,
+  // taken as 2 |f''/(2 f')|^2 |u|^2 (twice the size the derivatives' ratios have at a distance
+  // like theirs), and adds Newton's |f''/(2 f')| e^2.
+  // The value-only steps are taken where one is expected to finish with a factor 100 to spare
+  // (on the order-30 peer loop a looser test sent points into them that then needed more).
+  double d = Modulus(u);
+  double error = hc2 * d * d * d;
+  const double scale0 = loop.LocalScale(s);
+  const bool done = error <= 1e-17 * scale0 || d <= 1e-15 * scale0;
+  if (!done && !((4.0 * hc2 * d * d + std::sqrt(hc2) * error) * error <= 1e-19 * scale0)) {
+    *resume = s;  // CorrectWith's second iteration, from its first iterate
+    return std::nullopt;
+  }
+  for (int it = 0;; ++it) {
+    EvaluateCharacteristicValue(loop, s, gain, &cv);
+    if (!cv.finite) return std::nullopt;
+    const double scale = loop.LocalScale(s);
+    if (error <= 1e-17 * scale || d <= 1e-15 * scale) break;
+    if (it == 3) {
+      *resume = s;
+      return std::nullopt;
+    }
+    Complex step = cv.f * Reciprocal(f1 - u * f2);
+    if (real) step = step.real();
+    if (!std::isfinite(step.real()) || !std::isfinite(step.imag())) return std::nullopt;
+    s -= step;
+    u += step;
+    if (!(Norm2(u) <= move2)) return std::nullopt;
+    d = Modulus(step);
+    error = (4.0 * hc2 * Norm2(u) + std::sqrt(hc2) * d) * d;
+  }
+  cv.f1 = f1 - u * f2;
+  if (cv.f1 == 0.0) return std::nullopt;
+  if (!(cv.Residual() <= residual_tolerance) &&
+      !(Modulus(cv.f * Reciprocal(cv.f1)) <= 8.0 * tol::kEps * loop.LocalScale(s)))
+    return std::nullopt;
+  return s;
+}
+
+}  // namespace
+
 Node Tracer::MakeNode(Complex s, double t, double gain, bool real, const CharValue& cv) const {
   Node n;
   n.t = t;
@@ -189,8 +261,9 @@ std::optional<Law> Tracer::ZoneLaw(const Branch& b, double mag_target, double* l
     const Law& law = *b.leave;
     const double dist = std::abs(n0.s - law.centre);
     if (dist > 0.0 && dist <= 0.5 * b.leave_reach) {
-      const double dk =
-          std::abs(n0.gain - law.pivot) * std::pow(b.leave_reach / dist, 1.0 / law.exponent);
+      const double ratio = b.leave_reach / dist;  // to the power mu = 1 / exponent
+      const double dk = std::abs(n0.gain - law.pivot) *
+                        (law.exponent == 1.0 ? ratio : std::pow(ratio, 1.0 / law.exponent));
       double target = std::abs(law.pivot) + dk;
       target = std::min(target, mag_target);
       if (b.leave_limit > 0.0) target = std::min(target, b.leave_limit);
@@ -210,8 +283,8 @@ std::optional<Law> Tracer::ZoneLaw(const Branch& b, double mag_target, double* l
       for (const EventPoint& p : pending_->points) {
         const double dist = std::abs(n0.s - p.s);
         if (dist == 0.0 || dist > p.reach) continue;
-        const double expect =
-            std::pow(std::abs(p.c) * std::abs(pending_->gain - n0.gain), 1.0 / p.mu);
+        const double w = std::abs(p.c) * std::abs(pending_->gain - n0.gain);
+        const double expect = p.mu == 1 ? w : (p.mu == 2 ? std::sqrt(w) : std::pow(w, 1.0 / p.mu));
         if (expect >= 0.5 * dist && expect <= 2.0 * dist) {
           return Law{p.s, pending_->gain, 1.0 / p.mu};
         }
@@ -387,7 +460,17 @@ std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag,
   const Node& n0 = *ip->n0;
   const Node& n1 = *ip->n1;
   const double move = Modulus(n1.s - n0.s) + 1e-12 * loop_.LocalScale(n0.s);
-  const std::optional<Node> n = Correct(ip->s, t, Gain(mag), n0.real && n1.real, move);
+  CharValue cv;
+  Complex resume;
+  const Complex start = Refine(*ip, t, mag);  // closer than ip->s (root_locus_interpolant.cpp)
+  if (const std::optional<Complex> s = PolishPoint(loop_, set_.residual, start, Gain(mag),
+                                                   n0.real && n1.real, move, &cv, &resume)) {
+    if (value) *value = {cv.d, cv.kn, cv.exponent, true};
+    return s;
+  }
+  // The full iteration, from where PolishPoint stopped (within `move` of the guess as before).
+  const double left = move - Modulus(resume - start);
+  const std::optional<Node> n = Correct(resume, t, Gain(mag), n0.real && n1.real, left);
   if (!n) return std::nullopt;
   if (value) *value = {corrected_.d, corrected_.kn, corrected_.exponent, true};
   return n->s;

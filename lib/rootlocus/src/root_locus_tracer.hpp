@@ -35,7 +35,10 @@ struct Law {
   double pivot = 0.0;
   double exponent = 0.0;
   Complex Predict(Complex s0, double k0, double k1) const {
-    return centre + (s0 - centre) * std::pow((k1 - pivot) / (k0 - pivot), exponent);
+    // pow(x, 1) = x exactly; a square root as sqrt (both correctly rounded).
+    const double x = (k1 - pivot) / (k0 - pivot);
+    const double f = exponent == 1.0 ? x : (exponent == 0.5 ? std::sqrt(x) : std::pow(x, exponent));
+    return centre + (s0 - centre) * f;
   }
 };
 
@@ -183,6 +186,10 @@ class Tracer {
   };
   std::optional<Complex> Locate(const Branch& b, double t, double mag,
                                 PointValue* value = nullptr) const;
+  /// A start for polishing the interpolant ip at t closer to the branch than ip.s: the quintic
+  /// Hermite interpolant of the nodes' s, v and a, along a law step in the law's own variable
+  /// (root_locus_interpolant.cpp); ip.s where that is not formed or strays from it.
+  Complex Refine(const Interpolant& ip, double t, double mag) const;
   /// All roots of D + K N at |K| = mag (multiple: a multiple root is expected there).
   std::vector<Complex> Resolve(double mag, bool multiple = false);
 

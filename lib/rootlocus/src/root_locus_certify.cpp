@@ -1,0 +1,175 @@
+// The inclusion certificate of a checkpoint: the n located points of D + K N in n pairwise
+// disjoint Weierstrass discs, each of which then holds exactly one root (root_locus_roots.cpp).
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "locus/core/tolerances.hpp"
+#include "root_locus_tracer.hpp"
+
+namespace locus::detail::trace {
+
+namespace {
+
+// 2^k as std::ldexp(1.0, k) gives it (from its bits where it is a normal double).
+double Pow2(int k) {
+  if (k >= -1022 && k <= 1023)
+    return std::bit_cast<double>(static_cast<std::uint64_t>(k + 1023) << 52);
+  return std::ldexp(1.0, k);
+}
+
+// x = m 2^e with m in [0.5, 1), for a normal positive x (from its bits).
+double SplitExponent(double x, int* e) {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  *e += static_cast<int>((bits >> 52) & 0x7ff) - 1022;
+  return std::bit_cast<double>((bits & ~(std::uint64_t{0x7ff} << 52)) |
+                               (std::uint64_t{1022} << 52));
+}
+
+// |prod_{j != i} (z_i - z_j)| for every i, as modulus[i] 2^exponent[i], from the squared
+// distances q_ij = |z_i - z_j|^2 (each formed once for its pair, kept in q as an n x n matrix):
+// prod_j q_ij, square-rooted at the end. Where every q_ij is in [2^-64, 2^64] the products run
+// in blocks of 8 factors, renormalised after each (no overflow or underflow within a block).
+// Rounding: z_i - z_j componentwise, their squares and sum put at most 4 units of rounding
+// (u = eps / 2) on each q_ij (with or without a fused multiply-add), the n - 2 products one
+// each: after the square root at most (2.5 (n - 1) + 1) u on the modulus, below the 8 n eps
+// of Certify's slack. False when a squared distance is not in [2^-64, 2^64] (coincident
+// points, distances beyond 2^32 or below 2^-32): the caller then forms the products as
+// complex numbers.
+bool PairProducts(const std::vector<Complex>& z, double* q, double* modulus, double* exponent) {
+  const std::size_t n = z.size();
+  double lo = 1.0, hi = 1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double xi = z[i].real(), yi = z[i].imag();
+    q[i * n + i] = 1.0;
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double dx = xi - z[j].real(), dy = yi - z[j].imag();
+      const double qq = dx * dx + dy * dy;
+      q[i * n + j] = qq;
+      q[j * n + i] = qq;
+      lo = std::min(lo, qq);
+      hi = std::max(hi, qq);
+    }
+  }
+  if (!(lo >= 0x1p-64 && hi <= 0x1p64)) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* row = q + i * n;
+    double prod = 1.0;
+    int e = 0;
+    std::size_t j = 0;
+    for (; j + 8 <= n; j += 8) {
+      prod *= row[j] * row[j + 1] * row[j + 2] * row[j + 3] * row[j + 4] * row[j + 5] * row[j + 6] *
+              row[j + 7];
+      prod = SplitExponent(prod, &e);
+    }
+    for (; j < n; ++j) prod *= row[j];
+    if (e % 2 != 0) {
+      prod *= 2.0;
+      e -= 1;
+    }
+    modulus[i] = std::sqrt(prod);
+    exponent[i] = e / 2;  // exact in a double
+  }
+  return true;
+}
+
+// r 2^k (std::ldexp without its call where r 2^k is a normal double for certain).
+double Scale2(double r, int k) {
+  if (k >= -900 && k <= 900 && r >= 0x1p-100 && r <= 0x1p100) return r * Pow2(k);
+  return std::ldexp(r, k);
+}
+
+}  // namespace
+
+std::optional<double> Tracer::Certify(double mag, const std::vector<Complex>& at,
+                                      const std::vector<PointValue>* values) const {
+  // Weierstrass corrections W_i = C(z_i) / (lead(C) prod_{j != i} (z_i - z_j)) of C = D + K N
+  // at the located points, C(z_i) in the factored form with its rounding bound; the discs
+  // |s - z_i| <= n |W_i|, when pairwise disjoint, hold one root each (root_locus_roots.cpp).
+  const int n = loop_.n;
+  if (n < 1 || static_cast<int>(at.size()) != n) return std::nullopt;
+  const double eps = tol::kEps;
+  const double gain = Gain(mag);
+  const bool proper = loop_.m == n;
+  const double lead = proper ? loop_.fden.lead + gain * loop_.fnum.lead : loop_.fden.lead;
+  const double lead_err =
+      proper ? 2.0 * eps * (std::abs(loop_.fden.lead) + std::abs(gain * loop_.fnum.lead)) : 0.0;
+  if (!(std::abs(lead) > 2.0 * lead_err) || !std::isfinite(lead)) return std::nullopt;
+  const double slack = (1.0 + 8.0 * n * eps) / (1.0 - lead_err / std::abs(lead));
+  // |lead| = lead_m 2^lead_e, lead_m in [0.5, 1).
+  int lead_e = 0;
+  const double lead_m = std::frexp(std::abs(lead), &lead_e);
+  // One allocation: the n x n squared distances, the products' mantissas, exponents and radii.
+  const std::size_t size = at.size();
+  const auto scratch = std::make_unique_for_overwrite<double[]>(size * size + 3 * size);
+  double* q = scratch.get();
+  double* prod_m = q + size * size;
+  double* prod_e = prod_m + size;
+  double* radius = prod_e + size;
+  const bool pairs = PairProducts(at, q, prod_m, prod_e);
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const Complex z = at[i];
+    // D(z) and K N(z) over 2^e: the corrector's values at z where it located z (the same
+    // numbers up to an exact power of two), else evaluated here.
+    Complex d, k;
+    int e = 0;
+    if (values && i < values->size() && (*values)[i].known) {
+      d = (*values)[i].d;
+      k = (*values)[i].kn;
+      e = (*values)[i].exponent;
+    } else {
+      const ScaledComplex dv = loop_.fden.Value(z);
+      ScaledComplex kv = loop_.fnum.Value(z);
+      kv.mantissa *= gain;
+      e = dv.exponent;
+      if (kv.mantissa != 0.0) e = dv.mantissa != 0.0 ? std::max(e, kv.exponent) : kv.exponent;
+      d = dv.mantissa * Pow2(dv.exponent - e);
+      k = kv.mantissa == 0.0 ? Complex(0.0) : kv.mantissa * Pow2(kv.exponent - e);
+    }
+    const double num = Modulus(d + k) + 4.0 * (n + 2) * eps * (Modulus(d) + Modulus(k));
+    if (pairs) {
+      // n |C(z)| / (|lead| |prod|): the mantissas' quotient (all in moderate ranges) times the
+      // power of two; an underflow to below the smallest normal double is bounded by it.
+      const double r = n * num / (lead_m * prod_m[i]) * slack;
+      radius[i] = std::max(Scale2(r, e - lead_e - static_cast<int>(prod_e[i])),
+                           r > 0.0 ? std::numeric_limits<double>::min() : 0.0);
+    } else {
+      ScaledComplex ratio;
+      ratio.mantissa = num;
+      ratio.exponent = e;
+      ScaledComplex prod;
+      prod.mantissa = lead;
+      for (std::size_t j = 0; j < at.size(); ++j) {
+        if (j == i) continue;
+        if (at[j] == z) return std::nullopt;
+        prod.Multiply(z - at[j]);
+      }
+      if (prod.mantissa == 0.0) return std::nullopt;
+      radius[i] = n * Modulus(ratio.Ratio(prod)) * slack;
+    }
+    if (!std::isfinite(radius[i])) return std::nullopt;
+  }
+  if (pairs) {
+    // Disjoint: |z_i - z_j| > (r_i + r_j) (1 + 4 eps) (DiscsDisjoint's test) from the squared
+    // distances, with 8 eps more for their rounding: no square root.
+    for (std::size_t i = 0; i < size; ++i) {
+      for (std::size_t j = i + 1; j < size; ++j) {
+        const double apart = (radius[i] + radius[j]) * (1.0 + 12.0 * eps);
+        if (!(q[i * size + j] > apart * apart)) return std::nullopt;
+      }
+    }
+  } else if (!DiscsDisjoint(at, std::vector<double>(radius, radius + size))) {
+    return std::nullopt;
+  }
+  double worst = 0.0;
+  for (std::size_t i = 0; i < at.size(); ++i)
+    worst = std::max(worst, radius[i] / loop_.LocalScale(at[i]));
+  return worst;
+}
+
+}  // namespace locus::detail::trace

@@ -1,0 +1,132 @@
+// What the tracer's verification guarantees, checked from its output against an independent
+// root finder (Polynomial::Roots on the expanded D + K N) and a long-double Newton step, on the
+// peer benchmark's order-10 and order-30 loops (lightly damped pairs over one and three
+// decades): every checkpoint certified, every gain mark on a root of D + K N, and every step of a
+// branch shorter than kSeparation (0.8) times the distance from its first point to the nearest
+// other root at its gain (the separation test of root_locus_separate.cpp, which the slabs of
+// gain must not weaken).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+#include "locus/core/polynomial.hpp"
+#include "locus/core/transfer_function.hpp"
+#include "locus/rootlocus/root_locus.hpp"
+
+namespace locus {
+namespace {
+
+struct Loop {
+  std::vector<Complex> poles;
+  double gain = 1.0;  // G = gain / prod (s - p)
+};
+
+std::vector<Complex> Pair(double w, double zeta) {
+  const Complex p(-zeta * w, w * std::sqrt(1.0 - zeta * zeta));
+  return {p, std::conj(p)};
+}
+
+Loop Order10() {
+  Loop l{{0.0, -0.5, -2.0, -5.0}, 864.0};
+  for (const auto& [w, z] : {std::pair{1.0, 0.05}, {3.0, 0.08}, {8.0, 0.1}}) {
+    for (const Complex& p : Pair(w, z)) l.poles.push_back(p);
+    l.gain *= w * w;
+  }
+  return l;
+}
+
+Loop Order30() {
+  Loop l{{0.0, -20.0}, 1.5 * 20.0};
+  for (int i = 0; i < 14; ++i) {
+    const double w = 0.5 * std::pow(1000.0, i / 13.0);
+    for (const Complex& p : Pair(w, 0.05 + 0.02 * i)) l.poles.push_back(p);
+    l.gain *= w * w;
+  }
+  return l;
+}
+
+// The Newton step |f / f'| of f = D + K N at s, in long double (D = prod (s - p), N = gain):
+// about the distance from s to the root of f nearest it, also next to a pole (where the
+// residual |f| / (|D| + |K N|) says little: D has lost its digits to s - p).
+double NewtonStep(const Loop& l, double k, Complex s) {
+  using C = std::complex<long double>;
+  const C z(s.real(), s.imag());
+  const long double kn = static_cast<long double>(k) * l.gain;
+  C d = 1.0L, log_derivative = 0.0L, others = 1.0L;
+  bool at_pole = false;
+  for (Complex p : l.poles) {
+    const C u = z - C(p.real(), p.imag());
+    if (u == 0.0L) {
+      at_pole = true;  // s is the pole itself (a branch that has not moved by an ulp): f' = D'
+      continue;
+    }
+    d *= u;
+    others *= u;
+    log_derivative += 1.0L / u;
+  }
+  if (at_pole) return static_cast<double>(std::abs(kn / others));
+  return static_cast<double>(std::abs((d + kn) / (d * log_derivative)));
+}
+
+void CheckLocus(const Loop& l, int stride) {
+  RootLocusOptions o;
+  o.keep_all_points = true;  // consecutive output points are consecutive steps
+  const TransferFunction g = TransferFunction::FromZpk({}, l.poles, l.gain);
+  const RootLocusResult r = RootLocus(g, o);
+  const RootLocusDiagnostics& d = r.diagnostics;
+  ASSERT_TRUE(d.complete) << d.why_incomplete;
+  EXPECT_EQ(d.certified, d.checkpoints);
+  EXPECT_EQ(d.discontinuities, 0);
+  EXPECT_LT(d.max_match_distance, 1e-10);
+  int marks = 0;
+  for (const auto& branch : r.gain_marks) {
+    for (const LocusPoint& m : branch) {
+      EXPECT_LT(NewtonStep(l, m.gain, m.s), 1e-13 * std::max(1.0, std::abs(m.s)))
+          << "mark K = " << m.gain << ", s = " << m.s;
+      ++marks;
+    }
+  }
+  EXPECT_GT(marks, 0);
+  const Polynomial den = Polynomial::FromRoots(l.poles);
+  auto special = [&](Complex s) {
+    for (const BreakawayPoint& b : r.breakaway)
+      if (s == b.s) return true;
+    return false;
+  };
+  int steps = 0;
+  for (const auto& branch : r.branches) {
+    for (std::size_t k = 1; k + 1 < branch.size(); k += static_cast<std::size_t>(stride)) {
+      const LocusPoint& p0 = branch[k];
+      const LocusPoint& p1 = branch[k + 1];
+      if (p0.gain == 0.0 || special(p0.s) || special(p1.s) || p1.s == p0.s) continue;
+      const std::vector<Complex> roots =
+          (den + Polynomial::Constant(p0.gain * l.gain)).Roots().All();
+      ASSERT_EQ(roots.size(), l.poles.size());
+      // The root the branch is on (the nearest to p0), and the nearest other one.
+      std::vector<double> dist;
+      for (Complex z : roots) dist.push_back(std::abs(z - p0.s));
+      std::sort(dist.begin(), dist.end());
+      ASSERT_LT(dist[0], 1e-6 * std::max(1.0, std::abs(p0.s))) << "K = " << p0.gain;
+      EXPECT_LE(std::abs(p1.s - p0.s), 0.8 * dist[1] * (1.0 + 1e-6))
+          << "step from K = " << p0.gain << ", s = " << p0.s << " to " << p1.s;
+      ++steps;
+    }
+  }
+  EXPECT_GT(steps, 0);
+}
+
+TEST(RootLocusSeparation, Order10StepsShorterThanTheDistanceToTheNextBranch) {
+  CheckLocus(Order10(), 1);
+}
+
+TEST(RootLocusSeparation, Order30StepsShorterThanTheDistanceToTheNextBranch) {
+  // Every third step (the roots of a degree-30 polynomial at each of 2,452 points cost more
+  // than the trace itself).
+  CheckLocus(Order30(), 3);
+}
+
+}  // namespace
+}  // namespace locus
