@@ -134,13 +134,9 @@ bool SmallRoots(std::span<const double> a, const RootsOptions& o, RootsResult* o
     *dr = er;
     *di = ei;
   };
-  for (int i = 0; i < n; ++i) {
-    if (pair && i == 1) {
-      Root r = out->roots.front();
-      r.value = std::conj(r.value);
-      out->roots.push_back(r);
-      break;
-    }
+  // A pair: the upper root, then its conjugate (after the loop).
+  const int solved = pair ? 1 : n;
+  for (int i = 0; i < solved; ++i) {
     double rr = z[i].real(), ri = z[i].imag();
     double vr, vi, dr, di;
     eval(rr, ri, &vr, &vi, &dr, &di);
@@ -171,6 +167,11 @@ bool SmallRoots(std::span<const double> a, const RootsOptions& o, RootsResult* o
     if (!(be <= o.backward_error) || !(fe <= tol::kRootForwardErrorWarn)) return false;
     out->roots.push_back({r, 1, be, false, fe});
     out->worst_forward_error_estimate = std::max(out->worst_forward_error_estimate, fe);
+  }
+  if (pair) {
+    Root conjugate = out->roots.front();
+    conjugate.value = std::conj(conjugate.value);
+    out->roots.push_back(conjugate);
   }
   out->degree = n;
   return true;
