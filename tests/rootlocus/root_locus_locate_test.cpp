@@ -13,6 +13,7 @@
 
 #include "locus/core/transfer_function.hpp"
 #include "locus/rootlocus/root_locus.hpp"
+#include "peer_pole_loops.hpp"
 #include "root_locus_tracer.hpp"
 
 namespace locus {
@@ -20,37 +21,11 @@ namespace {
 
 using LComplex = std::complex<long double>;
 
-std::vector<Complex> Pair(double w, double zeta) {
-  const Complex p(-zeta * w, w * std::sqrt(1.0 - zeta * zeta));
-  return {p, std::conj(p)};
-}
+using Loop = testing::PolePairLoop;
+using testing::PeerOrder10;
+using testing::PeerOrder30;
 
-struct Loop {
-  std::vector<Complex> poles;
-  double k = 1.0;  // G = k / prod (s - p)
-};
-
-// The loops of tests/bench/peers_bench.cpp (order10, order30).
-Loop Order10() {
-  Loop l{{0.0, -0.5, -2.0, -5.0}, 864.0};
-  for (const auto& [w, z] : {std::pair{1.0, 0.05}, {3.0, 0.08}, {8.0, 0.1}}) {
-    for (const Complex& p : Pair(w, z)) l.poles.push_back(p);
-    l.k *= w * w;
-  }
-  return l;
-}
-
-Loop Order30() {
-  Loop l{{0.0, -20.0}, 1.5 * 20.0};
-  for (int i = 0; i < 14; ++i) {
-    const double w = 0.5 * std::pow(1000.0, i / 13.0);
-    for (const Complex& p : Pair(w, 0.05 + 0.02 * i)) l.poles.push_back(p);
-    l.k *= w * w;
-  }
-  return l;
-}
-
-// Newton on F(s) = prod (s - p_i) + K k in long double from s.
+// Newton on F(s) = prod (s - p_i) + K gain in long double from s.
 LComplex PolishLong(const Loop& l, double gain, Complex s) {
   LComplex z(s.real(), s.imag());
   for (int it = 0; it < 8; ++it) {
@@ -61,7 +36,7 @@ LComplex PolishLong(const Loop& l, double gain, Complex s) {
       deriv = deriv * d + prod;
       prod *= d;
     }
-    const LComplex f = prod + static_cast<long double>(gain) * static_cast<long double>(l.k);
+    const LComplex f = prod + static_cast<long double>(gain) * static_cast<long double>(l.gain);
     const LComplex step = f / deriv;
     z -= step;
     if (std::abs(step) <= 1e-19L * std::abs(z)) break;
@@ -70,7 +45,7 @@ LComplex PolishLong(const Loop& l, double gain, Complex s) {
 }
 
 void ExpectMarksAreRoots(const Loop& l, const char* name) {
-  const TransferFunction g = TransferFunction::FromZpk({}, l.poles, l.k);
+  const TransferFunction g = TransferFunction::FromZpk({}, l.poles, l.gain);
   const RootLocusResult r = RootLocus(g);
   ASSERT_TRUE(r.diagnostics.complete) << name;
   int marks = 0;
@@ -88,11 +63,11 @@ void ExpectMarksAreRoots(const Loop& l, const char* name) {
 }
 
 TEST(RootLocusLocate, GainMarksOfTheOrderTenPeerLoopAreItsRoots) {
-  ExpectMarksAreRoots(Order10(), "order10");
+  ExpectMarksAreRoots(PeerOrder10(), "order10");
 }
 
 TEST(RootLocusLocate, GainMarksOfTheOrderThirtyPeerLoopAreItsRoots) {
-  ExpectMarksAreRoots(Order30(), "order30");
+  ExpectMarksAreRoots(PeerOrder30(), "order30");
 }
 
 TEST(RootLocusLocate, LawPowerWithoutPowAsPowGivesIt) {

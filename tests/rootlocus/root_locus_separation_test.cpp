@@ -15,38 +15,14 @@
 #include "locus/core/polynomial.hpp"
 #include "locus/core/transfer_function.hpp"
 #include "locus/rootlocus/root_locus.hpp"
+#include "peer_pole_loops.hpp"
 
 namespace locus {
 namespace {
 
-struct Loop {
-  std::vector<Complex> poles;
-  double gain = 1.0;  // G = gain / prod (s - p)
-};
-
-std::vector<Complex> Pair(double w, double zeta) {
-  const Complex p(-zeta * w, w * std::sqrt(1.0 - zeta * zeta));
-  return {p, std::conj(p)};
-}
-
-Loop Order10() {
-  Loop l{{0.0, -0.5, -2.0, -5.0}, 864.0};
-  for (const auto& [w, z] : {std::pair{1.0, 0.05}, {3.0, 0.08}, {8.0, 0.1}}) {
-    for (const Complex& p : Pair(w, z)) l.poles.push_back(p);
-    l.gain *= w * w;
-  }
-  return l;
-}
-
-Loop Order30() {
-  Loop l{{0.0, -20.0}, 1.5 * 20.0};
-  for (int i = 0; i < 14; ++i) {
-    const double w = 0.5 * std::pow(1000.0, i / 13.0);
-    for (const Complex& p : Pair(w, 0.05 + 0.02 * i)) l.poles.push_back(p);
-    l.gain *= w * w;
-  }
-  return l;
-}
+using Loop = testing::PolePairLoop;
+using testing::PeerOrder10;
+using testing::PeerOrder30;
 
 // The Newton step |f / f'| of f = D + K N at s, in long double (D = prod (s - p), N = gain):
 // about the distance from s to the root of f nearest it, also next to a pole (where the
@@ -119,13 +95,13 @@ void CheckLocus(const Loop& l, int stride) {
 }
 
 TEST(RootLocusSeparation, Order10StepsShorterThanTheDistanceToTheNextBranch) {
-  CheckLocus(Order10(), 1);
+  CheckLocus(PeerOrder10(), 1);
 }
 
 TEST(RootLocusSeparation, Order30StepsShorterThanTheDistanceToTheNextBranch) {
   // Every third step (the roots of a degree-30 polynomial at each of 2,452 points cost more
   // than the trace itself).
-  CheckLocus(Order30(), 3);
+  CheckLocus(PeerOrder30(), 3);
 }
 
 }  // namespace
