@@ -424,6 +424,22 @@ ResonanceSet SparseLoop::Resonances(double lo, double hi) const {
   return out;
 }
 
+SparseLoop::ValueAt SparseLoop::EvaluateAt(Complex s) const {
+  ValueAt out;
+  Complex gd;
+  const Complex gv = evaluator_->ResponseAt(s, &gd, &out.relative_error);
+  out.converged = out.relative_error <= tol::kSparseRefineTolerance;
+  const TransferFunction& f = factor_;
+  const Complex num = f.Num().Evaluate(s), den = f.Den().Evaluate(s);
+  const Complex dnum = f.Num().Derivative().Evaluate(s), dden = f.Den().Derivative().Evaluate(s);
+  const Complex delay = std::exp(-s * f.Delay());
+  const Complex fv = num / den * delay;
+  const Complex fd = (dnum * den - num * dden) / (den * den) * delay - f.Delay() * fv;
+  out.value = fv * gv;
+  out.derivative = fd * gv + fv * gd;
+  return out;
+}
+
 SparseStateSpace SparseLoop::ClosedLoop(int pade_order) const {
   const double delay = Delay();
   TransferFunction f = factor_.WithDelay(delay);

@@ -19,6 +19,7 @@
 #include "locus/sparse/sparse_state_space.hpp"
 #include "sparse_klu.hpp"
 #include "sparse_refactor.hpp"
+#include "sparse_refine.hpp"
 
 namespace locus {
 
@@ -281,6 +282,59 @@ Complex SparseFrequencyEvaluator::Response(double omega_rad_s, double* error_est
   impl_->Give(std::move(worker));
   if (error_estimate != nullptr) *error_estimate = estimate;
   return y;
+}
+
+Complex SparseFrequencyEvaluator::ResponseAt(Complex s, Complex* derivative,
+                                             double* error_estimate) const {
+  const Impl& im = *impl_;
+  const SparseStateSpace& g = im.model;
+  const int n = g.States();
+  const auto un = static_cast<std::size_t>(n);
+  std::unique_ptr<Impl::Worker> worker = im.Take(std::numeric_limits<double>::quiet_NaN());
+  NumericFactor& f = worker->klu;
+  const Complex* z = im.pattern.valuePtr();
+  // Z = -A + jE slot by slot: sE - A = Re Z + s Im Z.
+  if (!f.Factor([&](std::size_t k) { return z[k].real() + s * z[k].imag(); })) {
+    im.Give(std::move(worker));
+    throw NumericalError("sE - A is singular at s = " + locus::Format(s) + " (a pole)");
+  }
+  std::vector<double>& buffer = worker->interleaved;
+  buffer.assign(2 * un, 0.0);
+  for (std::size_t i = 0; i < un; ++i) buffer[2 * i] = g.B()(static_cast<Eigen::Index>(i));
+  f.Solve(&buffer, n);
+  std::vector<Complex>& x = worker->x;
+  x.resize(un);
+  for (std::size_t i = 0; i < un; ++i) x[i] = Complex(buffer[2 * i], buffer[2 * i + 1]);
+  const double* c = g.C().data();
+  const detail::RefineOutcome outcome = detail::RefineSolve(&f, *im.rows, s, g.B().data(), nullptr,
+                                                            im.c_nz, c, &x, &buffer, &worker->r);
+  const Complex gv = detail::CompensatedDot(im.c_nz, c, x.data()) + g.D();
+  // y = (sE - A)^-1 E x, refined the same way (E x rounded to double first), dG/ds = -C y.
+  std::vector<double> ex_re(un), ex_im(un);
+  for (std::size_t i = 0; i < un; ++i) {
+    ex_re[i] = x[i].real();
+    ex_im[i] = x[i].imag();
+  }
+  if (g.HasDescriptor()) {
+    const Eigen::VectorXd er = g.E() * Eigen::Map<const Eigen::VectorXd>(ex_re.data(), n);
+    const Eigen::VectorXd ei = g.E() * Eigen::Map<const Eigen::VectorXd>(ex_im.data(), n);
+    Eigen::Map<Eigen::VectorXd>(ex_re.data(), n) = er;
+    Eigen::Map<Eigen::VectorXd>(ex_im.data(), n) = ei;
+  }
+  for (std::size_t i = 0; i < un; ++i) {
+    buffer[2 * i] = ex_re[i];
+    buffer[2 * i + 1] = ex_im[i];
+  }
+  f.Solve(&buffer, n);
+  for (std::size_t i = 0; i < un; ++i) x[i] = Complex(buffer[2 * i], buffer[2 * i + 1]);
+  detail::RefineSolve(&f, *im.rows, s, ex_re.data(), ex_im.data(), im.c_nz, c, &x, &buffer,
+                      &worker->r);
+  const Complex gd = -detail::CompensatedDot(im.c_nz, c, x.data());
+  im.Give(std::move(worker));
+  const Complex delay = std::exp(-s * g.Delay());
+  *derivative = (gd - g.Delay() * gv) * delay;
+  if (error_estimate != nullptr) *error_estimate = outcome.estimate;
+  return gv * delay;
 }
 
 namespace {

@@ -70,10 +70,9 @@ class SparseLoop : public ResponseFunction {
   std::string AccuracyNote() const override;
 
   /// L(s) and dL/ds at a complex s with the exact delays (the dominant-pole Newton of sparse
-  /// sweeps): one KLU factorization of sE - A, the solve refined as the frequency response is
-  /// (double-double residuals, tol::kSparseRefineTolerance on G), dG/ds = -C (sE - A)^-1 E x from
-  /// one more solve, refined likewise (E x rounded to double first). Throws
-  /// NumericalError when sE - A is singular (s is an open-loop pole) or KLU cannot analyse it.
+  /// sweeps): the plant by SparseFrequencyEvaluator::ResponseAt (refined like the frequency
+  /// response, tol::kSparseRefineTolerance on G), the factor from its polynomials. Throws
+  /// NumericalError when sE - A is singular (s is an open-loop pole).
   struct ValueAt {
     Complex value;                ///< L(s)
     Complex derivative;           ///< dL/ds

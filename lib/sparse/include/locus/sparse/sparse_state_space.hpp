@@ -193,6 +193,13 @@ class SparseFrequencyEvaluator {
 
   /// *error_estimate (when given): as SparseResponseAccuracy::estimate.
   Complex Response(double omega_rad_s, double* error_estimate = nullptr) const;
+  /// G(s) with the plant's delay at a complex s (off the axis: the dominant-pole Newton of
+  /// sparse sweeps), and in *derivative dG/ds: KLU's factorization of sE - A with the analysis
+  /// of the frequency response, the solve x = (sE - A)^-1 B and the derivative's
+  /// y = (sE - A)^-1 E x both refined by double-double residuals (as Response); *error_estimate
+  /// (when given) is the refinement's estimate for G. Throws NumericalError when sE - A is
+  /// singular (s is a pole).
+  Complex ResponseAt(Complex s, Complex* derivative, double* error_estimate = nullptr) const;
   /// *accuracy (when given) receives the accuracy of these values.
   std::vector<Complex> Responses(const std::vector<double>& omega_rad_s,
                                  const SparseResponseOptions& options = {},
