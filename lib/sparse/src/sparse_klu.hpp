@@ -58,6 +58,10 @@ class NumericFactor {
   void Solve(std::vector<double>* x, int n) {
     klu_z_solve(symbolic_, numeric_, n, 1, x->data(), &common_);
   }
+  /// x := M^-H x (the conjugate transpose; interleaved complex), in place.
+  void SolveConjugateTranspose(std::vector<double>* x, int n) {
+    klu_z_tsolve(symbolic_, numeric_, n, 1, x->data(), 1, &common_);
+  }
   klu_numeric* Numeric() { return numeric_; }
   klu_common* Common() { return &common_; }
   long Nonzeros() const { return numeric_ ? numeric_->lnz + numeric_->unz : 0; }

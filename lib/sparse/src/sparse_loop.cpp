@@ -15,6 +15,7 @@
 #include "locus/frequency/tolerances.hpp"
 #include "locus/sparse/sparse_loop.hpp"
 #include "locus/sparse/tolerances.hpp"
+#include "sparse_eigen_condition.hpp"
 #include "sparse_klu.hpp"
 
 namespace locus {
@@ -74,7 +75,10 @@ bool FiniteGeneralizedEigenvalues(const Eigen::MatrixXd& a, const Eigen::MatrixX
   return true;
 }
 
-// Dense eigenvalues (small plants): the whole spectrum.
+// Dense eigenvalues (small plants): the whole spectrum. An eigenvalue within its own first-order
+// error of 0 (tol::kSparseZeroEigenvalue: the rounding of a rigid-body pair, a 2 x 2 Jordan
+// block at 0, is about sqrt(eps) ||A|| and would be a spurious natural frequency, and half the
+// time a spurious unstable pole) is 0: neither a natural frequency nor a pole off s = 0.
 PlantSpectrum DenseSpectrum(const SparseStateSpace& g) {
   PlantSpectrum out;
   const Eigen::MatrixXd a(g.A());
@@ -86,14 +90,28 @@ PlantSpectrum DenseSpectrum(const SparseStateSpace& g) {
   }
   double top = 1.0;
   for (const Complex& l : values) top = std::max(top, std::abs(l));
-  int rhp = 0;
+  const double norm_a = Norm1(g.A());
+  const double norm_e = g.HasDescriptor() ? Norm1(g.E()) : 1.0;
+  int rhp = 0, rounded_zero = 0;
+  double largest_rounded = 0.0;
   bool axis = false;
   for (const Complex& l : values) {
     const double axis_tol = tol::kSparseAxisEigenvalue * std::max(std::abs(l), 1.0);
-    const bool zero = std::abs(l) <= 1e3 * tol::kEps * top;
-    if (!zero) out.natural_rad_s.push_back(std::abs(l));
+    bool zero = std::abs(l) <= 1e3 * tol::kEps * top;
+    if (!zero && std::abs(l) <= tol::kSparseZeroCandidate * top) {
+      const double kappa = detail::EigenvalueCondition(g, l, top);
+      const double bound =
+          tol::kSparseZeroEigenvalue * kappa * tol::kEps * (norm_a + std::abs(l) * norm_e);
+      if (std::abs(l) <= bound) {  // false for a NaN kappa
+        zero = true;
+        ++rounded_zero;
+        largest_rounded = std::max(largest_rounded, std::abs(l));
+      }
+    }
+    if (zero) continue;
+    out.natural_rad_s.push_back(std::abs(l));
     if (std::abs(l.real()) <= axis_tol) {
-      if (!zero) axis = true;
+      axis = true;
     } else if (l.real() > 0.0) {
       ++rhp;
     }
@@ -103,6 +121,11 @@ PlantSpectrum DenseSpectrum(const SparseStateSpace& g) {
   out.axis_nonzero = axis;
   out.computed = true;
   out.how = "dense eigenvalues of the " + std::to_string(g.States()) + "-state plant";
+  if (rounded_zero > 0) {
+    out.how += ", " + std::to_string(rounded_zero) +
+               " of them (up to |lambda| = " + locus::Format(largest_rounded) +
+               ") within their own error of 0, taken as 0";
+  }
   return out;
 }
 

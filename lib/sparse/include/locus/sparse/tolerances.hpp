@@ -24,6 +24,24 @@ inline constexpr int kSparseDenseEigenMaxStates = 1200;
 /// An eigenvalue with |Re| <= this * max(|lambda|, 1) is on the j omega axis (dense count).
 inline constexpr double kSparseAxisEigenvalue = 1e-9;
 
+/// Dense spectrum of a small plant (the right-half-plane count and the natural frequencies of
+/// the default range): a computed eigenvalue is zero when |lambda| <= this * kappa * eps *
+/// (||A||_1 + |lambda| ||E||_1), its first-order error bound times this safety factor (kappa =
+/// ||x|| ||y|| / |y^H E x|, from its right and left eigenvectors x, y by inverse iteration with
+/// KLU). A rigid-body pair (a 2 x 2 Jordan block at 0) is computed as +-d with d about
+/// sqrt(eps) ||A||: the 60-mass free chain of tests/cli/sparse_sweep.sh as +-1.44e-6 rad/s
+/// with E = M (kappa 2.1e7, bound 0.038) and as +-2.65e-6 with E = I (kappa 2.0e5, bound
+/// 0.021); before this test the + one was counted as an unstable pole (Nyquist "NOT STABLE").
+/// A rotated triple integrator: three at 1.8e-6, kappa up to 2.1e11, bound 0.65
+/// (tests/sparse/spectrum_test.cpp). A well-conditioned eigenvalue (kappa near 1) is zero only
+/// below about 1e3 eps ||A|| (-1e-9 beside -1e3: bound 3.0e-10, kept).
+inline constexpr double kSparseZeroEigenvalue = 1e3;
+
+/// Only eigenvalues with |lambda| <= this * max |lambda| get the test above (the others are
+/// far from any rounding of 0: a Jordan block of size k at 0 spreads to about
+/// (eps)^(1/k) ||A||, and this covers k <= 3).
+inline constexpr double kSparseZeroCandidate = 1e-4;
+
 /// Frequency responses (SparseFrequencyEvaluator): the LU factors of jwE - A are recomputed at w
 /// with the pivots (and the patterns of L and U) of KLU's partial pivoting at the anchor
 /// frequency of w's bucket only while every multiplier of the row-scaled factorization obeys
