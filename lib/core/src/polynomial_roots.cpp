@@ -290,16 +290,40 @@ ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
     abs2[i] = re[i] * re[i] + im[i] * im[i];
   }
   const double cluster2 = cluster * cluster;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (ClusterCloseCount(re + i + 1, im + i + 1, abs2 + i + 1, n - i - 1, re[i], im[i], abs2[i],
-                          cluster2) == 0) {
-      continue;
+  auto close = [&](std::size_t i, std::size_t j) {
+    const double dr = re[i] - re[j];
+    const double di = im[i] - im[j];
+    return dr * dr + di * di <= cluster2 * std::max(abs2[i], abs2[j]);
+  };
+  // Only pairs whose moduli are within the factor 1/(1 - cluster) of each other can be close
+  // (||a| - |b|| <= |a - b| <= cluster max(|a|, |b|)): with the values in order of modulus, each
+  // is tested against the few next ones in that band (widened by 1e-6 relative, far more than
+  // the rounding of the test), not against every later value. The pairs that pass are the same,
+  // so are the clusters (the list below depends on them only). Non-finite values, and clusters
+  // too wide for the band to help, take the pass over every pair.
+  const bool finite = std::all_of(abs2, abs2 + n, [](double v) { return std::isfinite(v); });
+  if (finite && cluster < 0.5 && n > 1) {
+    const double band = (1.0 + 1e-6) / ((1.0 - cluster) * (1.0 - cluster));
+    detail::SmallBuffer<std::size_t, 32> order_buffer(n);
+    std::size_t* order = order_buffer.data();
+    std::iota(order, order + n, 0);
+    std::sort(order, order + n, [&](std::size_t a, std::size_t b) { return abs2[a] < abs2[b]; });
+    for (std::size_t p = 0; p + 1 < n; ++p) {
+      const std::size_t i = order[p];
+      const double limit = abs2[i] * band;
+      for (std::size_t q = p + 1; q < n && abs2[order[q]] <= limit; ++q) {
+        const std::size_t j = order[q];
+        if (close(i, j)) parent[find(i)] = find(j);
+      }
     }
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double dr = re[i] - re[j];
-      const double di = im[i] - im[j];
-      if (dr * dr + di * di <= cluster2 * std::max(abs2[i], abs2[j])) {
-        parent[find(i)] = find(j);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ClusterCloseCount(re + i + 1, im + i + 1, abs2 + i + 1, n - i - 1, re[i], im[i], abs2[i],
+                            cluster2) == 0) {
+        continue;
+      }
+      for (std::size_t j = i + 1; j < n; ++j) {
+        if (close(i, j)) parent[find(i)] = find(j);
       }
     }
   }

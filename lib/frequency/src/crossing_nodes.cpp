@@ -137,6 +137,51 @@ LOCUS_AVX2_CLONES void TermSlopeSums(int n, double w, const double* re, const do
   slopes[1] = dp;
 }
 
+// TermSlopeSums with the second derivatives in w of the same terms, in one pass:
+// slopes[0..1] as TermSlopeSums', curvatures[0] = sum gain_sign (re^2 - x^2) / d^2 (of
+// ln|jw - r|) and curvatures[1] = sum sign 2 re x / d^2 (of theta).
+LOCUS_AVX2_CLONES void TermSlopeAndCurvatureSums(int n, double w, const double* re,
+                                                 const double* im, const double* sign,
+                                                 const double* gain_sign, double* slopes,
+                                                 double* curvatures) {
+  double dg = 0.0;
+  double dp = 0.0;
+  double cg = 0.0;
+  double cp = 0.0;
+#pragma omp simd reduction(+ : dg, dp, cg, cp)
+  for (int i = 0; i < n; ++i) {
+    const double x = w - im[i];
+    const double inv_d = 1.0 / (re[i] * re[i] + x * x);
+    const double inv_d2 = inv_d * inv_d;
+    dg += gain_sign[i] * x * inv_d;
+    dp -= sign[i] * re[i] * inv_d;
+    cg += gain_sign[i] * (re[i] - x) * (re[i] + x) * inv_d2;
+    cp += sign[i] * 2.0 * re[i] * x * inv_d2;
+  }
+  slopes[0] = dg;
+  slopes[1] = dp;
+  curvatures[0] = cg;
+  curvatures[1] = cp;
+}
+
+// The curvature sums of TermSlopeAndCurvatureSums alone.
+LOCUS_AVX2_CLONES void TermCurvatureSums(int n, double w, const double* re, const double* im,
+                                         const double* sign, const double* gain_sign,
+                                         double* curvatures) {
+  double cg = 0.0;
+  double cp = 0.0;
+#pragma omp simd reduction(+ : cg, cp)
+  for (int i = 0; i < n; ++i) {
+    const double x = w - im[i];
+    const double inv_d = 1.0 / (re[i] * re[i] + x * x);
+    const double inv_d2 = inv_d * inv_d;
+    cg += gain_sign[i] * (re[i] - x) * (re[i] + x) * inv_d2;
+    cp += sign[i] * 2.0 * re[i] * x * inv_d2;
+  }
+  curvatures[0] = cg;
+  curvatures[1] = cp;
+}
+
 }  // namespace
 
 NodeStore::NodeStore(const FrequencyEvaluator& ev)
@@ -247,9 +292,21 @@ bool NodeStore::TermSums(double w, double* sums) const {
   double* ph = lm + n;
   double* dlm = ph + n;
   double* dph = dlm + n;
-  double sum_lm = 0.0;
-  double sum_ph = 0.0;
-  if (!RegularTerms(w, lm, ph, dlm, dph, &sum_lm, &sum_ph)) return false;
+  // RegularTerms without its logarithms (the magnitude rows are not summed here): it fails
+  // exactly where these steps do, as its sum of logarithms is not finite exactly when some
+  // |jw - r|^2 is not (the logarithm of a finite normal double is at most 710 in size).
+  const int count = n_;
+  if (TermsBeforeLogs(count, w, Col(kRe), Col(kIm), Col(kInvAbsRe), lm, ph, dlm, dph) != 0) {
+    return false;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(lm[i])) return false;
+  }
+  AtanInPlace(std::span<double>(ph, n));
+  double term_sums[2];  // [1]: RegularTerms' sum_ph ([0] sums the squares: not used)
+  TermsAfterLogs(count, Col(kOffset), Col(kFlip), Col(kSign), Col(kGainSign), lm, ph, dlm, dph,
+                 term_sums);
+  const double sum_ph = term_sums[1];
   double dg = 0.0;
   double dp = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -262,9 +319,20 @@ bool NodeStore::TermSums(double w, double* sums) const {
   return std::isfinite(sum_ph) && std::isfinite(dg) && std::isfinite(dp);
 }
 
-bool NodeStore::TermSlopes(double w, double* slopes) const {
+bool NodeStore::TermSlopes(double w, double* slopes, double* curvatures) const {
   if (!regular_) return false;
-  TermSlopeSums(n_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), slopes);
+  if (curvatures) {
+    TermSlopeAndCurvatureSums(n_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), slopes,
+                              curvatures);
+  } else {
+    TermSlopeSums(n_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), slopes);
+  }
+  return true;
+}
+
+bool NodeStore::TermCurvatures(double w, double* curvatures) const {
+  if (!regular_) return false;
+  TermCurvatureSums(n_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), curvatures);
   return true;
 }
 

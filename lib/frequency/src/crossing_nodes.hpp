@@ -69,13 +69,19 @@ class NodeStore {
                     double* sum_ph) const;
 
   // The per-term sums of d ln|L| / dw (slopes[0]) and d arg L / dw (slopes[1]) at w from the term
-  // arrays, as EvaluateAt's loop gives them (in another order); false without the arrays.
-  bool TermSlopes(double w, double* slopes) const;
+  // arrays, as EvaluateAt's loop gives them (in another order), and, unless curvatures is null,
+  // TermCurvatures' sums in the same pass; false without the arrays.
+  bool TermSlopes(double w, double* slopes, double* curvatures = nullptr) const;
 
-  // RegularTerms at w without storing a node: the per-term sums of arg L (sums[0], the rational
-  // part without the gain's sign, the origin and the delay), d ln|L| / dw (sums[1]) and
-  // d arg L / dw (sums[2]), as EvaluateAt's loop over TermPhase, TermDLogMag and TermDPhase gives
-  // them (within a few ulp per term: the vectorised arctangent). False where RegularTerms is.
+  // The per-term sums of d^2 ln|L| / dw^2 (curvatures[0]) and d^2 arg L / dw^2 (curvatures[1]) at
+  // w from the term arrays (the terms' parts only: not the origin's); false without the arrays.
+  bool TermCurvatures(double w, double* curvatures) const;
+
+  // RegularTerms at w without storing a node (nor its logarithms): the per-term sums of arg L
+  // (sums[0], the rational part without the gain's sign, the origin and the delay), d ln|L| / dw
+  // (sums[1]) and d arg L / dw (sums[2]), as EvaluateAt's loop over TermPhase, TermDLogMag and
+  // TermDPhase gives them (within a few ulp per term: the vectorised arctangent). False where
+  // RegularTerms is.
   bool TermSums(double w, double* sums) const;
 
   double W(int i) const { return node_[static_cast<std::size_t>(i)].w; }

@@ -34,6 +34,9 @@ class Search {
     double phase_rad = 0.0;
     double dlog_magnitude_dt = 0.0;
     double dphase_dt = 0.0;
+    double d2log_magnitude_dt2 = 0.0;  // the second derivatives in t, with the first ones
+    double d2phase_dt2 = 0.0;
+    bool curvature_known = false;  // both finite (else both 0)
   };
   // phase_lo..phase_hi, when narrower than pi, brackets the unwrapped phase at w (a monotone
   // bracket's end values): its branch then follows from the principal value alone. Else
@@ -88,10 +91,14 @@ Search::Point Search::EvaluateAt(double w, bool magnitude, bool phase, bool dgai
   }
   double slopes[2];
   double sums[3];
-  if (!phase && nodes_.TermSlopes(w, slopes) && std::isfinite(slopes[0]) &&
-      std::isfinite(slopes[1])) {
+  const bool curved = dgain || dphase;  // the second derivatives too (below)
+  double curvatures[2] = {0.0, 0.0};
+  bool have_curvatures = false;
+  if (!phase && nodes_.TermSlopes(w, slopes, curved ? curvatures : nullptr) &&
+      std::isfinite(slopes[0]) && std::isfinite(slopes[1])) {
     if (dgain) dg += slopes[0];
     if (dphase) dp += slopes[1];
+    have_curvatures = curved;
   } else if (phase && nodes_.TermSums(w, sums)) {
     root_phase += sums[0];
     if (dgain) dg += sums[1];
@@ -106,6 +113,28 @@ Search::Point Search::EvaluateAt(double w, bool magnitude, bool phase, bool dgai
   if (phase) p.phase_rad = root_phase + Remainder2Pi(principal - root_phase);
   p.dlog_magnitude_dt = w * dg;
   p.dphase_dt = w * dp;
+  if (curved) {
+    // d^2 f / dt^2 = w f_w + w^2 f_ww: the origin's q ln w gives -q / w^2, the delay nothing.
+    double cg = -f_.OriginOrder() / (w * w);
+    double cp = 0.0;
+    if (have_curvatures || nodes_.TermCurvatures(w, curvatures)) {
+      cg += curvatures[0];
+      cp += curvatures[1];
+    } else {
+      for (const RootTerm& t : f_.terms) {
+        const double x = w - t.im;
+        const double d = t.re * t.re + x * x;
+        if (!(d > 0.0)) continue;  // at an axis root: no derivative (TermDLogMag's 0)
+        const double inv_d2 = 1.0 / d / d;
+        if (!t.magnitude_mirrored) cg += t.sign * (t.re - x) * (t.re + x) * inv_d2;
+        cp += t.sign * 2.0 * t.re * x * inv_d2;
+      }
+    }
+    p.d2log_magnitude_dt2 = w * dg + w * w * cg;
+    p.d2phase_dt2 = w * dp + w * w * cp;
+    p.curvature_known = std::isfinite(p.d2log_magnitude_dt2) && std::isfinite(p.d2phase_dt2);
+    if (!p.curvature_known) p.d2log_magnitude_dt2 = p.d2phase_dt2 = 0.0;
+  }
   return p;
 }
 
@@ -139,12 +168,14 @@ double HermiteStart(double ga, double gb, double da, double db, double h) {
   return u;
 }
 
-// Newton's method in t = ln w on the bracket [a, b] (sign change of f - level), the derivative
-// from the per-root terms, from the root of the bracket's cubic Hermite interpolant (the nodes'
-// values and slopes); a step that leaves the bracket is replaced by bisection, and the bracket
-// shrinks with every evaluation, so the iteration cannot fail to converge. Stops when the step is
-// below tol::kCrossoverRelTol (relative in w). The crossing's ln|L| and phase are those of the
-// last point evaluated, which is within that tolerance of the frequency reported.
+// Halley's method (Newton's where Halley's correction is large) in t = ln w on the bracket
+// [a, b] (sign change of f - level), the first and second derivatives from the per-root terms,
+// from the root of the bracket's cubic Hermite interpolant (the nodes' values and slopes); a step
+// that leaves the bracket is replaced by bisection, and the bracket shrinks with every
+// evaluation, so the iteration cannot fail to converge. Stops when the Newton step is below
+// tol::kCrossoverRelTol (relative in w), or early (crossing_search.hpp). The crossing's ln|L| and
+// phase are those of the last point evaluated carried to the frequency reported by their first
+// and second derivatives.
 void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb, bool monotone) {
   const bool gain = kind == Kind::kGain;
   double ta = nodes_.T(a);
@@ -183,18 +214,24 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
   auto bracket_hi = [&] {
     return !gain ? (monotone ? level + std::max(fa, fb) : kTwoPi) : phase_hi;
   };
+  // The per-root derivatives are those of the values (the coefficient-based response) to
+  // rounding only where the root sums are (tol::kRootSumTrust); elsewhere plain Newton steps to
+  // the tolerance (no Halley step, no early stop on predicted convergence).
+  const bool derivatives_trusted = f_.root_sum_error <= tol::kRootSumTrust;
   Point p;
   bool converged = false;
-  double prev_step = 0.0;  // the Newton step that reached t (0: t was not reached by one)
-  double prev_t = 0.0;     // the point before t, and its slopes (when prev_step > 0)
-  double prev_dl = 0.0;
-  double prev_dp = 0.0;
-  double extrapolate = 0.0;  // the Newton step past the last point evaluated (stopped early)
+  double prev_step = 0.0;   // the step that reached t (0: t was not reached by one)
+  bool prev_known = false;  // the point before t had its curvatures
+  double prev_t = 0.0;      // the point before t, and its curvatures (when prev_step > 0)
+  double prev_cl = 0.0;
+  double prev_cp = 0.0;
+  double extrapolate = 0.0;  // the step past the last point evaluated (stopped early)
   for (int it = 0; it < 100; ++it) {
     p = EvaluateAt(std::exp(t), gain, !gain || phase_each, true, true, bracket_lo(), bracket_hi(),
                    rational_lo, rational_hi);
     const double g = (gain ? p.log_magnitude : p.phase_rad) - level;
     const double dg = gain ? p.dlog_magnitude_dt : p.dphase_dt;
+    const double d2g = gain ? p.d2log_magnitude_dt2 : p.d2phase_dt2;
     if (g == 0.0) {
       converged = true;
       break;
@@ -210,43 +247,59 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
     if (std::abs(newton) <= tol::kCrossoverRelTol) {
       // Newton's step is below the tolerance: done, even when t - newton rounds onto or past a
       // bracket end (an end that is the crossing to rounding: bisecting towards it from the
-      // other side would take some 40 halvings).
-      t = std::clamp(t - newton, ta, tb);
+      // other side would take some 40 halvings). The values are carried there from this point
+      // (first order: the move is at most the tolerance).
+      const double moved_to = std::clamp(t - newton, ta, tb);
+      extrapolate = t - moved_to;
+      t = moved_to;
       converged = true;
       break;
     }
-    double next = t - newton;
-    const bool newton_inside = next > ta && next < tb;
-    // Quadratic convergence seen (the step shrank at least tenfold): the step after this one
-    // would be about C newton^2, C = |newton| / prev_step^2. When that is below a thousandth of
-    // the tolerance, the Newton point is the crossing to rounding: stop there without evaluating
-    // it, provided its values follow from this point's to first order within rounding (the
-    // second-order term newton^2 f''/2 of ln|L| and of the phase, f'' from the slopes at the last
-    // two points, below 1e-17).
-    if (newton_inside && prev_step > 0.0 && std::abs(newton) <= 0.1 * prev_step) {
-      const double r = newton / prev_step;
+    // Halley's step newton / (1 - newton g'' / (2 g')), g'' from the per-root terms, where its
+    // correction is modest (at most half the Newton step); else Newton's.
+    const double correction = dg != 0.0 ? 0.5 * newton * d2g / dg : 0.0;
+    const bool halley = derivatives_trusted && p.curvature_known && std::abs(correction) <= 0.5;
+    const double step = halley ? newton / (1.0 - correction) : newton;
+    double next = t - step;
+    const bool step_inside = next > ta && next < tb;
+    // Fast convergence seen (the step shrank at least tenfold): the step after this one would be
+    // about step r^2 (r = step / prev_step; C e^2, C estimated from the last two steps, Newton's
+    // rate, which bounds Halley's: C e^3 is smaller still). When that is below a thousandth of the
+    // tolerance, the new point is the crossing to rounding: stop there without evaluating it,
+    // provided its values follow from this point's to second order within rounding (the third-order
+    // term, step^3 / 6 times the third derivative of ln|L| and of the phase from the curvatures at
+    // the last two points, below 1e-17).
+    if (derivatives_trusted && step_inside && prev_step > 0.0 &&
+        std::abs(step) <= 0.1 * prev_step && p.curvature_known && prev_known) {
+      const double r = std::abs(step) / prev_step;
+      const double rate = r * r;  // Newton's rate: an upper bound after Halley steps
       const double dt = std::abs(t - prev_t);
-      const double curvature =
-          std::max(std::abs(p.dlog_magnitude_dt - prev_dl), std::abs(p.dphase_dt - prev_dp)) / dt;
-      if (std::abs(newton) * r * r <= 1e-3 * tol::kCrossoverRelTol &&
-          0.5 * newton * newton * curvature <= 1e-17) {
+      const double third =
+          std::max(std::abs(p.d2log_magnitude_dt2 - prev_cl), std::abs(p.d2phase_dt2 - prev_cp)) /
+          dt;
+      const double size = std::abs(step);
+      if (size * rate <= 1e-3 * tol::kCrossoverRelTol &&
+          size * size * size * third / 6.0 <= 1e-17) {
         t = next;
-        extrapolate = newton;
+        extrapolate = step;
         converged = true;
         break;
       }
     }
-    prev_step = newton_inside ? std::abs(newton) : 0.0;
+    prev_step = step_inside ? std::abs(step) : 0.0;
+    prev_known = p.curvature_known;
     prev_t = t;
-    prev_dl = p.dlog_magnitude_dt;
-    prev_dp = p.dphase_dt;
-    if (!newton_inside) next = 0.5 * (ta + tb);
-    const double step = std::abs(next - t);
-    t = next;
-    if (step <= tol::kCrossoverRelTol || tb - ta <= tol::kCrossoverRelTol) {
+    prev_cl = p.d2log_magnitude_dt2;
+    prev_cp = p.d2phase_dt2;
+    if (!step_inside) next = 0.5 * (ta + tb);
+    const double moved = std::abs(next - t);
+    if (moved <= tol::kCrossoverRelTol || tb - ta <= tol::kCrossoverRelTol) {
+      extrapolate = t - next;  // at most the tolerance (or the bracket's width): first order
+      t = next;
       converged = true;
       break;
     }
+    t = next;
   }
   Crossing c;
   c.omega_rad_s = std::exp(t);
@@ -259,9 +312,11 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
                    rational_hi);
     extrapolate = 0.0;  // evaluated at the crossing itself
   }
-  c.log_magnitude =
-      (gain ? p.log_magnitude : p.response.LogMagnitude()) - extrapolate * p.dlog_magnitude_dt;
-  c.phase_rad = p.phase_rad - extrapolate * p.dphase_dt;
+  // Carried past the last point by the step, to second order (extrapolate = 0: the point itself).
+  const double half_square = 0.5 * extrapolate * extrapolate;
+  c.log_magnitude = (gain ? p.log_magnitude : p.response.LogMagnitude()) -
+                    extrapolate * p.dlog_magnitude_dt + half_square * p.d2log_magnitude_dt2;
+  c.phase_rad = p.phase_rad - extrapolate * p.dphase_dt + half_square * p.d2phase_dt2;
   (gain ? out_.gain : out_.phase).push_back(c);
 }
 
@@ -423,10 +478,13 @@ SearchResult Search::Run() {
   out_.phase.reserve(16);
   stack_.reserve(64);
   chain_.reserve(grid.size() + 16);
-  std::vector<int> grid_id(grid.size());
-  for (std::size_t i = 0; i < grid.size(); ++i) grid_id[i] = nodes_.Add(grid[i], 0);
+  // The grid's nodes are the store's first: grid[i] is node i (grid_id).
+  for (const double w : grid) nodes_.Add(w, 0);
+  auto grid_id = [](std::size_t i) { return static_cast<int>(i); };
 
-  std::vector<double> bounds = {lo};
+  std::vector<double> bounds;
+  bounds.reserve(axis.size() + 2);
+  bounds.push_back(lo);
   bounds.insert(bounds.end(), axis.begin(), axis.end());
   bounds.push_back(hi);
   auto is_axis = [&](double w) { return std::find(axis.begin(), axis.end(), w) != axis.end(); };
@@ -443,7 +501,7 @@ SearchResult Search::Run() {
       chain.clear();
       if (is_axis(s0)) chain.push_back(nodes_.Add(s0, 1));
       for (std::size_t i = 0; i < grid.size(); ++i) {
-        if (grid[i] >= s0 && grid[i] <= s1) chain.push_back(grid_id[i]);
+        if (grid[i] >= s0 && grid[i] <= s1) chain.push_back(grid_id(i));
       }
       if (is_axis(s1)) chain.push_back(nodes_.Add(s1, -1));
       Process(Kind::kPhase, chain);
@@ -463,7 +521,7 @@ SearchResult Search::Run() {
       for (std::size_t i = 0; i < grid.size(); ++i) {
         const bool inside = left.empty() ? grid[i] >= inner_lo : grid[i] > inner_lo;
         const bool below = right.empty() ? grid[i] <= inner_hi : grid[i] < inner_hi;
-        if (inside && below) chain.push_back(grid_id[i]);
+        if (inside && below) chain.push_back(grid_id(i));
       }
       chain.insert(chain.end(), right.begin(), right.end());
       Process(Kind::kGain, chain);

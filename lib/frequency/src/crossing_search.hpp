@@ -20,18 +20,20 @@
 //   * otherwise the interval is bisected at sqrt(a b).
 // An interval narrower than tol::kSearchMinRelWidth that is still undecided gives one crossing
 // per sign change (refined) or a tangent crossing when f comes within tol::kTangentCrossing of
-// the level. Brackets are refined in t = ln w by Newton's method safeguarded by bisection (the
-// bracket shrinks at every step; the derivative comes from the per-root terms, the values from
-// the coefficient-based response, FrequencyEvaluator::LogMagnitude / PhaseRad), started at the
-// root of the cubic Hermite interpolant of the bracket's end values and slopes, until the step
-// is below tol::kCrossoverRelTol; a Newton step below it ends the iteration even when it would
-// land on a bracket end (the end is then the crossing to rounding). The iteration also ends one
-// evaluation early, at the Newton point itself, once quadratic convergence is seen (the step
-// shrank at least tenfold) and predicts a next step below a thousandth of the tolerance, provided
-// the second-order term of the values there (the step squared times the slopes' change per
-// unit t over the last two points) is below 1e-17: the crossing's ln|L| and phase are then the
-// last point's carried to the Newton point by their slopes (first order, exact to rounding);
-// otherwise they are those at the last point evaluated (within the tolerance of the crossing).
+// the level. Brackets are refined in t = ln w by Halley's method safeguarded by bisection (the
+// bracket shrinks at every step; the first and second derivatives come from the per-root terms,
+// the values from the coefficient-based response, FrequencyEvaluator::LogMagnitude / PhaseRad;
+// Newton's step where Halley's correction of it exceeds half of it), started at the root of the
+// cubic Hermite interpolant of the bracket's end values and slopes, until the Newton step is
+// below tol::kCrossoverRelTol; a Newton step below it ends the iteration even when it would land
+// on a bracket end (the end is then the crossing to rounding). The iteration also ends one
+// evaluation early, at the new point itself, once fast convergence is seen (the step shrank at
+// least tenfold) and predicts a next step below a thousandth of the tolerance (step r^3 after two
+// Halley steps, step r^2 otherwise, r the ratio of the last two steps), provided the third-order
+// term of the values there (the step cubed over 6 times the change of the second derivatives
+// per unit t over the last two points) is below 1e-17. The crossing's ln|L| and phase are the
+// last point's carried to the crossing by their first and second derivatives (the crossing is
+// within a step below the tolerance of that point, or the early stop's step away).
 // Each point needs only what the refinement uses there (ln|L| for a gain crossing, the phase for
 // a phase crossing or for a gain crossing's phase margin; log_response.hpp). The per-term
 // logarithms and arctangents at a node are computed four or two at a time (vector_math.hpp,

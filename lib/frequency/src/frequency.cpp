@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "crossing_search.hpp"
@@ -109,8 +110,14 @@ namespace detail {
 
 RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_s) {
   RangeAnalysis out;
-  const std::vector<double> nat = f.NaturalFrequencies();
-  const double max_r = nat.empty() ? 0.0 : nat.back();
+  // The smallest and largest natural frequency (NaturalFrequencies().front() and back(), without
+  // the sorted copy).
+  double min_r = std::numeric_limits<double>::infinity();
+  double max_r = 0.0;
+  for (const RootTerm& t : f.terms) {
+    min_r = std::min(min_r, t.modulus);
+    max_r = std::max(max_r, t.modulus);
+  }
   if (lo_rad_s > 0.0) {
     out.range = {lo_rad_s, hi_rad_s, "given", false};
     out.low_start_rad_s = lo_rad_s;
@@ -128,15 +135,14 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
     r.rule = "L = 0: 1/" + dec + " to " + dec + " rad/s";
     return out;
   }
-  if (!nat.empty()) {
-    r.lo_rad_s = nat.front() / decades;
-    r.hi_rad_s = nat.back() * decades;
+  if (!f.terms.empty()) {
+    r.lo_rad_s = min_r / decades;
+    r.hi_rad_s = max_r * decades;
     std::string& rule = r.rule;  // one buffer, appended to (the sums' temporaries cost more)
     rule.reserve(256);
-    rule.append("1/").append(dec).append(" x the smallest (").append(locus::Format(nat.front()));
+    rule.append("1/").append(dec).append(" x the smallest (").append(locus::Format(min_r));
     rule.append(" rad/s) to ").append(dec).append(" x the largest (");
-    rule.append(locus::Format(nat.back()))
-        .append(" rad/s) natural frequency of the poles and zeros");
+    rule.append(locus::Format(max_r)).append(" rad/s) natural frequency of the poles and zeros");
   } else {
     std::vector<double> refs;
     std::string why;

@@ -1,6 +1,7 @@
 #include "loop_factors.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -300,6 +301,25 @@ void TermPhases(const LoopFactors& f, double w, int side, double* ph) {
 
 namespace {
 
+// A row of n doubles for the per-term phases: on the stack up to 64 terms, else on the heap (the
+// tails run once per analysis; their allocation cost more than the loops). Not copyable: data()
+// points into the object itself.
+class TermRow {
+ public:
+  explicit TermRow(std::size_t n) {
+    if (n > local_.size()) heap_.resize(n);
+    data_ = n > local_.size() ? heap_.data() : local_.data();
+  }
+  TermRow(const TermRow&) = delete;
+  TermRow& operator=(const TermRow&) = delete;
+  double* data() { return data_; }
+
+ private:
+  std::array<double, 64> local_;
+  std::vector<double> heap_;
+  double* data_ = nullptr;
+};
+
 // sum over the terms not magnitude-mirrored of -ln(1 - x_i), x_i = ratio(term) in [0, 1/2]:
 // the logarithms of products of up to 512 factors (each factor 1 - x_i >= 1/2 is exact to an
 // ulp, a product of k of them, >= 2^-512, to k ulps: an absolute error of about k eps in the
@@ -374,7 +394,7 @@ LowTail AnalyseLowTail(const LoopFactors& f, double eps_start) {
     }
   }
   eps = eps0;
-  std::vector<double> phases(f.terms.size());
+  TermRow phases(f.terms.size());
   for (int iter = 0; iter < 40; ++iter, eps *= 0.1) {
     // Each term's phase moves monotonically away from its value at 0: the deviation of the
     // sum lies in [-down, up]. Its slope (deviation / w) lies in [slope_lo, slope_hi] by the
@@ -389,7 +409,7 @@ LowTail AnalyseLowTail(const LoopFactors& f, double eps_start) {
       const RootTerm& t = f.terms[i];
       if (t.re == 0.0) continue;  // constant on (0, |Im r|), and eps < |r|
       any = true;
-      const double dev = t.sign * (phases[i] - t.phase0);
+      const double dev = t.sign * (phases.data()[i] - t.phase0);
       (dev > 0.0 ? up : down) += std::abs(dev);
       const double a = std::abs(t.re);
       auto d = [&](double w) { return a / (a * a + (w - t.im) * (w - t.im)); };
@@ -470,7 +490,7 @@ HighTail AnalyseHighTail(const LoopFactors& f, double w_start) {
   const bool on_level = QuarterTurnsToLevel(qinf) == 0;
   const double dist = on_level ? 2.0 * kPi : 0.5 * kPi * QuarterTurnsToLevel(qinf);
   w = w0;
-  std::vector<double> phases(f.terms.size());
+  TermRow phases(f.terms.size());
   for (int iter = 0; iter < 40; ++iter, w *= 10.0) {
     double up = 0.0;
     double down = 0.0;
@@ -484,7 +504,7 @@ HighTail AnalyseHighTail(const LoopFactors& f, double w_start) {
       if (t.re == 0.0) continue;
       any = true;
       const double limit = (t.re > 0.0 && t.branch < 0.0) ? -1.5 * kPi : 0.5 * kPi;
-      const double dev = t.sign * (phases[i] - limit);
+      const double dev = t.sign * (phases.data()[i] - limit);
       (dev > 0.0 ? up : down) += std::abs(dev);
       const double a = std::abs(t.re);
       const double r2 = t.re * t.re + t.im * t.im;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -64,16 +65,22 @@ PhaseCrossover MakePhaseCrossover(const detail::Crossing& c) {
 
 // Pade approximants of exp(-s) (T = 1), computed once per order and process: the approximant
 // for a delay T is the same in the scaled variable x = s T (num(s) = num_1(T s), band / T).
-// One slot per order up to tol::kPadeMaxOrder, each filled once (std::call_once: no lock once
-// filled); order is 2 .. tol::kStabilityPadeMaxOrder here.
+// One slot per order up to tol::kPadeMaxOrder, each filled once (std::call_once); once filled,
+// an acquire load of the slot's published pointer finds it (std::call_once's own check costs
+// some 600 instructions a call here); order is 2 .. tol::kStabilityPadeMaxOrder here.
 const PadeApproximant& UnitPade(int order) {
   struct Slot {
     std::once_flag once;
     std::optional<PadeApproximant> value;
+    std::atomic<const PadeApproximant*> ready{nullptr};
   };
   static std::array<Slot, tol::kPadeMaxOrder + 1> slots;
   Slot& slot = slots.at(static_cast<std::size_t>(order));
-  std::call_once(slot.once, [&] { slot.value.emplace(Pade(1.0, order)); });
+  if (const PadeApproximant* filled = slot.ready.load(std::memory_order_acquire)) return *filled;
+  std::call_once(slot.once, [&] {
+    slot.value.emplace(Pade(1.0, order));
+    slot.ready.store(&*slot.value, std::memory_order_release);
+  });
   return *slot.value;
 }
 
@@ -273,7 +280,8 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
 
   // The search covers the reported range and, for the Nyquist count, every frequency where a
   // crossing of (-inf, -1) is possible.
-  const double max_r = f.terms.empty() ? 0.0 : f.NaturalFrequencies().back();
+  double max_r = 0.0;  // the largest natural frequency (NaturalFrequencies().back())
+  for (const detail::RootTerm& t : f.terms) max_r = std::max(max_r, t.modulus);
   // The tails at the reported range's ends: those AnalyseRange found, unless it widened the range.
   const double high_start =
       f.delay_s > 0.0 ? std::max(2.0 * max_r, rep.range.lo_rad_s) : rep.range.hi_rad_s;
