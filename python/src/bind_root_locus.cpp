@@ -91,6 +91,7 @@ void BindLocusTypes(py::module_& m) {
       .def_readonly("why_incomplete", &D::why_incomplete)
       .def_readonly("max_match_distance", &D::max_match_distance)
       .def_readonly("max_residual", &D::max_residual)
+      .def_readonly("rounding_limited", &D::rounding_limited)
       .def_property_readonly("cancelled", [](const D& d) { return ToArray(d.cancelled); })
       .def_readonly("notes", &D::notes);
   using R = RootLocusResult;

@@ -137,10 +137,11 @@ TEST(RootLocusIo, JsonHasTheClosedFormSpecialPoints) {
   EXPECT_EQ(d.at("traced"), true);
   EXPECT_EQ(d.at("complete"), true);
   EXPECT_EQ(d.at("points").get<int>(), f.result.diagnostics.points);
-  for (const char* key : {"why_not_traced", "why_incomplete", "work", "collinear_dropped",
-                          "steps_accepted", "steps_rejected", "checkpoints", "certified",
-                          "resolves", "jumps_detected", "jumps_repaired", "discontinuities",
-                          "max_match_distance", "max_residual", "cancelled", "notes"})
+  for (const char* key :
+       {"why_not_traced", "why_incomplete", "work", "collinear_dropped", "steps_accepted",
+        "steps_rejected", "checkpoints", "certified", "resolves", "jumps_detected",
+        "jumps_repaired", "discontinuities", "max_match_distance", "max_residual",
+        "rounding_limited", "cancelled", "notes"})
     EXPECT_TRUE(d.contains(key)) << key;
 }
 

@@ -117,6 +117,7 @@ nlohmann::json RootLocusToJson(const RootLocusResult& r, const ModelSource& mode
                       {"discontinuities", d.discontinuities},
                       {"max_match_distance", Number(d.max_match_distance)},
                       {"max_residual", Number(d.max_residual)},
+                      {"rounding_limited", d.rounding_limited},
                       {"cancelled", ToJson(d.cancelled)},
                       {"notes", d.notes}};
   j["assumptions"] = model.assumptions;

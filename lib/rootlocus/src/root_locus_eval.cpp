@@ -1,5 +1,6 @@
-// Factored evaluation of D and N for the root locus and the shared loop data (the assignment
-// solver is in root_locus_assign.cpp).
+// Factored evaluation of D and N for the root locus: products with a running binary exponent,
+// their log-derivative sums, and D + K N with its derivatives (the loop data is prepared in
+// root_locus_loop.cpp, the assignment solver is in root_locus_assign.cpp).
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -89,18 +90,151 @@ Complex Ldexp(Complex z, int e) {
   return {std::ldexp(z.real(), e), std::ldexp(z.imag(), e)};
 }
 
-Factored MakeFactored(const Polynomial& p, std::vector<std::string>* notes, const char* what) {
-  Factored f;
-  f.lead = p.Leading();
-  f.degree = std::max(0, p.Degree());
-  if (p.Degree() <= 0) return f;
-  const RootsResult roots = LocusRoots(p);  // no leading trim: the factors keep the degree
-  if (!roots.converged && notes) {
-    notes->push_back(std::string("the roots of the ") + what +
-                     " did not all meet the backward-error test: " + roots.message);
+#if defined(__GNUC__) && !defined(__clang__)
+// GCC's SLP vectorizer packs pieces of the pair loop into vector registers with as many shuffles
+// as it saves (measured: 85 instructions per pair with it, fewer without).
+#define LOCUS_NO_SLP __attribute__((optimize("no-tree-slp-vectorize")))
+#else
+#define LOCUS_NO_SLP
+#endif
+
+// A paired Factored's product (mantissa re + j im times 2^exponent) and its log-derivative sums
+// sum m / (s - r) = a and sum m / (s - r)^2 = b.
+struct ProductSums {
+  double re = 0.0, im = 0.0;
+  int exponent = 0;
+  double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
+};
+
+// Factored::Evaluate's arithmetic for a paired f (inline: EvaluateCharacteristic forms D's and
+// N's in its own frame). A conjugate pair (r, conj r) is one factor (see Factored::Evaluate).
+LOCUS_NO_SLP [[gnu::always_inline]] inline void PairedProductSums(const Factored& f, double sr,
+                                                                  double si, ProductSums* out) {
+  double re = f.lead, im = 0.0;
+  int exponent = 0;
+  double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
+  if (f.simple) {
+    // Every factor simple: the loops below without multiplicities (the same arithmetic).
+    for (const Factor& x : f.singles) {
+      const double dr = sr - x.root.real(), di = si - x.root.imag();
+      const double r = re * dr - im * di;
+      im = re * di + im * dr;
+      re = r;
+      Renormalize(&re, &im, &exponent);
+      const double inv = 1.0 / (dr * dr + di * di);
+      const double cr = dr * inv, ci = -di * inv;
+      ar += cr;
+      ai += ci;
+      const double tr = cr * cr - ci * ci, ti = 2.0 * cr * ci;
+      br += tr;
+      bi += ti;
+    }
+    for (const Factor& x : f.pairs) {
+      const double a = sr - x.root.real();
+      const double b = si - x.root.imag(), c = si + x.root.imag();
+      const double bc = b + c;
+      const double qr = a * a - b * c, qi = a * bc;
+      const double r = re * qr - im * qi;
+      im = re * qi + im * qr;
+      re = r;
+      Renormalize(&re, &im, &exponent);
+      const double inv = 1.0 / (qr * qr + qi * qi);
+      const double pr = qr * inv, pi = -qi * inv;
+      const double a2 = 2.0 * a;
+      const double lr = a2 * pr - bc * pi;
+      const double li = a2 * pi + bc * pr;
+      ar += lr;
+      ai += li;
+      const double tr = lr * lr - li * li - 2.0 * pr, ti = 2.0 * lr * li - 2.0 * pi;
+      br += tr;
+      bi += ti;
+    }
+  } else {
+    // A simple factor (m = 1) adds its terms unscaled (m * x = x exactly).
+    for (const Factor& x : f.singles) {
+      const double dr = sr - x.root.real(), di = si - x.root.imag();
+      MultiplyPower(&re, &im, &exponent, dr, di, x.multiplicity);
+      const double inv = 1.0 / (dr * dr + di * di);
+      const double cr = dr * inv, ci = -di * inv;
+      const double tr = cr * cr - ci * ci, ti = 2.0 * cr * ci;
+      if (x.multiplicity == 1) [[likely]] {
+        ar += cr;
+        ai += ci;
+        br += tr;
+        bi += ti;
+      } else {
+        const double m = static_cast<double>(x.multiplicity);
+        ar += m * cr;
+        ai += m * ci;
+        br += m * tr;
+        bi += m * ti;
+      }
+    }
+    for (const Factor& x : f.pairs) {
+      const double a = sr - x.root.real();
+      const double b = si - x.root.imag(), c = si + x.root.imag();
+      const double bc = b + c;
+      const double qr = a * a - b * c, qi = a * bc;  // (s - r)(s - conj r)
+      MultiplyPower(&re, &im, &exponent, qr, qi, x.multiplicity);
+      const double inv = 1.0 / (qr * qr + qi * qi);
+      const double pr = qr * inv, pi = -qi * inv;  // P = 1/q
+      const double a2 = 2.0 * a;
+      const double lr = a2 * pr - bc * pi;  // L = (2a + j(b + c)) P
+      const double li = a2 * pi + bc * pr;
+      const double tr = lr * lr - li * li - 2.0 * pr;  // L^2 - 2 P
+      const double ti = 2.0 * lr * li - 2.0 * pi;
+      if (x.multiplicity == 1) [[likely]] {
+        ar += lr;
+        ai += li;
+        br += tr;
+        bi += ti;
+      } else {
+        const double m = static_cast<double>(x.multiplicity);
+        ar += m * lr;
+        ai += m * li;
+        br += m * tr;
+        bi += m * ti;
+      }
+    }
   }
-  for (const Root& r : roots.roots) f.factors.push_back({r.value, r.multiplicity});
-  return f;
+  *out = {re, im, exponent, ar, ai, br, bi};
+}
+
+// Factored::Value's arithmetic for a paired f (inline, as PairedProductSums).
+[[gnu::always_inline]] inline void PairedProduct(const Factored& f, double sr, double si,
+                                                 double* re_out, double* im_out, int* exp_out) {
+  double re = f.lead, im = 0.0;
+  int exponent = 0;
+  if (f.simple) {
+    // Every factor simple: the loops below without multiplicities (the same arithmetic).
+    for (const Factor& x : f.singles) {
+      const double dr = sr - x.root.real(), di = si - x.root.imag();
+      const double r = re * dr - im * di;
+      im = re * di + im * dr;
+      re = r;
+      Renormalize(&re, &im, &exponent);
+    }
+    for (const Factor& x : f.pairs) {
+      const double a = sr - x.root.real();
+      const double b = si - x.root.imag(), c = si + x.root.imag();
+      const double qr = a * a - b * c, qi = a * (b + c);
+      const double r = re * qr - im * qi;
+      im = re * qi + im * qr;
+      re = r;
+      Renormalize(&re, &im, &exponent);
+    }
+  } else {
+    for (const Factor& x : f.singles)
+      MultiplyPower(&re, &im, &exponent, sr - x.root.real(), si - x.root.imag(), x.multiplicity);
+    for (const Factor& x : f.pairs) {  // (s - r)(s - conj r), as in Evaluate
+      const double a = sr - x.root.real();
+      const double b = si - x.root.imag(), c = si + x.root.imag();
+      MultiplyPower(&re, &im, &exponent, a * a - b * c, a * (b + c), x.multiplicity);
+    }
+  }
+  *re_out = re;
+  *im_out = im;
+  *exp_out = exponent;
 }
 
 }  // namespace
@@ -128,36 +262,9 @@ double ScaledComplex::Log2Abs() const {
 
 ScaledComplex Factored::Value(Complex s) const {
   if (!paired) return ValueWithout(s, factors.size());
-  double re = lead, im = 0.0;
+  double re = 0.0, im = 0.0;
   int exponent = 0;
-  const double sr = s.real(), si = s.imag();
-  if (simple) {
-    // Every factor simple: the loops below without multiplicities (the same arithmetic).
-    for (const Factor& f : singles) {
-      const double dr = sr - f.root.real(), di = si - f.root.imag();
-      const double r = re * dr - im * di;
-      im = re * di + im * dr;
-      re = r;
-      Renormalize(&re, &im, &exponent);
-    }
-    for (const Factor& f : pairs) {
-      const double a = sr - f.root.real();
-      const double b = si - f.root.imag(), c = si + f.root.imag();
-      const double qr = a * a - b * c, qi = a * (b + c);
-      const double r = re * qr - im * qi;
-      im = re * qi + im * qr;
-      re = r;
-      Renormalize(&re, &im, &exponent);
-    }
-    return {Complex(re, im), exponent};
-  }
-  for (const Factor& f : singles)
-    MultiplyPower(&re, &im, &exponent, sr - f.root.real(), si - f.root.imag(), f.multiplicity);
-  for (const Factor& f : pairs) {  // (s - r)(s - conj r), as in Evaluate
-    const double a = sr - f.root.real();
-    const double b = si - f.root.imag(), c = si + f.root.imag();
-    MultiplyPower(&re, &im, &exponent, a * a - b * c, a * (b + c), f.multiplicity);
-  }
+  PairedProduct(*this, s.real(), s.imag(), &re, &im, &exponent);
   return {Complex(re, im), exponent};
 }
 
@@ -215,109 +322,18 @@ void Factored::Pair() {
                        [](const Factor& f) { return f.multiplicity == 1; });
 }
 
-#if defined(__GNUC__) && !defined(__clang__)
-// GCC's SLP vectorizer packs pieces of the pair loop into vector registers with as many shuffles
-// as it saves (measured: 85 instructions per pair with it, fewer without).
-__attribute__((optimize("no-tree-slp-vectorize")))
-#endif
-void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first, Complex* second) const {
+LOCUS_NO_SLP void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first,
+                                     Complex* second) const {
   if (!paired) {
     *value = Value(s);
     LogDerivatives(s, first, second);
     return;
   }
-  double re = lead, im = 0.0;
-  int exponent = 0;
-  double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
-  const double sr = s.real(), si = s.imag();
-  if (simple) {
-    // Every factor simple: the loops below without multiplicities (the same arithmetic).
-    for (const Factor& f : singles) {
-      const double dr = sr - f.root.real(), di = si - f.root.imag();
-      const double r = re * dr - im * di;
-      im = re * di + im * dr;
-      re = r;
-      Renormalize(&re, &im, &exponent);
-      const double inv = 1.0 / (dr * dr + di * di);
-      const double cr = dr * inv, ci = -di * inv;
-      ar += cr;
-      ai += ci;
-      br += cr * cr - ci * ci;
-      bi += 2.0 * cr * ci;
-    }
-    for (const Factor& f : pairs) {
-      const double a = sr - f.root.real();
-      const double b = si - f.root.imag(), c = si + f.root.imag();
-      const double bc = b + c;
-      const double qr = a * a - b * c, qi = a * bc;
-      const double r = re * qr - im * qi;
-      im = re * qi + im * qr;
-      re = r;
-      Renormalize(&re, &im, &exponent);
-      const double inv = 1.0 / (qr * qr + qi * qi);
-      const double pr = qr * inv, pi = -qi * inv;
-      const double a2 = 2.0 * a;
-      const double lr = a2 * pr - bc * pi;
-      const double li = a2 * pi + bc * pr;
-      ar += lr;
-      ai += li;
-      br += lr * lr - li * li - 2.0 * pr;
-      bi += 2.0 * lr * li - 2.0 * pi;
-    }
-    *value = {Complex(re, im), exponent};
-    *first = Complex(ar, ai);
-    *second = Complex(br, bi);
-    return;
-  }
-  // A simple factor (m = 1) adds its terms unscaled (m * x = x exactly).
-  for (const Factor& f : singles) {
-    const double dr = sr - f.root.real(), di = si - f.root.imag();
-    MultiplyPower(&re, &im, &exponent, dr, di, f.multiplicity);
-    const double inv = 1.0 / (dr * dr + di * di);
-    const double cr = dr * inv, ci = -di * inv;
-    const double tr = cr * cr - ci * ci, ti = 2.0 * cr * ci;
-    if (f.multiplicity == 1) [[likely]] {
-      ar += cr;
-      ai += ci;
-      br += tr;
-      bi += ti;
-    } else {
-      const double m = static_cast<double>(f.multiplicity);
-      ar += m * cr;
-      ai += m * ci;
-      br += m * tr;
-      bi += m * ti;
-    }
-  }
-  for (const Factor& f : pairs) {
-    const double a = sr - f.root.real();
-    const double b = si - f.root.imag(), c = si + f.root.imag();
-    const double bc = b + c;
-    const double qr = a * a - b * c, qi = a * bc;  // (s - r)(s - conj r)
-    MultiplyPower(&re, &im, &exponent, qr, qi, f.multiplicity);
-    const double inv = 1.0 / (qr * qr + qi * qi);
-    const double pr = qr * inv, pi = -qi * inv;  // P = 1/q
-    const double a2 = 2.0 * a;
-    const double lr = a2 * pr - bc * pi;  // L = (2a + j(b + c)) P
-    const double li = a2 * pi + bc * pr;
-    const double tr = lr * lr - li * li - 2.0 * pr;  // L^2 - 2 P
-    const double ti = 2.0 * lr * li - 2.0 * pi;
-    if (f.multiplicity == 1) [[likely]] {
-      ar += lr;
-      ai += li;
-      br += tr;
-      bi += ti;
-    } else {
-      const double m = static_cast<double>(f.multiplicity);
-      ar += m * lr;
-      ai += m * li;
-      br += m * tr;
-      bi += m * ti;
-    }
-  }
-  *value = {Complex(re, im), exponent};
-  *first = Complex(ar, ai);
-  *second = Complex(br, bi);
+  ProductSums x;
+  PairedProductSums(*this, s.real(), s.imag(), &x);
+  *value = {Complex(x.re, x.im), x.exponent};
+  *first = Complex(x.ar, x.ai);
+  *second = Complex(x.br, x.bi);
 }
 
 std::vector<Complex> Factored::All() const {
@@ -325,114 +341,6 @@ std::vector<Complex> Factored::All() const {
   for (const Factor& f : factors)
     out.insert(out.end(), static_cast<std::size_t>(f.multiplicity), f.root);
   return out;
-}
-
-Complex LoopData::GainAt(Complex s) const {
-  ScaledComplex d = fden.Value(s);
-  const ScaledComplex nv = fnum.Value(s);
-  if (nv.mantissa == 0.0) return {std::numeric_limits<double>::infinity(), 0.0};
-  if (delay_s > 0.0) {
-    // exp(sT) = 2^(Re(s) T / ln 2) exp(j Im(s) T), with the power of two in the exponent.
-    const double x = s.real() * delay_s / std::numbers::ln2;
-    const double whole = std::floor(x);
-    d.mantissa *= std::exp2(x - whole) * std::polar(1.0, s.imag() * delay_s);
-    d.exponent += static_cast<int>(whole);
-  }
-  return -d.Ratio(nv);
-}
-
-// Removes one instance of `root` from f (the factor nearest it).
-void RemoveOne(Factored* f, Complex root) {
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < f->factors.size(); ++i)
-    if (std::abs(f->factors[i].root - root) < std::abs(f->factors[best].root - root)) best = i;
-  if (--f->factors[best].multiplicity == 0)
-    f->factors.erase(f->factors.begin() + static_cast<long>(best));
-  --f->degree;
-}
-
-LoopData PrepareLoop(const TransferFunction& g, bool negative, double cancel_tolerance,
-                     std::vector<Complex>* cancelled) {
-  LoopData loop;
-  loop.num = g.Num();
-  loop.den = g.Den();
-  loop.delay_s = g.Delay();
-  loop.sign = negative ? -1.0 : 1.0;
-  loop.fden = MakeFactored(loop.den, &loop.notes, "denominator");
-  loop.fnum = MakeFactored(loop.num, &loop.notes, "numerator");
-  // Pole/zero cancellation with TransferFunction::Minimal's rule (a zero and its nearest pole
-  // closer than tolerance * max(1, |z|, |p|); conjugate pairs together), on these roots.
-  std::vector<Complex> removed;
-  if (cancel_tolerance > 0.0) {
-    for (bool again = true; again;) {
-      again = false;
-      const std::vector<Complex> zeros = loop.fnum.All(), poles = loop.fden.All();
-      for (Complex z : zeros) {
-        if (z.imag() < 0.0 || poles.empty()) continue;
-        Complex p = poles.front();
-        for (Complex q : poles)
-          if (std::abs(q - z) < std::abs(p - z)) p = q;
-        if (std::abs(p - z) > cancel_tolerance * std::max({1.0, std::abs(z), std::abs(p)}))
-          continue;
-        const Complex mid = 0.5 * (z + p);
-        RemoveOne(&loop.fnum, z);
-        RemoveOne(&loop.fden, p);
-        removed.push_back(mid);
-        if (z.imag() > 0.0) {
-          RemoveOne(&loop.fnum, std::conj(z));
-          RemoveOne(&loop.fden, std::conj(p));
-          removed.push_back(std::conj(mid));
-        }
-        again = true;
-        break;
-      }
-    }
-  }
-  if (!removed.empty()) {
-    loop.num = Polynomial::FromRoots(loop.fnum.All(), loop.num.Leading());
-    loop.den = Polynomial::FromRoots(loop.fden.All(), loop.den.Leading());
-  }
-  if (cancelled) *cancelled = removed;
-  loop.fden.Pair();
-  loop.fnum.Pair();
-  loop.n = loop.den.Degree();
-  loop.m = loop.num.Degree();
-  double big = 0.0;
-  double small = std::numeric_limits<double>::infinity();
-  for (const Factored* f : {&loop.fden, &loop.fnum}) {
-    for (const Factor& r : f->factors) {
-      const double a = std::abs(r.root);
-      big = std::max(big, a);
-      if (a > 0.0) small = std::min(small, a);
-    }
-  }
-  const int q = loop.n - loop.m;
-  if (q >= 1 && loop.n >= 1) {
-    const double sum_p = -loop.den[loop.n - 1] / loop.den[loop.n];
-    const double sum_z = loop.m >= 1 ? -loop.num[loop.m - 1] / loop.num[loop.m] : 0.0;
-    big = std::max(big, std::abs((sum_p - sum_z) / q));
-  }
-  loop.scale = big > 0.0 ? big : 1.0;
-  loop.scale_floor = std::isfinite(small) ? small : loop.scale;
-  return loop;
-}
-
-bool IsMultipleRoot(const LoopData& loop, Complex s) {
-  // D'/D - N'/N + T = sum m/(s - p) - sum m/(s - z) + T, compared with the sum of the moduli of
-  // its terms (the scale of its rounding error).
-  Complex gap = loop.delay_s;
-  double scale = loop.delay_s;
-  for (const Factor& f : loop.fden.factors) {
-    const Complex term = static_cast<double>(f.multiplicity) / (s - f.root);
-    gap += term;
-    scale += Modulus(term);
-  }
-  for (const Factor& f : loop.fnum.factors) {
-    const Complex term = static_cast<double>(f.multiplicity) / (s - f.root);
-    gap -= term;
-    scale += Modulus(term);
-  }
-  return std::isfinite(scale) && std::abs(gap) <= tol::kLocusMultipleRoot * scale;
 }
 
 namespace {
@@ -504,33 +412,55 @@ namespace {
 
 }  // namespace
 
-void EvaluateCharacteristic(const LoopData& loop, Complex s, double gain, CharValue* into) {
-  ScaledComplex dv, kv;
-  Complex ld1, ld2, ln1, ln2;
-  loop.fden.Evaluate(s, &dv, &ld1, &ld2);
-  loop.fnum.Evaluate(s, &kv, &ln1, &ln2);
-  kv.mantissa *= gain;
-  if (dv.mantissa == 0.0 || kv.mantissa == 0.0) [[unlikely]] {
+LOCUS_NO_SLP void EvaluateCharacteristic(const LoopData& loop, Complex s, double gain,
+                                         CharValue* into) {
+  if (!loop.fden.paired || !loop.fnum.paired) [[unlikely]] {
+    ScaledComplex dv, kv;
+    Complex ld1, ld2, ln1, ln2;
+    loop.fden.Evaluate(s, &dv, &ld1, &ld2);
+    loop.fnum.Evaluate(s, &kv, &ln1, &ln2);
+    kv.mantissa *= gain;
     EvaluateAtRoot(loop, s, gain, dv, kv, ld1, ld2, ln1, ln2, into);
     return;
   }
-  // s at no pole or zero: EvaluateAtRoot's arithmetic without its root cases.
+  ProductSums dp, np;
+  PairedProductSums(loop.fden, s.real(), s.imag(), &dp);
+  PairedProductSums(loop.fnum, s.real(), s.imag(), &np);
+  const double knr = np.re * gain, kni = np.im * gain;
+  if ((dp.re == 0.0 && dp.im == 0.0) || (knr == 0.0 && kni == 0.0)) [[unlikely]] {
+    EvaluateAtRoot(loop, s, gain, {Complex(dp.re, dp.im), dp.exponent},
+                   {Complex(knr, kni), np.exponent}, Complex(dp.ar, dp.ai), Complex(dp.br, dp.bi),
+                   Complex(np.ar, np.ai), Complex(np.br, np.bi), into);
+    return;
+  }
+  // s at no pole or zero: EvaluateAtRoot's arithmetic without its root cases, in real
+  // arithmetic (the products as std::complex forms them for finite operands).
   CharValue& out = *into;
-  const int e = std::max(dv.exponent, kv.exponent);
-  out.d = Ldexp(dv.mantissa, dv.exponent - e);
-  out.kn = Ldexp(kv.mantissa, kv.exponent - e);
-  if (out.kn == 0.0) ln1 = ln2 = 0.0;
-  out.f = out.d + out.kn;
-  const Complex d1 = out.d * ld1;
-  const Complex n1 = out.kn * ln1;
-  out.f1 = d1 + n1;
-  out.f2 = out.d * (ld1 * ld1 - ld2) + out.kn * (ln1 * ln1 - ln2);
-  out.kn1 = n1;
+  const int e = std::max(dp.exponent, np.exponent);
+  const Complex d = Ldexp(Complex(dp.re, dp.im), dp.exponent - e);
+  const Complex kn = Ldexp(Complex(knr, kni), np.exponent - e);
+  const double dr = d.real(), di = d.imag(), kr = kn.real(), ki = kn.imag();
+  double n1r = np.ar, n1i = np.ai, n2r = np.br, n2i = np.bi;
+  if (kr == 0.0 && ki == 0.0) n1r = n1i = n2r = n2i = 0.0;
+  // D'/D = a, D''/D = a^2 - b (and N's), times D / S and K N / S.
+  const double d1r = dr * dp.ar - di * dp.ai, d1i = dr * dp.ai + di * dp.ar;
+  const double k1r = kr * n1r - ki * n1i, k1i = kr * n1i + ki * n1r;
+  const double qdr = (dp.ar * dp.ar - dp.ai * dp.ai) - dp.br;
+  const double qdi = (dp.ar * dp.ai + dp.ai * dp.ar) - dp.bi;
+  const double qnr = (n1r * n1r - n1i * n1i) - n2r;
+  const double qni = (n1r * n1i + n1i * n1r) - n2i;
+  const double k2r = kr * qnr - ki * qni, k2i = kr * qni + ki * qnr;
+  const double f2r = (dr * qdr - di * qdi) + k2r, f2i = (dr * qdi + di * qdr) + k2i;
+  out.d = d;
+  out.kn = kn;
+  out.f = Complex(dr + kr, di + ki);
+  out.f1 = Complex(d1r + k1r, d1i + k1i);
+  out.f2 = Complex(f2r, f2i);
+  out.kn1 = Complex(k1r, k1i);
   out.exponent = e;
-  out.finite = std::isfinite(out.f.real()) && std::isfinite(out.f.imag()) &&
-               std::isfinite(out.f1.real()) && std::isfinite(out.f1.imag()) &&
-               std::isfinite(out.f2.real()) && std::isfinite(out.f2.imag()) &&
-               std::isfinite(n1.real()) && std::isfinite(n1.imag());
+  out.finite = std::isfinite(dr + kr) && std::isfinite(di + ki) && std::isfinite(d1r + k1r) &&
+               std::isfinite(d1i + k1i) && std::isfinite(f2r) && std::isfinite(f2i) &&
+               std::isfinite(k1r) && std::isfinite(k1i);
 }
 
 CharValue EvaluateCharacteristicValue(const LoopData& loop, Complex s, double gain,
@@ -541,27 +471,25 @@ CharValue EvaluateCharacteristicValue(const LoopData& loop, Complex s, double ga
 }
 
 void EvaluateCharacteristicValue(const LoopData& loop, Complex s, double gain, CharValue* cv) {
-  const ScaledComplex dv = loop.fden.Value(s);
-  ScaledComplex kv = loop.fnum.Value(s);
-  kv.mantissa *= gain;
-  cv->d = Ldexp(dv.mantissa, dv.exponent - cv->exponent);
-  cv->kn = kv.mantissa == 0.0 ? Complex(0.0) : Ldexp(kv.mantissa, kv.exponent - cv->exponent);
-  cv->f = cv->d + cv->kn;
+  double dr = 0.0, di = 0.0, nr = 0.0, ni = 0.0;
+  int de = 0, ne = 0;
+  if (loop.fden.paired && loop.fnum.paired) [[likely]] {
+    PairedProduct(loop.fden, s.real(), s.imag(), &dr, &di, &de);
+    PairedProduct(loop.fnum, s.real(), s.imag(), &nr, &ni, &ne);
+  } else {
+    const ScaledComplex dv = loop.fden.Value(s), nv = loop.fnum.Value(s);
+    dr = dv.mantissa.real();
+    di = dv.mantissa.imag();
+    de = dv.exponent;
+    nr = nv.mantissa.real();
+    ni = nv.mantissa.imag();
+    ne = nv.exponent;
+  }
+  const double kr = nr * gain, ki = ni * gain;
+  cv->d = Ldexp(Complex(dr, di), de - cv->exponent);
+  cv->kn = kr == 0.0 && ki == 0.0 ? Complex(0.0) : Ldexp(Complex(kr, ki), ne - cv->exponent);
+  cv->f = Complex(cv->d.real() + cv->kn.real(), cv->d.imag() + cv->kn.imag());
   if (!std::isfinite(cv->f.real()) || !std::isfinite(cv->f.imag())) cv->finite = false;
-}
-
-double NormalizeDeg(double deg) {
-  double x = std::fmod(deg, 360.0);
-  if (x <= -180.0) x += 360.0;
-  if (x > 180.0) x -= 360.0;
-  return x;
-}
-
-bool GainRange::Contains(double abs_gain) const {
-  const double slack = 1e-12;
-  if (abs_gain < min * (1.0 - slack)) return false;
-  if (max > 0.0 && abs_gain > max * (1.0 + slack)) return false;
-  return true;
 }
 
 }  // namespace locus::detail

@@ -56,7 +56,8 @@ Complex Tracer::Refine(const Interpolant& ip, double t, double mag) const {
     const double kp = law.pivot, e = law.exponent;
     const double k0 = n0.gain, k1 = n1.gain, k = Gain(mag);
     const double u1 = LawPower((k1 - kp) / (k0 - kp), e);
-    const double u = LawPower((k - kp) / (k0 - kp), e);
+    // Interpolate's factor where it formed it (the same expression).
+    const double u = std::isnan(ip.law_u) ? LawPower((k - kp) / (k0 - kp), e) : ip.law_u;
     const int q = loop_.n - loop_.m;
     const bool laurent = (kp != 0.0 && e < 0.0) ||
                          (kp == 0.0 && e > 0.0 && asym_.centroid && law.centre.imag() == 0.0 &&

@@ -59,14 +59,16 @@ struct Box {
     y0 -= p;
     y1 += p;
   }
-  // Whether s is farther than d from the box (squared distances: no hypot in this loop).
-  bool Farther(Complex s, double d) const {
-    const double dx = std::max({x0 - s.real(), 0.0, s.real() - x1});
-    const double dy = std::max({y0 - s.imag(), 0.0, s.imag() - y1});
+  // Whether s is farther than d from the box (squared distances: no hypot in this loop). The
+  // maxima are std::max({a, 0.0, b})'s left to right (NaN and signed zeros included), without
+  // its initializer list. The tests are inlined (GCC left some as calls in Separate's loop).
+  [[gnu::always_inline]] bool Farther(Complex s, double d) const {
+    const double dx = std::max(std::max(x0 - s.real(), 0.0), s.real() - x1);
+    const double dy = std::max(std::max(y0 - s.imag(), 0.0), s.imag() - y1);
     return dx * dx + dy * dy > d * d;
   }
   // FarBetween's test: Farther with 1e-12 of margin.
-  bool FartherBetween(Complex s, double d) const {
+  [[gnu::always_inline]] bool FartherBetween(Complex s, double d) const {
     const double dx = std::max(std::max(x0 - s.real(), s.real() - x1), 0.0);
     const double dy = std::max(std::max(y0 - s.imag(), s.imag() - y1), 0.0);
     return dx * dx + dy * dy > d * d * (1.0 + 1e-12);
@@ -74,9 +76,9 @@ struct Box {
   // Whether every point of `box` is farther than d from this box (the same test as Farther's,
   // from the nearest corners: as large or smaller at every point). An empty box is farther than
   // anything.
-  bool Farther(const Box& box, double d) const {
-    const double dx = std::max({x0 - box.x1, 0.0, box.x0 - x1});
-    const double dy = std::max({y0 - box.y1, 0.0, box.y0 - y1});
+  [[gnu::always_inline]] bool Farther(const Box& box, double d) const {
+    const double dx = std::max(std::max(x0 - box.x1, 0.0), box.x0 - x1);
+    const double dy = std::max(std::max(y0 - box.y1, 0.0), box.y0 - y1);
     return dx * dx + dy * dy > d * d;
   }
   bool Contains(Complex s) const {
@@ -196,6 +198,9 @@ struct SpanIndex {
   std::vector<Span> span;   // span[m - first]: the step (nodes[m - 1], nodes[m]), formed once
   double cover_lo = kInf;   // the first non-special node's t
   double cover_hi = -kInf;  // the last node's t
+  // Below this t the branch is on its start expansion from its pole (not started yet: the
+  // special start node and a pole); -inf for any other branch.
+  double start_t = -kInf;
   double chord = 0.0, scale_floor = 0.0;
   const Span& Of(std::size_t m) {
     Span& sp = span[m - first];
@@ -296,13 +301,15 @@ void Tracer::Separate(double t_from, double t_to) {
     return static_cast<std::size_t>(it - bound.begin()) - 1;
   };
   // tube[j * slabs + s]: a box that holds, at every gain of slab s, what the per-step test
-  // bounds branch j by (the union of its steps' boxes there), everything where a step of j is
-  // not decided by a box; not formed for a single slab (the candidates are then those of the
-  // boxes over the segment).
+  // bounds branch j by (the union of its steps' boxes there, and its nodes' points: a node at
+  // the tested gain is taken exactly, and the box of a law step need not hold its end node),
+  // everything where a step of j is not decided by a box; not formed for a single slab (the
+  // candidates are then those of the boxes over the segment).
   std::vector<SpanIndex> index(nb);
   std::vector<Box> tube(nb * slabs);
   auto build_index = [&](std::size_t j) {
-    const auto& nodes = branches_[j].nodes;
+    const Branch& bj = branches_[j];
+    const auto& nodes = bj.nodes;
     SpanIndex& ix = index[j];
     ix.nodes = &nodes;
     ix.chord = set_.chord;
@@ -315,6 +322,7 @@ void Tracer::Separate(double t_from, double t_to) {
       }
     }
     ix.cover_hi = nodes.empty() ? -kInf : nodes.back().t;
+    ix.start_t = nodes.size() >= 2 && nodes[0].special && bj.pole >= 0 ? nodes[1].t : -kInf;
     ix.first =
         static_cast<std::size_t>(std::upper_bound(nodes.begin(), nodes.end(), t_lo,
                                                   [](double x, const Node& n) { return x < n.t; }) -
@@ -324,13 +332,21 @@ void Tracer::Separate(double t_from, double t_to) {
     ix.span.assign(nodes.size() > ix.first ? nodes.size() - ix.first : 0, Span{});
     Box* row = tube.data() + j * slabs;
     std::fill(row, row + slabs, Box{});
+    if (ix.first >= nodes.size()) return;
+    // The slabs of nodes m - 1 and m, walked forward (the nodes, so their slabs, ascend in t):
+    // slab_of's values (0 for the start node's t of -inf).
+    auto advance = [&](std::size_t s, double t) {
+      while (s + 1 < slabs && bound[s + 1] <= t) ++s;
+      return s;
+    };
+    std::size_t lo = advance(0, nodes[ix.first - 1].t);
     for (std::size_t m = ix.first; m < nodes.size(); ++m) {
       const Span& sp = ix.Of(m);
       const Box& box = sp.kind == SpanKind::kNone ? Box::Everything() : sp.box;
-      const std::size_t hi = slab_of(nodes[m].t);
-      for (std::size_t s = std::isfinite(nodes[m - 1].t) ? slab_of(nodes[m - 1].t) : 0; s <= hi;
-           ++s)
-        row[s].Add(box);
+      const std::size_t hi = advance(lo, nodes[m].t);
+      for (std::size_t s = lo; s <= hi; ++s) row[s].Add(box);
+      row[hi].Add(nodes[m].s);
+      lo = hi;
     }
   };
   for (std::size_t j = 0; j < nb; ++j) build_index(j);
@@ -412,9 +428,12 @@ void Tracer::Separate(double t_from, double t_to) {
       }
       double dmin = std::numeric_limits<double>::infinity();
       for (const std::size_t j : qualified ? candidates : every) {
+        if (j == i) continue;
         const Branch& other = branches_[j];
-        if (j == i || other.nodes.size() < 2) continue;
-        if (other.nodes[0].special && other.nodes[1].t > n0.t && other.pole >= 0) {
+        const std::size_t size = other.nodes.size();
+        if (size < 2) continue;
+        SpanIndex& ix = index[j];
+        if (ix.start_t > n0.t) {
           // Not started yet at this gain: on its start expansion from the pole.
           const Factor& p = loop_.fden.factors[static_cast<std::size_t>(other.pole)];
           const double ratio = std::abs(n0.gain / other.nodes[1].gain);
@@ -426,10 +445,9 @@ void Tracer::Separate(double t_from, double t_to) {
         }
         // Farther than ell / kSeparation = 1.25 ell: passes the split test whatever its
         // located point (a bound of ell let a branch 1 to 1.25 steps away go unchecked).
-        SpanIndex& ix = index[j];
         if (boxes[j].Farther(n0.s, ell / kSeparation) || !ix.Covers(n0.t)) continue;
         std::size_t& next = after[j];
-        while (next < other.nodes.size() && other.nodes[next].t <= n0.t) ++next;
+        while (next < size && other.nodes[next].t <= n0.t) ++next;
         if (slabs == 1) {
           if (!have_ip[j] && FarBetween(other, next, n0.s, ell / kSeparation)) continue;
         } else if (const Span* sp = ix.At(next)) {

@@ -22,7 +22,7 @@ bool AtPoleOrZero(const LoopData& loop, Complex s) {
   const double tolerance = 1e-9 * loop.LocalScale(s);
   for (const Factored* f : {&loop.fden, &loop.fnum}) {
     for (const Factor& r : f->factors)
-      if (std::abs(s - r.root) <= tolerance) return true;
+      if (Modulus(s - r.root) <= tolerance) return true;
   }
   return false;
 }
@@ -151,7 +151,7 @@ std::vector<BreakawayCandidate> FindBreakawayCandidates(const LoopData& loop) {
   for (const Root& r : roots) {
     bool joined = false;
     for (Root& m : merged) {
-      if (std::abs(m.value - r.value) <= tol::kRootCluster * loop.LocalScale(m.value) &&
+      if (Modulus(m.value - r.value) <= tol::kRootCluster * loop.LocalScale(m.value) &&
           IsMultipleRoot(loop, 0.5 * (m.value + r.value))) {
         const double wm = m.multiplicity, wr = r.multiplicity;
         m.value = (wm * m.value + wr * r.value) / (wm + wr);

@@ -54,7 +54,12 @@ std::vector<LocusPoint> Tracer::OutputPoints(const Branch& b) {
     }
     if (std::abs(n.gain) < set_.gain_min * (1.0 - 1e-12)) continue;
     in.push_back(&n);
-    if (!n.special) diag_->max_residual = std::max(diag_->max_residual, n.residual);
+    if (n.special) continue;
+    if (n.rounding) {
+      ++diag_->rounding_limited;  // its residual says nothing (see rounding_limited)
+    } else {
+      diag_->max_residual = std::max(diag_->max_residual, n.residual);
+    }
   }
   std::vector<LocusPoint> pts;
   pts.reserve(in.size());

@@ -179,8 +179,8 @@ void Tracer::Start(double first_sync_mag) {
     const int mu = poles[i].multiplicity;
     double d = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < poles.size(); ++j)
-      if (j != i) d = std::min(d, std::abs(p - poles[j].root));
-    for (const Factor& z : loop_.fnum.factors) d = std::min(d, std::abs(p - z.root));
+      if (j != i) d = std::min(d, Modulus(p - poles[j].root));
+    for (const Factor& z : loop_.fnum.factors) d = std::min(d, Modulus(p - z.root));
     if (!std::isfinite(d)) d = loop_.scale;
     Complex c = loop_.fnum.Value(p).Ratio(loop_.fden.ValueWithout(p, i));  // N(p) / D_1(p)
     if (p.imag() == 0.0) c = c.real();

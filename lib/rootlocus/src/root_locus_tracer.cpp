@@ -90,6 +90,13 @@ std::optional<Complex> PolishPoint(const LoopData& loop, double residual_toleran
   return s;
 }
 
+// The corrector's second acceptance rule: s a root of D + K N to within its own rounding (out of
+// line: MakeNode asks only where the residual is above its tolerance).
+[[gnu::cold, gnu::noinline]] bool RootToRounding(const LoopData& loop, Complex s,
+                                                 const CharValue& cv) {
+  return Modulus(cv.f * Reciprocal(cv.f1)) <= 8.0 * tol::kEps * loop.LocalScale(s);
+}
+
 }  // namespace
 
 Node Tracer::MakeNode(Complex s, double t, double gain, bool real, const CharValue& cv) const {
@@ -107,6 +114,8 @@ Node Tracer::MakeNode(Complex s, double t, double gain, bool real, const CharVal
     n.a = n.a.real();
   }
   n.residual = cv.Residual();
+  if (!(n.residual <= set_.residual)) [[unlikely]]
+    n.rounding = RootToRounding(loop_, s, cv);
   return n;
 }
 
@@ -259,7 +268,7 @@ std::optional<Law> Tracer::ZoneLaw(const Branch& b, double mag_target, double* l
   // Leaving the start pole or a breakaway point.
   if (b.leave && (b.leave_limit <= 0.0 || mag0 < b.leave_limit)) {
     const Law& law = *b.leave;
-    const double dist = std::abs(n0.s - law.centre);
+    const double dist = Modulus(n0.s - law.centre);
     if (dist > 0.0 && dist <= 0.5 * b.leave_reach) {
       const double ratio = b.leave_reach / dist;  // to the power mu = 1 / exponent
       const double dk = std::abs(n0.gain - law.pivot) *
@@ -276,14 +285,14 @@ std::optional<Law> Tracer::ZoneLaw(const Branch& b, double mag_target, double* l
   // Approaching the breakaway points or the escape of the pending event.
   if (pending_ && pending_->PreMag() == mag_target) {
     if (pending_->escape) {
-      if (std::abs(n0.s) >= 0.1 * escape_radius_ && n0.real) {
+      if (Modulus(n0.s) >= 0.1 * escape_radius_ && n0.real) {
         return Law{0.0, pending_->gain, -1.0};
       }
     } else {
       for (const EventPoint& p : pending_->points) {
-        const double dist = std::abs(n0.s - p.s);
+        const double dist = Modulus(n0.s - p.s);
         if (dist == 0.0 || dist > p.reach) continue;
-        const double w = std::abs(p.c) * std::abs(pending_->gain - n0.gain);
+        const double w = Modulus(p.c) * std::abs(pending_->gain - n0.gain);
         const double expect = p.mu == 1 ? w : (p.mu == 2 ? std::sqrt(w) : std::pow(w, 1.0 / p.mu));
         if (expect >= 0.5 * dist && expect <= 2.0 * dist) {
           return Law{p.s, pending_->gain, 1.0 / p.mu};
@@ -292,8 +301,8 @@ std::optional<Law> Tracer::ZoneLaw(const Branch& b, double mag_target, double* l
     }
   }
   // Back from infinity (deg N = deg D): the escape law while |s| is large.
-  if (b.pole < 0 && escape_gain_ != 0.0 && std::abs(n0.s) >= 0.1 * escape_radius_) {
-    const double rest = std::abs(n0.s) / (0.05 * escape_radius_);
+  if (b.pole < 0 && escape_gain_ != 0.0 && Modulus(n0.s) >= 0.1 * escape_radius_) {
+    const double rest = Modulus(n0.s) / (0.05 * escape_radius_);
     *leap_mag =
         std::min(mag_target, std::abs(escape_gain_) + (mag0 - std::abs(escape_gain_)) * rest);
     if (*leap_mag > mag0 * (1.0 + 1e-12)) return Law{0.0, escape_gain_, -1.0};
@@ -501,15 +510,21 @@ std::optional<Tracer::Interpolant> Tracer::InterpolateFrom(const Branch& b, std:
   const Node& n1 = nodes[i + 1];
   if (n1.special || n1.jump) return std::nullopt;
   Complex guess;
+  double law_u = std::numeric_limits<double>::quiet_NaN();
   if (n1.law) {
-    guess = n1.law->Predict(n0.s, n0.gain, Gain(mag));
+    // Law::Predict, its factor kept for Refine.
+    const Law& law = *n1.law;
+    const double x = (Gain(mag) - law.pivot) / (n0.gain - law.pivot);
+    law_u =
+        law.exponent == 1.0 ? x : (law.exponent == 0.5 ? std::sqrt(x) : std::pow(x, law.exponent));
+    guess = law.centre + (n0.s - law.centre) * law_u;
   } else {
     const double h = n1.t - n0.t, tau = (t - n0.t) / h;
     const double tau2 = tau * tau, tau3 = tau2 * tau;
     guess = (2 * tau3 - 3 * tau2 + 1) * n0.s + (tau3 - 2 * tau2 + tau) * h * n0.v +
             (-2 * tau3 + 3 * tau2) * n1.s + (tau3 - tau2) * h * n1.v;
   }
-  return Interpolant{guess, false, &n0, &n1};
+  return Interpolant{guess, false, &n0, &n1, law_u};
 }
 
 }  // namespace locus::detail::trace

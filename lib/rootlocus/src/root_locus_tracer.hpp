@@ -52,6 +52,9 @@ struct Node {
   bool real = false;
   bool special = false;  // exact special point (start pole, breakaway point): no tangent
   bool jump = false;     // placed by a repair that moved the branch
+  // Residual above the tolerance, s a root to within its own rounding (the corrector's second
+  // acceptance rule): RootLocusDiagnostics::rounding_limited.
+  bool rounding = false;
   std::optional<Law> law;
 };
 
@@ -165,6 +168,9 @@ class Tracer {
     bool exact = false;
     const Node* n0 = nullptr;
     const Node* n1 = nullptr;
+    // Along a law step: the law's factor u = ((K - Kp) / (K0 - Kp))^e at t that s was predicted
+    // with (Refine takes it from here); NaN where not formed.
+    double law_u = std::numeric_limits<double>::quiet_NaN();
   };
   std::optional<Interpolant> Interpolate(const Branch& b, double t, double mag) const;
   /// Interpolate with the index of b's first node after t given (`after`: nodes[after - 1].t

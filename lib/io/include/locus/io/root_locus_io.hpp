@@ -14,9 +14,9 @@
 // "open" | "stopped", "at" (zero, stationary), "angle_deg" (asymptote)}],
 // "at_gain": {"gain", "poles"} or null, "at_point": {"s", "gain", "gain_imag", "on_locus"} (only
 // when given), "diagnostics": {the RootLocusDiagnostics counters and flags, "max_match_distance",
-// "max_residual", "cancelled", "notes"}, "assumptions"}. Complex numbers are {"re", "im"} (re in
-// 1/s, im in rad/s), gains are the signed K of 1 + K G = 0, angles in degrees; a non-finite
-// number is null.
+// "max_residual", "rounding_limited", "cancelled", "notes"}, "assumptions"}. Complex numbers are
+// {"re", "im"} (re in 1/s, im in rad/s), gains are the signed K of 1 + K G = 0, angles in
+// degrees; a non-finite number is null.
 //
 // CSV: the header "branch,gain,re,im", then one row per traced point of every branch (branch
 // index from 0, the signed gain, re in 1/s, im in rad/s), every number as %.17g (exactly the

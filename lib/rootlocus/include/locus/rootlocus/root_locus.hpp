@@ -222,7 +222,15 @@ struct RootLocusDiagnostics {
   /// (an upper bound) at certified checkpoints, the distance to the matched root of the re-solve
   /// at the others.
   double max_match_distance = 0.0;
-  double max_residual = 0.0;       ///< largest |D + K N| / (|D| + |K N|) over the traced points
+  /// Largest |D + K N| / (|D| + |K N|) over the traced points, except those counted in
+  /// rounding_limited.
+  double max_residual = 0.0;
+  /// Traced points accepted as roots to within their own rounding (|(D + K N) / (D' + K N')| <=
+  /// 8 eps max(|s|, smallest pole/zero modulus), see residual_tolerance) whose residual is above
+  /// residual_tolerance: next to a pole at small |K| or a zero at large |K| the double nearest
+  /// the root can be the pole or zero itself, and the residual is then 1 whatever the root.
+  /// They are left out of max_residual.
+  int rounding_limited = 0;
   std::vector<Complex> cancelled;  ///< pole/zero pairs removed (stationary closed-loop poles)
   std::vector<std::string> notes;  ///< everything a reader should know, one sentence each
 };
