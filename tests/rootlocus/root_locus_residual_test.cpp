@@ -23,36 +23,6 @@ using Loop = testing::PolePairLoop;
 using testing::PeerOrder10;
 using testing::PeerOrder30;
 
-struct Check {
-  long double residual = 0.0L;  // |D + K N| / (|D| + |K N|)
-  long double step = 0.0L;      // |(D + K N) / (D' + K N')|: about the distance to the root
-};
-
-// D = prod (s - p) and N = gain in long double at the double point s (the poles as given to
-// FromZpk); f' = D' = D sum 1 / (s - p), or the product of the other factors at a pole itself.
-Check Evaluate(const Loop& l, double k, Complex s) {
-  using C = std::complex<long double>;
-  const C z(s.real(), s.imag());
-  const long double kn = static_cast<long double>(k) * l.gain;
-  C d = 1.0L, log_derivative = 0.0L, others = 1.0L;
-  bool at_pole = false;
-  for (Complex p : l.poles) {
-    const C u = z - C(p.real(), p.imag());
-    if (u == 0.0L) {
-      at_pole = true;
-      d = 0.0L;
-      continue;
-    }
-    d *= u;
-    others *= u;
-    log_derivative += 1.0L / u;
-  }
-  Check c;
-  c.residual = std::abs(d + kn) / (std::abs(d) + std::abs(kn));
-  c.step = at_pole ? std::abs(kn / others) : std::abs((d + kn) / (d * log_derivative));
-  return c;
-}
-
 void CheckResiduals(const Loop& l, bool expect_rounding) {
   RootLocusOptions o;
   o.keep_all_points = true;  // every traced point is an output point
@@ -74,7 +44,7 @@ void CheckResiduals(const Loop& l, bool expect_rounding) {
       for (const BreakawayPoint& b : r.breakaway) special = special || p.s == b.s;
       if (special) continue;
       ++points;
-      const Check c = Evaluate(l, p.gain, p.s);
+      const testing::LongDoubleCheck c = testing::EvaluateLongDouble(l, p.gain, p.s);
       const long double local = std::max(std::abs(p.s), floor);
       if (c.residual > 0.5L * tol) {
         // Above the tolerance (up to the rounding of the tracer's double evaluation): a root to

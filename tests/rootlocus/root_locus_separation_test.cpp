@@ -24,27 +24,9 @@ using Loop = testing::PolePairLoop;
 using testing::PeerOrder10;
 using testing::PeerOrder30;
 
-// The Newton step |f / f'| of f = D + K N at s, in long double (D = prod (s - p), N = gain):
-// about the distance from s to the root of f nearest it, also next to a pole (where the
-// residual |f| / (|D| + |K N|) says little: D has lost its digits to s - p).
+// The Newton step |f / f'| of f = D + K N at s, in long double (peer_pole_loops.hpp).
 double NewtonStep(const Loop& l, double k, Complex s) {
-  using C = std::complex<long double>;
-  const C z(s.real(), s.imag());
-  const long double kn = static_cast<long double>(k) * l.gain;
-  C d = 1.0L, log_derivative = 0.0L, others = 1.0L;
-  bool at_pole = false;
-  for (Complex p : l.poles) {
-    const C u = z - C(p.real(), p.imag());
-    if (u == 0.0L) {
-      at_pole = true;  // s is the pole itself (a branch that has not moved by an ulp): f' = D'
-      continue;
-    }
-    d *= u;
-    others *= u;
-    log_derivative += 1.0L / u;
-  }
-  if (at_pole) return static_cast<double>(std::abs(kn / others));
-  return static_cast<double>(std::abs((d + kn) / (d * log_derivative)));
+  return static_cast<double>(testing::EvaluateLongDouble(l, k, s).step);
 }
 
 void CheckLocus(const Loop& l, int stride) {

@@ -40,4 +40,37 @@ inline PolePairLoop PeerOrder30() {
   return l;
 }
 
+// D + K N of a pole loop (D = prod (s - p), N = gain) at the double point s, in long double:
+// the residual |D + K N| / (|D| + |K N|) and the Newton step |f / f'| (f' = D' = D sum 1/(s - p),
+// or the product of the other factors when s is a pole itself), about the distance from s to the
+// root of f nearest it, also next to a pole, where the residual says little (D has lost its
+// digits to s - p; at the pole itself it is 1 whatever the root).
+struct LongDoubleCheck {
+  long double residual = 0.0L;
+  long double step = 0.0L;
+};
+
+inline LongDoubleCheck EvaluateLongDouble(const PolePairLoop& l, double k, std::complex<double> s) {
+  using C = std::complex<long double>;
+  const C z(s.real(), s.imag());
+  const long double kn = static_cast<long double>(k) * l.gain;
+  C d = 1.0L, log_derivative = 0.0L, others = 1.0L;
+  bool at_pole = false;
+  for (const std::complex<double>& p : l.poles) {
+    const C u = z - C(p.real(), p.imag());
+    if (u == 0.0L) {
+      at_pole = true;
+      d = 0.0L;
+      continue;
+    }
+    d *= u;
+    others *= u;
+    log_derivative += 1.0L / u;
+  }
+  LongDoubleCheck c;
+  c.residual = std::abs(d + kn) / (std::abs(d) + std::abs(kn));
+  c.step = at_pole ? std::abs(kn / others) : std::abs((d + kn) / (d * log_derivative));
+  return c;
+}
+
 }  // namespace locus::testing
