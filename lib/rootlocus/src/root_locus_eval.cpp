@@ -150,25 +150,18 @@ LOCUS_NO_SLP [[gnu::always_inline]] inline void PairedProductSums(const Factored
       bi += ti;
     }
   } else {
-    // A simple factor (m = 1) adds its terms unscaled (m * x = x exactly).
+    // Each term times its multiplicity (m * x = x exactly for a simple factor).
     for (const Factor& x : f.singles) {
       const double dr = sr - x.root.real(), di = si - x.root.imag();
       MultiplyPower(&re, &im, &exponent, dr, di, x.multiplicity);
       const double inv = 1.0 / (dr * dr + di * di);
       const double cr = dr * inv, ci = -di * inv;
       const double tr = cr * cr - ci * ci, ti = 2.0 * cr * ci;
-      if (x.multiplicity == 1) [[likely]] {
-        ar += cr;
-        ai += ci;
-        br += tr;
-        bi += ti;
-      } else {
-        const double m = static_cast<double>(x.multiplicity);
-        ar += m * cr;
-        ai += m * ci;
-        br += m * tr;
-        bi += m * ti;
-      }
+      const double m = static_cast<double>(x.multiplicity);
+      ar += m * cr;
+      ai += m * ci;
+      br += m * tr;
+      bi += m * ti;
     }
     for (const Factor& x : f.pairs) {
       const double a = sr - x.root.real();
@@ -183,18 +176,11 @@ LOCUS_NO_SLP [[gnu::always_inline]] inline void PairedProductSums(const Factored
       const double li = a2 * pi + bc * pr;
       const double tr = lr * lr - li * li - 2.0 * pr;  // L^2 - 2 P
       const double ti = 2.0 * lr * li - 2.0 * pi;
-      if (x.multiplicity == 1) [[likely]] {
-        ar += lr;
-        ai += li;
-        br += tr;
-        bi += ti;
-      } else {
-        const double m = static_cast<double>(x.multiplicity);
-        ar += m * lr;
-        ai += m * li;
-        br += m * tr;
-        bi += m * ti;
-      }
+      const double m = static_cast<double>(x.multiplicity);
+      ar += m * lr;
+      ai += m * li;
+      br += m * tr;
+      bi += m * ti;
     }
   }
   *out = {re, im, exponent, ar, ai, br, bi};
