@@ -5,6 +5,7 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <optional>
 
 #include "locus/core/detail/eigenvalues.hpp"
 #include "locus/core/error.hpp"
@@ -95,11 +96,13 @@ PlantSpectrum DenseSpectrum(const SparseStateSpace& g) {
   int rhp = 0, rounded_zero = 0;
   double largest_rounded = 0.0;
   bool axis = false;
+  std::optional<detail::EigenvalueConditioner> conditioner;  // analysed at the first candidate
   for (const Complex& l : values) {
     const double axis_tol = tol::kSparseAxisEigenvalue * std::max(std::abs(l), 1.0);
     bool zero = std::abs(l) <= 1e3 * tol::kEps * top;
     if (!zero && std::abs(l) <= tol::kSparseZeroCandidate * top) {
-      const double kappa = detail::EigenvalueCondition(g, l, top);
+      if (!conditioner) conditioner.emplace(g, top);
+      const double kappa = conditioner->Condition(l);
       const double bound =
           tol::kSparseZeroEigenvalue * kappa * tol::kEps * (norm_a + std::abs(l) * norm_e);
       if (std::abs(l) <= bound) {  // false for a NaN kappa
