@@ -509,9 +509,12 @@ bool AberthRoots(std::span<const double> q, std::span<const Complex> starts,
     std::vector<Newton> at_out;
     out.reserve(first_upper + 2 * (m - first_upper));
     at_out.reserve(out.capacity());
-    const auto snapped = [&](std::size_t i) {
-      return std::abs(z[i].imag()) <= tol::kRealRoot * Abs(z[i]);
-    };
+    // Each upper member's test once (the loops below ask for it three times).
+    SmallBuffer<char, 64> snap(m);
+    for (std::size_t i = first_upper; i < m; ++i) {
+      snap[i] = std::abs(z[i].imag()) <= tol::kRealRoot * Abs(z[i]) ? 1 : 0;
+    }
+    const auto snapped = [&](std::size_t i) { return snap[i] != 0; };
     for (std::size_t i = 0; i < first_upper; ++i) {
       out.push_back(z[i]);
       at_out.push_back(at_z[i]);

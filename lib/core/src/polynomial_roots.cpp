@@ -249,11 +249,13 @@ std::vector<Complex> StartsFor(const std::vector<Complex>& given, const RootsRes
 
 // Union-find clustering of eigenvalues closer than `cluster` relative to the larger modulus:
 // the indices of z grouped by cluster (in order of each cluster's first member), cluster g being
-// members[start[g] .. start[g + 1]).
+// members[start[g] .. start[g + 1]). In place for up to 32 values (no allocation).
 struct ClusterList {
-  std::vector<std::size_t> members;
-  std::vector<std::size_t> start;
-  std::size_t Count() const { return start.size() - 1; }
+  explicit ClusterList(std::size_t n) : members(n), start(n + 1) {}
+  detail::SmallBuffer<std::size_t, 32> members;
+  detail::SmallBuffer<std::size_t, 33> start;
+  std::size_t groups = 0;
+  std::size_t Count() const { return groups; }
   std::span<const std::size_t> Group(std::size_t g) const {
     return {members.data() + start[g], start[g + 1] - start[g]};
   }
@@ -265,7 +267,8 @@ LOCUS_AVX2_CLONES int ClusterCloseCount(const double* re, const double* im, cons
   return detail::CountCloseBody(re, im, abs2, n, vr, vi, va, c2);
 }
 
-ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
+// *out: a ClusterList of z.size() values.
+void Clusters(const std::vector<Complex>& z, double cluster, ClusterList* out_list) {
   const std::size_t n = z.size();
   // One buffer: the union-find parents, then each cluster's number by root, then the labels.
   detail::SmallBuffer<std::size_t, 96> work(3 * n);
@@ -336,15 +339,14 @@ ClusterList Clusters(const std::vector<Complex>& z, double cluster) {
     if (index[r] == n) index[r] = groups++;
     label[i] = index[r];
   }
-  ClusterList out;
-  out.start.assign(groups + 1, 0);
+  ClusterList& out = *out_list;
+  out.groups = groups;
+  std::fill(out.start.data(), out.start.data() + groups + 1, std::size_t{0});
   for (std::size_t i = 0; i < n; ++i) ++out.start[label[i] + 1];
   for (std::size_t g = 0; g < groups; ++g) out.start[g + 1] += out.start[g];
   const std::span<std::size_t> next = index;  // no longer needed as numbers: the free slots
-  std::copy(out.start.begin(), out.start.end() - 1, next.begin());
-  out.members.resize(n);
+  std::copy(out.start.data(), out.start.data() + groups, next.begin());
   for (std::size_t i = 0; i < n; ++i) out.members[next[label[i]]++] = i;
-  return out;
 }
 
 // Whether the first `count` of `members` hold each complex value together with its conjugate.
@@ -425,11 +427,19 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
   RootsResult result;
   // 1. Exact zeros, then negligible leading terms.
   result.zero_roots = LowestPower();
-  Polynomial p = Polynomial(std::vector<double>(a_.begin() + result.zero_roots, a_.end()));
+  // p: the polynomial solved below. Without exact zeros (and factors) it is *this itself, not a
+  // copy of its coefficients.
+  Polynomial own;  // holds p when it is not *this
+  const Polynomial* solved = this;
+  if (result.zero_roots > 0 || factors_) {
+    own = Polynomial(std::vector<double>(a_.begin() + result.zero_roots, a_.end()));
+    solved = &own;
+  }
   if (options.leading_trim > 0.0) {  // Trimmed(0) removes nothing
-    TrimResult trim = p.Trimmed(options.leading_trim);
+    TrimResult trim = solved->Trimmed(options.leading_trim);
     result.trimmed_leading = static_cast<int>(trim.removed.size());
-    p = std::move(trim.polynomial);
+    own = std::move(trim.polynomial);
+    solved = &own;
     if (result.trimmed_leading > 0) {
       result.message = "trimmed " + std::to_string(result.trimmed_leading) +
                        " negligible leading coefficient(s) (largest " +
@@ -437,6 +447,7 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
                        "): their roots would lie more than 1/leading_trim beyond all others";
     }
   }
+  const Polynomial& p = *solved;
   result.degree = p.Degree() + result.zero_roots;
   if (result.zero_roots > 0) result.roots.push_back({0.0, result.zero_roots, 0.0, false});
 
@@ -456,7 +467,8 @@ RootsResult Polynomial::Roots(const RootsOptions& options) const {
                              std::to_string(n));
       }
     }
-    const ClusterList clusters = Clusters(z, options.cluster);
+    ClusterList clusters(z.size());
+    Clusters(z, options.cluster, &clusters);
     result.roots.reserve(result.roots.size() + z.size());
     std::vector<PolishJob> singles;  // the separate roots, polished together after the clusters
     singles.reserve(z.size());

@@ -4,7 +4,11 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
+#include <new>
 #include <numbers>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "locus/frequency/frequency.hpp"
@@ -48,6 +52,30 @@ void SumTerms(int n, const double* va, const double* vb, const double* da, const
   e->dmin += dmin;
   e->dmax += dmax;
 }
+
+// An allocator whose value-less construct() default-initializes: resize() of a vector of doubles
+// leaves the new elements unset instead of zeroing them (NodeStore writes every element of a row
+// before reading it: the zeroing was a memset per node).
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+  using value_type = T;
+  template <class U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  DefaultInitAllocator() = default;
+  template <class U>
+  explicit DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+using UninitDoubles = std::vector<double, DefaultInitAllocator<double>>;
 
 // Frequencies with the per-term values the bounds are made of.
 class NodeStore {
@@ -159,8 +187,8 @@ class NodeStore {
   const LoopFactors& f_;
   int n_;
   double log_gain_;
-  bool regular_ = false;                 // no j omega axis term: RegularTerms applies
-  mutable std::vector<double> scratch_;  // TermSums' rows (4 n_)
+  bool regular_ = false;           // no j omega axis term: RegularTerms applies
+  mutable UninitDoubles scratch_;  // TermSums' rows (4 n_)
   // The terms as arrays, one column of n_ values per Column (see the constructor).
   enum Column {
     kRe,
@@ -176,7 +204,7 @@ class NodeStore {
     kColumns
   };
   const double* Col(Column c) const { return soa_.data() + static_cast<std::size_t>(c) * n_; }
-  std::vector<double> soa_;
+  UninitDoubles soa_;
   struct Node {  // a node's frequency, ln of it, side (Add) and values of ln|L| and arg L
     double w;
     double t;
@@ -185,7 +213,7 @@ class NodeStore {
     int side;
   };
   std::vector<Node> node_;
-  std::vector<double> data_;
+  UninitDoubles data_;
   double max_correction_ = 0.0;
 };
 

@@ -482,20 +482,20 @@ SearchResult Search::Run() {
   for (const double w : grid) nodes_.Add(w, 0);
   auto grid_id = [](std::size_t i) { return static_cast<int>(i); };
 
-  std::vector<double> bounds;
-  bounds.reserve(axis.size() + 2);
-  bounds.push_back(lo);
-  bounds.insert(bounds.end(), axis.begin(), axis.end());
-  bounds.push_back(hi);
+  // The segments' ends: lo, the axis modes inside, hi (bound(s) for s = 0 .. axis.size() + 1).
+  const std::size_t bound_count = axis.size() + 2;
+  auto bound = [&](std::size_t s) {
+    return s == 0 ? lo : (s + 1 == bound_count ? hi : axis[s - 1]);
+  };
   auto is_axis = [&](double w) { return std::find(axis.begin(), axis.end(), w) != axis.end(); };
   auto mode_at = [&](double w) {
     return *std::find_if(f_.axis_modes.begin(), f_.axis_modes.end(),
                          [&](const AxisMode& m) { return m.omega_rad_s == w; });
   };
 
-  for (std::size_t s = 0; s + 1 < bounds.size(); ++s) {
-    const double s0 = bounds[s];
-    const double s1 = bounds[s + 1];
+  for (std::size_t s = 0; s + 1 < bound_count; ++s) {
+    const double s0 = bound(s);
+    const double s1 = bound(s + 1);
     if (req_.phase) {
       std::vector<int>& chain = chain_;
       chain.clear();

@@ -139,7 +139,7 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
     r.lo_rad_s = min_r / decades;
     r.hi_rad_s = max_r * decades;
     std::string& rule = r.rule;  // one buffer, appended to (the sums' temporaries cost more)
-    rule.reserve(256);
+    rule.reserve(384);           // room for the delay's and the certificate's parts below
     rule.append("1/").append(dec).append(" x the smallest (").append(locus::Format(min_r));
     rule.append(" rad/s) to ").append(dec).append(" x the largest (");
     rule.append(locus::Format(max_r)).append(" rad/s) natural frequency of the poles and zeros");
@@ -183,16 +183,19 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
   if (f.delay_s > 0.0) {
     const double turns = (2.0 * tol::kDelayTurnsShown + 1.0) * kPi / f.delay_s;
     double top = turns;
-    std::string why = "(2*" + std::to_string(tol::kDelayTurnsShown) +
-                      " + 1) pi/T = " + locus::Format(turns) + " rad/s";
-    if (high.gain_certified && high.gain_w_rad_s > top) {
-      top = high.gain_w_rad_s;
-      why = locus::Format(top) + " rad/s, beyond which |L| < 1 (gain bound)";
-    }
+    const bool gain_top = high.gain_certified && high.gain_w_rad_s > top;
+    if (gain_top) top = high.gain_w_rad_s;
     if (!high.gain_certified) r.certified = false;
     r.hi_rad_s = top;
-    r.rule += "; with the delay the top is " + why +
-              ": the delay gives infinitely many phase crossovers beyond";
+    // Appended in place (the temporaries of a sum cost more).
+    r.rule.append("; with the delay the top is ");
+    if (gain_top) {
+      r.rule.append(locus::Format(top)).append(" rad/s, beyond which |L| < 1 (gain bound)");
+    } else {
+      r.rule.append("(2*").append(std::to_string(tol::kDelayTurnsShown)).append(" + 1) pi/T = ");
+      r.rule.append(locus::Format(turns)).append(" rad/s");
+    }
+    r.rule.append(": the delay gives infinitely many phase crossovers beyond");
   } else {
     if (high.gain_certified && high.gain_w_rad_s > r.hi_rad_s) {
       r.hi_rad_s = high.gain_w_rad_s;
@@ -206,7 +209,7 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
   }
   if (!widened.empty()) {
     r.rule += "; widened";
-    for (const auto& w : widened) r.rule += " " + w;
+    for (const auto& w : widened) r.rule.append(" ").append(w);
   }
   if (f.delay_s > 0.0) {
     r.rule += r.certified ? "; every gain crossover lies inside (certified bounds)"

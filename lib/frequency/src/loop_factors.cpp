@@ -154,6 +154,8 @@ LoopFactors Factorize(const TransferFunction& g) {
   f.den_degree = g.Den().Degree();
   f.gain = g.ZpkGain();
   f.zero_loop = g.Num().IsZero();
+  // Room for every root (AddRoots appends them one at a time).
+  f.terms.reserve(static_cast<std::size_t>(std::max(f.num_degree, 0) + std::max(f.den_degree, 0)));
   if (!g.Num().IsZero()) AddRoots(g.Num(), 1.0, &f, &f.origin_zeros);
   AddRoots(g.Den(), -1.0, &f, &f.origin_poles);
   f.axis_poles = f.origin_poles;
@@ -219,11 +221,14 @@ std::vector<double> LoopFactors::NaturalFrequencies() const {
 }
 
 std::vector<double> LoopFactors::Breakpoints(double lo, double hi) const {
+  auto inside = [&](double w) { return w > lo && w < hi; };
   std::vector<double> out;
-  auto add = [&](double w) {
-    if (w > lo && w < hi) out.push_back(w);
-  };
-  for (const RootTerm& t : terms) add(t.im);
+  // One allocation (none without a breakpoint), not one per doubling.
+  out.reserve(static_cast<std::size_t>(
+      std::count_if(terms.begin(), terms.end(), [&](const RootTerm& t) { return inside(t.im); })));
+  for (const RootTerm& t : terms) {
+    if (inside(t.im)) out.push_back(t.im);
+  }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;

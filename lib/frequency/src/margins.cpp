@@ -8,6 +8,8 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "crossing_search.hpp"
 #include "crossover_accuracy.hpp"
@@ -139,12 +141,25 @@ Polynomial PadeClosedLoop(const TransferFunction& loop, const PadeApproximant& u
   return Polynomial::FromAscending(std::move(dq));
 }
 
-// open_loop_poles: the roots of loop.Den(), the starting points for the closed-loop poles (with
-// the Pade denominator's poles when the delay is replaced).
-ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex> open_loop_poles,
+// The roots of loop.Den() as FrequencyEvaluator::Poles() lists them (the origin's, then the
+// poles among f's terms), with room for `extra` more: one allocation.
+std::vector<Complex> OpenLoopPoles(const detail::LoopFactors& f, std::size_t extra) {
+  std::vector<Complex> out;
+  out.reserve(static_cast<std::size_t>(f.origin_poles) + f.terms.size() + extra);
+  out.assign(static_cast<std::size_t>(f.origin_poles), Complex(0.0, 0.0));
+  for (const detail::RootTerm& t : f.terms) {
+    if (t.sign < 0) out.emplace_back(t.re, t.im);
+  }
+  return out;
+}
+
+// The starting points for the closed-loop poles: the open-loop poles (f, the factors of loop),
+// with the Pade denominator's poles when the delay is replaced.
+ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, const detail::LoopFactors& f,
                               double omega_top) {
   ClosedLoopPoleCheck out;
   Polynomial cl;
+  std::vector<Complex> open_loop_poles;
   if (loop.HasDelay()) {
     double band = 0.0;
     const int order = SecondOpinionPadeOrder(loop.Delay(), omega_top, &band);
@@ -153,7 +168,7 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex>
     cl = PadeClosedLoop(loop, unit);
     out.model = "pade:" + std::to_string(order);
     out.pade_band_rad_s = band;
-    open_loop_poles.reserve(open_loop_poles.size() + unit.poles.size());
+    open_loop_poles = OpenLoopPoles(f, unit.poles.size());
     for (const Complex& p : unit.poles) open_loop_poles.push_back(p / loop.Delay());
     if (band < omega_top) {
       out.reason = "the Pade-" + std::to_string(order) + " substitute is accurate only up to " +
@@ -163,6 +178,7 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex>
   } else {
     cl = loop.Den() + loop.Num();
     out.model = "rational";
+    open_loop_poles = OpenLoopPoles(f, 0);
   }
   if (cl.IsZero()) {
     out.computed = true;
@@ -215,8 +231,9 @@ ClosedLoopPoleCheck PoleCheck(const TransferFunction& loop, std::vector<Complex>
   return out;
 }
 
-void Note(MarginReport* r, const std::string& s) {
-  r->notes.push_back(s);
+// By value: a temporary note is moved in, not copied.
+void Note(MarginReport* r, std::string s) {
+  r->notes.push_back(std::move(s));
 }
 
 }  // namespace
@@ -520,7 +537,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
       omega_top = std::max(omega_top, high.gain_w_rad_s);
     }
     try {
-      rep.closed_loop_poles = PoleCheck(loop, ev.Poles(), 1.2 * omega_top);
+      rep.closed_loop_poles = PoleCheck(loop, f, 1.2 * omega_top);
     } catch (const std::exception& e) {
       rep.closed_loop_poles.computed = false;
       rep.closed_loop_poles.reason = e.what();

@@ -1,5 +1,6 @@
 #include "nyquist.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -17,6 +18,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool IsLevel(int quarter_turns) {
   return ((quarter_turns % 4) + 4) % 4 == 2;
+}
+
+// std::to_string(v) appended to *s (without the temporary).
+void AppendInt(std::string* s, int v) {
+  char buf[16];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
+  s->append(buf, r.ptr);
 }
 
 // Integers l == 2 (mod 4) with a < l < b.
@@ -147,7 +155,9 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
   }
 
   int ccw = 0;
-  std::vector<std::string> parts;
+  // The count's terms, each "; <term>", appended to one buffer (the detail is built on success).
+  std::string parts;
+  parts.reserve(256);
   std::vector<std::string> marginal;
   int interior = 0;
   int tangent = 0;
@@ -161,10 +171,13 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
     }
   }
   ccw += 2 * interior;
-  parts.push_back("interior crossings of (-inf,-1): net " + std::to_string(interior) +
-                  " counterclockwise (x2 for w < 0)");
+  parts.append("; interior crossings of (-inf,-1): net ");
+  AppendInt(&parts, interior);
+  parts.append(" counterclockwise (x2 for w < 0)");
   if (tangent > 0) {
-    parts.push_back(std::to_string(tangent) + " tangent touch(es) of the negative real axis");
+    parts.append("; ");
+    AppendInt(&parts, tangent);
+    parts.append(" tangent touch(es) of the negative real axis");
   }
   int arcs = 0;
   for (const AxisMode& m : f.axis_modes) {
@@ -184,8 +197,9 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
   }
   if (arcs > 0) {
     ccw -= 2 * arcs;
-    parts.push_back("indentation arcs at j omega axis poles: " + std::to_string(arcs) +
-                    " clockwise crossing(s) (x2)");
+    parts.append("; indentation arcs at j omega axis poles: ");
+    AppendInt(&parts, arcs);
+    parts.append(" clockwise crossing(s) (x2)");
   }
   const int q0 = f.DcQuarterTurns();
   const int sigma0 = in.low.phase_side;
@@ -203,8 +217,11 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
     }
     if (n > 0) {
       ccw -= n;
-      parts.push_back("indentation arc at the " + std::to_string(m0) +
-                      " pole(s) at s = 0: " + std::to_string(n) + " clockwise crossing(s)");
+      parts.append("; indentation arc at the ");
+      AppendInt(&parts, m0);
+      parts.append(" pole(s) at s = 0: ");
+      AppendInt(&parts, n);
+      parts.append(" clockwise crossing(s)");
     }
   } else if (f.OriginOrder() == 0 && IsLevel(q0)) {
     if (std::abs(in.reduced_dc_log_gain) <= boundary) {
@@ -214,7 +231,7 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
         return undecided("L(0) < -1 and the side arg L leaves -180 deg from is not certified");
       }
       ccw += sigma0;
-      parts.push_back(std::string("crossing at w = 0 (L(0) < -1): ") + (sigma0 > 0 ? "+1" : "-1"));
+      parts.append("; crossing at w = 0 (L(0) < -1): ").append(sigma0 > 0 ? "+1" : "-1");
     }
   }
   if (f.delay_s == 0.0 && f.RelativeDegree() == 0 && IsLevel(f.HfQuarterTurns())) {
@@ -228,17 +245,22 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
             "certified");
       }
       ccw -= in.high.phase_side;
-      parts.push_back(std::string("crossing at w = inf (L(inf) < -1): ") +
-                      (in.high.phase_side > 0 ? "-1" : "+1"));
+      parts.append("; crossing at w = inf (L(inf) < -1): ")
+          .append(in.high.phase_side > 0 ? "-1" : "+1");
     }
   }
   out.applied = true;
   out.clockwise_encirclements = -ccw;
   out.closed_loop_rhp_poles = f.rhp_poles - ccw;
-  out.detail = "P = " + std::to_string(f.rhp_poles);
-  for (const auto& p : parts) out.detail += "; " + p;
-  out.detail += "; N = " + std::to_string(-ccw) +
-                " clockwise; Z = N + P = " + std::to_string(f.rhp_poles - ccw);
+  std::string& detail = out.detail;
+  detail.reserve(parts.size() + 64);
+  detail.append("P = ");
+  AppendInt(&detail, f.rhp_poles);
+  detail.append(parts);
+  detail.append("; N = ");
+  AppendInt(&detail, -ccw);
+  detail.append(" clockwise; Z = N + P = ");
+  AppendInt(&detail, f.rhp_poles - ccw);
   if (f.rhp_poles - ccw < 0) {
     return undecided("inconsistent count (Z < 0): " + out.detail);
   }
