@@ -1,7 +1,9 @@
 // The Bode figure: magnitude and phase panels sharing a logarithmic frequency axis.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
+#include "bode_inset.hpp"
 #include "script.hpp"
 
 namespace locus::plots::detail {
@@ -272,6 +274,19 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
     s << "set arrow from graph 0, first " + Num(ref) + " to graph 1, first " + Num(ref) + " as 3";
   }
   verticals();
+  // A phase margin too short to read on this axis (a delay's phase spans many turns) is also
+  // shown magnified in an inset, the place it shows dashed in the panel (bode_inset.hpp).
+  std::optional<PhaseInset> inset;
+  if (headline_gc != nullptr) {
+    inset = ChoosePhaseInset(p, *headline_gc, phase_area, canvas, w0, w1, f0, f1);
+  }
+  if (inset) {
+    phase_labels.AddPixelBox(inset->ground_x0_px, inset->ground_x1_px, inset->ground_y0_px,
+                             inset->ground_y1_px);
+    s << "set object 1 rect from " + At(inset->w_lo, inset->y_lo) + " to " +
+             At(inset->w_hi, inset->y_hi) +
+             " fs empty border lc rgb locus_color_reference dt (4, 3) lw 1 front";
+  }
   if (const BodeGainCrossover* gc = headline_gc) {
     const double y0 = gc->reference_phase_deg;
     const double y1 = gc->reference_phase_deg + gc->phase_margin_deg;
@@ -296,6 +311,12 @@ Script BuildBode(const BodePlot& p, const Canvas& canvas) {
     plot += ", " + pcd + " using 1:3 with points pt 7 ps 0.9 lc rgb locus_color_margin notitle";
   }
   s << plot;
+  if (inset) {
+    const double y1 = headline_gc->reference_phase_deg + headline_gc->phase_margin_deg;
+    const std::string curve = s.AddData("phase_detail", DetailRows(p, *inset, *headline_gc));
+    const std::string point = s.AddData("phase_detail_crossover", {{headline_gc->omega_rad_s, y1}});
+    EmitPhaseInset(s, *inset, *headline_gc, phase_area, canvas, curve, point);
+  }
   s << "unset multiplot";
   return s;
 }

@@ -199,6 +199,10 @@ void LabelPlacer::AddMarker(double x, double y, double half_px) {
   taken_.push_back({px - half_px, px + half_px, py - half_px, py + half_px});
 }
 
+void LabelPlacer::AddPixelBox(double x0_px, double x1_px, double y0_px, double y1_px) {
+  taken_.push_back({x0_px, x1_px, y0_px, y1_px});
+}
+
 void LabelPlacer::AddCurve(const std::vector<double>& x, const std::vector<double>& y,
                            double half_px) {
   const std::size_t n = std::min(x.size(), y.size());

@@ -105,6 +105,8 @@ class LabelPlacer {
               double y1, bool log_x = false);
   /// Reserves a square of +-half_px around the data point (x, y).
   void AddMarker(double x, double y, double half_px = 7.0);
+  /// Reserves a box given in pixels from the plotting area's lower left corner (an inset).
+  void AddPixelBox(double x0_px, double x1_px, double y0_px, double y1_px);
   /// Reserves the polyline through the points (x[i], y[i]) inside the plotting area, as squares
   /// of +-half_px at most 2 half_px apart along each segment (a NaN ends a piece).
   void AddCurve(const std::vector<double>& x, const std::vector<double>& y, double half_px = 2.0);

@@ -58,8 +58,11 @@ TEST(Figures, BodeOfADelayLoopMarksTheHeadlineMarginsOnly) {
   EXPECT_EQ(Count(script, "set label \"GM = "), 1) << script;
   EXPECT_EQ(Count(script, "set label \"GM = 3.92 dB at 3.14 rad/s\""), 1);
   EXPECT_EQ(Count(script, "set label \"PM = 32.7° at 2 rad/s\""), 1);
-  EXPECT_EQ(Count(script, " as 1 front"), 2);    // the two margin arrows
-  EXPECT_EQ(Count(script, "nohead ls 103"), 4);  // two headline verticals, in both panels
+  // The two margin arrows, and the PM arrow again in the inset: on the phase axis it is 13.5 px
+  // long (under kPmInsetMinArrowPx), 32.7 deg of the 616 deg shown.
+  EXPECT_EQ(Count(script, " as 1 front"), 3);
+  EXPECT_EQ(Count(script, "nohead ls 103"),
+            5);  // two headline verticals in both panels, one in the inset
   // The frequency axis is the data's range, not the decades around it.
   EXPECT_NE(script.find("set xrange [0.10000000000000001:20]"), std::string::npos) << script;
   // Phase ticks start on a reference line -180 - 360 k.

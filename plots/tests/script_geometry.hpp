@@ -113,6 +113,7 @@ inline ScriptGeometry ReadGeometry(const std::string& script) {
       state.y1 = After(line, ":");
     }
     if (line.rfind("set logscale x", 0) == 0) state.log_x = true;
+    if (line.rfind("unset logscale x", 0) == 0) state.log_x = false;
     if (line.rfind("set label ", 0) == 0) label_lines.push_back(line);
     if (line == "unset label") label_lines.clear();
     if (line.rfind("plot ", 0) == 0) {
