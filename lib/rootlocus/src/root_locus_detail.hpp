@@ -93,6 +93,8 @@ struct Factored {
   std::vector<Factor> pairs;    ///< the upper root of each pair, set by Pair()
   bool paired = false;
   bool simple = false;  ///< set by Pair(): every factor of multiplicity 1
+  /// Set by Pair(): every single is real (a pair's product and sums are then real at a real s).
+  bool real_singles = false;
 };
 
 /// Everything about the (reduced) loop G = N/D exp(-sT) the parts of the unit share.

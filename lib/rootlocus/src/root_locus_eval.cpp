@@ -223,6 +223,66 @@ LOCUS_NO_SLP [[gnu::always_inline]] inline void PairedProductSums(const Factored
   *exp_out = exponent;
 }
 
+// PairedProductSums and PairedProduct at a real s (si = 0) of an f whose singles are all real
+// (Factored::real_singles): every imaginary part there is a zero (a single's s - r and a pair's
+// q = (s - r)(s - conj r) are real, b + c = 0 exactly), so these are the same operations on the
+// real parts with the terms that multiply or add those zeros left out (x - 0 = x, x * 0 = 0
+// exactly): the same doubles, at about half the cost (real-axis stretches of branches).
+inline void RenormalizeReal(double* re, int* exponent) {
+  const double mag = std::abs(*re);
+  if (mag > kRenormHigh || mag < kRenormLow) [[unlikely]]
+    *re = Rescale(*re, 0.0, exponent, mag).real();
+}
+
+LOCUS_NO_SLP [[gnu::always_inline]] inline void RealProductSums(const Factored& f, double sr,
+                                                                ProductSums* out) {
+  double re = f.lead;
+  int exponent = 0;
+  double ar = 0.0, br = 0.0;
+  for (const Factor& x : f.singles) {
+    const double dr = sr - x.root.real();
+    for (int k = 0; k < x.multiplicity; ++k) re *= dr;
+    RenormalizeReal(&re, &exponent);
+    const double cr = dr * (1.0 / (dr * dr));
+    const double m = static_cast<double>(x.multiplicity);
+    ar += m * cr;
+    br += m * (cr * cr);
+  }
+  for (const Factor& x : f.pairs) {
+    const double a = sr - x.root.real();
+    const double b = -x.root.imag(), c = x.root.imag();
+    const double qr = a * a - b * c;  // (s - r)(s - conj r), real
+    for (int k = 0; k < x.multiplicity; ++k) re *= qr;
+    RenormalizeReal(&re, &exponent);
+    const double pr = qr * (1.0 / (qr * qr));
+    const double lr = (2.0 * a) * pr;
+    const double m = static_cast<double>(x.multiplicity);
+    ar += m * lr;
+    br += m * (lr * lr - 2.0 * pr);
+  }
+  *out = {re, 0.0, exponent, ar, 0.0, br, 0.0};
+}
+
+[[gnu::always_inline]] inline void RealProduct(const Factored& f, double sr, double* re_out,
+                                               int* exp_out) {
+  double re = f.lead;
+  int exponent = 0;
+  for (const Factor& x : f.singles) {
+    const double dr = sr - x.root.real();
+    for (int k = 0; k < x.multiplicity; ++k) re *= dr;
+    RenormalizeReal(&re, &exponent);
+  }
+  for (const Factor& x : f.pairs) {
+    const double a = sr - x.root.real();
+    const double b = -x.root.imag(), c = x.root.imag();
+    const double qr = a * a - b * c;
+    for (int k = 0; k < x.multiplicity; ++k) re *= qr;
+    RenormalizeReal(&re, &exponent);
+  }
+  *re_out = re;
+  *exp_out = exponent;
+}
+
 }  // namespace
 
 void ScaledComplex::Rescale() {
@@ -306,6 +366,8 @@ void Factored::Pair() {
   paired = true;
   simple = std::all_of(factors.begin(), factors.end(),
                        [](const Factor& f) { return f.multiplicity == 1; });
+  real_singles = std::all_of(singles.begin(), singles.end(),
+                             [](const Factor& f) { return f.root.imag() == 0.0; });
 }
 
 LOCUS_NO_SLP void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first,
@@ -410,8 +472,13 @@ LOCUS_NO_SLP void EvaluateCharacteristic(const LoopData& loop, Complex s, double
     return;
   }
   ProductSums dp, np;
-  PairedProductSums(loop.fden, s.real(), s.imag(), &dp);
-  PairedProductSums(loop.fnum, s.real(), s.imag(), &np);
+  if (s.imag() == 0.0 && loop.fden.real_singles && loop.fnum.real_singles) {
+    RealProductSums(loop.fden, s.real(), &dp);
+    RealProductSums(loop.fnum, s.real(), &np);
+  } else {
+    PairedProductSums(loop.fden, s.real(), s.imag(), &dp);
+    PairedProductSums(loop.fnum, s.real(), s.imag(), &np);
+  }
   const double knr = np.re * gain, kni = np.im * gain;
   if ((dp.re == 0.0 && dp.im == 0.0) || (knr == 0.0 && kni == 0.0)) [[unlikely]] {
     EvaluateAtRoot(loop, s, gain, {Complex(dp.re, dp.im), dp.exponent},
@@ -426,6 +493,24 @@ LOCUS_NO_SLP void EvaluateCharacteristic(const LoopData& loop, Complex s, double
   const Complex d = Ldexp(Complex(dp.re, dp.im), dp.exponent - e);
   const Complex kn = Ldexp(Complex(knr, kni), np.exponent - e);
   const double dr = d.real(), di = d.imag(), kr = kn.real(), ki = kn.imag();
+  if (loop.fnum.factors.empty()) {
+    // N constant (an all-pole loop): its log-derivative sums are zeros, and so are K N' and
+    // K N'' below; the same values without the products by those zeros.
+    const double d1r = dr * dp.ar - di * dp.ai, d1i = dr * dp.ai + di * dp.ar;
+    const double qdr = (dp.ar * dp.ar - dp.ai * dp.ai) - dp.br;
+    const double qdi = (dp.ar * dp.ai + dp.ai * dp.ar) - dp.bi;
+    const double f2r = dr * qdr - di * qdi, f2i = dr * qdi + di * qdr;
+    out.d = d;
+    out.kn = kn;
+    out.f = Complex(dr + kr, di + ki);
+    out.f1 = Complex(d1r, d1i);
+    out.f2 = Complex(f2r, f2i);
+    out.kn1 = Complex(0.0, 0.0);
+    out.exponent = e;
+    out.finite = std::isfinite(dr + kr) && std::isfinite(di + ki) && std::isfinite(d1r) &&
+                 std::isfinite(d1i) && std::isfinite(f2r) && std::isfinite(f2i);
+    return;
+  }
   double n1r = np.ar, n1i = np.ai, n2r = np.br, n2i = np.bi;
   if (kr == 0.0 && ki == 0.0) n1r = n1i = n2r = n2i = 0.0;
   // D'/D = a, D''/D = a^2 - b (and N's), times D / S and K N / S.
@@ -460,8 +545,13 @@ void EvaluateCharacteristicValue(const LoopData& loop, Complex s, double gain, C
   double dr = 0.0, di = 0.0, nr = 0.0, ni = 0.0;
   int de = 0, ne = 0;
   if (loop.fden.paired && loop.fnum.paired) [[likely]] {
-    PairedProduct(loop.fden, s.real(), s.imag(), &dr, &di, &de);
-    PairedProduct(loop.fnum, s.real(), s.imag(), &nr, &ni, &ne);
+    if (s.imag() == 0.0 && loop.fden.real_singles && loop.fnum.real_singles) {
+      RealProduct(loop.fden, s.real(), &dr, &de);
+      RealProduct(loop.fnum, s.real(), &nr, &ne);
+    } else {
+      PairedProduct(loop.fden, s.real(), s.imag(), &dr, &di, &de);
+      PairedProduct(loop.fnum, s.real(), s.imag(), &nr, &ni, &ne);
+    }
   } else {
     const ScaledComplex dv = loop.fden.Value(s), nv = loop.fnum.Value(s);
     dr = dv.mantissa.real();

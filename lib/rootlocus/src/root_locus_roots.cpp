@@ -366,7 +366,7 @@ std::vector<Complex> BreakawayStarts(const LoopData& loop, int deg) {
       double nearest = std::numeric_limits<double>::infinity();
       Complex toward = r.root + 1.0;
       for (Complex s : sites) {
-        const double d = std::abs(s - r.root);
+        const double d = Modulus(s - r.root);  // not hypot: only the nearest is taken
         if (d > 0.0 && d < nearest) {
           nearest = d;
           toward = s;
@@ -379,7 +379,7 @@ std::vector<Complex> BreakawayStarts(const LoopData& loop, int deg) {
   }
   while (static_cast<int>(z.size()) > deg) {
     auto far = std::max_element(z.begin(), z.end(), [&](Complex x, Complex y) {
-      return std::abs(x - centre) < std::abs(y - centre);
+      return Modulus(x - centre) < Modulus(y - centre);  // not hypot: only the farthest counts
     });
     z.erase(far);
   }
@@ -406,7 +406,53 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
   // (a = Re(s - r), b = Im s - Im r, c = Im s + Im r) and P = 1/q, the two reciprocals sum to
   // (2 a + j (b + c)) P and their squares to that squared minus 2 P; their moduli add up to
   // (|s - r| + |s - conj r|) |P| <= (2 |a| + |b| + |c|) (|Re P| + |Im P|).
+  // Every factor simple and paired: the same sums with the multiplicity 1 and the sign +-1 of
+  // each term applied as an addition or a subtraction (1 x = x and x + (-y) = x - y exactly: the
+  // same doubles without the multiplications), in the same order (D's singles and pairs, then N's).
+  const bool simple = loop.fden.paired && loop.fnum.paired && loop.fden.simple && loop.fnum.simple;
+  auto simple_terms = [&](Complex z, Complex* l, Complex* l1, double* abs_sum, Complex* log_b1) {
+    double lr = 0.0, li = 0.0, sr = 0.0, si = 0.0, qr = 0.0, qi = 0.0, bound = 0.0;
+    auto add = [&](const Factored& f, auto plus_minus) {
+      for (const Factor& r : f.singles) {
+        const double dr = z.real() - r.root.real(), di = z.imag() - r.root.imag();
+        const double inv = 1.0 / (dr * dr + di * di);
+        const double cr = dr * inv, ci = -di * inv;
+        lr = plus_minus(lr, cr);
+        li = plus_minus(li, ci);
+        sr += cr;
+        si += ci;
+        qr = plus_minus(qr, cr * cr - ci * ci);
+        qi = plus_minus(qi, 2.0 * cr * ci);
+        bound += std::abs(cr) + std::abs(ci);
+      }
+      for (const Factor& r : f.pairs) {
+        const double a = z.real() - r.root.real();
+        const double bi = z.imag() - r.root.imag(), ci = z.imag() + r.root.imag();
+        const double gr = a * a - bi * ci, gi = a * (bi + ci);
+        const double inv = 1.0 / (gr * gr + gi * gi);
+        const double pr = gr * inv, pi = -gi * inv;
+        const double er = 2.0 * a * pr - (bi + ci) * pi, ei = 2.0 * a * pi + (bi + ci) * pr;
+        lr = plus_minus(lr, er);
+        li = plus_minus(li, ei);
+        sr += er;
+        si += ei;
+        qr = plus_minus(qr, er * er - ei * ei - 2.0 * pr);
+        qi = plus_minus(qi, 2.0 * er * ei - 2.0 * pi);
+        bound += (2.0 * std::abs(a) + std::abs(bi) + std::abs(ci)) * (std::abs(pr) + std::abs(pi));
+      }
+    };
+    add(loop.fden, [](double x, double y) { return x + y; });
+    add(loop.fnum, [](double x, double y) { return x - y; });
+    *l = Complex(lr, li);
+    *l1 = Complex(-qr, -qi);
+    *abs_sum = bound;
+    *log_b1 = Complex(sr, si);
+  };
   auto terms = [&](Complex z, Complex* l, Complex* l1, double* abs_sum, Complex* log_b1) {
+    if (simple) {
+      simple_terms(z, l, l1, abs_sum, log_b1);
+      return;
+    }
     double lr = 0.0, li = 0.0, sr = 0.0, si = 0.0, qr = 0.0, qi = 0.0, bound = 0.0;
     for (const Factored* f : {&loop.fden, &loop.fnum}) {
       const double sign = f == &loop.fden ? 1.0 : -1.0;

@@ -238,7 +238,9 @@ void Tracer::Start(double first_sync_mag) {
       start.s = p;
       start.real = p.imag() == 0.0;
       start.special = true;
-      b.nodes = {start, *n};
+      b.nodes.reserve(kNodesReserved);
+      b.nodes.push_back(start);
+      b.nodes.push_back(*n);
       b.pole = static_cast<int>(i);
       b.leave = Law{p, 0.0, 1.0 / mu};
       b.leave_reach = 0.1 * d;
@@ -274,7 +276,8 @@ void Tracer::ProcessEvent(const Event& e) {
       return;
     }
     Branch b;
-    b.nodes = {*node};
+    b.nodes.reserve(kNodesReserved);
+    b.nodes.push_back(*node);
     b.h = 0.5;
     branches_.push_back(std::move(b));
     Note("one branch leaves to infinity as K -> K* = " + locus::Format(e.gain) +

@@ -100,6 +100,11 @@ std::optional<Complex> PolishPoint(const LoopData& loop, double residual_toleran
 }  // namespace
 
 Node Tracer::MakeNode(Complex s, double t, double gain, bool real, const CharValue& cv) const {
+  return MakeNode(s, t, gain, real, cv, cv.Residual());
+}
+
+Node Tracer::MakeNode(Complex s, double t, double gain, bool real, const CharValue& cv,
+                      double residual) const {
   Node n;
   n.t = t;
   n.gain = gain;
@@ -113,7 +118,8 @@ Node Tracer::MakeNode(Complex s, double t, double gain, bool real, const CharVal
     n.v = n.v.real();
     n.a = n.a.real();
   }
-  n.residual = cv.Residual();
+  n.curvature = CurvatureOf(n.v, n.a);
+  n.residual = residual;
   if (!(n.residual <= set_.residual)) [[unlikely]]
     n.rounding = RootToRounding(loop_, s, cv);
   return n;
@@ -165,11 +171,12 @@ std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, do
   if (!cv.finite || cv.f1 == 0.0) return std::nullopt;
   // Accepted on the residual, or when s is a root to within its own rounding (next to a zero at
   // a large gain |s - z| is tiny and the double grid of s limits the residual).
-  if (!(cv.Residual() <= set_.residual) &&
+  const double residual = cv.Residual();
+  if (!(residual <= set_.residual) &&
       !(Modulus(cv.f * Reciprocal(cv.f1)) <= 8.0 * tol::kEps * loop_.LocalScale(s)))
     return std::nullopt;
-  corrected_ = cv;
-  return MakeNode(s, t, gain, real, cv);
+  corrected_ = {cv.d, cv.kn, cv.exponent, true};
+  return MakeNode(s, t, gain, real, cv, residual);
 }
 
 bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, bool law, int tighten,
@@ -194,22 +201,26 @@ bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, boo
   }
   const double r_chord = chord / (chord_tol * scale);
   const double r_pc = pc / (pc_tol * ell + 1e-13 * scale);
-  const double f_chord = 1.0 / std::sqrt(std::max(r_chord, 1e-12));
-  const double f_pc = 1.0 / std::sqrt(std::max(r_pc, 1e-12));
+  // The step factor is 0.9 min(1 / sqrt(r_chord), 1 / r_turn, 1 / sqrt(r_pc)) (each ratio at
+  // least 1e-12), formed as 0.9 / max(...): the same double, a correctly rounded reciprocal being
+  // monotone (min(fl(1/a), fl(1/b)) = fl(1/max(a, b))), with one division instead of three.
+  const double q_chord = std::sqrt(std::max(r_chord, 1e-12));
+  const double q_pc = std::sqrt(std::max(r_pc, 1e-12));
   // The turning angle |arg w|, w = v1 conj(v0). It is at most |Im w| / Re w where Re w > 0
   // (atan x <= x): when that bound (with 1e-12 of margin for the rounding of the bound and of
-  // atan2) passes the turn test and its factor exceeds the chord's and the predictor's, the
-  // angle decides neither the test nor the factor (the minimum below) and atan2 is not called.
+  // atan2) passes the turn test and is below the chord's and the predictor's square-rooted
+  // ratios, the angle decides neither the test nor the factor (the maximum below) and atan2 is
+  // not called.
   double r_turn = 0.0;
   if (n0.v != 0.0 && n1.v != 0.0) {
     const Complex w = n1.v * std::conj(n0.v);
     const double bound = w.real() > 0.0 ? std::abs(w.imag()) / w.real() / turn_tol * (1.0 + 1e-12)
                                         : std::numeric_limits<double>::infinity();
-    r_turn = bound <= 1.0 && 1.0 / std::max(bound, 1e-12) > std::min(f_chord, f_pc)
+    r_turn = bound <= 1.0 && std::max(bound, 1e-12) < std::max(q_chord, q_pc)
                  ? 0.0
                  : std::abs(std::arg(w)) / turn_tol;
   }
-  const double f = 0.9 * std::min({f_chord, 1.0 / std::max(r_turn, 1e-12), f_pc});
+  const double f = 0.9 * (1.0 / std::max({q_chord, std::max(r_turn, 1e-12), q_pc}));
   *factor = std::clamp(f, 0.2, 2.5);
   return r_chord <= 1.0 && r_turn <= 1.0 && r_pc <= 1.0;
 }
@@ -248,14 +259,24 @@ std::optional<double> Tracer::OnAsymptote(Complex s, double mag) const {
     for (double a : asym_.angles_deg)
       asym_unit_.emplace_back(std::cos(a * kPi / 180.0), std::sin(a * kPi / 180.0));
   }
-  double best = std::numeric_limits<double>::infinity(), best_angle = 0.0;
+  // The nearest asymptote: |off - rho u|^2 = |off|^2 + rho^2 - 2 rho Re(off conj u) is least
+  // where Re(off conj u) is largest (two products a direction); only its distance is formed. Two
+  // directions within rounding of each other in that sum put off near the bisector of two
+  // asymptotes, where it is within end_tolerance of neither whichever is taken (q < 300).
+  double best_dot = -std::numeric_limits<double>::infinity();
+  std::size_t nearest = 0;
   for (std::size_t k = 0; k < asym_unit_.size(); ++k) {
-    const Complex on(rho * asym_unit_[k].real(), rho * asym_unit_[k].imag());
-    const double d = Modulus(off - on);
-    if (d < best) {
-      best = d;
-      best_angle = asym_.angles_deg[k];
+    const double dot = off.real() * asym_unit_[k].real() + off.imag() * asym_unit_[k].imag();
+    if (dot > best_dot) {
+      best_dot = dot;
+      nearest = k;
     }
+  }
+  double best = std::numeric_limits<double>::infinity(), best_angle = 0.0;
+  if (!asym_unit_.empty()) {
+    const Complex on(rho * asym_unit_[nearest].real(), rho * asym_unit_[nearest].imag());
+    best = Modulus(off - on);
+    best_angle = asym_.angles_deg[nearest];
   }
   if (best <= set_.end * Modulus(off)) return best_angle;
   return std::nullopt;
@@ -334,7 +355,8 @@ void Tracer::Advance(Branch& b, double t_target, double mag_target) {
       b.active = false;
       break;
     }
-    const Node n0 = b.Last();
+    // A reference: b.nodes grows only where this iteration ends.
+    const Node& n0 = b.Last();
     const double scale = loop_.LocalScale(n0.s);
     double factor = 0.25;
     if (b.nodes.size() - 1 != b.law_failed_at) {
@@ -436,16 +458,12 @@ void Tracer::Stall(Branch& b, double t_target, double mag_target) {
   b.h = kStallStep;
 }
 
-bool Tracer::Spend(long units, double gain) {
-  diag_->work += units;
-  if (diag_->complete && diag_->work > set_.max_work) {
-    diag_->complete = false;
-    diag_->why_incomplete = "the trace reached its work bound of " + std::to_string(set_.max_work) +
-                            " units (RootLocusOptions::max_work) at K = " + locus::Format(gain) +
-                            "; the branches end where they were";
-    Note(diag_->why_incomplete);
-  }
-  return !diag_->complete;
+void Tracer::WorkBoundReached(double gain) {
+  diag_->complete = false;
+  diag_->why_incomplete = "the trace reached its work bound of " + std::to_string(set_.max_work) +
+                          " units (RootLocusOptions::max_work) at K = " + locus::Format(gain) +
+                          "; the branches end where they were";
+  Note(diag_->why_incomplete);
 }
 
 std::vector<Complex> Tracer::Resolve(double mag, bool multiple) {
@@ -481,7 +499,7 @@ std::optional<Complex> Tracer::Locate(const Branch& b, double t, double mag,
   const double left = move - Modulus(resume - start);
   const std::optional<Node> n = Correct(resume, t, Gain(mag), n0.real && n1.real, left);
   if (!n) return std::nullopt;
-  if (value) *value = {corrected_.d, corrected_.kn, corrected_.exponent, true};
+  if (value) *value = corrected_;
   return n->s;
 }
 

@@ -29,6 +29,10 @@ inline constexpr double kStallStep = 1e-3;
 inline constexpr int kNoDecade = std::numeric_limits<int>::min();
 inline constexpr std::size_t kMaxNotes = 40;  // distinct notes of one trace kept
 inline constexpr double kZoneReach = 0.3;  // law zones: within this fraction of the local distance
+/// Nodes reserved per branch at its start: the row-6 and order-10 peer loops' branches have up
+/// to about 60, and a vector grown from two is reallocated (its nodes copied) five times on the
+/// way there.
+inline constexpr std::size_t kNodesReserved = 64;
 
 struct Law {
   Complex centre;
@@ -49,6 +53,8 @@ struct Node {
   Complex v;
   Complex a;
   double residual = 0.0;
+  // |Im(conj(v) a)| / |v|^3, formed once by MakeNode (Curvature reads it; 0 where v = 0).
+  double curvature = 0.0;
   bool real = false;
   bool special = false;  // exact special point (start pole, breakaway point): no tangent
   bool jump = false;     // placed by a repair that moved the branch
@@ -99,10 +105,14 @@ struct Sync {
   bool gmax = false;
 };
 
+/// The curvature |Im(conj(v) a)| / |v|^3 of the branch at n (0 at a special node or where v = 0).
+inline double CurvatureOf(Complex v, Complex a) {
+  const double m = Modulus(v);
+  if (m == 0.0) return 0.0;
+  return std::abs((std::conj(v) * a).imag()) / (m * m * m);
+}
 inline double Curvature(const Node& n) {
-  const double v = Modulus(n.v);
-  if (v == 0.0 || n.special) return 0.0;
-  return std::abs((std::conj(n.v) * n.a).imag()) / (v * v * v);
+  return n.special ? 0.0 : n.curvature;
 }
 
 // The mu roots of w^(1/mu), exactly real where they are real and w is real.
@@ -142,14 +152,24 @@ class Tracer {
     if (++note_count_[s] == 1) diag_->notes.push_back(std::move(s));
   }
   void FinishNotes(std::size_t first);
-  /// Adds `units` to the work count; true once the work bound is reached (noted once).
-  bool Spend(long units, double gain);
+  /// Adds `units` to the work count; true once the work bound is reached (noted once). Inline:
+  /// called on every step; the bound's note is out of line (WorkBoundReached).
+  bool Spend(long units, double gain) {
+    diag_->work += units;
+    if (diag_->complete && diag_->work > set_.max_work) [[unlikely]]
+      WorkBoundReached(gain);
+    return !diag_->complete;
+  }
+  void WorkBoundReached(double gain);
 
   std::optional<Node> Correct(Complex guess, double t, double gain, bool real,
                               double max_move) const;
   std::optional<Node> CorrectWith(bool halley, Complex guess, double t, double gain, bool real,
                                   double max_move) const;
   Node MakeNode(Complex s, double t, double gain, bool real, const CharValue& cv) const;
+  /// MakeNode with cv.Residual() already formed (the corrector's acceptance test forms it).
+  Node MakeNode(Complex s, double t, double gain, bool real, const CharValue& cv,
+                double residual) const;
   bool Accept(const Node& n0, const Node& n1, Complex guess, double h, bool law, int tighten,
               double* factor) const;
   /// Whether Accept must reject a law leap from n0 predicted at `guess` whatever the corrector
@@ -248,7 +268,7 @@ class Tracer {
   std::map<int, std::vector<std::pair<std::size_t, Complex>>> marks_;
   std::map<std::string, int> note_count_;
   mutable std::vector<Complex> asym_unit_;  // unit directions of the asymptotes (OnAsymptote)
-  mutable CharValue corrected_;             // the last successful corrector's values at its point
+  mutable PointValue corrected_;  // the last successful corrector's D and K N at its point
 };
 
 }  // namespace locus::detail::trace
