@@ -40,10 +40,11 @@ double SplitExponent(double x, int* e) {
 // each: after the square root at most (2.5 (n - 1) + 1) u on the modulus, below the 8 n eps
 // of Certify's slack. False when a squared distance is not in [2^-64, 2^64] (coincident
 // points, distances beyond 2^32 or below 2^-32): the caller then forms the products as
-// complex numbers.
-bool PairProducts(const std::vector<Complex>& z, double* q, double* modulus, double* exponent) {
+// complex numbers. *closest: the smallest q_ij (i != j; infinity for a single point).
+bool PairProducts(const std::vector<Complex>& z, double* q, double* modulus, double* exponent,
+                  double* closest) {
   const std::size_t n = z.size();
-  double lo = 1.0, hi = 1.0;
+  double lo = 1.0, hi = 1.0, least = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     const double xi = z[i].real(), yi = z[i].imag();
     q[i * n + i] = 1.0;
@@ -52,10 +53,12 @@ bool PairProducts(const std::vector<Complex>& z, double* q, double* modulus, dou
       const double qq = dx * dx + dy * dy;
       q[i * n + j] = qq;
       q[j * n + i] = qq;
-      lo = std::min(lo, qq);
+      least = std::min(least, qq);
       hi = std::max(hi, qq);
     }
   }
+  lo = std::min(lo, least);
+  *closest = least;
   if (!(lo >= 0x1p-64 && hi <= 0x1p64)) return false;
   for (std::size_t i = 0; i < n; ++i) {
     const double* row = q + i * n;
@@ -111,7 +114,8 @@ std::optional<double> Tracer::Certify(double mag, const std::vector<Complex>& at
   double* prod_m = q + size * size;
   double* prod_e = prod_m + size;
   double* radius = prod_e + size;
-  const bool pairs = PairProducts(at, q, prod_m, prod_e);
+  double closest = 0.0;
+  const bool pairs = PairProducts(at, q, prod_m, prod_e, &closest);
   for (std::size_t i = 0; i < at.size(); ++i) {
     const Complex z = at[i];
     // D(z) and K N(z) over 2^e: the corrector's values at z where it located z (the same
@@ -156,8 +160,14 @@ std::optional<double> Tracer::Certify(double mag, const std::vector<Complex>& at
   }
   if (pairs) {
     // Disjoint: |z_i - z_j| > (r_i + r_j) (1 + 4 eps) (DiscsDisjoint's test) from the squared
-    // distances, with 8 eps more for their rounding: no square root.
-    for (std::size_t i = 0; i < size; ++i) {
+    // distances, with 8 eps more for their rounding: no square root. Every pair passes at once
+    // when the closest one passes with twice the largest radius: (r_i + r_j) (1 + 12 eps),
+    // rounded, is at most 2 r_max (1 + 12 eps), rounded (sums, products and squares of
+    // non-negative doubles round monotonically), and q_ij >= the smallest q (the same
+    // decision as testing every pair).
+    const double r_max = *std::max_element(radius, radius + size);
+    const double apart_max = (r_max + r_max) * (1.0 + 12.0 * eps);
+    for (std::size_t i = 0; !(closest > apart_max * apart_max) && i < size; ++i) {
       for (std::size_t j = i + 1; j < size; ++j) {
         const double apart = (radius[i] + radius[j]) * (1.0 + 12.0 * eps);
         if (!(q[i * size + j] > apart * apart)) return std::nullopt;

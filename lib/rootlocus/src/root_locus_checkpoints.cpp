@@ -1,9 +1,12 @@
 // The tracer's checkpoints: every branch located at a common gain, the count of roots certified
 // (Weierstrass/Gershgorin inclusion discs, root_locus_certify.cpp), rollback and repair when two
-// branches meet, and the verification of a traced segment against the branches around it.
+// branches meet, and the verification of a traced segment against the branches around it. A
+// branch that mirrors an earlier one in the real axis takes that one's located point conjugated.
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 #include "locus/core/error.hpp"
 #include "locus/core/format.hpp"
@@ -22,6 +25,47 @@ std::string BranchList(const std::vector<std::size_t>& idx) {
   return out;
 }
 
+// y = conj(x): the same real part, the imaginary part negated (a zero of either sign).
+bool Conjugates(Complex x, Complex y) {
+  return x.real() == y.real() && -x.imag() == y.imag();
+}
+
+// Node y is node x mirrored in the real axis: the same gain, flags and law, its point, tangent,
+// curvature vector and law centre the conjugates of x's.
+bool MirrorNode(const Node& x, const Node& y) {
+  if (!(x.t == y.t) || !(x.gain == y.gain) || x.real != y.real || x.special != y.special ||
+      x.jump != y.jump || !Conjugates(x.s, y.s) || !Conjugates(x.v, y.v) || !Conjugates(x.a, y.a) ||
+      x.law.has_value() != y.law.has_value())
+    return false;
+  return !x.law || (x.law->pivot == y.law->pivot && x.law->exponent == y.law->exponent &&
+                    Conjugates(x.law->centre, y.law->centre));
+}
+
+// Whether Locate(b, t) reads of b exactly the mirror images of what it reads of a: the same
+// number of nodes and, from the first node Interpolate may take (back over special nodes from
+// the first node after t) to that node, mirrored nodes (their gains t equal: the binary search
+// over b stops at the same node). Locate's arithmetic (Interpolate, Refine, the corrector, the
+// factored evaluation of the real polynomials D and N, its conjugate pairs of roots as one
+// factor) is symmetric under conjugation, each operation of round-to-nearest arithmetic on
+// mirrored operands giving the mirrored result (up to the sign of a zero imaginary part): b's
+// located point is then the conjugate of a's, and D, K N there the conjugates of a's. (Checked
+// bit for bit against Locate on every branch of a corpus of 258 loci.)
+bool MirrorAt(const Branch& a, const Branch& b, double t) {
+  const auto& na = a.nodes;
+  const auto& nb = b.nodes;
+  if (na.size() != nb.size() || na.empty()) return false;
+  const auto after = static_cast<std::size_t>(
+      std::upper_bound(na.begin(), na.end(), t, [](double x, const Node& n) { return x < n.t; }) -
+      na.begin());
+  std::size_t lo = after;
+  while (lo > 0 && na[lo - 1].special) --lo;
+  lo = lo > 0 ? lo - 1 : 0;
+  const std::size_t hi = std::min(after, na.size() - 1);
+  for (std::size_t k = lo; k <= hi; ++k)
+    if (!MirrorNode(na[k], nb[k])) return false;
+  return true;
+}
+
 }  // namespace
 
 std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
@@ -30,11 +74,36 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
   std::vector<std::pair<std::size_t, Complex>> out;
   out.reserve(branches_.size());
   if (values) values->clear();
+  // A branch that mirrors one located before it (a conjugate pair of branches traced alike)
+  // takes that branch's located point and values conjugated: what its own Locate gives
+  // (MirrorAt), for half the work.
+  std::vector<std::size_t> pending;  // located branches no later branch has mirrored yet
+  std::vector<std::optional<Complex>> located(branches_.size());
+  std::vector<PointValue> found(branches_.size());
   for (std::size_t i = 0; i < branches_.size(); ++i) {
     const Branch& b = branches_[i];
     if (b.nodes.empty() || b.Last().t < t) continue;
     PointValue v;
-    if (const std::optional<Complex> s = Locate(b, t, mag, &v)) {
+    std::optional<Complex> s;
+    bool mirrored = false;
+    for (std::size_t q = 0; q < pending.size(); ++q) {
+      const std::size_t p = pending[q];
+      if (!MirrorAt(branches_[p], b, t)) continue;
+      if (located[p]) s = Complex(located[p]->real(), -located[p]->imag());
+      const PointValue& w = found[p];
+      v = {Complex(w.d.real(), -w.d.imag()), Complex(w.kn.real(), -w.kn.imag()), w.exponent,
+           w.known};
+      pending.erase(pending.begin() + static_cast<long>(q));
+      mirrored = true;
+      break;
+    }
+    if (!mirrored) {
+      s = Locate(b, t, mag, &v);
+      located[i] = s;
+      found[i] = v;
+      if (b.nodes.size() >= 2 && b.nodes[1].s.imag() != 0.0) pending.push_back(i);
+    }
+    if (s) {
       out.emplace_back(i, *s);
       if (values) values->push_back(v);
     }

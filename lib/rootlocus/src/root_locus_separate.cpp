@@ -5,7 +5,8 @@
 // (not started yet), j's bounding box over the segment, the box of j's step around the gain
 // (FarBetween's box; for a law step, the box of its interpolant), j's interpolated point there
 // with a margin, and j's corrected point. Every box a step of j has is formed once per call
-// (SpanIndex). Most pairs of branches are far apart for many steps at once: the steps are
+// (SpanIndex; a branch's index rebuilt after its splits takes over the boxes of the steps the
+// splits left alone). Most pairs of branches are far apart for many steps at once: the steps are
 // grouped in slabs of gain, about kStepsPerSlab steps of each branch per slab, and a step is
 // tested only against the branches whose boxes over its slab are within reach of the slab's
 // steps of i; every other branch is one the per-step test would have skipped, or found too far
@@ -307,10 +308,15 @@ void Tracer::Separate(double t_from, double t_to) {
   // candidates are then those of the boxes over the segment).
   std::vector<SpanIndex> index(nb);
   std::vector<Box> tube(nb * slabs);
-  auto build_index = [&](std::size_t j) {
+  // fresh (a rebuild after splits): per node, whether a split inserted it; the boxes of the
+  // steps between two nodes that were neighbours before are taken over (the same two nodes).
+  auto build_index = [&](std::size_t j, const std::vector<char>* fresh) {
     const Branch& bj = branches_[j];
     const auto& nodes = bj.nodes;
     SpanIndex& ix = index[j];
+    std::vector<Span> old_span;
+    const std::size_t old_first = ix.first;
+    if (fresh) old_span = std::move(ix.span);
     ix.nodes = &nodes;
     ix.chord = set_.chord;
     ix.scale_floor = loop_.scale_floor;
@@ -330,6 +336,16 @@ void Tracer::Separate(double t_from, double t_to) {
     ix.first = std::max<std::size_t>(ix.first, 1);
     if (slabs == 1) return;  // no spans, no tubes: FarBetween decides each step
     ix.span.assign(nodes.size() > ix.first ? nodes.size() - ix.first : 0, Span{});
+    if (fresh && !old_span.empty()) {
+      std::size_t inserted = 0;  // fresh nodes at or before m
+      for (std::size_t m = 0; m < nodes.size(); ++m) {
+        inserted += static_cast<std::size_t>((*fresh)[m]);
+        if (m < ix.first || (*fresh)[m] || (*fresh)[m - 1]) continue;
+        const std::size_t was = m - inserted;  // the step's index before the splits
+        if (was >= old_first && was - old_first < old_span.size())
+          ix.span[m - ix.first] = old_span[was - old_first];
+      }
+    }
     Box* row = tube.data() + j * slabs;
     std::fill(row, row + slabs, Box{});
     if (ix.first >= nodes.size()) return;
@@ -349,7 +365,8 @@ void Tracer::Separate(double t_from, double t_to) {
       lo = hi;
     }
   };
-  for (std::size_t j = 0; j < nb; ++j) build_index(j);
+  for (std::size_t j = 0; j < nb; ++j) build_index(j, nullptr);
+  std::vector<char> fresh;
   // Per slab of branch i: the box of its steps' first points, their longest step and lowest
   // gain. A step of the slab that starts in that box and is no longer is tested against the
   // slab's candidates only: the branches not unstarted there whose box over the segment and
@@ -372,6 +389,7 @@ void Tracer::Separate(double t_from, double t_to) {
     Branch& b = branches_[i];
     int splits = 0;
     bool split_any = false;
+    fresh.assign(b.nodes.size(), 0);
     for (std::size_t j = 0; j < nb; ++j) after[j] = index[j].first;
     const std::size_t first = first_index(b);
     std::fill(reach.begin(), reach.end(), Box{});
@@ -392,7 +410,9 @@ void Tracer::Separate(double t_from, double t_to) {
     std::size_t cached_k = std::numeric_limits<std::size_t>::max();
     for (std::size_t k = first; k + 1 < b.nodes.size() && b.nodes[k + 1].t <= t_to;) {
       if (Spend(1, b.nodes[k].gain)) return;
-      const Node n0 = b.nodes[k], n1 = b.nodes[k + 1];
+      // References: b.nodes changes only by the insertion that ends a split's iteration.
+      const Node& n0 = b.nodes[k];
+      const Node& n1 = b.nodes[k + 1];
       const double ell = Modulus(n1.s - n0.s);
       if (k != cached_k) {
         std::fill(have_ip.begin(), have_ip.end(), 0);
@@ -546,10 +566,11 @@ void Tracer::Separate(double t_from, double t_to) {
       }
       mid->law = n1.law;
       b.nodes.insert(b.nodes.begin() + static_cast<long>(k) + 1, *mid);
+      fresh.insert(fresh.begin() + static_cast<long>(k) + 1, 1);
       ++splits;
       split_any = true;
     }
-    if (split_any) build_index(i);
+    if (split_any) build_index(i, &fresh);
   }
 }
 
