@@ -28,15 +28,6 @@ TEST(Figures, BodeWithMarginsPngAndSvg) {
   EXPECT_STREQ(pm_text, "PM = 53.4° at 0.446 rad/s");  // pins the test's own arithmetic
 }
 
-// How often `needle` occurs in `text`.
-int Count(const std::string& text, const std::string& needle) {
-  int n = 0;
-  for (std::size_t at = text.find(needle); at != std::string::npos;
-       at = text.find(needle, at + needle.size()))
-    ++n;
-  return n;
-}
-
 TEST(Figures, BodeOfADelayLoopMarksTheHeadlineMarginsOnly) {
   // L = 2 e^(-0.5 s)/s on 0.1..20 rad/s: its phase -pi/2 - w/2 (rad) crosses -180 - 360 k deg at
   // w = pi (1 + 4 k): pi (GM = 20 log10(pi/2) = 3.92 dB) and 5 pi (17.9 dB); |L| = 1 at w = 2,

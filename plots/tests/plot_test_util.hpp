@@ -164,6 +164,15 @@ inline void ExpectTexts(const SvgInfo& svg, const std::vector<std::string>& text
   for (const auto& t : texts) EXPECT_TRUE(svg.HasText(t)) << "missing text: " << t;
 }
 
+/// How often `needle` occurs in `text`.
+inline int Count(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (std::size_t at = text.find(needle); at != std::string::npos;
+       at = text.find(needle, at + needle.size()))
+    ++n;
+  return n;
+}
+
 inline std::vector<double> LogSpace(double a, double b, int n) {
   std::vector<double> w;
   for (int i = 0; i < n; ++i) w.push_back(std::pow(10.0, a + (b - a) * i / (n - 1)));
