@@ -15,6 +15,7 @@
 #include "locus/core/polynomial.hpp"
 #include "locus/core/transfer_function.hpp"
 #include "locus/rootlocus/root_locus.hpp"
+#include "locus_step_separation.hpp"
 #include "peer_pole_loops.hpp"
 
 namespace locus {
@@ -48,31 +49,7 @@ void CheckLocus(const Loop& l, int stride) {
     }
   }
   EXPECT_GT(marks, 0);
-  const Polynomial den = Polynomial::FromRoots(l.poles);
-  auto special = [&](Complex s) {
-    for (const BreakawayPoint& b : r.breakaway)
-      if (s == b.s) return true;
-    return false;
-  };
-  int steps = 0;
-  for (const auto& branch : r.branches) {
-    for (std::size_t k = 1; k + 1 < branch.size(); k += static_cast<std::size_t>(stride)) {
-      const LocusPoint& p0 = branch[k];
-      const LocusPoint& p1 = branch[k + 1];
-      if (p0.gain == 0.0 || special(p0.s) || special(p1.s) || p1.s == p0.s) continue;
-      const std::vector<Complex> roots =
-          (den + Polynomial::Constant(p0.gain * l.gain)).Roots().All();
-      ASSERT_EQ(roots.size(), l.poles.size());
-      // The root the branch is on (the nearest to p0), and the nearest other one.
-      std::vector<double> dist;
-      for (Complex z : roots) dist.push_back(std::abs(z - p0.s));
-      std::sort(dist.begin(), dist.end());
-      ASSERT_LT(dist[0], 1e-6 * std::max(1.0, std::abs(p0.s))) << "K = " << p0.gain;
-      EXPECT_LE(std::abs(p1.s - p0.s), 0.8 * dist[1] * (1.0 + 1e-6))
-          << "step from K = " << p0.gain << ", s = " << p0.s << " to " << p1.s;
-      ++steps;
-    }
-  }
+  const int steps = testing::ExpectStepsSeparated(l, r, stride);
   EXPECT_GT(steps, 0);
 }
 

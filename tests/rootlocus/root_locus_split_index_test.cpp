@@ -15,6 +15,7 @@
 #include "locus/core/polynomial.hpp"
 #include "locus/core/transfer_function.hpp"
 #include "locus/rootlocus/root_locus.hpp"
+#include "locus_step_separation.hpp"
 #include "peer_pole_loops.hpp"
 
 namespace locus {
@@ -43,29 +44,7 @@ void CheckSeparated(const PolePairLoop& l) {
   ASSERT_TRUE(d.complete) << d.why_incomplete;
   EXPECT_EQ(d.certified, d.checkpoints);
   EXPECT_EQ(d.discontinuities, 0);
-  const Polynomial den = Polynomial::FromRoots(l.poles);
-  auto special = [&](Complex s) {
-    return std::any_of(r.breakaway.begin(), r.breakaway.end(),
-                       [&](const BreakawayPoint& b) { return b.s == s; });
-  };
-  int steps = 0;
-  for (const auto& branch : r.branches) {
-    for (std::size_t k = 1; k + 1 < branch.size(); ++k) {
-      const LocusPoint& p0 = branch[k];
-      const LocusPoint& p1 = branch[k + 1];
-      if (p0.gain == 0.0 || special(p0.s) || special(p1.s) || p1.s == p0.s) continue;
-      const std::vector<Complex> roots =
-          (den + Polynomial::Constant(p0.gain * l.gain)).Roots().All();
-      ASSERT_EQ(roots.size(), l.poles.size());
-      std::vector<double> dist;
-      for (Complex z : roots) dist.push_back(std::abs(z - p0.s));
-      std::sort(dist.begin(), dist.end());
-      ASSERT_LT(dist[0], 1e-6 * std::max(1.0, std::abs(p0.s))) << "K = " << p0.gain;
-      EXPECT_LE(std::abs(p1.s - p0.s), 0.8 * dist[1] * (1.0 + 1e-6))
-          << "step from K = " << p0.gain << ", s = " << p0.s << " to " << p1.s;
-      ++steps;
-    }
-  }
+  const int steps = testing::ExpectStepsSeparated(l, r);
   EXPECT_GT(steps, 100);
 }
 

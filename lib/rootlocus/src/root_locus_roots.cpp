@@ -390,6 +390,35 @@ std::vector<Complex> BreakawayStarts(const LoopData& loop, int deg) {
   return z;
 }
 
+namespace {
+
+// 1/(z - r) of a single root r.
+struct SingleTerm {
+  double cr, ci;
+};
+inline SingleTerm Single(Complex z, Complex root) {
+  const double dr = z.real() - root.real(), di = z.imag() - root.imag();
+  const double inv = 1.0 / (dr * dr + di * di);
+  return {dr * inv, -di * inv};
+}
+
+// A conjugate pair r, conj r at z (CertifiedBreakawayRoots' comment): P = 1/q = (pr, pi), the
+// sum of the two reciprocals (er, ei) and the scale 2 |a| + |b| + |c| of their moduli' bound.
+struct PairTerm {
+  double pr, pi, er, ei, scale;
+};
+inline PairTerm Pair(Complex z, Complex root) {
+  const double a = z.real() - root.real();
+  const double bi = z.imag() - root.imag(), ci = z.imag() + root.imag();
+  const double gr = a * a - bi * ci, gi = a * (bi + ci);
+  const double inv = 1.0 / (gr * gr + gi * gi);
+  const double pr = gr * inv, pi = -gi * inv;
+  return {pr, pi, 2.0 * a * pr - (bi + ci) * pi, 2.0 * a * pi + (bi + ci) * pr,
+          2.0 * std::abs(a) + std::abs(bi) + std::abs(ci)};
+}
+
+}  // namespace
+
 std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop,
                                                             const Polynomial& b) {
   // B = N D' - N' D = N D L with L = D'/D - N'/N = sum m/(s - p) - sum m/(s - z), evaluated from
@@ -414,9 +443,7 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
     double lr = 0.0, li = 0.0, sr = 0.0, si = 0.0, qr = 0.0, qi = 0.0, bound = 0.0;
     auto add = [&](const Factored& f, auto plus_minus) {
       for (const Factor& r : f.singles) {
-        const double dr = z.real() - r.root.real(), di = z.imag() - r.root.imag();
-        const double inv = 1.0 / (dr * dr + di * di);
-        const double cr = dr * inv, ci = -di * inv;
+        const auto [cr, ci] = Single(z, r.root);
         lr = plus_minus(lr, cr);
         li = plus_minus(li, ci);
         sr += cr;
@@ -426,19 +453,14 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
         bound += std::abs(cr) + std::abs(ci);
       }
       for (const Factor& r : f.pairs) {
-        const double a = z.real() - r.root.real();
-        const double bi = z.imag() - r.root.imag(), ci = z.imag() + r.root.imag();
-        const double gr = a * a - bi * ci, gi = a * (bi + ci);
-        const double inv = 1.0 / (gr * gr + gi * gi);
-        const double pr = gr * inv, pi = -gi * inv;
-        const double er = 2.0 * a * pr - (bi + ci) * pi, ei = 2.0 * a * pi + (bi + ci) * pr;
+        const auto [pr, pi, er, ei, scale] = Pair(z, r.root);
         lr = plus_minus(lr, er);
         li = plus_minus(li, ei);
         sr += er;
         si += ei;
         qr = plus_minus(qr, er * er - ei * ei - 2.0 * pr);
         qi = plus_minus(qi, 2.0 * er * ei - 2.0 * pi);
-        bound += (2.0 * std::abs(a) + std::abs(bi) + std::abs(ci)) * (std::abs(pr) + std::abs(pi));
+        bound += scale * (std::abs(pr) + std::abs(pi));
       }
     };
     add(loop.fden, [](double x, double y) { return x + y; });
@@ -457,9 +479,7 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
     for (const Factored* f : {&loop.fden, &loop.fnum}) {
       const double sign = f == &loop.fden ? 1.0 : -1.0;
       for (const Factor& r : f->paired ? f->singles : f->factors) {
-        const double dr = z.real() - r.root.real(), di = z.imag() - r.root.imag();
-        const double inv = 1.0 / (dr * dr + di * di);
-        const double cr = dr * inv, ci = -di * inv;
+        const auto [cr, ci] = Single(z, r.root);
         const double m = r.multiplicity;
         lr += sign * m * cr;
         li += sign * m * ci;
@@ -471,12 +491,7 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
       }
       if (!f->paired) continue;
       for (const Factor& r : f->pairs) {
-        const double a = z.real() - r.root.real();
-        const double bi = z.imag() - r.root.imag(), ci = z.imag() + r.root.imag();
-        const double gr = a * a - bi * ci, gi = a * (bi + ci);
-        const double inv = 1.0 / (gr * gr + gi * gi);
-        const double pr = gr * inv, pi = -gi * inv;
-        const double er = 2.0 * a * pr - (bi + ci) * pi, ei = 2.0 * a * pi + (bi + ci) * pr;
+        const auto [pr, pi, er, ei, scale] = Pair(z, r.root);
         const double m = r.multiplicity;
         lr += sign * m * er;
         li += sign * m * ei;
@@ -484,8 +499,7 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
         si += m * ei;
         qr += sign * m * (er * er - ei * ei - 2.0 * pr);
         qi += sign * m * (2.0 * er * ei - 2.0 * pi);
-        bound +=
-            m * (2.0 * std::abs(a) + std::abs(bi) + std::abs(ci)) * (std::abs(pr) + std::abs(pi));
+        bound += m * scale * (std::abs(pr) + std::abs(pi));
       }
     }
     *l = Complex(lr, li);
