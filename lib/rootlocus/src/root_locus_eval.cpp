@@ -59,20 +59,26 @@ void Renormalize(ScaledComplex* z) {
   z->mantissa = Complex(re, im);
 }
 
-// (re + j im) *= (qr + j qi)^m in real arithmetic (no __muldc3), then renormalised (inline, with
-// the simple factor, m = 1, without the loop).
+// (re + j im) *= (qr + j qi) in real arithmetic (no __muldc3), then renormalised.
+[[gnu::always_inline]] inline void Multiply(double* re, double* im, int* exponent, double qr,
+                                            double qi) {
+  const double r = *re * qr - *im * qi;
+  *im = *re * qi + *im * qr;
+  *re = r;
+  Renormalize(re, im, exponent);
+}
+
+// (re + j im) *= (qr + j qi)^m, then renormalised (inline; the simple factor, m = 1, is Multiply).
 inline void MultiplyPower(double* re, double* im, int* exponent, double qr, double qi, int m) {
-  double r = *re, i = *im;
   if (m == 1) [[likely]] {
+    Multiply(re, im, exponent, qr, qi);
+    return;
+  }
+  double r = *re, i = *im;
+  for (int k = 0; k < m; ++k) {
     const double t = r * qr - i * qi;
     i = r * qi + i * qr;
     r = t;
-  } else {
-    for (int k = 0; k < m; ++k) {
-      const double t = r * qr - i * qi;
-      i = r * qi + i * qr;
-      r = t;
-    }
   }
   Renormalize(&r, &i, exponent);
   *re = r;
@@ -117,10 +123,7 @@ LOCUS_NO_SLP [[gnu::always_inline]] inline void PairedProductSums(const Factored
     // Every factor simple: the loops below without multiplicities (the same arithmetic).
     for (const Factor& x : f.singles) {
       const double dr = sr - x.root.real(), di = si - x.root.imag();
-      const double r = re * dr - im * di;
-      im = re * di + im * dr;
-      re = r;
-      Renormalize(&re, &im, &exponent);
+      Multiply(&re, &im, &exponent, dr, di);
       const double inv = 1.0 / (dr * dr + di * di);
       const double cr = dr * inv, ci = -di * inv;
       ar += cr;
@@ -134,10 +137,7 @@ LOCUS_NO_SLP [[gnu::always_inline]] inline void PairedProductSums(const Factored
       const double b = si - x.root.imag(), c = si + x.root.imag();
       const double bc = b + c;
       const double qr = a * a - b * c, qi = a * bc;
-      const double r = re * qr - im * qi;
-      im = re * qi + im * qr;
-      re = r;
-      Renormalize(&re, &im, &exponent);
+      Multiply(&re, &im, &exponent, qr, qi);
       const double inv = 1.0 / (qr * qr + qi * qi);
       const double pr = qr * inv, pi = -qi * inv;
       const double a2 = 2.0 * a;
@@ -195,19 +195,13 @@ LOCUS_NO_SLP [[gnu::always_inline]] inline void PairedProductSums(const Factored
     // Every factor simple: the loops below without multiplicities (the same arithmetic).
     for (const Factor& x : f.singles) {
       const double dr = sr - x.root.real(), di = si - x.root.imag();
-      const double r = re * dr - im * di;
-      im = re * di + im * dr;
-      re = r;
-      Renormalize(&re, &im, &exponent);
+      Multiply(&re, &im, &exponent, dr, di);
     }
     for (const Factor& x : f.pairs) {
       const double a = sr - x.root.real();
       const double b = si - x.root.imag(), c = si + x.root.imag();
       const double qr = a * a - b * c, qi = a * (b + c);
-      const double r = re * qr - im * qi;
-      im = re * qi + im * qr;
-      re = r;
-      Renormalize(&re, &im, &exponent);
+      Multiply(&re, &im, &exponent, qr, qi);
     }
   } else {
     for (const Factor& x : f.singles)
