@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "locus/core/error.hpp"
@@ -41,28 +42,33 @@ bool MirrorNode(const Node& x, const Node& y) {
                     Conjugates(x.law->centre, y.law->centre));
 }
 
-// Whether Locate(b, t) reads of b exactly the mirror images of what it reads of a: the same
-// number of nodes and, from the first node Interpolate may take (back over special nodes from
-// the first node after t) to that node, mirrored nodes (their gains t equal: the binary search
-// over b stops at the same node). Locate's arithmetic (Interpolate, Refine, the corrector, the
-// factored evaluation of the real polynomials D and N, its conjugate pairs of roots as one
-// factor) is symmetric under conjugation, each operation of round-to-nearest arithmetic on
-// mirrored operands giving the mirrored result (up to the sign of a zero imaginary part): b's
-// located point is then the conjugate of a's, and D, K N there the conjugates of a's. (Checked
-// bit for bit against Locate on every branch of a corpus of 258 loci.)
-bool MirrorAt(const Branch& a, const Branch& b, double t) {
-  const auto& na = a.nodes;
-  const auto& nb = b.nodes;
-  if (na.size() != nb.size() || na.empty()) return false;
+// The nodes of b that Locate(b, t) reads: from the first node Interpolate may take (back over
+// special nodes from the first node after t) to that node, [lo, hi].
+std::pair<std::size_t, std::size_t> LocateWindow(const std::vector<Node>& n, double t) {
   const auto after = static_cast<std::size_t>(
-      std::upper_bound(na.begin(), na.end(), t, [](double x, const Node& n) { return x < n.t; }) -
-      na.begin());
+      std::upper_bound(n.begin(), n.end(), t, [](double x, const Node& m) { return x < m.t; }) -
+      n.begin());
   std::size_t lo = after;
-  while (lo > 0 && na[lo - 1].special) --lo;
+  while (lo > 0 && n[lo - 1].special) --lo;
   lo = lo > 0 ? lo - 1 : 0;
-  const std::size_t hi = std::min(after, na.size() - 1);
-  for (std::size_t k = lo; k <= hi; ++k)
-    if (!MirrorNode(na[k], nb[k])) return false;
+  return {lo, std::min(after, n.size() - 1)};
+}
+
+// Whether Locate(b, t) reads of b exactly the mirror images of what it reads of a: windows
+// (LocateWindow) of one length, node for node mirrored. Locate's arithmetic (Interpolate,
+// Refine, the corrector, the factored evaluation of the real polynomials D and N, its conjugate
+// pairs of roots as one factor) is symmetric under conjugation, each operation of
+// round-to-nearest arithmetic on mirrored operands giving the mirrored result (up to the sign of
+// a zero imaginary part): b's located point is then the conjugate of a's, and D, K N there the
+// conjugates of a's. (Checked bit for bit against Locate on every branch of a corpus of 258
+// loci.) The windows are found in each branch (a mirror's nodes before its base are its own).
+bool MirrorAt(const Branch& a, const Branch& b, double t) {
+  if (a.nodes.empty() || b.nodes.empty()) return false;
+  const auto [lo_a, hi_a] = LocateWindow(a.nodes, t);
+  const auto [lo_b, hi_b] = LocateWindow(b.nodes, t);
+  if (hi_a - lo_a != hi_b - lo_b) return false;
+  for (std::size_t k = 0; lo_a + k <= hi_a; ++k)
+    if (!MirrorNode(a.nodes[lo_a + k], b.nodes[lo_b + k])) return false;
   return true;
 }
 
@@ -71,42 +77,56 @@ bool MirrorAt(const Branch& a, const Branch& b, double t) {
 std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
     double mag, std::vector<PointValue>* values) const {
   const double t = std::log(mag);
+  const std::size_t nb = branches_.size();
   std::vector<std::pair<std::size_t, Complex>> out;
-  out.reserve(branches_.size());
+  out.reserve(nb);
   if (values) values->clear();
-  // A branch that mirrors one located before it (a conjugate pair of branches traced alike)
-  // takes that branch's located point and values conjugated: what its own Locate gives
-  // (MirrorAt), for half the work.
+  std::vector<char> reached(nb, 0), done(nb, 0);
+  std::vector<std::optional<Complex>> located(nb);
+  std::vector<PointValue> found(nb);
+  // A branch that mirrors another (a mirror of mirror tracing, or a conjugate pair of branches
+  // traced alike) takes that branch's located point and values conjugated: what its own Locate
+  // gives (MirrorAt), for half the work. The primaries of mirror tracing first (a mirror can
+  // come before its primary).
+  auto take_mirror = [&](std::size_t p, std::size_t i) {
+    located[i] = located[p]
+                     ? std::optional<Complex>(Complex(located[p]->real(), -located[p]->imag()))
+                     : std::nullopt;
+    const PointValue& w = found[p];
+    found[i] = {Complex(w.d.real(), -w.d.imag()), Complex(w.kn.real(), -w.kn.imag()), w.exponent,
+                w.known};
+    done[i] = 1;
+  };
   std::vector<std::size_t> pending;  // located branches no later branch has mirrored yet
-  std::vector<std::optional<Complex>> located(branches_.size());
-  std::vector<PointValue> found(branches_.size());
-  for (std::size_t i = 0; i < branches_.size(); ++i) {
-    const Branch& b = branches_[i];
-    if (b.nodes.empty() || b.Last().t < t) continue;
-    PointValue v;
-    std::optional<Complex> s;
-    bool mirrored = false;
-    for (std::size_t q = 0; q < pending.size(); ++q) {
-      const std::size_t p = pending[q];
-      if (!MirrorAt(branches_[p], b, t)) continue;
-      if (located[p]) s = Complex(located[p]->real(), -located[p]->imag());
-      const PointValue& w = found[p];
-      v = {Complex(w.d.real(), -w.d.imag()), Complex(w.kn.real(), -w.kn.imag()), w.exponent,
-           w.known};
-      pending.erase(pending.begin() + static_cast<long>(q));
-      mirrored = true;
-      break;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < nb; ++i) {
+      const Branch& b = branches_[i];
+      if ((b.mirror >= 0) != (pass == 1)) continue;
+      if (b.nodes.empty() || b.Last().t < t) continue;
+      reached[i] = 1;
+      if (pass == 1) {
+        const auto p = static_cast<std::size_t>(b.mirror);
+        if (done[p] && MirrorAt(branches_[p], b, t)) take_mirror(p, i);
+      } else {
+        for (std::size_t q = 0; q < pending.size(); ++q) {
+          const std::size_t p = pending[q];
+          if (!MirrorAt(branches_[p], b, t)) continue;
+          take_mirror(p, i);
+          pending.erase(pending.begin() + static_cast<long>(q));
+          break;
+        }
+      }
+      if (done[i]) continue;
+      located[i] = Locate(b, t, mag, &found[i]);
+      done[i] = 1;
+      if (pass == 0 && b.mirrored_by < 0 && b.nodes.size() >= 2 && b.nodes[1].s.imag() != 0.0)
+        pending.push_back(i);
     }
-    if (!mirrored) {
-      s = Locate(b, t, mag, &v);
-      located[i] = s;
-      found[i] = v;
-      if (b.nodes.size() >= 2 && b.nodes[1].s.imag() != 0.0) pending.push_back(i);
-    }
-    if (s) {
-      out.emplace_back(i, *s);
-      if (values) values->push_back(v);
-    }
+  }
+  for (std::size_t i = 0; i < nb; ++i) {
+    if (!reached[i] || !located[i]) continue;
+    out.emplace_back(i, *located[i]);
+    if (values) values->push_back(found[i]);
   }
   return out;
 }
@@ -180,6 +200,8 @@ void Tracer::Rollback(Branch& b, double t_keep) {
 
 void Tracer::HardRepair(const std::vector<std::size_t>& dups, double t_prev, double mag_cp,
                         double t_to, double mag_to) {
+  // Moving a branch to a root of the re-solve can make the branches asymmetric.
+  DissolveMirrors();
   const double t_cp = std::log(mag_cp);
   std::vector<Complex> pool = Resolve(mag_cp);
   // Roots claimed by the branches that are not in question.
@@ -266,11 +288,16 @@ void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from)
     const double t_prev = c == 0 ? t_from : std::log(cps[c - 1]);
     if (rounds[c] < kRepairRounds) {
       ++rounds[c];
-      for (std::size_t i : dups) {
+      // A mirror is traced again through its primary (and synced from it).
+      std::vector<std::size_t> traced;
+      for (std::size_t i : dups)
+        if (std::find(traced.begin(), traced.end(), Traced(i)) == traced.end())
+          traced.push_back(Traced(i));
+      for (std::size_t i : traced) {
         Branch& b = branches_[i];
         b.tighten = rounds[c];
         Rollback(b, t_prev);
-        Advance(b, t_to, mag_to);
+        AdvancePair(i, t_to, mag_to);
       }
       if (c > 0) {
         rounds[c - 1] = 0;

@@ -387,6 +387,9 @@ void Tracer::Separate(double t_from, double t_to) {
   std::vector<std::size_t> after(nb);
   for (std::size_t i = 0; i < nb; ++i) {
     Branch& b = branches_[i];
+    // A mirror's steps are its primary's mirrored, tested there against branches that are
+    // mirrored too (root_locus_mirror.cpp); its splits are the primary's, synced below.
+    if (b.mirror >= 0) continue;
     int splits = 0;
     bool split_any = false;
     fresh.assign(b.nodes.size(), 0);
@@ -570,7 +573,18 @@ void Tracer::Separate(double t_from, double t_to) {
       ++splits;
       split_any = true;
     }
-    if (split_any) build_index(i, &fresh);
+    if (split_any) {
+      build_index(i, &fresh);
+      if (b.mirrored_by >= 0) {
+        const auto m = static_cast<std::size_t>(b.mirrored_by);
+        SyncMirror(m);
+        const Branch& bm = branches_[m];
+        std::vector<char> fresh_m(bm.nodes.size(), 0);
+        for (std::size_t k = bm.mirror_base; k < bm.nodes.size(); ++k)
+          fresh_m[k] = fresh[k - bm.mirror_base + bm.mirror_from];
+        build_index(m, &fresh_m);
+      }
+    }
   }
 }
 

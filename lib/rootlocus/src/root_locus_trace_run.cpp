@@ -248,6 +248,55 @@ void Tracer::Start(double first_sync_mag) {
       branches_.push_back(std::move(b));
     }
   }
+  // The branches leaving conjugate poles (or a real multiple pole) on conjugate roots: the lower
+  // one of each pair mirrors the upper one (root_locus_mirror.cpp).
+  std::vector<std::pair<std::size_t, std::size_t>> fresh;
+  for (std::size_t i = 0; i < branches_.size(); ++i) fresh.emplace_back(i, 0);
+  PairMirrors(fresh);
+}
+
+void Tracer::OutsAndAssignment(const Event& e, const EventPoint& p,
+                               const std::vector<std::size_t>& in, std::vector<Node>* outs_ptr,
+                               std::vector<int>* col) {
+  // The branches leaving p: its local expansion's mu roots corrected (a full re-solve's roots
+  // nearest p when they are not distinct), assigned to the arriving branches by the least turn.
+  std::vector<Node>& outs = *outs_ptr;
+  const double t_post = std::log(e.PostMag());
+  const double gain_post = Gain(e.PostMag());
+  const bool real_input = p.s.imag() == 0.0 && p.c.imag() == 0.0;
+  for (Complex rt : MuthRoots(-(gain_post - e.gain) * p.c, p.mu, real_input)) {
+    const bool real = real_input && rt.imag() == 0.0;
+    if (std::optional<Node> n = Correct(p.s + rt, t_post, gain_post, real, 0.5 * std::abs(rt)))
+      outs.push_back(*n);
+  }
+  bool distinct = static_cast<int>(outs.size()) == p.mu;
+  for (std::size_t i = 0; distinct && i < outs.size(); ++i)
+    for (std::size_t j = i + 1; j < outs.size(); ++j)
+      if (std::abs(outs[i].s - outs[j].s) <= tol::kLocusDistinct * loop_.LocalScale(p.s))
+        distinct = false;
+  if (!distinct) {
+    outs.clear();
+    std::vector<Complex> roots = Resolve(e.PostMag());
+    std::sort(roots.begin(), roots.end(),
+              [&](Complex x, Complex y) { return std::abs(x - p.s) < std::abs(y - p.s); });
+    for (std::size_t k = 0; k < roots.size() && static_cast<int>(k) < p.mu; ++k) {
+      const bool real = roots[k].imag() == 0.0;
+      outs.push_back(MakeNode(roots[k], t_post, gain_post, real,
+                              EvaluateCharacteristic(loop_, roots[k], gain_post)));
+    }
+    Note("the branches leaving the breakaway point " + locus::Format(p.s) +
+         " were taken from a full re-solve");
+  }
+  const std::size_t size = std::max(in.size(), outs.size());
+  std::vector<std::vector<double>> cost(size, std::vector<double>(size, 10.0));
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const Complex dir_in = p.s - branches_[in[i]].Last().s;
+    for (std::size_t j = 0; j < outs.size(); ++j) {
+      const Complex dir_out = outs[j].s - p.s;
+      cost[i][j] = (dir_in == 0.0 || dir_out == 0.0) ? 0.0 : std::abs(std::arg(dir_out / dir_in));
+    }
+  }
+  *col = Assign(cost);
 }
 
 void Tracer::ProcessEvent(const Event& e) {
@@ -258,6 +307,15 @@ void Tracer::ProcessEvent(const Event& e) {
     for (Branch& b : branches_) {
       if (!b.active || b.Last().t != t_pre) continue;
       if (!out || std::abs(b.Last().s) > std::abs(out->Last().s)) out = &b;
+    }
+    // The escaping branch is real; were it one of a mirrored pair, both go on traced alone.
+    if (out && (out->mirror >= 0 || out->mirrored_by >= 0)) {
+      DissolveMirrors();
+      out = nullptr;
+      for (Branch& b : branches_) {
+        if (!b.active || b.Last().t != t_pre) continue;
+        if (!out || std::abs(b.Last().s) > std::abs(out->Last().s)) out = &b;
+      }
     }
     if (!out || std::abs(out->Last().s) < 0.1 * escape_radius_) {
       Note("no branch was found escaping to infinity at K* = " + locus::Format(e.gain));
@@ -285,7 +343,16 @@ void Tracer::ProcessEvent(const Event& e) {
     return;
   }
   std::vector<char> used(branches_.size(), 0);
-  for (const EventPoint& p : e.points) {
+  std::vector<std::pair<std::size_t, std::size_t>> fresh;  // (branch, its special node's index)
+  // The points on or above the real axis first: a point below it whose conjugate was handled
+  // and that the mirrors of the branches that arrived there reach is handled as its mirror.
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> order, point_of(branches_.size(), kNone);
+  for (int below = 0; below < 2; ++below)
+    for (std::size_t k = 0; k < e.points.size(); ++k)
+      if ((e.points[k].s.imag() < 0.0) == (below == 1)) order.push_back(k);
+  for (const std::size_t pk : order) {
+    const EventPoint& p = e.points[pk];
     const double r_pre = std::pow(e.delta * std::abs(p.c), 1.0 / p.mu);
     std::vector<std::size_t> in;
     for (std::size_t i = 0; i < branches_.size(); ++i) {
@@ -297,41 +364,25 @@ void Tracer::ProcessEvent(const Event& e) {
       Note("at the breakaway point " + locus::Format(p.s) + " " + std::to_string(in.size()) +
            " branches arrived where " + std::to_string(p.mu) + " were expected");
     }
-    const bool real_input = p.s.imag() == 0.0 && p.c.imag() == 0.0;
+    // Mirrored: every branch here mirrors one that left the conjugate point, which it leaves on
+    // the conjugate way out (the mirror of that point's assignment, ties included).
+    bool mirrored = p.s.imag() < 0.0 && !in.empty();
+    for (std::size_t i : in) {
+      const int x = branches_[i].mirror;
+      const std::size_t q = x >= 0 ? point_of[static_cast<std::size_t>(x)] : kNone;
+      mirrored = mirrored && q != kNone && e.points[q].mu == p.mu &&
+                 e.points[q].s.real() == p.s.real() && e.points[q].s.imag() == -p.s.imag();
+    }
     std::vector<Node> outs;
-    for (Complex rt : MuthRoots(-(gain_post - e.gain) * p.c, p.mu, real_input)) {
-      const bool real = real_input && rt.imag() == 0.0;
-      if (std::optional<Node> n = Correct(p.s + rt, t_post, gain_post, real, 0.5 * std::abs(rt)))
-        outs.push_back(*n);
-    }
-    bool distinct = static_cast<int>(outs.size()) == p.mu;
-    for (std::size_t i = 0; distinct && i < outs.size(); ++i)
-      for (std::size_t j = i + 1; j < outs.size(); ++j)
-        if (std::abs(outs[i].s - outs[j].s) <= tol::kLocusDistinct * loop_.LocalScale(p.s))
-          distinct = false;
-    if (!distinct) {
-      outs.clear();
-      std::vector<Complex> roots = Resolve(e.PostMag());
-      std::sort(roots.begin(), roots.end(),
-                [&](Complex x, Complex y) { return std::abs(x - p.s) < std::abs(y - p.s); });
-      for (std::size_t k = 0; k < roots.size() && static_cast<int>(k) < p.mu; ++k) {
-        const bool real = roots[k].imag() == 0.0;
-        outs.push_back(MakeNode(roots[k], t_post, gain_post, real,
-                                EvaluateCharacteristic(loop_, roots[k], gain_post)));
+    std::vector<int> col;
+    if (mirrored) {
+      for (std::size_t i : in) {
+        outs.push_back(Conjugated(branches_[static_cast<std::size_t>(branches_[i].mirror)].Last()));
+        col.push_back(static_cast<int>(outs.size()) - 1);
       }
-      Note("the branches leaving the breakaway point " + locus::Format(p.s) +
-           " were taken from a full re-solve");
+    } else {
+      OutsAndAssignment(e, p, in, &outs, &col);
     }
-    const std::size_t size = std::max(in.size(), outs.size());
-    std::vector<std::vector<double>> cost(size, std::vector<double>(size, 10.0));
-    for (std::size_t i = 0; i < in.size(); ++i) {
-      const Complex dir_in = p.s - branches_[in[i]].Last().s;
-      for (std::size_t j = 0; j < outs.size(); ++j) {
-        const Complex dir_out = outs[j].s - p.s;
-        cost[i][j] = (dir_in == 0.0 || dir_out == 0.0) ? 0.0 : std::abs(std::arg(dir_out / dir_in));
-      }
-    }
-    const std::vector<int> col = Assign(cost);
     for (std::size_t i = 0; i < in.size(); ++i) {
       const auto j = static_cast<std::size_t>(col[i]);
       if (j >= outs.size()) continue;
@@ -350,7 +401,23 @@ void Tracer::ProcessEvent(const Event& e) {
       b.leave_reach = p.reach / 3.0;
       b.leave_limit = 0.0;
       used[in[i]] = 1;
+      point_of[in[i]] = pk;
+      fresh.emplace_back(in[i], b.nodes.size() - 2);
     }
+  }
+  // The branches through the event leave it on their own: the pairs they were in end there, and
+  // those leaving on conjugate roots of conjugate (or one real) points are paired anew.
+  for (const auto& [i, base] : fresh) {
+    Branch& b = branches_[i];
+    if (b.mirror >= 0) branches_[static_cast<std::size_t>(b.mirror)].mirrored_by = -1;
+    if (b.mirrored_by >= 0) branches_[static_cast<std::size_t>(b.mirrored_by)].mirror = -1;
+    b.mirror = b.mirrored_by = -1;
+  }
+  PairMirrors(fresh);
+  // Symmetric still: every branch off the real axis has its partner.
+  for (const Branch& b : branches_) {
+    if (mirrors_off_) break;
+    if (b.mirror < 0 && b.mirrored_by < 0 && b.Last().s.imag() != 0.0) DissolveMirrors();
   }
 }
 
@@ -380,8 +447,8 @@ TraceOutput Tracer::Run(const std::vector<BreakawayPoint>& breakaways) {
     const Sync sync = syncs[k];
     pending_ = sync.event >= 0 ? &events_[static_cast<std::size_t>(sync.event)] : nullptr;
     const double t_sync = std::log(sync.mag);
-    for (Branch& b : branches_)
-      if (b.active) Advance(b, t_sync, sync.mag);
+    for (std::size_t i = 0; i < branches_.size(); ++i)
+      if (branches_[i].active && branches_[i].mirror < 0) AdvancePair(i, t_sync, sync.mag);
     VerifySegment(t_verified, sync.mag, t_separate);
     t_separate = t_sync;
     t_verified = t_sync;

@@ -80,6 +80,14 @@ struct Branch {
   double leave_reach = 0.0;
   double leave_limit = 0.0;
   BranchEnd end;
+  // Mirror tracing (root_locus_mirror.cpp): a branch with mirror >= 0 is not traced; its nodes
+  // from mirror_base on are the conjugates of branch `mirror`'s from mirror_from on (the node at
+  // each base is the special node both start from, a conjugate pole pair or one real breakaway
+  // point), copied by SyncMirror. mirrored_by: the branch that mirrors this one (-1: none).
+  int mirror = -1;
+  int mirrored_by = -1;
+  std::size_t mirror_base = 0;
+  std::size_t mirror_from = 0;
   const Node& Last() const { return nodes.back(); }
 };
 
@@ -104,6 +112,16 @@ struct Sync {
   int event = -1;
   bool gmax = false;
 };
+
+/// n mirrored in the real axis: its point, tangent, curvature vector and law centre conjugated.
+inline Node Conjugated(const Node& n) {
+  Node m = n;
+  m.s = {n.s.real(), -n.s.imag()};
+  m.v = {n.v.real(), -n.v.imag()};
+  m.a = {n.a.real(), -n.a.imag()};
+  if (n.law) m.law->centre = {n.law->centre.real(), -n.law->centre.imag()};
+  return m;
+}
 
 /// The curvature |Im(conj(v) a)| / |v|^3 of the branch at n (0 at a special node or where v = 0).
 inline double CurvatureOf(Complex v, Complex a) {
@@ -244,12 +262,33 @@ class Tracer {
   std::vector<LocusPoint> OutputPoints(const Branch& b);
   /// Points, gain marks and ends of every branch (root_locus_trace_output.cpp).
   TraceOutput Output(double gmax);
+  /// Mirror tracing (root_locus_mirror.cpp). Pairs the branches of `fresh` ((branch, base):
+  /// the branch's last two nodes are a special node at index base and the first node after it)
+  /// that leave conjugate special nodes on conjugate roots: the one below the real axis becomes
+  /// the mirror of the one above. A non-real branch left without a partner ends mirror tracing
+  /// for the rest of the trace (DissolveMirrors).
+  void PairMirrors(const std::vector<std::pair<std::size_t, std::size_t>>& fresh);
+  /// Copies branch m's mirrored part and state from its primary (conjugated).
+  void SyncMirror(std::size_t m);
+  /// Every mirror becomes a branch traced on its own, and no more pairs are made.
+  void DissolveMirrors();
+  /// Advance for branch i and its mirror (if any, synced after; its steps counted as its own).
+  void AdvancePair(std::size_t i, double t_target, double mag_target);
+  /// The branch traced in place of branch i: its primary if i is a mirror, else i.
+  std::size_t Traced(std::size_t i) const {
+    const int m = branches_[i].mirror;
+    return m >= 0 ? static_cast<std::size_t>(m) : i;
+  }
   void VerifySegment(double t_from, double mag_to, double t_separate_from);
   void Separate(double t_from, double t_to);
   void HardRepair(const std::vector<std::size_t>& dups, double t_prev, double mag_cp, double t_to,
                   double mag_to);
   void Rollback(Branch& b, double t_keep);
   void ProcessEvent(const Event& e);
+  /// The branches leaving the breakaway point p of event e (corrected) and their assignment
+  /// col[i] to the arriving branches in[i] (ProcessEvent).
+  void OutsAndAssignment(const Event& e, const EventPoint& p, const std::vector<std::size_t>& in,
+                         std::vector<Node>* outs, std::vector<int>* col);
   BranchEnd Classify(const Branch& b) const;
 
   const LoopData& loop_;
@@ -264,6 +303,7 @@ class Tracer {
   double escape_gain_ = 0.0;  // signed K* (0: none)
   const Event* pending_ = nullptr;
   int decade_checks_ = 0;
+  bool mirrors_off_ = false;  // set by DissolveMirrors: every branch traced on its own
   // Located points at |K| = 10^decade, by decade: (branch, s), the last check's.
   std::map<int, std::vector<std::pair<std::size_t, Complex>>> marks_;
   std::map<std::string, int> note_count_;

@@ -29,6 +29,15 @@
 // deg N = deg D and lead(D) + K lead(N) vanishes inside the range (finite escape, K* = -d_n/n_n),
 // the branch that leaves to infinity ends at |s| = R_esc and a new branch comes back from infinity.
 //
+// Mirror tracing. D + K N is real, so its roots, and the branches, are symmetric about the real
+// axis. Of two branches that leave conjugate poles (or one real pole or real breakaway point) on
+// conjugate roots only the upper one is traced; the lower one is its mirror image, every node
+// conjugated (a root at the same gain to the same residual, the same step tests passed). At a
+// complex breakaway point below the real axis the branches leave on the conjugates of the ways
+// out at its upper twin. The checkpoints still locate and certify every branch. A repair that
+// moves a branch to a root of a full re-solve, or a non-real branch without a partner, ends
+// mirror tracing for the rest of the trace.
+//
 // Proof of continuity. At every decade of |K| and at every breakaway gain, each branch is located
 // at that gain (Hermite interpolation, Newton). The n located points z_i are then certified by
 // inclusion discs: with the Weierstrass corrections W_i = C(z_i) / (lead(C) prod_{j != i} (z_i -
@@ -126,7 +135,8 @@ struct RootLocusOptions {
   double pole_zero_cancel = tol::kPoleZeroCancel;
   int max_points_per_branch = tol::kLocusMaxPointsPerBranch;
   /// Work bound of the trace (tol::kLocusMaxWork): corrector steps + checkpoints + deg(D) per
-  /// full re-solve. Reaching it stops the trace with diagnostics.complete = false.
+  /// full re-solve (a mirrored branch's steps are not traced, so not counted: see mirror
+  /// tracing above). Reaching it stops the trace with diagnostics.complete = false.
   long max_work = tol::kLocusMaxWork;
   /// Delay loops: at most this many j omega crossings, lowest frequency first.
   int max_delay_crossings = tol::kLocusMaxDelayCrossings;
@@ -211,7 +221,9 @@ struct RootLocusDiagnostics {
   int jumps_detected = 0;
   int jumps_repaired = 0;   ///< by re-tracing with tighter tolerances
   int discontinuities = 0;  ///< jumps that could only be repaired by moving the branch
-  long work = 0;            ///< steps + checkpoints + deg(D) per re-solve (see max_work)
+  /// Steps traced + checkpoints + deg(D) per re-solve (see max_work). steps_accepted and
+  /// steps_rejected count a mirrored branch's steps too (its primary's).
+  long work = 0;
   /// False when the trace stopped at the work bound (RootLocusOptions::max_work), or gave up on a
   /// branch it could not continue (repeated stalls): those branches end where they stopped
   /// (BranchEnd::Kind::kStopped) and why_incomplete says at which gain, or why.
