@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <fstream>
@@ -280,6 +281,36 @@ TEST(PadeTest, PolesAndZerosMatchFiftyDigitValues) {
   }
   // Every [N/N] up to kPadeMaxOrder plus the [M/N] cases of the script.
   EXPECT_GE(checked, 2 * (tol::kPadeMaxOrder + 14));
+}
+
+TEST(PadeTest, RootsOfThePolynomialsAndOfASubstitutedLoopMatchFiftyDigitValues) {
+  // The approximant's polynomials carry the factors of its certified roots: Roots() on them,
+  // and on a loop with the delay substituted, gives the poles and zeros to a few ulps where the
+  // expanded coefficients' roots lose digits (about 1e-5 relative at order 20 from a companion
+  // matrix, see the README's Pade table).
+  int checked = 0;
+  for (int n : {4, 8, 12, 20, 30}) {
+    const auto pole_ref = ReferenceRoots().find({n, n, "pole"});
+    ASSERT_NE(pole_ref, ReferenceRoots().end()) << n;
+    std::vector<LongComplex> zero_ref;
+    for (const auto& z : pole_ref->second) zero_ref.emplace_back(-z.real(), z.imag());
+    const double t = 0.25;
+    const PadeApproximant p = Pade(t, n);
+    EXPECT_LE(MaxRelativeError(p.den.Roots().All(), pole_ref->second, t), 8 * kEps) << n;
+    EXPECT_LE(MaxRelativeError(p.num.Roots().All(), zero_ref, t), 8 * kEps) << n;
+    // 1/(s + 40) with the delay: the approximant's poles and the plant's pole at -40.
+    const TransferFunction g = SubstitutePade(
+        TransferFunction(Polynomial::Constant(1.0), Polynomial::FromAscending({40.0, 1.0}), t), n);
+    std::vector<Complex> poles = g.Den().Roots().All();
+    const auto plant = std::find_if(poles.begin(), poles.end(),
+                                    [](Complex z) { return std::abs(z + 40.0) < 1e-9; });
+    ASSERT_NE(plant, poles.end()) << n;
+    poles.erase(plant);
+    EXPECT_LE(MaxRelativeError(poles, pole_ref->second, t), 8 * kEps) << n;
+    EXPECT_LE(MaxRelativeError(g.Num().Roots().All(), zero_ref, t), 8 * kEps) << n;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
 }
 
 TEST(PadeTest, EveryOrderUpToTheMaximumIsCertified) {

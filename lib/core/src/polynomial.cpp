@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "locus/core/error.hpp"
 #include "locus/core/tolerances.hpp"
@@ -165,6 +167,17 @@ Polynomial operator*(const Polynomial& p, const Polynomial& q) {
     // A constant times a polynomial: the roots, and so the factors, are the other operand's.
     r.factors_ = p.Degree() >= 1 ? p.factors_ : q.factors_;
   }
+  return r;
+}
+
+Polynomial Polynomial::WithFactorsOf(const Polynomial& factored) const {
+  if (factored.Degree() != Degree()) {
+    throw InputError(
+        {.input = "factored", .text = "degree " + std::to_string(factored.Degree())},
+        "the factorisation must have the polynomial's degree " + std::to_string(Degree()));
+  }
+  Polynomial r = *this;
+  r.factors_ = factored.factors_;
   return r;
 }
 

@@ -107,6 +107,11 @@ PadeApproximant MakePade(double delay_s, int num_order, int den_order, const Pad
   for (const auto& r : num_roots.roots) {
     out.zeros.emplace_back(static_cast<double>(-r.real() / t), static_cast<double>(r.imag() / t));
   }
+  // The polynomials carry the factors of these roots (certified to tol::kPadeRootAccuracy):
+  // Roots() on them, or on a product with them (SubstitutePade), gives these roots in closed
+  // form from each real quadratic instead of rooting the expanded coefficients.
+  out.den = out.den.WithFactorsOf(Polynomial::FromRoots(out.poles));
+  if (m > 0) out.num = out.num.WithFactorsOf(Polynomial::FromRoots(out.zeros));
   out.band_rad_s =
       detail::AccurateBandX(m, n, out.phase_error_deg * std::numbers::pi / 180) / delay_s;
   return out;

@@ -86,6 +86,11 @@ class Polynomial {
   /// relative), else InputError. The product is formed with real quadratic factors.
   static Polynomial FromRoots(std::span<const Complex> roots, double leading = 1.0);
   static Polynomial Constant(double c);
+  /// These coefficients with the factorisation of `factored` (a product of the same degree,
+  /// e.g. FromRoots of roots known more accurately than these coefficients give them), which
+  /// Roots() then roots factor by factor; factored's own coefficients are not used. InputError
+  /// when the degrees differ; without factors in `factored`, none are kept.
+  Polynomial WithFactorsOf(const Polynomial& factored) const;
   /// The polynomial s.
   static Polynomial S();
 
