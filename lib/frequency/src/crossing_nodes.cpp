@@ -38,14 +38,35 @@ LOCUS_AVX2_CLONES void SumAllTerms(int n, const double* va, const double* vb, co
   sums[3] = dmax;
 }
 
+// For NodeStore::TermPhaseBracket: d[i] = |vb[i] - va[i]|, and the sums of min(va[i], vb[i]) and
+// max(va[i], vb[i]) (in any order: a few ulp apart).
+LOCUS_AVX2_CLONES void SpreadSums(int n, const double* va, const double* vb, double* d,
+                                  double* sum_min, double* sum_max) {
+  double lo = 0.0;
+  double hi = 0.0;
+#pragma omp simd reduction(+ : lo, hi)
+  for (int i = 0; i < n; ++i) {
+    const double x = va[i];
+    const double y = vb[i];
+    d[i] = std::abs(y - x);
+    lo += y < x ? y : x;  // std::min(x, y)
+    hi += x < y ? y : x;  // std::max(x, y)
+  }
+  *sum_min = lo;
+  *sum_max = hi;
+}
+
 // The per-term values of NodeStore::RegularTerms before the logarithms and arctangents: lm =
 // |jw - r|^2, ph = (w - Im r) / |Re r|, and the derivatives; nonzero when some |jw - r|^2 is below
 // the smallest normal double.
 LOCUS_AVX2_CLONES int TermsBeforeLogs(int n, double w, const double* re, const double* im,
                                       const double* inv_abs_re, double* lm, double* ph, double* dlm,
                                       double* dph) {
-  int tiny = 0;
-#pragma omp simd reduction(| : tiny)
+  // The flag as a double (a max reduction): with an int the loop runs eight terms at a time
+  // (the flags' width) and leaves up to seven to a scalar remainder; with doubles, four, and the
+  // padded rows (NodeStore) leave none.
+  double tiny = 0.0;
+#pragma omp simd reduction(max : tiny)
   for (int i = 0; i < n; ++i) {
     const double x = w - im[i];
     const double d = re[i] * re[i] + x * x;
@@ -54,9 +75,10 @@ LOCUS_AVX2_CLONES int TermsBeforeLogs(int n, double w, const double* re, const d
     const double inv_d = 1.0 / d;
     dlm[i] = x * inv_d;
     dph[i] = -re[i] * inv_d;
-    tiny |= d >= std::numeric_limits<double>::min() ? 0 : 1;
+    const double flag = d >= std::numeric_limits<double>::min() ? 0.0 : 1.0;
+    tiny = tiny < flag ? flag : tiny;  // std::max(tiny, flag)
   }
-  return tiny;
+  return tiny > 0.0 ? 1 : 0;
 }
 
 // After the logarithms and arctangents: the term values, their signed sums (sums[0..1] = ln|L|
@@ -188,16 +210,41 @@ NodeStore::NodeStore(const FrequencyEvaluator& ev)
     : ev_(ev),
       f_(detail::FactorsAccess::Of(ev)),
       n_(static_cast<int>(f_.terms.size())),
+      np_((n_ + kLanes - 1) / kLanes * kLanes),
       log_gain_(std::log(std::abs(f_.gain))) {
   // The terms as arrays (RegularTerms uses them when no term is on the j omega axis).
   regular_ =
       std::none_of(f_.terms.begin(), f_.terms.end(), [](const RootTerm& t) { return t.re == 0.0; });
+  phase_decreasing_ = regular_ && !f_.terms.empty() && f_.root_sum_error <= tol::kRootSumTrust &&
+                      std::all_of(f_.terms.begin(), f_.terms.end(), [](const RootTerm& t) {
+                        return t.sign * t.re > 0.0;  // a zero right, a pole left of the axis
+                      });
   const std::size_t n = f_.terms.size();
-  soa_.resize(kColumns * n);
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::size_t np = static_cast<std::size_t>(np_);
+  soa_.resize(kColumns * np);
+  for (std::size_t i = 0; i < np; ++i) {
+    auto set = [&](Column c, double v) { soa_[static_cast<std::size_t>(c) * np + i] = v; };
+    if (i >= n) {
+      // Padding: the term s - (-1) with sign 0. Every sum below multiplies its values by sign or
+      // gain_sign (0), or takes its differences (vb - va of rows holding 0 * value = +-0): it
+      // adds exactly 0, except where a value is not finite (|jw + 1|^2 overflows, w > 1e154),
+      // and then the sums are not finite and RegularTerms and TermSums fail as they would for
+      // the terms themselves (their |jw - r|^2 overflows there too, the fallbacks take over).
+      // Its derivative extreme half_inv_a is 0, and 1 / |jw + 1|^2 <= 1 is never tiny.
+      set(kRe, -1.0);
+      set(kIm, 0.0);
+      set(kInvAbsRe, 1.0);
+      set(kOffset, 0.0);
+      set(kFlip, 1.0);
+      set(kSign, 0.0);
+      set(kGainSign, 0.0);
+      set(kAbove, 1.0);
+      set(kBelow, -1.0);
+      set(kHalfInvA, 0.0);
+      continue;
+    }
     const RootTerm& t = f_.terms[i];
     const double a = std::abs(t.re);
-    auto set = [&](Column c, double v) { soa_[static_cast<std::size_t>(c) * n + i] = v; };
     set(kRe, t.re);
     set(kIm, t.im);
     set(kInvAbsRe, a > 0.0 ? 1.0 / a : 0.0);
@@ -214,7 +261,7 @@ NodeStore::NodeStore(const FrequencyEvaluator& ev)
 int NodeStore::Add(double w, int side) {
   const int id = static_cast<int>(node_.size());
   const double log_w = std::log(w);
-  data_.resize(static_cast<std::size_t>(id + 1) * 4 * static_cast<std::size_t>(n_));
+  data_.resize(static_cast<std::size_t>(id + 1) * 4 * static_cast<std::size_t>(np_));
   double* lm = Lm(id);
   double* ph = Ph(id);
   double* dlm = Dlm(id);
@@ -239,6 +286,7 @@ int NodeStore::Add(double w, int side) {
       ph[i] *= t.sign;
       dph[i] *= t.sign;
     }
+    for (int i = n_; i < np_; ++i) lm[i] = ph[i] = dlm[i] = dph[i] = 0.0;  // the padding's
   }
   root_lm += sum_lm;
   root_ph += sum_ph;
@@ -257,7 +305,7 @@ int NodeStore::Add(double w, int side) {
 
 bool NodeStore::RegularTerms(double w, double* lm, double* ph, double* dlm, double* dph,
                              double* sum_lm, double* sum_ph) const {
-  const int n = n_;
+  const int n = np_;
   if (TermsBeforeLogs(n, w, Col(kRe), Col(kIm), Col(kInvAbsRe), lm, ph, dlm, dph) != 0) {
     return false;
   }
@@ -273,20 +321,104 @@ bool NodeStore::RegularTerms(double w, double* lm, double* ph, double* dlm, doub
   return true;
 }
 
+Envelope NodeStore::DecreasingPhaseBounds(int a, int b) const {
+  // Each term's signed phase is strictly decreasing in w: s theta with theta = atan((w - Im r) /
+  // |Re r|) increasing for a pole (s = -1) left of the axis, theta = branch - atan((w - Im r) /
+  // Re r) decreasing for a zero (s = +1) right of it; the delay's -w T decreases too, the rest of
+  // the phase is constant. So is the phase, and the nodes' values are its root sums (trusted): on
+  // [W(a), W(b)] it lies in [Phase(b), Phase(a)] and its derivative is negative. This is the
+  // envelope TermBounds and AddOriginAndDelay give (up = 0, down = the sum of the terms'
+  // decreases and the delay's, which is Phase(a) - Phase(b), to rounding: some ulps, far below
+  // tol::kEnvelopeSlack) without the pass over the terms. dmin is not known (-inf, a valid
+  // bound); dmax is any negative number (the derivative is below 0; the search asks no more of
+  // it than its sign). down is kept above 0 (a strictly decreasing phase is never constant on
+  // an interval, even when its ends round to one value).
+  Envelope e;
+  e.up = 0.0;
+  e.down = std::max(Phase(a) - Phase(b), std::numeric_limits<double>::denorm_min());
+  e.dmin = -std::numeric_limits<double>::infinity();
+  e.dmax = -std::numeric_limits<double>::denorm_min();
+  return e;
+}
+
 Envelope NodeStore::TermBounds(Kind kind, int a, int b) const {
   double sums[4];
   if (kind == Kind::kGain) {
-    SumGainTerms(n_, Lm(a), Lm(b), Dlm(a), Dlm(b), Col(kAbove), Col(kBelow), Col(kGainSign),
+    SumGainTerms(np_, Lm(a), Lm(b), Dlm(a), Dlm(b), Col(kAbove), Col(kBelow), Col(kGainSign),
                  Col(kHalfInvA), W(a), W(b), sums);
   } else {
-    SumAllTerms(n_, Ph(a), Ph(b), Dph(a), Dph(b), sums);
+    SumAllTerms(np_, Ph(a), Ph(b), Dph(a), Dph(b), sums);
   }
   return Envelope{sums[0], sums[1], sums[2], sums[3]};
 }
 
+bool NodeStore::TermPhaseBracket(int a, int b, double w, double* lo, double* hi) const {
+  // Each term's phase theta_i is monotone in w wherever Re r_i != 0 and constant between the
+  // axis roots where Re r_i = 0 (no interval between nodes holds one inside: the chains are cut
+  // there, and a node at one holds the one-sided limit towards the interval). So for w in
+  // [W(a), W(b)] the signed term lies between its values in the rows of a and b, computed within
+  // a few ulp (vector_math.hpp); the terms whose rows differ most are evaluated at w instead
+  // (std::atan, within an ulp), until the other terms' spread is at most 3 pi/4. The sum then
+  // lies in [*lo, *hi] up to rounding (some 1e-15 per term, far below tol::kEnvelopeSlack, which
+  // widens the bracket). The choice of terms and the others' bounds depend on a and b only:
+  // kept for the next call with the same nodes (a crossing's refinement asks several times).
+  constexpr double kSpread = 0.75 * kPi;  // the others' spread, at most
+  PhaseBracketPlan& plan = plan_;
+  if (plan.a != a || plan.b != b) {
+    plan.a = a;
+    plan.b = b;
+    plan.ok = false;
+    plan.count = 0;
+    const double* pa = Ph(a);
+    const double* pb = Ph(b);
+    scratch_.resize(static_cast<std::size_t>(np_));
+    double* spreads = scratch_.data();  // |row b - row a| per term, -1 once chosen
+    double sum_min = 0.0;
+    double sum_max = 0.0;
+    SpreadSums(np_, pa, pb, spreads, &sum_min, &sum_max);
+    double spread = sum_max - sum_min;
+    while (!(spread <= kSpread) && plan.count < PhaseBracketPlan::kMost) {
+      // The term not yet chosen whose rows differ most.
+      int best = -1;
+      double best_d = 0.0;
+      for (int i = 0; i < n_; ++i) {
+        if (spreads[i] > best_d) {
+          best = i;
+          best_d = spreads[i];
+        }
+      }
+      if (best < 0 || f_.terms[static_cast<std::size_t>(best)].re == 0.0) return false;
+      spreads[best] = -1.0;
+      plan.chosen[plan.count++] = best;
+      sum_min -= std::min(pa[best], pb[best]);
+      sum_max -= std::max(pa[best], pb[best]);
+      spread = sum_max - sum_min;
+    }
+    if (!(spread <= kSpread) || !std::isfinite(spread)) return false;
+    plan.rest_min = sum_min;
+    plan.rest_max = sum_max;
+    plan.ok = true;
+  }
+  if (!plan.ok || !(W(a) <= w && w <= W(b))) return false;
+  double exact = 0.0;
+  const double* im = Col(kIm);
+  const double* inv_abs_re = Col(kInvAbsRe);
+  const double* offset = Col(kOffset);
+  const double* flip = Col(kFlip);
+  const double* sign = Col(kSign);
+  for (int j = 0; j < plan.count; ++j) {
+    const int i = plan.chosen[j];
+    exact += sign[i] * (offset[i] + flip[i] * std::atan((w - im[i]) * inv_abs_re[i]));
+  }
+  const double slack = tol::kEnvelopeSlack;
+  *lo = exact + plan.rest_min - slack;
+  *hi = exact + plan.rest_max + slack;
+  return *hi - *lo < kPi && std::isfinite(*lo) && std::isfinite(*hi);
+}
+
 bool NodeStore::TermSums(double w, double* sums) const {
   if (!regular_) return false;
-  const std::size_t n = static_cast<std::size_t>(n_);
+  const std::size_t n = static_cast<std::size_t>(np_);
   scratch_.resize(4 * n);
   double* lm = scratch_.data();
   double* ph = lm + n;
@@ -295,7 +427,7 @@ bool NodeStore::TermSums(double w, double* sums) const {
   // RegularTerms without its logarithms (the magnitude rows are not summed here): it fails
   // exactly where these steps do, as its sum of logarithms is not finite exactly when some
   // |jw - r|^2 is not (the logarithm of a finite normal double is at most 710 in size).
-  const int count = n_;
+  const int count = np_;
   if (TermsBeforeLogs(count, w, Col(kRe), Col(kIm), Col(kInvAbsRe), lm, ph, dlm, dph) != 0) {
     return false;
   }
@@ -322,17 +454,17 @@ bool NodeStore::TermSums(double w, double* sums) const {
 bool NodeStore::TermSlopes(double w, double* slopes, double* curvatures) const {
   if (!regular_) return false;
   if (curvatures) {
-    TermSlopeAndCurvatureSums(n_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), slopes,
+    TermSlopeAndCurvatureSums(np_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), slopes,
                               curvatures);
   } else {
-    TermSlopeSums(n_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), slopes);
+    TermSlopeSums(np_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), slopes);
   }
   return true;
 }
 
 bool NodeStore::TermCurvatures(double w, double* curvatures) const {
   if (!regular_) return false;
-  TermCurvatureSums(n_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), curvatures);
+  TermCurvatureSums(np_, w, Col(kRe), Col(kIm), Col(kSign), Col(kGainSign), curvatures);
   return true;
 }
 

@@ -38,7 +38,10 @@ void SumTerms(int n, const double* va, const double* vb, const double* da, const
   double down = 0.0;
   double dmin = 0.0;
   double dmax = 0.0;
+  // Tests that include this header are built without -fopenmp-simd (an unknown pragma there).
+#if !defined(LOCUS_NO_OMP_SIMD_PRAGMAS)
 #pragma omp simd reduction(+ : up, down, dmin, dmax)
+#endif
   for (int i = 0; i < n; ++i) {
     const bool keep = !skip(i);  // a skipped term may be infinite at b: selected, not scaled
     const double d = keep ? vb[i] - va[i] : 0.0;
@@ -80,11 +83,14 @@ using UninitDoubles = std::vector<double, DefaultInitAllocator<double>>;
 // Frequencies with the per-term values the bounds are made of.
 class NodeStore {
  public:
+  // The arrays' lengths are multiples of this (AVX2's four doubles).
+  static constexpr int kLanes = 4;
+
   explicit NodeStore(const FrequencyEvaluator& ev);
 
   void Reserve(std::size_t nodes) {
     node_.reserve(nodes);
-    data_.reserve(nodes * 4 * static_cast<std::size_t>(n_));
+    data_.reserve(nodes * 4 * static_cast<std::size_t>(np_));
   }
 
   int Add(double w, int side);
@@ -112,6 +118,12 @@ class NodeStore {
   // RegularTerms is.
   bool TermSums(double w, double* sums) const;
 
+  // A bracket [*lo, *hi] of the per-term sum of arg L (the rational part without the gain's
+  // sign and the origin's quarter turns, as TermSums' sums[0]) at w in [W(a), W(b)], narrower
+  // than pi, from the rows of a and b and a few terms evaluated at w; false when none is found
+  // that way (then TermSums). See the definition for the argument.
+  bool TermPhaseBracket(int a, int b, double w, double* lo, double* hi) const;
+
   double W(int i) const { return node_[static_cast<std::size_t>(i)].w; }
   double T(int i) const { return node_[static_cast<std::size_t>(i)].t; }  ///< ln W(i)
   int Side(int i) const { return node_[static_cast<std::size_t>(i)].side; }
@@ -134,6 +146,7 @@ class NodeStore {
     return e;
   }
   Envelope Bounds(Kind kind, int a, int b) const {
+    if (kind == Kind::kPhase && phase_decreasing_) return DecreasingPhaseBounds(a, b);
     Envelope e = TermBounds(kind, a, b);
     AddOriginAndDelay(kind, a, b, &e);
     return e;
@@ -174,22 +187,32 @@ class NodeStore {
   int TermCount() const { return n_; }
 
  private:
-  double* Lm(int i) { return data_.data() + static_cast<std::size_t>(i) * 4 * n_; }
-  double* Ph(int i) { return Lm(i) + n_; }
-  double* Dlm(int i) { return Lm(i) + 2 * n_; }
-  double* Dph(int i) { return Lm(i) + 3 * n_; }
-  const double* Lm(int i) const { return data_.data() + static_cast<std::size_t>(i) * 4 * n_; }
-  const double* Ph(int i) const { return Lm(i) + n_; }
-  const double* Dlm(int i) const { return Lm(i) + 2 * n_; }
-  const double* Dph(int i) const { return Lm(i) + 3 * n_; }
+  // Bounds(kPhase) when every term's phase decreases (phase_decreasing_): see the definition.
+  Envelope DecreasingPhaseBounds(int a, int b) const;
+
+  // A node's rows: np_ values each, the terms' first, then the padding's zeros (kLanes).
+  double* Lm(int i) { return data_.data() + static_cast<std::size_t>(i) * 4 * np_; }
+  double* Ph(int i) { return Lm(i) + np_; }
+  double* Dlm(int i) { return Lm(i) + 2 * np_; }
+  double* Dph(int i) { return Lm(i) + 3 * np_; }
+  const double* Lm(int i) const { return data_.data() + static_cast<std::size_t>(i) * 4 * np_; }
+  const double* Ph(int i) const { return Lm(i) + np_; }
+  const double* Dlm(int i) const { return Lm(i) + 2 * np_; }
+  const double* Dph(int i) const { return Lm(i) + 3 * np_; }
 
   const FrequencyEvaluator& ev_;
   const LoopFactors& f_;
-  int n_;
+  int n_;   // the terms
+  int np_;  // n_ rounded up to a multiple of kLanes: the length of the arrays and rows
   double log_gain_;
-  bool regular_ = false;           // no j omega axis term: RegularTerms applies
-  mutable UninitDoubles scratch_;  // TermSums' rows (4 n_)
-  // The terms as arrays, one column of n_ values per Column (see the constructor).
+  bool regular_ = false;  // no j omega axis term: RegularTerms applies
+  // Every term's signed phase decreases in w (poles in the left half-plane, zeros in the right
+  // one; none on the j omega axis) and the nodes take the root sums (tol::kRootSumTrust).
+  bool phase_decreasing_ = false;
+  mutable UninitDoubles scratch_;  // TermSums' rows (4 np_)
+  // The terms as arrays, one column of np_ values per Column (see the constructor): the n_
+  // terms, then padding terms whose every contribution to a sum is exactly 0 (sign 0), so that
+  // the vectorised loops run over whole vectors without a scalar remainder.
   enum Column {
     kRe,
     kIm,
@@ -203,7 +226,7 @@ class NodeStore {
     kHalfInvA,  // 1/(2 |re|), that extreme's size (0 for re = 0)
     kColumns
   };
-  const double* Col(Column c) const { return soa_.data() + static_cast<std::size_t>(c) * n_; }
+  const double* Col(Column c) const { return soa_.data() + static_cast<std::size_t>(c) * np_; }
   UninitDoubles soa_;
   struct Node {  // a node's frequency, ln of it, side (Add) and values of ln|L| and arg L
     double w;
@@ -213,6 +236,18 @@ class NodeStore {
     int side;
   };
   std::vector<Node> node_;
+  // TermPhaseBracket's choice for the nodes a, b: the terms evaluated at w and the others' bounds.
+  struct PhaseBracketPlan {
+    static constexpr int kMost = 6;  // terms evaluated at w, at most
+    int a = -1;
+    int b = -1;
+    bool ok = false;
+    int count = 0;
+    int chosen[kMost] = {};
+    double rest_min = 0.0;
+    double rest_max = 0.0;
+  };
+  mutable PhaseBracketPlan plan_;
   UninitDoubles data_;
   double max_correction_ = 0.0;
 };

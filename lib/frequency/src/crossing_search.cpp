@@ -42,9 +42,11 @@ class Search {
   // bracket's end values): its branch then follows from the principal value alone. Else
   // rational_lo..rational_hi, when narrower than pi, brackets the rational part's phase, arg L +
   // w T, which then follows from the principal value (the delay's part -w T is exact).
+  // node_a < node_b: nodes around w whose rows may bracket the phase (NodeStore::TermPhaseBracket)
+  // when the brackets above are too wide.
   Point EvaluateAt(double w, bool magnitude, bool phase, bool dgain, bool dphase,
                    double phase_lo = 0.0, double phase_hi = kTwoPi, double rational_lo = 0.0,
-                   double rational_hi = kTwoPi) const;
+                   double rational_hi = kTwoPi, int node_a = -1, int node_b = -1) const;
   // monotone: f is proven monotone on [a, b] (then its values between the bracket's ends lie
   // between theirs).
   void Refine(Kind kind, int a, int b, double level, double ga, double gb, bool monotone);
@@ -68,7 +70,7 @@ class Search {
 // ln|L|, the unwrapped phase and their derivatives in t = ln w at w, as far as asked for.
 Search::Point Search::EvaluateAt(double w, bool magnitude, bool phase, bool dgain, bool dphase,
                                  double phase_lo, double phase_hi, double rational_lo,
-                                 double rational_hi) const {
+                                 double rational_hi, int node_a, int node_b) const {
   Point p{JwResponse(ev_.Loop(), w)};
   if (magnitude) p.log_magnitude = p.response.LogMagnitude();
   const double principal = phase ? p.response.Phase() : 0.0;
@@ -79,6 +81,20 @@ Search::Point Search::EvaluateAt(double w, bool magnitude, bool phase, bool dgai
     phase = false;
   } else if (phase && rational_hi - rational_lo < kPi) {
     const double mid = 0.5 * (rational_lo + rational_hi);
+    const double wt = w * f_.delay_s;
+    p.phase_rad = mid + Remainder2Pi(principal + wt - mid) - wt;
+    phase = false;
+  } else if (double lo = 0.0, hi = 0.0; phase && node_a >= 0 &&
+                                        f_.root_sum_error <= tol::kRootSumTrust &&
+                                        nodes_.TermPhaseBracket(node_a, node_b, w, &lo, &hi)) {
+    // The rational part's phase, arg L + w T, is c + the per-term sum, bracketed in [lo, hi]
+    // (narrower than pi); the root sums are trusted (tol::kRootSumTrust), so arg L(jw) is within
+    // tol::kEnvelopeSlack of them (as for the nodes' values): within pi/2 of mid, the branch of
+    // the principal value nearest mid is its own, the one TermSums' path below takes (nearest the
+    // root sum at w); the value from the principal one and mid instead of the root sum (the same
+    // to rounding).
+    const double c = (f_.gain < 0.0 ? kPi : 0.0) + 0.5 * kPi * f_.OriginOrder();
+    const double mid = c + 0.5 * (lo + hi);
     const double wt = w * f_.delay_s;
     p.phase_rad = mid + Remainder2Pi(principal + wt - mid) - wt;
     phase = false;
@@ -159,6 +175,12 @@ double HermiteStart(double ga, double gb, double da, double db, double h) {
     if (v == 0.0) break;
     ((v < 0.0) == (ga < 0.0) ? lo : hi) = u;
     const double dv = c1 + u * (2.0 * c2 + 3.0 * u * c3);
+    if (dv != 0.0 && std::abs(v / dv) <= 1e-14) {
+      // Newton's step is below the tolerance: u is the root to it, even when u - v / dv rounds
+      // onto a bracket end (bisecting towards that end would take some 40 halvings).
+      u = std::clamp(u - v / dv, lo, hi);
+      break;
+    }
     double next = dv != 0.0 ? u - v / dv : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     const double step = std::abs(next - u);
@@ -228,7 +250,7 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
   double extrapolate = 0.0;  // the step past the last point evaluated (stopped early)
   for (int it = 0; it < 100; ++it) {
     p = EvaluateAt(std::exp(t), gain, !gain || phase_each, true, true, bracket_lo(), bracket_hi(),
-                   rational_lo, rational_hi);
+                   rational_lo, rational_hi, a, b);
     const double g = (gain ? p.log_magnitude : p.phase_rad) - level;
     const double dg = gain ? p.dlog_magnitude_dt : p.dphase_dt;
     const double d2g = gain ? p.d2log_magnitude_dt2 : p.d2phase_dt2;
@@ -309,7 +331,7 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
   if (!converged || (gain && !phase_each)) {
     // The phase at a gain crossing whose bracket is too wide; after 100 steps, the last point.
     p = EvaluateAt(c.omega_rad_s, gain, true, false, false, bracket_lo(), bracket_hi(), rational_lo,
-                   rational_hi);
+                   rational_hi, a, b);
     extrapolate = 0.0;  // evaluated at the crossing itself
   }
   // Carried past the last point by the step, to second order (extrapolate = 0: the point itself).
