@@ -185,6 +185,13 @@ std::optional<RootsResult> CertifiedRoots(const Polynomial& p);
 /// on the expanded B is cheap). `b` is the expanded B (start points).
 std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop,
                                                             const Polynomial& b);
+/// The same iteration from the given starts (deg B of them), at any degree; empty when it fails.
+std::optional<std::vector<Complex>> CertifiedBreakawayRootsFrom(const LoopData& loop,
+                                                                std::vector<Complex> starts);
+/// Starting values for CertifiedBreakawayRoots (deg = deg B of them, or empty): `local`, each
+/// pole's or zero's own balance point where that is near it; else a tenth of the way toward the
+/// nearest other pole or zero (the rule before session 19). See root_locus_roots.cpp.
+std::vector<Complex> BreakawayStarts(const LoopData& loop, int deg, bool local);
 /// CertifiedRoots from degree 12 on for a polynomial without a known factorisation, else (and
 /// when it fails: multiple roots, clusters) Polynomial::Roots without leading trim.
 RootsResult LocusRoots(const Polynomial& p);

@@ -1,0 +1,186 @@
+// The Aberth-Ehrlich core of the root-locus unit's certified root finders (root_locus_roots.cpp:
+// expanded polynomials; root_locus_breakaway_roots.cpp: the breakaway polynomial from the
+// factors): the sweeps, the inclusion discs (the theorem is in root_locus_roots.cpp), the real and
+// conjugate structure they decide, and the polish. Private to those two files.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "root_locus_detail.hpp"
+
+namespace locus::detail::aberth {
+
+inline constexpr double kEps = std::numeric_limits<double>::epsilon();
+inline constexpr int kAberthSweeps = 60;
+// Below this degree the companion eigenvalues of Polynomial::Roots are cheap and stay the method
+// (its results are the ones the unit's closed-form tests were written against); from it on the
+// O(n^3) eigenvalues dominate the locus and the O(n^2)-per-sweep certified iteration is used.
+inline constexpr int kCertifiedMinDegree = 12;
+
+/// Initial points on circles whose radii come from the upper convex hull of (k, log|a_k|)
+/// (Bini's Newton-polygon start), rotated off the real axis; a = ascending coefficients.
+std::vector<Complex> StartPoints(const std::vector<double>& a);
+
+// One root-finding problem for the Aberth-Ehrlich core: `evaluate(z)` gives a value v with
+// v.ok (f/f' usable), v.ratio = f/f', v.converged (f at its rounding level) and v.backward (a
+// scale-free size of f, for the polish), plus what `weierstrass(z, i, v)` needs of f at z[i] for
+// the bound of |W_i|. The callables are template parameters (inlined, no std::function); each
+// evaluation is used for everything it gives (the polish's residual and step, the discs' |f|).
+template <class Evaluate, class Weierstrass>
+struct AberthProblem {
+  int degree = 0;
+  Evaluate evaluate;
+  Weierstrass weierstrass;
+};
+
+// The points' disc radii and the evaluations at the points.
+template <class Value>
+struct Solved {
+  std::vector<double> radius;
+  /// at[i] = evaluate(z[i]), or for the mirrored point of a conjugate pair its partner's
+  /// evaluation (the same moduli: the backward error)
+  std::vector<Value> at;
+};
+
+// z and w the same double pair (signed zeros told apart): an evaluation at one is one at the other.
+inline bool SamePoint(Complex z, Complex w) {
+  return z.real() == w.real() && z.imag() == w.imag() &&
+         std::signbit(z.real()) == std::signbit(w.real()) &&
+         std::signbit(z.imag()) == std::signbit(w.imag());
+}
+
+// Aberth-Ehrlich sweeps (Gauss-Seidel order) from `z`, then the inclusion discs, the real and
+// conjugate structure decided by the discs, and the discs checked again at the values returned.
+// Returns the disc radii and the evaluations at the points (z updated), or nothing.
+// Not inlined into its caller (one call site per problem; inlined, GCC's code for the sweeps
+// took about 2k instructions more a call on row 6).
+template <class Problem>
+[[gnu::noinline]] auto SolveCertified(const Problem& p, std::vector<Complex>* zp)
+    -> std::optional<Solved<decltype(p.evaluate(Complex()))>> {
+  using Value = decltype(p.evaluate(Complex()));
+  std::vector<Complex>& z = *zp;
+  const int n = p.degree;
+  if (static_cast<int>(z.size()) != n || n < 2) return std::nullopt;
+  std::vector<char> done(z.size(), 0);
+  int left = n;
+  for (int sweep = 0; sweep < kAberthSweeps && left > 0; ++sweep) {
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      if (done[i]) continue;
+      const Value v = p.evaluate(z[i]);
+      if (!v.ok) return std::nullopt;
+      const Complex ratio = v.ratio;
+      double sr = 0.0, si = 0.0;  // sum_{j != i} 1 / (z_i - z_j), in real arithmetic
+      for (std::size_t j = 0; j < z.size(); ++j) {
+        if (j == i) continue;
+        const double dr = z[i].real() - z[j].real(), di = z[i].imag() - z[j].imag();
+        const double inv = 1.0 / (dr * dr + di * di);
+        sr += dr * inv;
+        si -= di * inv;
+      }
+      const Complex step = ratio / (1.0 - ratio * Complex(sr, si));
+      if (!std::isfinite(step.real()) || !std::isfinite(step.imag())) return std::nullopt;
+      z[i] -= step;
+      if (v.converged || Modulus(step) <= 2.0 * kEps * Modulus(z[i])) {
+        done[i] = 1;
+        --left;
+      }
+    }
+  }
+  if (left > 0) return std::nullopt;
+  Solved<Value> out;
+  std::vector<double>& radius = out.radius;
+  std::vector<Value>& at = out.at;
+  radius.resize(z.size());
+  at.reserve(z.size());
+  std::vector<Complex> at_point = z;  // where at[i] was evaluated
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    at.push_back(p.evaluate(z[i]));
+    radius[i] = n * p.weierstrass(z, i, at[i]);
+  }
+  if (!DiscsDisjoint(z, radius)) return std::nullopt;
+  // Real coefficients: the conjugate of the root in disc i lies in the mirrored disc. A disc
+  // that meets the real axis and whose mirror image meets no other disc holds a real root; a
+  // disc whose mirror image meets exactly one other disc (and not itself) holds one of a
+  // conjugate pair with that disc. Anything else is left to Polynomial::Roots.
+  std::vector<int> partner(z.size(), -2);
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    const Complex m = std::conj(z[i]);
+    int hits = 0, other = -1;
+    for (std::size_t j = 0; j < z.size(); ++j) {
+      if (j == i) continue;
+      if (Modulus(m - z[j]) <= (radius[i] + radius[j]) * (1.0 + 4.0 * kEps)) {
+        ++hits;
+        other = static_cast<int>(j);
+      }
+    }
+    const bool meets_axis = std::abs(z[i].imag()) <= radius[i] * (1.0 + 4.0 * kEps);
+    if (hits == 0 && meets_axis) {
+      partner[i] = -1;
+    } else if (hits == 1 && !meets_axis) {
+      partner[i] = other;
+    } else {
+      return std::nullopt;
+    }
+  }
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    if (partner[i] >= 0 && partner[static_cast<std::size_t>(partner[i])] != static_cast<int>(i))
+      return std::nullopt;
+  }
+  // Newton while the residual decreases (in real arithmetic for a real root; a complex root's
+  // partner is then its exact conjugate). The evaluation at a point gives both its residual and
+  // the step from it, and the one at the point kept serves the discs below. A complex root's
+  // point stays above the real axis (its disc does not meet the axis), so that its partner,
+  // set to its conjugate, is below it and not polished in turn: the upper points reach the
+  // polish at their own round-one evaluation (at[i] is evaluate(z[i]) there).
+  auto polish = [&](Complex x, Value v, bool real, Complex* x_out, Value* v_out) {
+    for (int it = 0; it < 3 && v.backward > 0.0; ++it) {
+      if (!v.ok) break;
+      const Complex next = real ? Complex(x.real() - v.ratio.real()) : x - v.ratio;
+      if (!real && !(next.imag() > 0.0)) break;
+      const Value vn = p.evaluate(next);
+      if (!(vn.backward < v.backward)) break;
+      x = next;
+      v = vn;
+    }
+    *x_out = x;
+    *v_out = v;
+  };
+  std::vector<int> mirror(z.size(), -1);  // z[i] = conj(z[mirror[i]]) exactly, when >= 0
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    if (partner[i] == -1) {
+      const Complex x = z[i].real();
+      polish(x, p.evaluate(x), true, &z[i], &at[i]);
+      at_point[i] = z[i];
+    } else if (z[i].imag() > 0.0) {
+      polish(z[i], at[i], false, &z[i], &at[i]);
+      at_point[i] = z[i];
+      mirror[i] = -1;
+      const std::size_t k = static_cast<std::size_t>(partner[i]);
+      z[k] = std::conj(z[i]);
+      mirror[k] = static_cast<int>(i);
+    }
+  }
+  // The discs at the values returned. These points are closed under conjugation (each real or
+  // the exact conjugate of its partner), and f is real, so for z_k = conj(z_i)
+  //   f(z_k) = conj f(z_i) and prod_{j != k} (z_k - z_j) = conj prod_{j != i} (z_i - z_j)
+  // (the other points are the conjugates of the other points): W_k = conj W_i, and the rigorous
+  // bound n |W_i| of disc i is one of disc k too. So the mirrored point of each pair takes its
+  // partner's radius (and evaluation, whose moduli are the same) without an evaluation of its own.
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    if (mirror[i] >= 0) continue;
+    if (!SamePoint(at_point[i], z[i])) at[i] = p.evaluate(z[i]);
+    radius[i] = n * p.weierstrass(z, i, at[i]);
+  }
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    if (mirror[i] < 0) continue;
+    radius[i] = radius[static_cast<std::size_t>(mirror[i])];
+    at[i] = at[static_cast<std::size_t>(mirror[i])];
+  }
+  if (!DiscsDisjoint(z, radius)) return std::nullopt;
+  return out;
+}
+
+}  // namespace locus::detail::aberth
