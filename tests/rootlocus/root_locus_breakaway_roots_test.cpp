@@ -10,16 +10,13 @@
 
 #include "locus/core/tolerances.hpp"
 #include "locus/rootlocus/root_locus.hpp"
+#include "root_distance.hpp"
 #include "root_locus_detail.hpp"
 
 namespace locus {
 namespace {
 
-double Nearest(Complex z, const std::vector<Complex>& roots) {
-  double d = INFINITY;
-  for (Complex r : roots) d = std::min(d, std::abs(z - r));
-  return d;
-}
+using testing::Nearest;
 
 std::vector<Complex> Pair(double w, double zeta) {
   const Complex p(-zeta * w, w * std::sqrt(1.0 - zeta * zeta));

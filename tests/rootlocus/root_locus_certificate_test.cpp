@@ -9,17 +9,13 @@
 
 #include "locus/core/tolerances.hpp"
 #include "locus/rootlocus/root_locus.hpp"
+#include "root_distance.hpp"
 #include "root_locus_detail.hpp"
 
 namespace locus {
 namespace {
 
-// Distance from z to the nearest of the known roots.
-double Nearest(Complex z, const std::vector<Complex>& roots) {
-  double d = INFINITY;
-  for (Complex r : roots) d = std::min(d, std::abs(z - r));
-  return d;
-}
+using testing::Nearest;
 
 TEST(RootLocusCertificate, DisjointDiscsContainTheKnownRoots) {
   // (s + 1)(s + 2)(s^2 + s + 4.25): roots -1, -2, -0.5 +- 2j; points off by 1e-6.

@@ -1,5 +1,5 @@
-// Accepting computed roots by their distance to roots known by construction (shared by the core
-// and frequency tests).
+// Accepting computed roots by their distance to roots known by construction (shared by the core,
+// frequency and root-locus tests).
 #pragma once
 
 #include <algorithm>
@@ -20,6 +20,13 @@ inline double WorstRelativeDistance(const std::vector<std::complex<double>>& wan
     worst = std::max(worst, best);
   }
   return worst;
+}
+
+/// The distance from z to the nearest of `roots` (infinity when there are none).
+inline double Nearest(std::complex<double> z, const std::vector<std::complex<double>>& roots) {
+  double d = INFINITY;
+  for (const std::complex<double>& r : roots) d = std::min(d, std::abs(z - r));
+  return d;
 }
 
 }  // namespace locus::testing
