@@ -134,28 +134,28 @@ std::vector<Complex> ConditionedStarts(std::span<const Complex> given) {
   return z;
 }
 
-// The Newton ratios of a sweep at once (NewtonRatios), for the members not done: a Gauss-Seidel
-// sweep changes z[i] only at i's own turn, so each value is the one the turn would evaluate.
+template <bool kIndexed>
+void NewtonRatiosAt(std::span<const double> q, double lead, const Complex* z,
+                    const std::size_t* which, std::size_t count, Newton* out);
+
+// The Newton ratios of a sweep at once (NewtonRatiosAt), for the members not done: a
+// Gauss-Seidel sweep changes z[i] only at i's own turn, so each value is the one the turn would
+// evaluate. Evaluated where they are and stored by index (no copies of the points or results).
 class SweepRatios {
  public:
-  explicit SweepRatios(std::size_t m) : nr_(m), points_(m), which_(m), batch_(m) {}
+  explicit SweepRatios(std::size_t m) : nr_(m), which_(m) {}
   void Compute(std::span<const double> q, const std::vector<Complex>& z, const char* done) {
     std::size_t count = 0;
     for (std::size_t i = 0; i < z.size(); ++i) {
-      if (done[i]) continue;
-      points_[count] = z[i];
-      which_[count++] = i;
+      if (!done[i]) which_[count++] = i;
     }
-    NewtonRatios(q, 1.0, std::span<const Complex>(points_.data(), count), batch_.data());
-    for (std::size_t k = 0; k < count; ++k) nr_[which_[k]] = batch_[k];
+    NewtonRatiosAt<true>(q, 1.0, z.data(), which_.data(), count, nr_.data());
   }
   const Newton& operator[](std::size_t i) const { return nr_[i]; }
 
  private:
   SmallBuffer<Newton, 32> nr_;
-  SmallBuffer<Complex, 32> points_;
   SmallBuffer<std::size_t, 32> which_;
-  SmallBuffer<Newton, 32> batch_;
 };
 
 bool Iterate(std::span<const double> q, std::vector<Complex> z, std::vector<Complex>* roots) {
@@ -199,21 +199,32 @@ bool Iterate(std::span<const double> q, std::vector<Complex> z, std::vector<Comp
   return true;
 }
 
+// The lanes of SymmetricAberthSum's loop: its arrays are padded to a multiple of them.
+constexpr std::size_t kSumLanes = 4;
+
 // sum over j != i of 1/(z - x_j) plus, for j >= reals, 1/(z - conj(x_j)) (an upper member's
-// mirror image, z's own one included), z = zr + j zim, x_j = xr[j] + j xi[j]. Summed in any order.
-LOCUS_AVX2_CLONES Complex SymmetricAberthSum(int m, int reals, int i, double zr, double zim,
+// mirror image, z's own one included), z = zr + j zim, x_j = xr[j] + j xi[j], over j < width (m
+// rounded up to a multiple of kSumLanes). direct[j] is 1 for j < m except 0 at j = i (the caller
+// sets it) and for the padding, mirrored[j] 1 for reals <= j < m and 0 elsewhere. Summed in any
+// order. Branch-free: an excluded term is 0 / (its denominator + 1), an included one 1 / its
+// denominator exactly (a division under a condition does not vectorise, it could trap); the
+// bounds as weight arrays (a bound `j >= reals` in the loop makes the compiler split it in two
+// short ones, an index comparison takes 8 lanes of int or scalar int64 conversions) and the
+// padding keep the whole sum in one 4-lane vector loop.
+LOCUS_AVX2_CLONES Complex SymmetricAberthSum(std::ptrdiff_t width, const double* direct,
+                                             const double* mirrored, double zr, double zim,
                                              const double* xr, const double* xi) {
   double sr = 0.0;
   double si = 0.0;
 #pragma omp simd reduction(+ : sr, si)
-  for (int j = 0; j < m; ++j) {
+  for (std::ptrdiff_t j = 0; j < width; ++j) {
     const double dr = zr - xr[j];
     const double d1 = zim - xi[j];
     const double d2 = zim + xi[j];
-    const bool direct = j != i;
-    const bool mirror = j >= reals;
-    const double inv1 = direct ? 1.0 / (dr * dr + d1 * d1) : 0.0;
-    const double inv2 = mirror ? 1.0 / (dr * dr + d2 * d2) : 0.0;
+    const double w1 = direct[j];
+    const double w2 = mirrored[j];
+    const double inv1 = w1 / (dr * dr + d1 * d1 + (1.0 - w1));
+    const double inv2 = w2 / (dr * dr + d2 * d2 + (1.0 - w2));
     sr += dr * (inv1 + inv2);
     si -= d1 * inv1 + d2 * inv2;
   }
@@ -232,13 +243,19 @@ bool IterateSymmetric(std::span<const double> q, int reals, int max_sweeps,
   const int n = static_cast<int>(q.size());
   if (n < 1 || q[0] == 0.0 || reals + 2 * (m - reals) != n) return false;
   SmallBuffer<char, 64> done_buffer(z.size());
-  SmallBuffer<double, 64> parts(2 * z.size());  // z as arrays, for the vectorised sums
+  // z as arrays for the vectorised sums, padded to whole vectors (zero: value-initialized).
+  const std::size_t width = (z.size() + kSumLanes - 1) / kSumLanes * kSumLanes;
+  SmallBuffer<double, 128> parts(4 * width);
   char* const done = done_buffer.data();
   double* const xr = parts.data();
-  double* const xi = xr + z.size();
+  double* const xi = xr + width;
+  double* const direct = xi + width;
+  double* const mirrored = direct + width;
   for (std::size_t j = 0; j < z.size(); ++j) {
     xr[j] = z[j].real();
     xi[j] = z[j].imag();
+    direct[j] = 1.0;
+    mirrored[j] = static_cast<int>(j) >= reals ? 1.0 : 0.0;
   }
   const double stop = tol::kAberthStopFactor * n * std::numeric_limits<double>::epsilon();
   int remaining = m;
@@ -256,7 +273,10 @@ bool IterateSymmetric(std::span<const double> q, int reals, int max_sweeps,
       }
       if (!nr.ok) return false;
       // sum over every other root approximation of 1/(zi - zj), mirror images included.
-      const Complex s = SymmetricAberthSum(m, reals, i, zi.real(), zi.imag(), xr, xi);
+      direct[i] = 0.0;  // no direct term of zi itself
+      const Complex s = SymmetricAberthSum(static_cast<std::ptrdiff_t>(width), direct, mirrored,
+                                           zi.real(), zi.imag(), xr, xi);
+      direct[i] = 1.0;
       const Complex sum(s.real(), i < reals ? 0.0 : s.imag());
       const Complex ratio = i < reals ? Complex(nr.ratio.real(), 0.0) : nr.ratio;
       const Complex denom = 1.0 - ratio * sum;
@@ -423,7 +443,12 @@ Newton FinishNewton(int n, bool inner, Complex z, double az2, const double* h) {
 
 }  // namespace
 
-void NewtonRatios(std::span<const double> q, double lead, std::span<const Complex> z, Newton* out) {
+namespace {
+
+// NewtonRatios at z[which[k]] into out[which[k]], k < count (without kIndexed: k itself).
+template <bool kIndexed>
+void NewtonRatiosAt(std::span<const double> q, double lead, const Complex* z,
+                    const std::size_t* which, std::size_t count, Newton* out) {
   const int n = static_cast<int>(q.size());
   // p(z) from the leading coefficient down (lead, q[n-1], ..., q[1], then q[0]) for |z| <= 1;
   // the reversed polynomial in 1/z from q_0 up (q[0], q[1], ..., q[n-1], then lead) above.
@@ -448,7 +473,8 @@ void NewtonRatios(std::span<const double> q, double lead, std::span<const Comple
       }
       m = 0;
     };
-    for (std::size_t i = 0; i < z.size(); ++i) {
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t i = kIndexed ? which[k] : k;
       const double az2 = Abs2(z[i]);
       if ((az2 <= 1.0) != inner) continue;
       if (inner) {
@@ -466,6 +492,12 @@ void NewtonRatios(std::span<const double> q, double lead, std::span<const Comple
     }
     flush();
   }
+}
+
+}  // namespace
+
+void NewtonRatios(std::span<const double> q, double lead, std::span<const Complex> z, Newton* out) {
+  NewtonRatiosAt<false>(q, lead, z.data(), nullptr, z.size(), out);
 }
 
 Newton NewtonRatio(std::span<const double> q, double lead, Complex z) {
@@ -493,6 +525,7 @@ bool AberthRoots(std::span<const double> q, std::span<const Complex> starts,
   // reals and upper members, then, when it does not settle, the full one from the same starts.
   std::vector<Complex> z;
   std::vector<Newton> at_z;
+  at_z.reserve(q.size());  // room for the mirror images' data (see below)
   int reals = 0;
   std::vector<Complex> patterned;
   const std::span<const Complex> symmetric_starts =
@@ -502,41 +535,46 @@ bool AberthRoots(std::span<const double> q, std::span<const Complex> starts,
     // The set is conjugate-symmetric by construction: what MakeConjugateSymmetric would return,
     // in its order, without its pairing search: the reals, the upper members within
     // tol::kRealRoot of the axis snapped to real (twice: for their mirror images), then each
-    // other upper member with its mirror image.
+    // other upper member with its mirror image. Assembled in place in z and at_z (their room for
+    // n values is reserved): each pair from the last one down goes to slots at or above its own
+    // (a pair takes two), so nothing is overwritten before it is read; the snapped values
+    // (usually none) are set aside first.
     const std::size_t m = z.size();
+    const std::size_t n = q.size();
     const std::size_t first_upper = static_cast<std::size_t>(reals);
-    std::vector<Complex> out;
-    std::vector<Newton> at_out;
-    out.reserve(first_upper + 2 * (m - first_upper));
-    at_out.reserve(out.capacity());
-    // Each upper member's test once (the loops below ask for it three times).
     SmallBuffer<char, 64> snap(m);
+    std::size_t snapped_count = 0;
     for (std::size_t i = first_upper; i < m; ++i) {
       snap[i] = std::abs(z[i].imag()) <= tol::kRealRoot * Abs(z[i]) ? 1 : 0;
+      snapped_count += static_cast<std::size_t>(snap[i]);
     }
-    const auto snapped = [&](std::size_t i) { return snap[i] != 0; };
-    for (std::size_t i = 0; i < first_upper; ++i) {
-      out.push_back(z[i]);
-      at_out.push_back(at_z[i]);
+    SmallBuffer<Complex, 8> snapped(snapped_count);
+    for (std::size_t i = first_upper, k = 0; i < m; ++i) {
+      if (snap[i]) snapped[k++] = Complex(z[i].real(), 0.0);
     }
-    for (int copy = 0; copy < 2; ++copy) {
-      for (std::size_t i = first_upper; i < m; ++i) {
-        if (!snapped(i)) continue;
-        out.emplace_back(z[i].real(), 0.0);
-        at_out.push_back(Newton{});  // a moved value: no data
+    z.resize(n);
+    at_z.resize(n);
+    std::size_t w = n;
+    for (std::size_t i = m; i-- > first_upper;) {
+      if (snap[i]) continue;
+      const Complex v = z[i];
+      const Newton at_v = at_z[i];
+      Newton mirror = at_v;  // q real: q(conj x) = conj q(x)
+      mirror.ratio = std::conj(mirror.ratio);
+      w -= 2;
+      z[w] = v;
+      z[w + 1] = std::conj(v);
+      at_z[w] = at_v;
+      at_z[w + 1] = mirror;
+    }
+    for (std::size_t copy = 0; copy < 2; ++copy) {
+      for (std::size_t k = 0; k < snapped_count; ++k) {
+        z[first_upper + copy * snapped_count + k] = snapped[k];
+        at_z[first_upper + copy * snapped_count + k] = Newton{};  // a moved value: no data
       }
     }
-    for (std::size_t i = first_upper; i < m; ++i) {
-      if (snapped(i)) continue;
-      out.push_back(z[i]);
-      out.push_back(std::conj(z[i]));
-      Newton mirror = at_z[i];  // q real: q(conj x) = conj q(x)
-      mirror.ratio = std::conj(mirror.ratio);
-      at_out.push_back(at_z[i]);
-      at_out.push_back(mirror);
-    }
-    *roots = std::move(out);
-    if (at_roots) *at_roots = std::move(at_out);
+    *roots = std::move(z);
+    if (at_roots) *at_roots = std::move(at_z);
     return true;
   }
   return Iterate(q, ConditionedStarts(starts), roots);
