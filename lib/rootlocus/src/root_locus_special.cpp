@@ -33,18 +33,18 @@ RootsOptions NoTrim() {
   return o;
 }
 
-// Newton on a real polynomial at a real point, kept only while |p| decreases.
-double PolishReal(const Polynomial& p, double x) {
-  const Polynomial dp = p.Derivative();
-  double fx = std::abs(p.Evaluate(x));
-  for (int it = 0; it < 6 && fx > 0.0; ++it) {
+// Newton on a real polynomial at a real point, kept only while |p| decreases (dp = p'). Each
+// iteration evaluates p once: the value at the point kept is the one its step was tested with.
+double PolishReal(const Polynomial& p, const Polynomial& dp, double x) {
+  double px = p.Evaluate(x);
+  for (int it = 0; it < 6 && std::abs(px) > 0.0; ++it) {
     const double d = dp.Evaluate(x);
     if (d == 0.0) break;
-    const double next = x - p.Evaluate(x) / d;
-    const double fn = std::abs(p.Evaluate(next));
-    if (!(fn < fx)) break;
+    const double next = x - px / d;
+    const double pn = p.Evaluate(next);
+    if (!(std::abs(pn) < std::abs(px))) break;
     x = next;
-    fx = fn;
+    px = pn;
   }
   return x;
 }
@@ -119,10 +119,13 @@ long double JwGainInU(const LoopData& loop, double u) {
   auto parts = [&](const Polynomial& p, long double* even, long double* odd) {
     long double e = 0.0L, o = 0.0L;
     const long double mu = -static_cast<long double>(u);
-    for (int k = p.Degree() / 2; k >= 0; --k) e = e * mu + p[2 * k];
-    for (int k = (p.Degree() - 1) / 2; k >= 0; --k) o = o * mu + p[2 * k + 1];
+    const std::vector<double>& a = p.Ascending();
+    const int n = p.Degree();  // -1 for the zero polynomial: both parts 0
+    for (int k = n / 2; n >= 0 && k >= 0; --k) e = e * mu + a[static_cast<std::size_t>(2 * k)];
+    for (int k = (n - 1) / 2; n >= 1 && k >= 0; --k)
+      o = o * mu + a[static_cast<std::size_t>(2 * k + 1)];
     *even = e;
-    *odd = p.Degree() >= 1 ? o : 0.0L;
+    *odd = o;
   };
   long double de, dodd, ne, nodd;
   parts(loop.den, &de, &dodd);
@@ -255,25 +258,33 @@ std::vector<ArrivalAngle> FindArrivals(const LoopData& loop) {
 std::vector<DampingPoint> RationalRayCrossings(const LoopData& loop, double psi,
                                                const GainRange& range, bool jw_axis) {
   std::vector<DampingPoint> out;
-  // Im(D(s) conj N(s)), s = r e^(j psi): sum_{k,l} d_k n_l r^(k+l) sin((k - l) psi).
+  // Im(D(s) conj N(s)), s = r e^(j psi): sum_{k,l} d_k n_l r^(k+l) sin((k - l) psi). On the
+  // j omega axis only odd powers occur: p = w Q(w^2), solved in u = w^2 at half the degree. Q is
+  // formed directly from the pairs with k - l odd, in the same order as in the full sum: the
+  // pairs left out have sin((k - l) pi/2) = 0 and fall on the even powers only, so Q is the odd
+  // part of p exactly (the same coefficients, hence the same roots and checks below).
+  const std::vector<double>& den = loop.den.Ascending();
+  const std::vector<double>& num = loop.num.Ascending();
+  const int nd = std::min(loop.n, loop.den.Degree()), nn = std::min(loop.m, loop.num.Degree());
   std::vector<double> c(static_cast<std::size_t>(loop.n + loop.m + 1), 0.0);
-  for (int k = 0; k <= loop.n; ++k) {
-    for (int l = 0; l <= loop.m; ++l) {
-      c[static_cast<std::size_t>(k + l)] +=
-          loop.den[k] * loop.num[l] * SinMultiple(k - l, psi, jw_axis);
+  for (int k = 0; k <= nd; ++k) {
+    for (int l = jw_axis ? ((k + 1) & 1) : 0; l <= nn; l += jw_axis ? 2 : 1) {
+      c[static_cast<std::size_t>(k + l)] += den[static_cast<std::size_t>(k)] *
+                                            num[static_cast<std::size_t>(l)] *
+                                            SinMultiple(k - l, psi, jw_axis);
     }
   }
-  const Polynomial p = Polynomial::FromAscending(c);
-  if (p.Degree() <= 0) return out;
-  // On the j omega axis only odd powers occur (sin((k - l) pi/2) = 0 for k - l even): p = w Q(w^2),
-  // solved in u = w^2 at half the degree.
-  Polynomial q = p;
+  Polynomial q;
   if (jw_axis) {
     std::vector<double> odd;
+    odd.reserve(c.size() / 2);
     for (std::size_t j = 1; j < c.size(); j += 2) odd.push_back(c[j]);
-    q = Polynomial::FromAscending(odd);
-    if (q.Degree() <= 0) return out;
+    q = Polynomial::FromAscending(std::move(odd));
+  } else {
+    q = Polynomial::FromAscending(std::move(c));
   }
+  if (q.Degree() <= 0) return out;
+  const Polynomial dq = q.Derivative();
   // Companion eigenvalues: Q is often ill-conditioned (crossings crowded near lightly damped
   // poles), where inclusion discs cannot separate its complex roots; only the real positive
   // ones are kept, polished below.
@@ -289,7 +300,7 @@ std::vector<DampingPoint> RationalRayCrossings(const LoopData& loop, double psi,
     // Polished in the variable it was solved in; sqrt is correctly rounded (a further Newton step
     // in w would only wander by an ulp on rounding noise).
     double rr = r.real();
-    if (root.multiplicity == 1) rr = PolishReal(q, rr);
+    if (root.multiplicity == 1) rr = PolishReal(q, dq, rr);
     const double u = rr;
     if (jw_axis) rr = std::sqrt(rr);
     const Complex s = jw_axis ? Complex(0.0, rr) : std::polar(rr, psi);
