@@ -18,21 +18,7 @@ namespace {
 
 using Complex = std::complex<double>;
 
-// q_0 .. q_{n-1} of the monic polynomial with these roots (expanded in long double).
-std::vector<double> MonicFromRoots(const std::vector<Complex>& roots) {
-  std::vector<std::complex<long double>> c{1.0L};
-  for (const Complex& r : roots) {
-    std::vector<std::complex<long double>> next(c.size() + 1, 0.0L);
-    for (std::size_t k = 0; k < c.size(); ++k) {
-      next[k + 1] += c[k];
-      next[k] -= c[k] * std::complex<long double>(r.real(), r.imag());
-    }
-    c = next;
-  }
-  std::vector<double> q;
-  for (std::size_t k = 0; k + 1 < c.size(); ++k) q.push_back(static_cast<double>(c[k].real()));
-  return q;
-}
+using locus::testing::MonicFromRoots;
 
 bool ConjugateSymmetric(const std::vector<Complex>& z) {
   for (const Complex& v : z) {
