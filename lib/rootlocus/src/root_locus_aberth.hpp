@@ -35,6 +35,9 @@ struct AberthProblem {
   Evaluate evaluate;
   Weierstrass weierstrass;
 };
+// Spelled out: clang before 17 deduces no template arguments of an aggregate by itself.
+template <class Evaluate, class Weierstrass>
+AberthProblem(int, Evaluate, Weierstrass) -> AberthProblem<Evaluate, Weierstrass>;
 
 // The points' disc radii and the evaluations at the points.
 template <class Value>
