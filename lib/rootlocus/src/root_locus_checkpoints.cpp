@@ -81,7 +81,7 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
   std::vector<std::pair<std::size_t, Complex>> out;
   out.reserve(nb);
   if (values) values->clear();
-  std::vector<char> reached(nb, 0), done(nb, 0);
+  std::vector<char> done(nb, 0);  // located or mirrored: every branch that reaches t
   std::vector<std::optional<Complex>> located(nb);
   std::vector<PointValue> found(nb);
   // A branch that mirrors another (a mirror of mirror tracing, or a conjugate pair of branches
@@ -89,12 +89,9 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
   // gives (MirrorAt), for half the work. The primaries of mirror tracing first (a mirror can
   // come before its primary).
   auto take_mirror = [&](std::size_t p, std::size_t i) {
-    located[i] = located[p]
-                     ? std::optional<Complex>(Complex(located[p]->real(), -located[p]->imag()))
-                     : std::nullopt;
+    located[i] = located[p] ? std::optional<Complex>(std::conj(*located[p])) : std::nullopt;
     const PointValue& w = found[p];
-    found[i] = {Complex(w.d.real(), -w.d.imag()), Complex(w.kn.real(), -w.kn.imag()), w.exponent,
-                w.known};
+    found[i] = {std::conj(w.d), std::conj(w.kn), w.exponent, w.known};
     done[i] = 1;
   };
   std::vector<std::size_t> pending;  // located branches no later branch has mirrored yet
@@ -103,7 +100,6 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
       const Branch& b = branches_[i];
       if ((b.mirror >= 0) != (pass == 1)) continue;
       if (b.nodes.empty() || b.Last().t < t) continue;
-      reached[i] = 1;
       if (pass == 1) {
         const auto p = static_cast<std::size_t>(b.mirror);
         if (done[p] && MirrorAt(branches_[p], b, t)) take_mirror(p, i);
@@ -124,7 +120,7 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
     }
   }
   for (std::size_t i = 0; i < nb; ++i) {
-    if (!reached[i] || !located[i]) continue;
+    if (!done[i] || !located[i]) continue;
     out.emplace_back(i, *located[i]);
     if (values) values->push_back(found[i]);
   }

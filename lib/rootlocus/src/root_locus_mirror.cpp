@@ -12,6 +12,7 @@
 // mirror's step is tested against are those of its primary's step. A repair that moves a branch
 // to a root of a re-solve (HardRepair), or a complex branch without a partner, ends mirror
 // tracing for the rest of the trace: every branch is then traced on its own.
+#include <complex>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -20,14 +21,6 @@
 #include "root_locus_tracer.hpp"
 
 namespace locus::detail::trace {
-
-namespace {
-
-Complex Conj(Complex z) {
-  return {z.real(), -z.imag()};
-}
-
-}  // namespace
 
 void Tracer::SyncMirror(std::size_t m) {
   Branch& y = branches_[m];
@@ -46,7 +39,7 @@ void Tracer::SyncMirror(std::size_t m) {
                         ? kNone
                         : x.law_failed_at - y.mirror_from + y.mirror_base;
   y.leave = x.leave;
-  if (y.leave) y.leave->centre = Conj(x.leave->centre);
+  if (y.leave) y.leave->centre = std::conj(x.leave->centre);
   y.leave_reach = x.leave_reach;
   y.leave_limit = x.leave_limit;
 }
@@ -71,8 +64,8 @@ void Tracer::PairMirrors(const std::vector<std::pair<std::size_t, std::size_t>>&
   for (const auto& [y, yb] : fresh) {
     const Node* ny = first(y, yb);
     if (!ny || ny->s.imag() >= 0.0) continue;
-    const Complex want = Conj(ny->s);
-    const Complex base = Conj(branches_[y].nodes[yb].s);
+    const Complex want = std::conj(ny->s);
+    const Complex base = std::conj(branches_[y].nodes[yb].s);
     const double tol = tol::kLocusDistinct * loop_.LocalScale(want);
     std::size_t best = branches_.size(), best_base = 0;
     double best_d = std::numeric_limits<double>::infinity();

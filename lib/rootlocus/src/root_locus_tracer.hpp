@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -116,10 +117,10 @@ struct Sync {
 /// n mirrored in the real axis: its point, tangent, curvature vector and law centre conjugated.
 inline Node Conjugated(const Node& n) {
   Node m = n;
-  m.s = {n.s.real(), -n.s.imag()};
-  m.v = {n.v.real(), -n.v.imag()};
-  m.a = {n.a.real(), -n.a.imag()};
-  if (n.law) m.law->centre = {n.law->centre.real(), -n.law->centre.imag()};
+  m.s = std::conj(n.s);
+  m.v = std::conj(n.v);
+  m.a = std::conj(n.a);
+  if (n.law) m.law->centre = std::conj(n.law->centre);
   return m;
 }
 
