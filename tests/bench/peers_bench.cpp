@@ -1,8 +1,12 @@
 // The loops of the peer comparison (tests/bench/peers_bench.sh runs python-control and Octave on
 // the same loops in the same run and prints the ratios), timed with the public API:
 //
-//   BM_PeerMargins/<loop>  locus::Margins on the loop with its delay exact (every crossover,
-//                          certified search, Nyquist count, closed-loop-pole second opinion)
+//   BM_PeerMargins/<loop>  the peers' query, control.margin(G): locus::Margins as locus.margin
+//                          (python) calls it, the delay exact, MarginOptions::closed_loop_poles
+//                          false (every crossover, certified search, Nyquist stability verdict;
+//                          python-control's margin and Octave's compute no closed-loop poles)
+//   BM_PeerMarginsFull/<loop>  the full report of `locus margins` and locus.stability_margins:
+//                          the same with the closed-loop-pole second opinion (default options)
 //   BM_PeerLocus/<loop>    locus::RootLocus on the loop with the delay replaced by its [4/4] Pade
 //                          approximant (SubstitutePade), default options (chord tolerance,
 //                          checkpoints, special points)
@@ -87,17 +91,27 @@ void PrintRoots(const std::vector<Complex>& roots) {
   }
 }
 
-void BM_PeerMargins(benchmark::State& state) {
+void TimeMargins(benchmark::State& state, const locus::MarginOptions& options) {
   const TransferFunction& g = Loops()[static_cast<std::size_t>(state.range(0))].loop;
   locus::MarginReport r;
   for (auto _ : state) {
-    r = locus::Margins(g);
+    r = locus::Margins(g, options);
     benchmark::DoNotOptimize(r);  // the whole report: libbenchmark 1.7.1's "+m,r" on a double
                                   // member gave GCC 12 garbage (gm = 6.95e-310)
   }
   state.counters["gm"] = r.gain_margin;
   state.counters["pm_deg"] = r.phase_margin_deg;
   state.SetLabel(Loops()[static_cast<std::size_t>(state.range(0))].name);
+}
+
+void BM_PeerMargins(benchmark::State& state) {
+  locus::MarginOptions o;
+  o.closed_loop_poles = false;  // as python/src/bind_analyses.cpp's margin
+  TimeMargins(state, o);
+}
+
+void BM_PeerMarginsFull(benchmark::State& state) {
+  TimeMargins(state, locus::MarginOptions{});
 }
 
 void BM_PeerLocus(benchmark::State& state) {
@@ -122,6 +136,7 @@ void BM_PeerLocus(benchmark::State& state) {
 }
 
 BENCHMARK(BM_PeerMargins)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PeerMarginsFull)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PeerLocus)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -5,9 +5,13 @@ time).
 
 The loops come from `peers_bench --loops` (tests/bench/peers_bench.cpp: Hess row 6, order 3,
 order 10 with three lightly damped pairs, order 30 with 14 pairs over three decades). locus keeps
-the delay exact in its margins (BM_PeerMargins); the peers get the delay as a [4/4] Pade
+the delay exact in its margins; the peers get the delay as a [4/4] Pade
 approximant (they have no exact delay in margins); the root loci use the [4/4] Pade approximant
-for all (BM_PeerLocus). Every time is CPU time per query (Google Benchmark's cpu_time for locus;
+for all (BM_PeerLocus). The margin query compared is the peers' own, control.margin(G):
+locus.margin's (BM_PeerMargins: every crossover, the certified search and the Nyquist stability
+verdict, no closed-loop poles, as python-control's margin and Octave's compute none); the full
+report of `locus margins` and locus.stability_margins, with the closed-loop-pole second opinion
+(BM_PeerMarginsFull), is timed too and printed with its own ratios under the table. Every time is CPU time per query (Google Benchmark's cpu_time for locus;
 time.process_time for python-control; cputime for Octave), the interpreter start excluded, each
 query repeated for at least --min-time seconds after one warm-up call.
 
@@ -107,7 +111,8 @@ def run_locus(bench, min_time):
         runs = json.load(open(path))["benchmarks"]
     out = {}
     for r in runs:
-        kind = "margin" if r["name"].startswith("BM_PeerMargins") else "locus"
+        kind = ("full" if r["name"].startswith("BM_PeerMarginsFull") else
+                "margin" if r["name"].startswith("BM_PeerMargins") else "locus")
         scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3}[r["time_unit"]]
         out[(kind, r["label"])] = {"us": r["cpu_time"] * scale, "gm": r.get("gm"),
                                    "pm": r.get("pm_deg"), "points": r.get("points")}
@@ -224,6 +229,16 @@ def main():
         print(f"| {l['name']} | {fmt_time(locus[m]['us'])} | {ratio(octave, m)} | "
               f"{ratio(pc, m)} | {fmt_time(locus[r]['us'])} ({locus[r]['points']:.0f} points) | "
               f"{ratio(octave, r)} | {ratio(pc, r)} |")
+    print()
+    print("full margin report (with the closed-loop poles, `locus margins`): loop, locus, "
+          "Octave margin / it, python-control margin / it")
+    for l in loop_list:
+        m, f = ("margin", l["name"]), ("full", l["name"])
+        if f not in locus:
+            continue
+        rel = lambda peer: (f"{peer[m]['us'] / locus[f]['us']:.0f}×" if peer and m in peer
+                            else "—")
+        print(f"  {l['name']:8} {fmt_time(locus[f]['us']):>9} {rel(octave):>6} {rel(pc):>6}")
     print()
     print("peer times per query (µs): loop, Octave margin, python-control margin, "
           "Octave rlocus, python-control root_locus_map")
