@@ -81,9 +81,12 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
   std::vector<std::pair<std::size_t, Complex>> out;
   out.reserve(nb);
   if (values) values->clear();
-  std::vector<char> done(nb, 0);  // located or mirrored: every branch that reaches t
-  std::vector<std::optional<Complex>> located(nb);
-  std::vector<PointValue> found(nb);
+  std::vector<char>& done = check_.done;  // located or mirrored: every branch that reaches t
+  std::vector<std::optional<Complex>>& located = check_.located;
+  std::vector<PointValue>& found = check_.found;
+  done.assign(nb, 0);
+  located.assign(nb, std::nullopt);
+  found.assign(nb, PointValue{});
   // A branch that mirrors another (a mirror of mirror tracing, or a conjugate pair of branches
   // traced alike) takes that branch's located point and values conjugated: what its own Locate
   // gives (MirrorAt), for half the work. The primaries of mirror tracing first (a mirror can
@@ -94,7 +97,8 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
     found[i] = {std::conj(w.d), std::conj(w.kn), w.exponent, w.known};
     done[i] = 1;
   };
-  std::vector<std::size_t> pending;  // located branches no later branch has mirrored yet
+  std::vector<std::size_t>& pending = check_.pending;  // located branches no later branch has
+  pending.clear();                                     // mirrored yet
   for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t i = 0; i < nb; ++i) {
       const Branch& b = branches_[i];
@@ -128,13 +132,13 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
 }
 
 std::vector<std::size_t> Tracer::Check(double mag, bool resolve, int decade) {
-  std::vector<PointValue> values;
+  std::vector<PointValue>& values = check_.values;
   const std::vector<std::pair<std::size_t, Complex>> located = LocateAll(mag, &values);
   if (decade != kNoDecade) marks_[decade] = located;
-  std::vector<std::size_t> who;
-  std::vector<Complex> at;
-  who.reserve(located.size());
-  at.reserve(located.size());
+  std::vector<std::size_t>& who = check_.who;
+  std::vector<Complex>& at = check_.at;
+  who.clear();
+  at.clear();
   for (const auto& [i, s] : located) {
     who.push_back(i);
     at.push_back(s);
@@ -250,6 +254,12 @@ void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from)
   // The decade marks start no lower than the smallest normal double: a t_from of -inf (a
   // start at gain 0) would never end this loop.
   const double t_lo = std::max(t_from, std::log(std::numeric_limits<double>::min()));
+  // Room for every decade mark and the end at once (t_to may be +inf: then no estimate).
+  const double span = std::floor(t_to / ln10) - std::floor(t_lo / ln10) + 2.0;
+  if (span > 0.0 && span < 64.0) {
+    cps.reserve(static_cast<std::size_t>(span));
+    decades.reserve(static_cast<std::size_t>(span));
+  }
   for (double j = std::floor(t_lo / ln10) + 1.0; j * ln10 < t_to; j += 1.0) {
     const double mag = std::pow(10.0, j);
     if (std::log(mag) > t_from && std::log(mag) < t_to) {

@@ -45,8 +45,8 @@ std::vector<LocusPoint> Tracer::OutputPoints(const Branch& b) {
   // kept real nodes of one real-axis stretch the branch is the segment itself (s(K) is real
   // and monotone there: dK/ds = 0 only at a breakaway point, which is a special node), so
   // an interior real node is dropped unless it is special or a repair placed it.
-  std::vector<const Node*> in;
-  in.reserve(b.nodes.size());
+  std::vector<const Node*>& in = output_in_;  // kept from branch to branch
+  in.clear();
   for (const Node& n : b.nodes) {
     if (n.special && !std::isfinite(n.t)) {
       if (set_.gain_min <= 0.0) in.push_back(&n);
@@ -92,6 +92,7 @@ TraceOutput Tracer::Output(double gmax) {
   out.gain_max = gmax;
   // The marks by branch, in ascending |K| (marks_ is ordered by decade).
   out.gain_marks.resize(branches_.size());
+  for (auto& marks : out.gain_marks) marks.reserve(marks_.size());  // at most one per decade
   for (const auto& [decade, located] : marks_) {
     const double mag = std::pow(10.0, decade);
     if (mag < set_.gain_min * (1.0 - 1e-12) || mag > gmax * (1.0 + 1e-12)) continue;

@@ -174,6 +174,7 @@ void Tracer::BuildEvents(const std::vector<BreakawayPoint>& breakaways, double g
 void Tracer::Start(double first_sync_mag) {
   const double radius = tol::kLocusStartRadius * std::sqrt(set_.chord);
   const auto& poles = loop_.fden.factors;
+  branches_.reserve(branches_.size() + static_cast<std::size_t>(std::max(loop_.n, 0)));
   for (std::size_t i = 0; i < poles.size(); ++i) {
     const Complex p = poles[i].root;
     const int mu = poles[i].multiplicity;

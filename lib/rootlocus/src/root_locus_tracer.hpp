@@ -310,6 +310,17 @@ class Tracer {
   std::map<std::string, int> note_count_;
   mutable std::vector<Complex> asym_unit_;  // unit directions of the asymptotes (OnAsymptote)
   mutable PointValue corrected_;  // the last successful corrector's D and K N at its point
+  // LocateAll's and Check's working arrays, kept from call to call (no allocation per
+  // checkpoint; neither is re-entered).
+  struct CheckScratch {
+    std::vector<char> done;
+    std::vector<std::optional<Complex>> located;
+    std::vector<PointValue> found, values;
+    std::vector<std::size_t> pending, who;
+    std::vector<Complex> at;
+  };
+  mutable CheckScratch check_;
+  std::vector<const Node*> output_in_;  // OutputPoints' kept nodes, from branch to branch
 };
 
 }  // namespace locus::detail::trace
