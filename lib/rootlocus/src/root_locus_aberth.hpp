@@ -4,6 +4,7 @@
 // conjugate structure they decide, and the polish. Private to those two files.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -48,11 +49,36 @@ struct Solved {
   std::vector<Value> at;
 };
 
-// z and w the same double pair (signed zeros told apart): an evaluation at one is one at the other.
-inline bool SamePoint(Complex z, Complex w) {
-  return z.real() == w.real() && z.imag() == w.imag() &&
-         std::signbit(z.real()) == std::signbit(w.real()) &&
-         std::signbit(z.imag()) == std::signbit(w.imag());
+// Two doubles, one per lane, for the terms of a sum computed two at a time (the same operations
+// on each lane as on the scalars: the same doubles), the terms still added in order.
+using V2 = double __attribute__((vector_size(16)));
+
+// (*sr, *si) += sum_j 1 / (x - w[j]) over j < count, term by term in that order, in real
+// arithmetic: d = x - w_j, 1/d = (Re d, -Im d) / |d|^2. Two terms at a time (the points'
+// differences, squares and reciprocal moduli in the lanes); the sweeps call it on the points
+// before and after z_i (no j != i test in the loop). Row 6: 3k instructions a call fewer.
+inline void AddReciprocals(Complex x, const Complex* w, std::size_t count, double* sr, double* si) {
+  const V2 xr = {x.real(), x.real()}, xi = {x.imag(), x.imag()};
+  double ar = *sr, ai = *si;
+  std::size_t j = 0;
+  for (; j + 1 < count; j += 2) {
+    const V2 dr = xr - V2{w[j].real(), w[j + 1].real()};
+    const V2 di = xi - V2{w[j].imag(), w[j + 1].imag()};
+    const V2 inv = 1.0 / (dr * dr + di * di);
+    const V2 tr = dr * inv, ti = di * inv;
+    ar += tr[0];
+    ai -= ti[0];
+    ar += tr[1];
+    ai -= ti[1];
+  }
+  if (j < count) {
+    const double dr = x.real() - w[j].real(), di = x.imag() - w[j].imag();
+    const double inv = 1.0 / (dr * dr + di * di);
+    ar += dr * inv;
+    ai -= di * inv;
+  }
+  *sr = ar;
+  *si = ai;
 }
 
 // Aberth-Ehrlich sweeps (Gauss-Seidel order) from `z`, then the inclusion discs, the real and
@@ -67,7 +93,10 @@ template <class Problem>
   std::vector<Complex>& z = *zp;
   const int n = p.degree;
   if (static_cast<int>(z.size()) != n || n < 2) return std::nullopt;
-  std::vector<char> done(z.size(), 0);
+  // One buffer for the flags of the points: done in the sweeps, then the partner (-2 undecided,
+  // -1 real) and the mirror (-1 none) of each.
+  std::vector<int> flags(3 * z.size(), 0);
+  int* const done = flags.data();
   int left = n;
   for (int sweep = 0; sweep < kAberthSweeps && left > 0; ++sweep) {
     for (std::size_t i = 0; i < z.size(); ++i) {
@@ -76,13 +105,8 @@ template <class Problem>
       if (!v.ok) return std::nullopt;
       const Complex ratio = v.ratio;
       double sr = 0.0, si = 0.0;  // sum_{j != i} 1 / (z_i - z_j), in real arithmetic
-      for (std::size_t j = 0; j < z.size(); ++j) {
-        if (j == i) continue;
-        const double dr = z[i].real() - z[j].real(), di = z[i].imag() - z[j].imag();
-        const double inv = 1.0 / (dr * dr + di * di);
-        sr += dr * inv;
-        si -= di * inv;
-      }
+      AddReciprocals(z[i], z.data(), i, &sr, &si);
+      AddReciprocals(z[i], z.data() + i + 1, z.size() - i - 1, &sr, &si);
       const Complex step = ratio / (1.0 - ratio * Complex(sr, si));
       if (!std::isfinite(step.real()) || !std::isfinite(step.imag())) return std::nullopt;
       z[i] -= step;
@@ -98,7 +122,6 @@ template <class Problem>
   std::vector<Value>& at = out.at;
   radius.resize(z.size());
   at.reserve(z.size());
-  std::vector<Complex> at_point = z;  // where at[i] was evaluated
   for (std::size_t i = 0; i < z.size(); ++i) {
     at.push_back(p.evaluate(z[i]));
     radius[i] = n * p.weierstrass(z, i, at[i]);
@@ -108,13 +131,18 @@ template <class Problem>
   // that meets the real axis and whose mirror image meets no other disc holds a real root; a
   // disc whose mirror image meets exactly one other disc (and not itself) holds one of a
   // conjugate pair with that disc. Anything else is left to Polynomial::Roots.
-  std::vector<int> partner(z.size(), -2);
+  int* const partner = flags.data() + z.size();
+  std::fill(partner, partner + z.size(), -2);
   for (std::size_t i = 0; i < z.size(); ++i) {
     const Complex m = std::conj(z[i]);
     int hits = 0, other = -1;
     for (std::size_t j = 0; j < z.size(); ++j) {
       if (j == i) continue;
-      if (Modulus(m - z[j]) <= (radius[i] + radius[j]) * (1.0 + 4.0 * kEps)) {
+      // Modulus(d) >= max(|Re d|, |Im d|) (DiscsDisjoint): the square root only when needed.
+      const Complex d = m - z[j];
+      const double reach = (radius[i] + radius[j]) * (1.0 + 4.0 * kEps);
+      if (std::max(std::abs(d.real()), std::abs(d.imag())) > reach) continue;
+      if (Modulus(d) <= reach) {
         ++hits;
         other = static_cast<int>(j);
       }
@@ -151,15 +179,14 @@ template <class Problem>
     *x_out = x;
     *v_out = v;
   };
-  std::vector<int> mirror(z.size(), -1);  // z[i] = conj(z[mirror[i]]) exactly, when >= 0
+  int* const mirror = flags.data() + 2 * z.size();  // z[i] = conj(z[mirror[i]]) exactly, when >= 0
+  std::fill(mirror, mirror + z.size(), -1);
   for (std::size_t i = 0; i < z.size(); ++i) {
     if (partner[i] == -1) {
       const Complex x = z[i].real();
       polish(x, p.evaluate(x), true, &z[i], &at[i]);
-      at_point[i] = z[i];
     } else if (z[i].imag() > 0.0) {
       polish(z[i], at[i], false, &z[i], &at[i]);
-      at_point[i] = z[i];
       mirror[i] = -1;
       const std::size_t k = static_cast<std::size_t>(partner[i]);
       z[k] = std::conj(z[i]);
@@ -172,9 +199,10 @@ template <class Problem>
   // (the other points are the conjugates of the other points): W_k = conj W_i, and the rigorous
   // bound n |W_i| of disc i is one of disc k too. So the mirrored point of each pair takes its
   // partner's radius (and evaluation, whose moduli are the same) without an evaluation of its own.
+  // Every other point's at[i] is the evaluation at z[i]: the polish returns the point with the
+  // evaluation there, and a point neither polished nor mirrored is where it was evaluated above.
   for (std::size_t i = 0; i < z.size(); ++i) {
     if (mirror[i] >= 0) continue;
-    if (!SamePoint(at_point[i], z[i])) at[i] = p.evaluate(z[i]);
     radius[i] = n * p.weierstrass(z, i, at[i]);
   }
   for (std::size_t i = 0; i < z.size(); ++i) {
