@@ -6,6 +6,7 @@
 #include <complex>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -282,6 +283,11 @@ class Tracer {
   }
   void VerifySegment(double t_from, double mag_to, double t_separate_from);
   void Separate(double t_from, double t_to);
+  /// Separate's storage, kept from one call to the next (root_locus_separate.cpp).
+  struct SeparateScratch;
+  struct SeparateScratchDeleter {
+    void operator()(SeparateScratch* s) const;
+  };
   void HardRepair(const std::vector<std::size_t>& dups, double t_prev, double mag_cp, double t_to,
                   double mag_to);
   void Rollback(Branch& b, double t_keep);
@@ -321,6 +327,7 @@ class Tracer {
   };
   mutable CheckScratch check_;
   std::vector<const Node*> output_in_;  // OutputPoints' kept nodes, from branch to branch
+  std::unique_ptr<SeparateScratch, SeparateScratchDeleter> separate_;
 };
 
 }  // namespace locus::detail::trace
