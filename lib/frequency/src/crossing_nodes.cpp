@@ -38,6 +38,21 @@ LOCUS_AVX2_CLONES void SumAllTerms(int n, const double* va, const double* vb, co
   sums[3] = dmax;
 }
 
+// The up and down sums of SumAllTerms / SumGainTerms alone (the same addends, summed in any
+// order): sums[0..1].
+LOCUS_AVX2_CLONES void SumSpread(int n, const double* va, const double* vb, double* sums) {
+  double up = 0.0;
+  double down = 0.0;
+#pragma omp simd reduction(+ : up, down)
+  for (int i = 0; i < n; ++i) {
+    const double d = vb[i] - va[i];
+    up += d < 0.0 ? 0.0 : d;      // std::max(d, 0), as SumGainTerms
+    down += -d < 0.0 ? 0.0 : -d;  // std::max(-d, 0)
+  }
+  sums[0] = up;
+  sums[1] = down;
+}
+
 // For NodeStore::TermPhaseBracket: d[i] = |vb[i] - va[i]|, and the sums of min(va[i], vb[i]) and
 // max(va[i], vb[i]) (in any order: a few ulp apart).
 LOCUS_AVX2_CLONES void SpreadSums(int n, const double* va, const double* vb, double* d,
@@ -206,12 +221,35 @@ LOCUS_AVX2_CLONES void TermCurvatureSums(int n, double w, const double* re, cons
 
 }  // namespace
 
-NodeStore::NodeStore(const FrequencyEvaluator& ev)
-    : ev_(ev),
-      f_(detail::FactorsAccess::Of(ev)),
+SearchStorageLease::SearchStorageLease() {
+  thread_local SearchStorage shared;
+  storage_ = shared.busy ? &own_ : &shared;
+  storage_->busy = true;
+}
+
+SearchStorageLease::~SearchStorageLease() {
+  SearchStorage& s = *storage_;
+  s.busy = false;
+  if (&s == &own_) return;
+  // Keep the thread's buffers unless a large search grew them.
+  const std::size_t held = s.data.capacity() + s.soa.capacity() + s.scratch.capacity() +
+                           5 * s.node.capacity() + s.grid.capacity() + s.breakpoints.capacity() +
+                           s.stack.capacity() + s.chain.capacity();
+  if (held > kKeepDoubles) {
+    s = SearchStorage();
+  }
+}
+
+NodeStore::NodeStore(const TransferFunction& g, const LoopFactors& f, SearchStorage* storage)
+    : loop_(g),
+      f_(f),
+      soa_(storage ? storage->soa : own_.soa),
+      data_(storage ? storage->data : own_.data),
+      scratch_(storage ? storage->scratch : own_.scratch),
+      node_(storage ? storage->node : own_.node),
       n_(static_cast<int>(f_.terms.size())),
       np_((n_ + kLanes - 1) / kLanes * kLanes),
-      log_gain_(std::log(std::abs(f_.gain))) {
+      log_gain_(f_.log_abs_gain) {
   // The terms as arrays (RegularTerms uses them when no term is on the j omega axis).
   regular_ =
       std::none_of(f_.terms.begin(), f_.terms.end(), [](const RootTerm& t) { return t.re == 0.0; });
@@ -221,6 +259,8 @@ NodeStore::NodeStore(const FrequencyEvaluator& ev)
                       });
   const std::size_t n = f_.terms.size();
   const std::size_t np = static_cast<std::size_t>(np_);
+  data_.clear();
+  node_.clear();
   soa_.resize(kColumns * np);
   for (std::size_t i = 0; i < np; ++i) {
     auto set = [&](Column c, double v) { soa_[static_cast<std::size_t>(c) * np + i] = v; };
@@ -293,7 +333,7 @@ int NodeStore::Add(double w, int side) {
   // The coefficient-based response as a second opinion, unless the root sums are proven
   // accurate (tol::kRootSumTrust).
   if (side == 0 && !(f_.root_sum_error <= tol::kRootSumTrust)) {
-    const Complex le = LogResponseAtJw(ev_.Loop(), w);
+    const Complex le = LogResponseAtJw(loop_, w);
     const double corr = Remainder2Pi(le.imag() - root_ph);
     max_correction_ = std::max(max_correction_, std::abs(corr));
     node_.push_back({w, log_w, le.real(), root_ph + corr, side});
@@ -341,13 +381,33 @@ Envelope NodeStore::DecreasingPhaseBounds(int a, int b) const {
   return e;
 }
 
+bool NodeStore::GainSurelyExcluded(int a, int b, double slack) const {
+  double sums[2];
+  SumSpread(np_, Lm(a), Lm(b), sums);
+  // Sums of the same np_ nonnegative addends (SumGainTerms': bit for bit) in two orders differ by
+  // at most 2 (np_ - 1) eps times the exact sum (each is within (np_ - 1) eps of it, to first
+  // order; np_ denormals more below the normal range): widened by about twice that, Bounds' term
+  // sums lie below these; the origin's part is added as Bounds adds it.
+  const double widen = 4.0 * np_ * std::numeric_limits<double>::epsilon() * (sums[0] + sums[1]) +
+                       np_ * std::numeric_limits<double>::denorm_min();
+  Envelope e{sums[0] + widen, sums[1] + widen, 0.0, 0.0};
+  AddOriginAndDelay(Kind::kGain, a, b, &e);
+  const double fa = LogMag(a);
+  return fa - e.down - slack > 0.0 || fa + e.up + slack < 0.0;  // NaN: false
+}
+
 Envelope NodeStore::TermBounds(Kind kind, int a, int b) const {
   double sums[4];
   if (kind == Kind::kGain) {
     SumGainTerms(np_, Lm(a), Lm(b), Dlm(a), Dlm(b), Col(kAbove), Col(kBelow), Col(kGainSign),
                  Col(kHalfInvA), W(a), W(b), sums);
   } else {
+    if (a == phase_terms_a_ && b == phase_terms_b_) return phase_terms_;
     SumAllTerms(np_, Ph(a), Ph(b), Dph(a), Dph(b), sums);
+    phase_terms_a_ = a;
+    phase_terms_b_ = b;
+    phase_terms_ = Envelope{sums[0], sums[1], sums[2], sums[3]};
+    return phase_terms_;
   }
   return Envelope{sums[0], sums[1], sums[2], sums[3]};
 }

@@ -80,13 +80,64 @@ struct DefaultInitAllocator : std::allocator<T> {
 };
 using UninitDoubles = std::vector<double, DefaultInitAllocator<double>>;
 
+// A node's frequency, ln of it, side (NodeStore::Add) and values of ln|L| and arg L.
+struct NodeRecord {
+  double w;
+  double t;
+  double logmag;
+  double phase;
+  int side;
+};
+
+// The buffers of one crossing search: a NodeStore's and the search's own (crossing_search.cpp).
+// Their contents do not outlive the search; their capacity is reused by the next search on the
+// same thread (SearchStorageLease), which then allocates nothing once they have grown.
+struct SearchStorage {
+  UninitDoubles soa;      // NodeStore's term columns
+  UninitDoubles data;     // NodeStore's rows
+  UninitDoubles scratch;  // NodeStore's TermSums / TermPhaseBracket rows
+  std::vector<NodeRecord> node;
+  std::vector<double> grid;
+  std::vector<double> breakpoints;
+  struct Interval {  // an interval between two nodes (ids)
+    int a;
+    int b;
+  };
+  std::vector<Interval> stack;  // the search's intervals to examine
+  std::vector<int> chain;       // the search's chain of nodes for one segment
+  bool busy = false;            // leased (SearchStorageLease)
+};
+
+// The calling thread's SearchStorage for the duration of one search, or, when that one is in use
+// (a search within a search), a fresh one of its own. The thread's buffers are released at the
+// end when they hold more than kKeepDoubles values in all: a thread keeps a few megabytes at most.
+class SearchStorageLease {
+ public:
+  SearchStorageLease();
+  ~SearchStorageLease();
+  SearchStorageLease(const SearchStorageLease&) = delete;
+  SearchStorageLease& operator=(const SearchStorageLease&) = delete;
+  SearchStorage& Get() { return *storage_; }
+
+ private:
+  static constexpr std::size_t kKeepDoubles = std::size_t{1} << 18;  // 2 MB of rows
+  SearchStorage own_;
+  SearchStorage* storage_;
+};
+
 // Frequencies with the per-term values the bounds are made of.
 class NodeStore {
  public:
   // The arrays' lengths are multiples of this (AVX2's four doubles).
   static constexpr int kLanes = 4;
 
-  explicit NodeStore(const FrequencyEvaluator& ev);
+  // In buffers of its own, or in storage's (cleared first; they must outlive the store).
+  // (The loop g with its factors f = Factorize(g), or a FrequencyEvaluator's.)
+  explicit NodeStore(const FrequencyEvaluator& ev)
+      : NodeStore(ev.Loop(), FactorsAccess::Of(ev), nullptr) {}
+  NodeStore(const TransferFunction& g, const LoopFactors& f, SearchStorage* storage);
+  NodeStore(const NodeStore&) = delete;
+  NodeStore& operator=(const NodeStore&) = delete;
 
   void Reserve(std::size_t nodes) {
     node_.reserve(nodes);
@@ -151,7 +202,15 @@ class NodeStore {
     AddOriginAndDelay(kind, a, b, &e);
     return e;
   }
+  // True when Bounds(kGain, a, b) certainly excludes |L| = 1 on [W(a), W(b)] (the search's test:
+  // LogMag(a) - down - slack > 0 or LogMag(a) + up + slack < 0), from the value rows alone: the
+  // sums of the increases and decreases in another order, widened by a bound on the difference
+  // that order makes (rounding is monotone, so Bounds' own up and down pass the test too). False
+  // says nothing (Bounds decides); the pass costs a fifth of Bounds'.
+  bool GainSurelyExcluded(int a, int b, double slack) const;
   // The per-root terms' part of Bounds (for the phase: the rational part's, without the delay).
+  // The phase's is kept for the next call with the same nodes (Bounds(kPhase) over an interval,
+  // then a crossing's refinement there asks for it again).
   Envelope TermBounds(Kind kind, int a, int b) const;
   // The origin's (gain) or the delay's (phase) part of an Envelope over [W(a), W(b)].
   void AddOriginAndDelay(Kind kind, int a, int b, Envelope* env) const {
@@ -200,8 +259,13 @@ class NodeStore {
   const double* Dlm(int i) const { return Lm(i) + 2 * np_; }
   const double* Dph(int i) const { return Lm(i) + 3 * np_; }
 
-  const FrequencyEvaluator& ev_;
+  const TransferFunction& loop_;
   const LoopFactors& f_;
+  SearchStorage own_;  // the buffers when no SearchStorage is given (else empty)
+  UninitDoubles& soa_;
+  UninitDoubles& data_;
+  UninitDoubles& scratch_;  // TermSums' rows (4 np_), TermPhaseBracket's spreads
+  std::vector<NodeRecord>& node_;
   int n_;   // the terms
   int np_;  // n_ rounded up to a multiple of kLanes: the length of the arrays and rows
   double log_gain_;
@@ -209,7 +273,6 @@ class NodeStore {
   // Every term's signed phase decreases in w (poles in the left half-plane, zeros in the right
   // one; none on the j omega axis) and the nodes take the root sums (tol::kRootSumTrust).
   bool phase_decreasing_ = false;
-  mutable UninitDoubles scratch_;  // TermSums' rows (4 np_)
   // The terms as arrays, one column of np_ values per Column (see the constructor): the n_
   // terms, then padding terms whose every contribution to a sum is exactly 0 (sign 0), so that
   // the vectorised loops run over whole vectors without a scalar remainder.
@@ -227,15 +290,6 @@ class NodeStore {
     kColumns
   };
   const double* Col(Column c) const { return soa_.data() + static_cast<std::size_t>(c) * np_; }
-  UninitDoubles soa_;
-  struct Node {  // a node's frequency, ln of it, side (Add) and values of ln|L| and arg L
-    double w;
-    double t;
-    double logmag;
-    double phase;
-    int side;
-  };
-  std::vector<Node> node_;
   // TermPhaseBracket's choice for the nodes a, b: the terms evaluated at w and the others' bounds.
   struct PhaseBracketPlan {
     static constexpr int kMost = 6;  // terms evaluated at w, at most
@@ -248,7 +302,10 @@ class NodeStore {
     double rest_max = 0.0;
   };
   mutable PhaseBracketPlan plan_;
-  UninitDoubles data_;
+  // TermBounds(kPhase)'s last nodes and value (nodes never change once added).
+  mutable int phase_terms_a_ = -1;
+  mutable int phase_terms_b_ = -1;
+  mutable Envelope phase_terms_;
   double max_correction_ = 0.0;
 };
 

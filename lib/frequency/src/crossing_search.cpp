@@ -21,8 +21,17 @@ using namespace crossing;  // NOLINT: Kind, Envelope, NodeStore, kPi, kTwoPi
 
 class Search {
  public:
-  Search(const FrequencyEvaluator& ev, const SearchRequest& req)
-      : ev_(ev), f_(detail::FactorsAccess::Of(ev)), req_(req), nodes_(ev) {}
+  // storage: the buffers to work in (their capacity reused; see SearchStorage).
+  Search(const TransferFunction& g, const LoopFactors& f, const SearchRequest& req,
+         SearchStorage* storage)
+      : loop_(g),
+        f_(f),
+        req_(req),
+        nodes_(g, f, storage),
+        stack_(storage->stack),
+        chain_(storage->chain),
+        grid_(storage->grid),
+        breakpoints_(storage->breakpoints) {}
 
   SearchResult Run();
 
@@ -43,36 +52,39 @@ class Search {
   // rational_lo..rational_hi, when narrower than pi, brackets the rational part's phase, arg L +
   // w T, which then follows from the principal value (the delay's part -w T is exact).
   // node_a < node_b: nodes around w whose rows may bracket the phase (NodeStore::TermPhaseBracket)
-  // when the brackets above are too wide.
-  Point EvaluateAt(double w, bool magnitude, bool phase, bool dgain, bool dphase,
-                   double phase_lo = 0.0, double phase_hi = kTwoPi, double rational_lo = 0.0,
-                   double rational_hi = kTwoPi, int node_a = -1, int node_b = -1) const;
+  // when the brackets above are too wide. Into *out, every member set (as a fresh Point's, where
+  // not asked for): the refinement's point is overwritten in place, not copied.
+  void EvaluateAt(Point* out, double w, bool magnitude, bool phase, bool dgain, bool dphase,
+                  double phase_lo = 0.0, double phase_hi = kTwoPi, double rational_lo = 0.0,
+                  double rational_hi = kTwoPi, int node_a = -1, int node_b = -1) const;
   // monotone: f is proven monotone on [a, b] (then its values between the bracket's ends lie
   // between theirs).
   void Refine(Kind kind, int a, int b, double level, double ga, double gb, bool monotone);
   std::vector<int> GainChainAt(double b, int side, const AxisMode& mode,
                                const std::vector<double>& breakpoints);
 
-  struct Item {
-    int a;
-    int b;
-  };
-
-  const FrequencyEvaluator& ev_;
+  const TransferFunction& loop_;
   const LoopFactors& f_;
   SearchRequest req_;
   NodeStore nodes_;
   SearchResult out_;
-  std::vector<Item> stack_;  // Process's intervals to examine
-  std::vector<int> chain_;   // Run's chain of nodes for Process (one buffer for every segment)
+  std::vector<SearchStorage::Interval>& stack_;  // Process's intervals to examine
+  std::vector<int>& chain_;    // Run's chain of nodes for Process (one buffer for every segment)
+  std::vector<double>& grid_;  // Run's grid
+  std::vector<double>& breakpoints_;  // f_.Breakpoints over the search's interval
 };
 
 // ln|L|, the unwrapped phase and their derivatives in t = ln w at w, as far as asked for.
-Search::Point Search::EvaluateAt(double w, bool magnitude, bool phase, bool dgain, bool dphase,
-                                 double phase_lo, double phase_hi, double rational_lo,
-                                 double rational_hi, int node_a, int node_b) const {
-  Point p{JwResponse(ev_.Loop(), w)};
-  if (magnitude) p.log_magnitude = p.response.LogMagnitude();
+void Search::EvaluateAt(Point* out, double w, bool magnitude, bool phase, bool dgain, bool dphase,
+                        double phase_lo, double phase_hi, double rational_lo, double rational_hi,
+                        int node_a, int node_b) const {
+  Point& p = *out;
+  p.response = JwResponse(loop_, w);
+  p.log_magnitude = magnitude ? p.response.LogMagnitude() : 0.0;
+  p.phase_rad = 0.0;
+  p.d2log_magnitude_dt2 = 0.0;
+  p.d2phase_dt2 = 0.0;
+  p.curvature_known = false;
   const double principal = phase ? p.response.Phase() : 0.0;
   if (phase && phase_hi - phase_lo < kPi) {
     // |phase - mid| <= pi/2: the representative of the principal value nearest mid is it.
@@ -151,7 +163,6 @@ Search::Point Search::EvaluateAt(double w, bool magnitude, bool phase, bool dgai
     p.curvature_known = std::isfinite(p.d2log_magnitude_dt2) && std::isfinite(p.d2phase_dt2);
     if (!p.curvature_known) p.d2log_magnitude_dt2 = p.d2phase_dt2 = 0.0;
   }
-  return p;
 }
 
 // A start for Refine: the root in (0, 1) of the cubic Hermite interpolant of g on [ta, tb] in
@@ -249,8 +260,8 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
   double prev_cp = 0.0;
   double extrapolate = 0.0;  // the step past the last point evaluated (stopped early)
   for (int it = 0; it < 100; ++it) {
-    p = EvaluateAt(std::exp(t), gain, !gain || phase_each, true, true, bracket_lo(), bracket_hi(),
-                   rational_lo, rational_hi, a, b);
+    EvaluateAt(&p, std::exp(t), gain, !gain || phase_each, true, true, bracket_lo(), bracket_hi(),
+               rational_lo, rational_hi, a, b);
     const double g = (gain ? p.log_magnitude : p.phase_rad) - level;
     const double dg = gain ? p.dlog_magnitude_dt : p.dphase_dt;
     const double d2g = gain ? p.d2log_magnitude_dt2 : p.d2phase_dt2;
@@ -330,8 +341,8 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
   c.converged = converged;
   if (!converged || (gain && !phase_each)) {
     // The phase at a gain crossing whose bracket is too wide; after 100 steps, the last point.
-    p = EvaluateAt(c.omega_rad_s, gain, true, false, false, bracket_lo(), bracket_hi(), rational_lo,
-                   rational_hi, a, b);
+    EvaluateAt(&p, c.omega_rad_s, gain, true, false, false, bracket_lo(), bracket_hi(), rational_lo,
+               rational_hi, a, b);
     extrapolate = 0.0;  // evaluated at the crossing itself
   }
   // Carried past the last point by the step, to second order (extrapolate = 0: the point itself).
@@ -343,7 +354,7 @@ void Search::Refine(Kind kind, int a, int b, double level, double ga, double gb,
 }
 
 void Search::Process(Kind kind, const std::vector<int>& chain) {
-  std::vector<Item>& stack = stack_;  // kept between calls: no allocation once grown
+  std::vector<SearchStorage::Interval>& stack = stack_;  // kept: no allocation once grown
   stack.clear();
   for (std::size_t i = chain.size(); i-- > 1;) stack.push_back({chain[i - 1], chain[i]});
   const double slack = tol::kEnvelopeSlack;
@@ -352,7 +363,7 @@ void Search::Process(Kind kind, const std::vector<int>& chain) {
       out_.capped = true;
       return;
     }
-    const Item it = stack.back();
+    const SearchStorage::Interval it = stack.back();
     stack.pop_back();
     const int a = it.a;
     const int b = it.b;
@@ -363,6 +374,12 @@ void Search::Process(Kind kind, const std::vector<int>& chain) {
       // Outside the reported range only crossings with |L| >= 1 matter (Nyquist).
       const Envelope g = nodes_.Bounds(Kind::kGain, a, b);
       if (nodes_.LogMag(a) + g.up < -slack) continue;
+    }
+    // Most gain intervals are far from |L| = 1: proven so without the derivative bounds (not
+    // tried across a sign change of ln|L|, which no bound excludes).
+    if (kind == Kind::kGain && (nodes_.LogMag(a) > 0.0) == (nodes_.LogMag(b) > 0.0) &&
+        nodes_.GainSurelyExcluded(a, b, slack)) {
+      continue;
     }
     const Envelope e = nodes_.Bounds(kind, a, b);
     const double fa = nodes_.Value(kind, a);
@@ -406,8 +423,8 @@ void Search::Process(Kind kind, const std::vector<int>& chain) {
         c.omega_rad_s = std::abs(ga) <= std::abs(gb) ? wa : wb;
         c.level = level;
         c.direction = 0;
-        c.log_magnitude = ev_.LogMagnitude(c.omega_rad_s);
-        c.phase_rad = ev_.PhaseRad(c.omega_rad_s);
+        c.log_magnitude = JwResponse(loop_, c.omega_rad_s).LogMagnitude();
+        c.phase_rad = LoopPhaseRad(loop_, f_, c.omega_rad_s);
         (kind == Kind::kGain ? out_.gain : out_.phase).push_back(c);
       }
     }
@@ -456,7 +473,8 @@ SearchResult Search::Run() {
   const double lo = req_.lo_rad_s;
   const double hi = req_.hi_rad_s;
   if (f_.zero_loop || !(hi > lo)) return out_;
-  std::vector<double> grid;
+  std::vector<double>& grid = grid_;
+  grid.clear();
   const double decades = std::log10(hi / lo);
   const int count =
       std::max(2, static_cast<int>(std::ceil(decades * tol::kSearchPointsPerDecade)) + 1);
@@ -465,7 +483,8 @@ SearchResult Search::Run() {
   const double delay_points =
       f_.delay_s > 0.0 ? std::floor(hi / delay_step) - std::ceil(lo / delay_step) + 1.0 : 0.0;
   const bool delay_grid = f_.delay_s > 0.0 && delay_points <= tol::kSearchMaxDelayPoints;
-  const std::vector<double> breakpoints = f_.Breakpoints(lo, hi);
+  const std::vector<double>& breakpoints = breakpoints_;
+  f_.Breakpoints(lo, hi, &breakpoints_);
   grid.reserve(static_cast<std::size_t>(count) + breakpoints.size() + 4 +
                (delay_grid ? static_cast<std::size_t>(std::max(delay_points, 0.0)) + 1 : 0));
   for (int i = 0; i < count; ++i) {
@@ -579,8 +598,10 @@ SearchResult Search::Run() {
 
 }  // namespace
 
-SearchResult FindCrossings(const FrequencyEvaluator& loop, const SearchRequest& request) {
-  Search search(loop, request);
+SearchResult FindCrossings(const TransferFunction& g, const LoopFactors& f,
+                           const SearchRequest& request) {
+  SearchStorageLease storage;
+  Search search(g, f, request, &storage.Get());
   return search.Run();
 }
 

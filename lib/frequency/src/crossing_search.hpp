@@ -52,6 +52,7 @@
 #include "locus/core/tolerances.hpp"
 #include "locus/frequency/frequency.hpp"
 #include "locus/frequency/tolerances.hpp"
+#include "loop_factors.hpp"
 
 namespace locus::detail {
 
@@ -92,6 +93,11 @@ struct SearchResult {
   std::vector<std::string> notes;
 };
 
-SearchResult FindCrossings(const FrequencyEvaluator& loop, const SearchRequest& request);
+/// The search on g with its factors f = Factorize(g) (kept alive by the caller).
+SearchResult FindCrossings(const TransferFunction& g, const LoopFactors& f,
+                           const SearchRequest& request);
+inline SearchResult FindCrossings(const FrequencyEvaluator& loop, const SearchRequest& request) {
+  return FindCrossings(loop.Loop(), FactorsAccess::Of(loop), request);
+}
 
 }  // namespace locus::detail

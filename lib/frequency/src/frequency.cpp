@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string_view>
 
 #include "crossing_search.hpp"
 #include "locus/core/error.hpp"
@@ -14,6 +15,8 @@
 
 namespace locus {
 
+using namespace std::string_view_literals;  // append("..."sv): no strlen
+
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -21,10 +24,8 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 }  // namespace
 
-namespace {
+namespace detail {
 
-// The order limit of the frequency analyses (tol::kFrequencyMaxOrder), checked before the
-// roots are computed.
 const TransferFunction& WithinOrderLimit(const TransferFunction& loop) {
   const int order = std::max(loop.Num().Degree(), loop.Den().Degree());
   if (order > tol::kFrequencyMaxOrder) {
@@ -40,10 +41,10 @@ const TransferFunction& WithinOrderLimit(const TransferFunction& loop) {
   return loop;
 }
 
-}  // namespace
+}  // namespace detail
 
 FrequencyEvaluator::FrequencyEvaluator(const TransferFunction& loop)
-    : loop_(WithinOrderLimit(loop)),
+    : loop_(detail::WithinOrderLimit(loop)),
       factors_(std::make_shared<detail::LoopFactors>(detail::Factorize(loop))) {}
 
 Complex FrequencyEvaluator::Response(double omega_rad_s) const {
@@ -59,11 +60,7 @@ double FrequencyEvaluator::MagnitudeDb(double omega_rad_s) const {
 }
 
 double FrequencyEvaluator::PhaseRad(double omega_rad_s) const {
-  const double root = detail::RootPhase(*factors_, omega_rad_s);
-  if (factors_->zero_loop) return root;
-  const Complex le = detail::LogResponseAtJw(loop_, omega_rad_s);
-  if (!std::isfinite(le.real())) return root;
-  return root + std::remainder(le.imag() - root, 2.0 * kPi);
+  return detail::LoopPhaseRad(loop_, *factors_, omega_rad_s);
 }
 
 double FrequencyEvaluator::PhaseDeg(double omega_rad_s) const {
@@ -108,6 +105,14 @@ FrequencyRange DefaultFrequencyRange(const TransferFunction& loop) {
 
 namespace detail {
 
+double LoopPhaseRad(const TransferFunction& g, const LoopFactors& f, double w) {
+  const double root = RootPhase(f, w);
+  if (f.zero_loop) return root;
+  const Complex le = LogResponseAtJw(g, w);
+  if (!std::isfinite(le.real())) return root;
+  return root + std::remainder(le.imag() - root, 2.0 * kPi);
+}
+
 RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_s) {
   RangeAnalysis out;
   // The smallest and largest natural frequency (NaturalFrequencies().front() and back(), without
@@ -140,9 +145,9 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
     r.hi_rad_s = max_r * decades;
     std::string& rule = r.rule;  // one buffer, appended to (the sums' temporaries cost more)
     rule.reserve(384);           // room for the delay's and the certificate's parts below
-    rule.append("1/").append(dec).append(" x the smallest (").append(locus::Format(min_r));
-    rule.append(" rad/s) to ").append(dec).append(" x the largest (");
-    rule.append(locus::Format(max_r)).append(" rad/s) natural frequency of the poles and zeros");
+    rule.append("1/"sv).append(dec).append(" x the smallest ("sv).append(locus::Format(min_r));
+    rule.append(" rad/s) to "sv).append(dec).append(" x the largest ("sv);
+    rule.append(locus::Format(max_r)).append(" rad/s) natural frequency of the poles and zeros"sv);
   } else {
     std::vector<double> refs;
     std::string why;
@@ -188,14 +193,16 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
     if (!high.gain_certified) r.certified = false;
     r.hi_rad_s = top;
     // Appended in place (the temporaries of a sum cost more).
-    r.rule.append("; with the delay the top is ");
+    r.rule.append("; with the delay the top is "sv);
     if (gain_top) {
-      r.rule.append(locus::Format(top)).append(" rad/s, beyond which |L| < 1 (gain bound)");
+      r.rule.append(locus::Format(top)).append(" rad/s, beyond which |L| < 1 (gain bound)"sv);
     } else {
-      r.rule.append("(2*").append(std::to_string(tol::kDelayTurnsShown)).append(" + 1) pi/T = ");
-      r.rule.append(locus::Format(turns)).append(" rad/s");
+      r.rule.append("(2*"sv)
+          .append(std::to_string(tol::kDelayTurnsShown))
+          .append(" + 1) pi/T = "sv);
+      r.rule.append(locus::Format(turns)).append(" rad/s"sv);
     }
-    r.rule.append(": the delay gives infinitely many phase crossovers beyond");
+    r.rule.append(": the delay gives infinitely many phase crossovers beyond"sv);
   } else {
     if (high.gain_certified && high.gain_w_rad_s > r.hi_rad_s) {
       r.hi_rad_s = high.gain_w_rad_s;
@@ -209,7 +216,7 @@ RangeAnalysis AnalyseRange(const LoopFactors& f, double lo_rad_s, double hi_rad_
   }
   if (!widened.empty()) {
     r.rule += "; widened";
-    for (const auto& w : widened) r.rule.append(" ").append(w);
+    for (const auto& w : widened) r.rule.append(" "sv).append(w);
   }
   if (f.delay_s > 0.0) {
     r.rule += r.certified ? "; every gain crossover lies inside (certified bounds)"

@@ -145,57 +145,30 @@ void MarkMirrorPairs(LoopFactors* f) {
   }
 }
 
-}  // namespace
-
-LoopFactors Factorize(const TransferFunction& g) {
-  LoopFactors f;
-  f.delay_s = g.Delay();
-  f.num_degree = g.Num().Degree();
-  f.den_degree = g.Den().Degree();
-  f.gain = g.ZpkGain();
-  f.zero_loop = g.Num().IsZero();
-  // Room for every root (AddRoots appends them one at a time).
-  f.terms.reserve(static_cast<std::size_t>(std::max(f.num_degree, 0) + std::max(f.den_degree, 0)));
-  if (!g.Num().IsZero()) AddRoots(g.Num(), 1.0, &f, &f.origin_zeros);
-  AddRoots(g.Den(), -1.0, &f, &f.origin_poles);
-  f.axis_poles = f.origin_poles;
-  for (const RootTerm& t : f.terms) {
-    if (t.sign < 0 && t.re > 0.0) ++f.rhp_poles;
-    if (t.sign < 0 && t.re == 0.0) ++f.axis_poles;
+// A row of n doubles for the per-term phases: on the stack up to 64 terms, else on the heap (the
+// tails run once per analysis; their allocation cost more than the loops). Not copyable: data()
+// points into the object itself.
+class TermRow {
+ public:
+  explicit TermRow(std::size_t n) {
+    if (n > local_.size()) heap_.resize(n);
+    data_ = n > local_.size() ? heap_.data() : local_.data();
   }
-  GroupAxisRoots(&f);
-  MarkMirrorPairs(&f);
-  for (RootTerm& t : f.terms) t.modulus = Abs(Complex(t.re, t.im));
-  // theta(0) of every term, the arctangents four or two at a time (TermPhases: the values
-  // AnalyseLowTail's TermPhases at small w tend to).
-  std::vector<double> phase0(f.terms.size());
-  TermPhases(f, 0.0, 0, phase0.data());
-  for (std::size_t i = 0; i < f.terms.size(); ++i) f.terms[i].phase0 = phase0[i];
-  return f;
-}
+  TermRow(const TermRow&) = delete;
+  TermRow& operator=(const TermRow&) = delete;
+  double* data() { return data_; }
 
-int LoopFactors::DcQuarterTurns() const {
-  int q = (gain < 0.0 ? 2 : 0) + OriginOrder();
-  for (const RootTerm& t : terms) {
-    if (t.re > 0.0 && t.im == 0.0) q -= 2;  // a real RHP zero or pole starts at -180 deg
-  }
-  return q;
-}
+ private:
+  std::array<double, 64> local_;
+  std::vector<double> heap_;
+  double* data_ = nullptr;
+};
 
-int LoopFactors::HfQuarterTurns() const {
-  int q = (gain < 0.0 ? 2 : 0) + OriginOrder();
-  for (const RootTerm& t : terms) {
-    const int h = (t.re > 0.0 && t.branch < 0.0) ? -3 : 1;
-    q += t.sign > 0 ? h : -h;
-  }
-  return q;
-}
-
-double LoopFactors::LogReducedDcGain() const {
-  // ln|k| + sum sign ln|r| as the logarithm of a running product of the moduli (zeros'
-  // multiplied, poles' divided), flushed into the sum before it could leave [1e-150, 1e150]:
-  // a few logarithms instead of one per term, the same value to rounding.
-  double v = std::log(std::abs(gain));
+// LoopFactors::LogReducedDcGain's value: ln|k| + sum sign ln|r| as the logarithm of a running
+// product of the moduli (zeros' multiplied, poles' divided), flushed into the sum before it could
+// leave [1e-150, 1e150]: a few logarithms instead of one per term, the same value to rounding.
+double ReducedDcLogGain(double log_abs_gain, const std::vector<RootTerm>& terms) {
+  double v = log_abs_gain;
   double product = 1.0;
   for (const RootTerm& t : terms) {
     const double m = t.modulus;
@@ -212,6 +185,58 @@ double LoopFactors::LogReducedDcGain() const {
   return v + std::log(product);
 }
 
+// LoopFactors::DcQuarterTurns's value.
+int DcQuarterTurnsOf(const LoopFactors& f) {
+  int q = (f.gain < 0.0 ? 2 : 0) + f.OriginOrder();
+  for (const RootTerm& t : f.terms) {
+    if (t.re > 0.0 && t.im == 0.0) q -= 2;  // a real RHP zero or pole starts at -180 deg
+  }
+  return q;
+}
+
+// LoopFactors::HfQuarterTurns's value.
+int HfQuarterTurnsOf(const LoopFactors& f) {
+  int q = (f.gain < 0.0 ? 2 : 0) + f.OriginOrder();
+  for (const RootTerm& t : f.terms) {
+    const int h = (t.re > 0.0 && t.branch < 0.0) ? -3 : 1;
+    q += t.sign > 0 ? h : -h;
+  }
+  return q;
+}
+
+}  // namespace
+
+LoopFactors Factorize(const TransferFunction& g) {
+  LoopFactors f;
+  f.delay_s = g.Delay();
+  f.num_degree = g.Num().Degree();
+  f.den_degree = g.Den().Degree();
+  f.gain = g.ZpkGain();
+  f.log_abs_gain = std::log(std::abs(f.gain));
+  f.zero_loop = g.Num().IsZero();
+  // Room for every root (AddRoots appends them one at a time).
+  f.terms.reserve(static_cast<std::size_t>(std::max(f.num_degree, 0) + std::max(f.den_degree, 0)));
+  if (!g.Num().IsZero()) AddRoots(g.Num(), 1.0, &f, &f.origin_zeros);
+  AddRoots(g.Den(), -1.0, &f, &f.origin_poles);
+  f.axis_poles = f.origin_poles;
+  for (const RootTerm& t : f.terms) {
+    if (t.sign < 0 && t.re > 0.0) ++f.rhp_poles;
+    if (t.sign < 0 && t.re == 0.0) ++f.axis_poles;
+  }
+  GroupAxisRoots(&f);
+  MarkMirrorPairs(&f);
+  for (RootTerm& t : f.terms) t.modulus = Abs(Complex(t.re, t.im));
+  // theta(0) of every term, the arctangents four or two at a time (TermPhases: the values
+  // AnalyseLowTail's TermPhases at small w tend to).
+  TermRow phase0(f.terms.size());
+  TermPhases(f, 0.0, 0, phase0.data());
+  for (std::size_t i = 0; i < f.terms.size(); ++i) f.terms[i].phase0 = phase0.data()[i];
+  f.log_reduced_dc_gain = ReducedDcLogGain(f.log_abs_gain, f.terms);
+  f.dc_quarter_turns = DcQuarterTurnsOf(f);
+  f.hf_quarter_turns = HfQuarterTurnsOf(f);
+  return f;
+}
+
 std::vector<double> LoopFactors::NaturalFrequencies() const {
   std::vector<double> w;
   w.reserve(terms.size());
@@ -221,17 +246,22 @@ std::vector<double> LoopFactors::NaturalFrequencies() const {
 }
 
 std::vector<double> LoopFactors::Breakpoints(double lo, double hi) const {
-  auto inside = [&](double w) { return w > lo && w < hi; };
   std::vector<double> out;
-  // One allocation (none without a breakpoint), not one per doubling.
-  out.reserve(static_cast<std::size_t>(
+  Breakpoints(lo, hi, &out);
+  return out;
+}
+
+void LoopFactors::Breakpoints(double lo, double hi, std::vector<double>* out) const {
+  auto inside = [&](double w) { return w > lo && w < hi; };
+  out->clear();
+  // One allocation at most (none without a breakpoint, or with the room already there).
+  out->reserve(static_cast<std::size_t>(
       std::count_if(terms.begin(), terms.end(), [&](const RootTerm& t) { return inside(t.im); })));
   for (const RootTerm& t : terms) {
-    if (inside(t.im)) out.push_back(t.im);
+    if (inside(t.im)) out->push_back(t.im);
   }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
+  std::sort(out->begin(), out->end());
+  out->erase(std::unique(out->begin(), out->end()), out->end());
 }
 
 double TermLogMag(const RootTerm& t, double w) {
@@ -306,25 +336,6 @@ void TermPhases(const LoopFactors& f, double w, int side, double* ph) {
 
 namespace {
 
-// A row of n doubles for the per-term phases: on the stack up to 64 terms, else on the heap (the
-// tails run once per analysis; their allocation cost more than the loops). Not copyable: data()
-// points into the object itself.
-class TermRow {
- public:
-  explicit TermRow(std::size_t n) {
-    if (n > local_.size()) heap_.resize(n);
-    data_ = n > local_.size() ? heap_.data() : local_.data();
-  }
-  TermRow(const TermRow&) = delete;
-  TermRow& operator=(const TermRow&) = delete;
-  double* data() { return data_; }
-
- private:
-  std::array<double, 64> local_;
-  std::vector<double> heap_;
-  double* data_ = nullptr;
-};
-
 // sum over the terms not magnitude-mirrored of -ln(1 - x_i), x_i = ratio(term) in [0, 1/2]:
 // the logarithms of products of up to 512 factors (each factor 1 - x_i >= 1/2 is exact to an
 // ulp, a product of k of them, >= 2^-512, to k ulps: an absolute error of about k eps in the
@@ -349,7 +360,7 @@ double TailLogBound(const LoopFactors& f, Ratio ratio) {
 }  // namespace
 
 double RootLogMagnitude(const LoopFactors& f, double w) {
-  double v = std::log(std::abs(f.gain)) + f.OriginOrder() * std::log(w);
+  double v = f.log_abs_gain + f.OriginOrder() * std::log(w);
   for (const RootTerm& t : f.terms) v += t.sign * TermLogMag(t, w);
   return v;
 }
@@ -462,7 +473,7 @@ HighTail AnalyseHighTail(const LoopFactors& f, double w_start) {
   for (const RootTerm& t : f.terms) max_r = std::max(max_r, t.modulus);
   const double w0 = std::max({w_start, 2.0 * max_r, std::numeric_limits<double>::min()});
   const int d = f.RelativeDegree();
-  const double lnk = std::log(std::abs(f.gain));
+  const double lnk = f.log_abs_gain;
   const double slack = tol::kEnvelopeSlack;
   // ln|L(jw)| lies in [lnk - d ln w - b(w), lnk - d ln w + b(w)], b = sum -ln(1 - |r|/w)
   // decreasing in w: the side holds for every w' >= w.

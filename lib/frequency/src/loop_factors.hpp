@@ -50,7 +50,8 @@ struct AxisMode {
 };
 
 struct LoopFactors {
-  double gain = 0.0;  ///< k = lead(N)/lead(D)
+  double gain = 0.0;          ///< k = lead(N)/lead(D)
+  double log_abs_gain = 0.0;  ///< ln|k| (-inf for L = 0)
   int origin_zeros = 0;
   int origin_poles = 0;
   std::vector<RootTerm> terms;                  ///< nonzero roots, each repeated by multiplicity
@@ -74,17 +75,27 @@ struct LoopFactors {
   int OriginOrder() const { return origin_zeros - origin_poles; }
   int RelativeDegree() const { return den_degree - num_degree; }
   bool IsStatic() const { return terms.empty() && OriginOrder() == 0 && delay_s == 0.0; }
-  /// arg L(j0+) = DcQuarterTurns() * pi/2 exactly.
-  int DcQuarterTurns() const;
-  /// The rational part's arg as w -> inf is HfQuarterTurns() * pi/2 exactly.
-  int HfQuarterTurns() const;
-  /// ln|k prod(-z)/prod(-p)| over the nonzero roots: ln|L(jw)| ~ this + q ln w as w -> 0.
-  double LogReducedDcGain() const;
+  /// arg L(j0+) = DcQuarterTurns() * pi/2 exactly (computed once, by Factorize).
+  int DcQuarterTurns() const { return dc_quarter_turns; }
+  /// The rational part's arg as w -> inf is HfQuarterTurns() * pi/2 exactly (likewise).
+  int HfQuarterTurns() const { return hf_quarter_turns; }
+  int dc_quarter_turns = 0;  ///< set by Factorize: see DcQuarterTurns
+  int hf_quarter_turns = 0;  ///< set by Factorize: see HfQuarterTurns
+  /// ln|k prod(-z)/prod(-p)| over the nonzero roots: ln|L(jw)| ~ this + q ln w as w -> 0
+  /// (computed once, by Factorize).
+  double LogReducedDcGain() const { return log_reduced_dc_gain; }
+  double log_reduced_dc_gain = 0.0;  ///< set by Factorize: see LogReducedDcGain
   /// Nonzero natural frequencies |r|, sorted ascending (with repeats).
   std::vector<double> NaturalFrequencies() const;
   /// Breakpoints (see the header comment: the Im r) in (lo, hi), sorted, unique.
   std::vector<double> Breakpoints(double lo, double hi) const;
+  /// The same into *out (its previous contents replaced).
+  void Breakpoints(double lo, double hi, std::vector<double>* out) const;
 };
+
+/// InputError when the loop's order exceeds tol::kFrequencyMaxOrder (checked before the roots are
+/// computed, as FrequencyEvaluator's constructor does); else the loop itself.
+const TransferFunction& WithinOrderLimit(const TransferFunction& loop);
 
 /// Roots of N and D (no leading-coefficient trimming), axis classification with
 /// tol::kImaginaryAxisRoot, cancellation of coincident axis pole/zero pairs, mirror pairs.
@@ -110,6 +121,9 @@ void TermPhases(const LoopFactors& f, double w, int side, double* ph);
 /// Root-sum ln|L(jw)| (may be +-inf at axis roots) and continuous arg L(jw).
 double RootLogMagnitude(const LoopFactors& f, double w);
 double RootPhase(const LoopFactors& f, double w, int side = 0);
+/// FrequencyEvaluator::PhaseRad of the loop g with the factors f = Factorize(g): the coefficient-
+/// based phase on the root sum's branch.
+double LoopPhaseRad(const TransferFunction& g, const LoopFactors& f, double w);
 
 /// What is certain about (0, eps]: no crossing of the kind certified, with the side. Each
 /// certificate holds for every smaller eps as well.

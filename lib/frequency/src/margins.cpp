@@ -9,6 +9,7 @@
 #include <numbers>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "crossing_search.hpp"
@@ -20,10 +21,13 @@
 #include "locus/delay/pade.hpp"
 #include "locus/delay/tolerances.hpp"
 #include "locus/frequency/tolerances.hpp"
+#include "log_response.hpp"
 #include "loop_factors.hpp"
 #include "nyquist.hpp"
 
 namespace locus {
+
+using namespace std::string_view_literals;  // append("..."sv): no strlen
 
 namespace {
 
@@ -283,13 +287,13 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
       Note(&rep, "the loop has no delay: the Pade option changes nothing");
     }
   }
-  const TransferFunction& loop = *analysed;
-  const FrequencyEvaluator ev(loop);
-  const detail::LoopFactors& f = detail::FactorsAccess::Of(ev);
+  const TransferFunction& loop = detail::WithinOrderLimit(*analysed);
+  // The factors without a FrequencyEvaluator (whose copy of the loop is not needed here).
+  const detail::LoopFactors f = detail::Factorize(loop);
   const bool default_range = !(options.omega_min_rad_s > 0.0);
-  const detail::RangeAnalysis ranged =
+  detail::RangeAnalysis ranged =
       detail::AnalyseRange(f, options.omega_min_rad_s, options.omega_max_rad_s);
-  rep.range = ranged.range;
+  rep.range = std::move(ranged.range);  // ranged's tails are used below, not its range
   if (!f.roots_converged) Note(&rep, "root computation: " + f.roots_message);
   if (f.zero_loop) {
     Note(&rep, "L = 0: no crossovers; the margins are infinite");
@@ -348,7 +352,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
                      "count is not attempted");
     }
   }
-  detail::SearchResult found = detail::FindCrossings(ev, req);
+  detail::SearchResult found = detail::FindCrossings(loop, f, req);
   if (delay_capped && gain_only_hi > req.hi_rad_s) {
     detail::SearchRequest upper = req;
     upper.phase = false;
@@ -357,7 +361,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
     upper.gain_lo_rad_s = std::max(rep.range.lo_rad_s, req.hi_rad_s);
     upper.gain_hi_rad_s = std::min(rep.range.hi_rad_s, gain_only_hi);
     upper.phase_lo_rad_s = upper.phase_hi_rad_s = gain_only_hi;
-    const detail::SearchResult more = detail::FindCrossings(ev, upper);
+    const detail::SearchResult more = detail::FindCrossings(loop, f, upper);
     for (const auto& c : more.gain) {
       if (c.omega_rad_s > req.hi_rad_s) found.gain.push_back(c);
     }
@@ -441,7 +445,8 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   if (delay_capped && req.hi_rad_s < hi) {
     rep.phase_crossovers_listed_to_rad_s = req.hi_rad_s;
     rep.phase_crossovers_in_range =
-        std::round(std::abs(ev.PhaseRad(hi) - ev.PhaseRad(lo)) / (2.0 * kPi));
+        std::round(std::abs(detail::LoopPhaseRad(loop, f, hi) - detail::LoopPhaseRad(loop, f, lo)) /
+                   (2.0 * kPi));
     Note(&rep, "TRUNCATED: the phase crossovers are listed up to " + locus::Format(req.hi_rad_s) +
                    " rad/s only (" + std::to_string(rep.phase_crossovers.size()) + " of about " +
                    locus::Format(rep.phase_crossovers_in_range, 3) + " in the range up to " +
@@ -483,7 +488,7 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
                    locus::Format(b) + "] rad/s: no single phase crossover can be named there");
   }
   if (rep.gain_crossovers.empty() && !f.zero_loop && found.gain_on_level.empty()) {
-    const bool above_one = ev.LogMagnitude(std::sqrt(lo * hi)) > 0.0;
+    const bool above_one = detail::JwResponse(loop, std::sqrt(lo * hi)).LogMagnitude() > 0.0;
     Note(&rep, std::string("no gain crossover in the range: |L| ") + (above_one ? "> 1" : "< 1") +
                    " throughout; the phase and delay margins are infinite");
   }
@@ -502,10 +507,14 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
          "phase crossover at w = inf with gain margin inf; it is not listed");
   }
   if (f.delay_s > 0.0) {
-    Note(&rep, "the delay gives infinitely many phase crossovers: " +
-                   std::to_string(rep.phase_crossovers.size()) + " in the range up to " +
-                   locus::Format(delay_capped ? std::min(hi, req.hi_rad_s) : hi) +
-                   " rad/s, more beyond");
+    std::string note;  // appended in place (the sum's temporaries grow twice)
+    note.reserve(128);
+    note.append("the delay gives infinitely many phase crossovers: "sv)
+        .append(std::to_string(rep.phase_crossovers.size()))
+        .append(" in the range up to "sv)
+        .append(locus::Format(delay_capped ? std::min(hi, req.hi_rad_s) : hi))
+        .append(" rad/s, more beyond"sv);
+    Note(&rep, std::move(note));
   }
   if (!rep.range.certified && default_range) {
     Note(&rep, "crossovers outside the default range could not be excluded");
@@ -515,8 +524,8 @@ MarginReport Margins(const TransferFunction& loop_in, const MarginOptions& optio
   detail::NyquistInput nin;
   nin.factors = &f;
   nin.reduced_dc_log_gain = f.zero_loop ? -kInf : f.LogReducedDcGain();
-  nin.phase = found.phase;
-  nin.phase_on_level = found.phase_on_level;
+  nin.phase = std::move(found.phase);  // not used below
+  nin.phase_on_level = std::move(found.phase_on_level);
   nin.lo_rad_s = req.lo_rad_s;
   nin.hi_rad_s = req.hi_rad_s;
   if (found.capped) {

@@ -4,11 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string_view>
 
 #include "locus/core/format.hpp"
 #include "locus/frequency/tolerances.hpp"
 
 namespace locus::detail {
+
+using namespace std::string_view_literals;  // append("..."sv): no strlen
 
 namespace {
 
@@ -110,7 +113,7 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
         "not bounded; the criterion is not applied";
     return out;
   }
-  const double lnk = std::log(std::abs(f.gain));
+  const double lnk = f.log_abs_gain;
   if (f.delay_s > 0.0 && f.RelativeDegree() == 0) {
     if (lnk >= -boundary) {
       out.applied = true;
@@ -155,9 +158,16 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
   }
 
   int ccw = 0;
-  // The count's terms, each "; <term>", appended to one buffer (the detail is built on success).
-  std::string parts;
-  parts.reserve(256);
+  // The detail, "P = <P>" and the count's terms, each "; <term>", built in place; an undecided
+  // count below has none (count_undecided).
+  std::string& parts = out.detail;
+  parts.reserve(320);
+  parts.append("P = "sv);
+  AppendInt(&parts, f.rhp_poles);
+  auto count_undecided = [&](const std::string& why) {
+    out.detail.clear();
+    return undecided(why);
+  };
   std::vector<std::string> marginal;
   int interior = 0;
   int tangent = 0;
@@ -171,13 +181,13 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
     }
   }
   ccw += 2 * interior;
-  parts.append("; interior crossings of (-inf,-1): net ");
+  parts.append("; interior crossings of (-inf,-1): net "sv);
   AppendInt(&parts, interior);
-  parts.append(" counterclockwise (x2 for w < 0)");
+  parts.append(" counterclockwise (x2 for w < 0)"sv);
   if (tangent > 0) {
-    parts.append("; ");
+    parts.append("; "sv);
     AppendInt(&parts, tangent);
-    parts.append(" tangent touch(es) of the negative real axis");
+    parts.append(" tangent touch(es) of the negative real axis"sv);
   }
   int arcs = 0;
   for (const AxisMode& m : f.axis_modes) {
@@ -189,17 +199,17 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
     for (double k = kmin; k <= kmax; k += 1.0) {
       const double level = -kPi + kTwoPi * k;
       if (std::abs(level - above_phase) <= 1e-9 || std::abs(level - below_phase) <= 1e-9) {
-        return undecided("the phase is -180 deg at the edge of the j omega axis pole at " +
-                         locus::Format(m.omega_rad_s) + " rad/s");
+        return count_undecided("the phase is -180 deg at the edge of the j omega axis pole at " +
+                               locus::Format(m.omega_rad_s) + " rad/s");
       }
       ++arcs;
     }
   }
   if (arcs > 0) {
     ccw -= 2 * arcs;
-    parts.append("; indentation arcs at j omega axis poles: ");
+    parts.append("; indentation arcs at j omega axis poles: "sv);
     AppendInt(&parts, arcs);
-    parts.append(" clockwise crossing(s) (x2)");
+    parts.append(" clockwise crossing(s) (x2)"sv);
   }
   const int q0 = f.DcQuarterTurns();
   const int sigma0 = in.low.phase_side;
@@ -209,7 +219,7 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
     const int ends = (IsLevel(q0) ? 1 : 0) + (IsLevel(q0 + 2 * m0) ? 1 : 0);
     if (ends > 0) {
       if (!in.low.phase_certified || sigma0 == 0) {
-        return undecided(
+        return count_undecided(
             "arg L tends to -180 deg as w -> 0 and the side it approaches from is "
             "not certified");
       }
@@ -217,35 +227,36 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
     }
     if (n > 0) {
       ccw -= n;
-      parts.append("; indentation arc at the ");
+      parts.append("; indentation arc at the "sv);
       AppendInt(&parts, m0);
-      parts.append(" pole(s) at s = 0: ");
+      parts.append(" pole(s) at s = 0: "sv);
       AppendInt(&parts, n);
-      parts.append(" clockwise crossing(s)");
+      parts.append(" clockwise crossing(s)"sv);
     }
   } else if (f.OriginOrder() == 0 && IsLevel(q0)) {
     if (std::abs(in.reduced_dc_log_gain) <= boundary) {
       marginal.push_back("L(0) = -1: a closed-loop pole at s = 0");
     } else if (in.reduced_dc_log_gain > 0.0) {
       if (!in.low.phase_certified || sigma0 == 0) {
-        return undecided("L(0) < -1 and the side arg L leaves -180 deg from is not certified");
+        return count_undecided(
+            "L(0) < -1 and the side arg L leaves -180 deg from is not certified");
       }
       ccw += sigma0;
-      parts.append("; crossing at w = 0 (L(0) < -1): ").append(sigma0 > 0 ? "+1" : "-1");
+      parts.append("; crossing at w = 0 (L(0) < -1): "sv).append(sigma0 > 0 ? "+1" : "-1");
     }
   }
   if (f.delay_s == 0.0 && f.RelativeDegree() == 0 && IsLevel(f.HfQuarterTurns())) {
     if (std::abs(lnk) <= boundary) {
-      return undecided("L(j inf) = -1: the closed loop is improper");
+      return count_undecided("L(j inf) = -1: the closed loop is improper");
     }
     if (lnk > 0.0) {
       if (!in.high.phase_certified || in.high.phase_side == 0) {
-        return undecided(
+        return count_undecided(
             "L(inf) < -1 and the side arg L approaches -180 deg from is not "
             "certified");
       }
       ccw -= in.high.phase_side;
-      parts.append("; crossing at w = inf (L(inf) < -1): ")
+      parts.append("; crossing at w = inf (L(inf) < -1): "sv)
           .append(in.high.phase_side > 0 ? "-1" : "+1");
     }
   }
@@ -253,13 +264,9 @@ NyquistCount CountEncirclements(const NyquistInput& in) {
   out.clockwise_encirclements = -ccw;
   out.closed_loop_rhp_poles = f.rhp_poles - ccw;
   std::string& detail = out.detail;
-  detail.reserve(parts.size() + 64);
-  detail.append("P = ");
-  AppendInt(&detail, f.rhp_poles);
-  detail.append(parts);
-  detail.append("; N = ");
+  detail.append("; N = "sv);
   AppendInt(&detail, -ccw);
-  detail.append(" clockwise; Z = N + P = ");
+  detail.append(" clockwise; Z = N + P = "sv);
   AppendInt(&detail, f.rhp_poles - ccw);
   if (f.rhp_poles - ccw < 0) {
     return undecided("inconsistent count (Z < 0): " + out.detail);
