@@ -193,6 +193,7 @@ std::vector<std::size_t> Tracer::Check(double mag, bool resolve, int decade) {
 void Tracer::Rollback(Branch& b, double t_keep) {
   if (!diag_->complete) return;
   while (b.nodes.size() > 1 && b.Last().t > t_keep && !b.Last().special) b.nodes.pop_back();
+  b.dirty_from = std::min(b.dirty_from, b.nodes.size());
   b.law_failed_at = std::numeric_limits<std::size_t>::max();
   b.h = std::min(b.h, 0.5);
   if (b.end.kind != BranchEnd::Kind::kInfinity) b.active = true;

@@ -12,6 +12,7 @@
 // mirror's step is tested against are those of its primary's step. A repair that moves a branch
 // to a root of a re-solve (HardRepair), or a complex branch without a partner, ends mirror
 // tracing for the rest of the trace: every branch is then traced on its own.
+#include <algorithm>
 #include <complex>
 #include <limits>
 #include <utility>
@@ -24,10 +25,17 @@ namespace locus::detail::trace {
 
 void Tracer::SyncMirror(std::size_t m) {
   Branch& y = branches_[m];
-  const Branch& x = branches_[static_cast<std::size_t>(y.mirror)];
-  y.nodes.resize(y.mirror_base);
-  for (std::size_t k = y.mirror_from; k < x.nodes.size(); ++k)
+  Branch& x = branches_[static_cast<std::size_t>(y.mirror)];
+  // The copies still valid: those of the primary's nodes before its dirty_from.
+  const std::size_t have = x.nodes.size() > y.mirror_from ? x.nodes.size() - y.mirror_from : 0;
+  const std::size_t clean = x.dirty_from > y.mirror_from ? x.dirty_from - y.mirror_from : 0;
+  const std::size_t own = y.nodes.size() > y.mirror_base ? y.nodes.size() - y.mirror_base : 0;
+  const std::size_t keep = std::min({y.synced, clean, have, own});
+  y.nodes.resize(y.mirror_base + keep);
+  for (std::size_t k = y.mirror_from + keep; k < x.nodes.size(); ++k)
     y.nodes.push_back(Conjugated(x.nodes[k]));
+  y.synced = have;
+  x.dirty_from = x.nodes.size();
   y.h = x.h;
   y.active = x.active;
   y.tighten = x.tighten;
@@ -87,6 +95,7 @@ void Tracer::PairMirrors(const std::vector<std::pair<std::size_t, std::size_t>>&
     by.mirror = static_cast<int>(best);
     by.mirror_base = yb;
     by.mirror_from = best_base;
+    by.synced = 0;  // a new pair: copied in full
     branches_[best].mirrored_by = static_cast<int>(y);
     SyncMirror(y);
   }

@@ -558,6 +558,7 @@ void Tracer::Separate(double t_from, double t_to) {
       }
       mid->law = n1.law;
       b.nodes.insert(b.nodes.begin() + static_cast<long>(k) + 1, *mid);
+      b.dirty_from = std::min(b.dirty_from, k + 1);
       fresh.insert(fresh.begin() + static_cast<long>(k) + 1, 1);
       ++splits;
       split_any = true;

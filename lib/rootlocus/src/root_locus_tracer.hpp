@@ -90,6 +90,11 @@ struct Branch {
   int mirrored_by = -1;
   std::size_t mirror_base = 0;
   std::size_t mirror_from = 0;
+  // SyncMirror copies only what changed: a primary's nodes before dirty_from are as its mirror
+  // last copied them (Rollback's truncation and Separate's insertion lower it, appends leave
+  // it); a mirror's `synced` nodes from mirror_base on were copied at its last SyncMirror.
+  std::size_t dirty_from = 0;
+  std::size_t synced = 0;
   const Node& Last() const { return nodes.back(); }
 };
 
