@@ -204,8 +204,9 @@ bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, boo
   // The step factor is 0.9 min(1 / sqrt(r_chord), 1 / r_turn, 1 / sqrt(r_pc)) (each ratio at
   // least 1e-12), formed as 0.9 / max(...): the same double, a correctly rounded reciprocal being
   // monotone (min(fl(1/a), fl(1/b)) = fl(1/max(a, b))), with one division instead of three.
-  const double q_chord = std::sqrt(std::max(r_chord, 1e-12));
-  const double q_pc = std::sqrt(std::max(r_pc, 1e-12));
+  // max(sqrt(a), sqrt(b)) = sqrt(max(a, b)) exactly (a correctly rounded square root is
+  // monotone): one square root for both ratios, which enter only through their maximum.
+  const double q_max = std::sqrt(std::max({r_chord, r_pc, 1e-12}));
   // The turning angle |arg w|, w = v1 conj(v0). It is at most |Im w| / Re w where Re w > 0
   // (atan x <= x): when that bound (with 1e-12 of margin for the rounding of the bound and of
   // atan2) passes the turn test and is below the chord's and the predictor's square-rooted
@@ -216,11 +217,10 @@ bool Tracer::Accept(const Node& n0, const Node& n1, Complex guess, double h, boo
     const Complex w = n1.v * std::conj(n0.v);
     const double bound = w.real() > 0.0 ? std::abs(w.imag()) / w.real() / turn_tol * (1.0 + 1e-12)
                                         : std::numeric_limits<double>::infinity();
-    r_turn = bound <= 1.0 && std::max(bound, 1e-12) < std::max(q_chord, q_pc)
-                 ? 0.0
-                 : std::abs(std::arg(w)) / turn_tol;
+    r_turn =
+        bound <= 1.0 && std::max(bound, 1e-12) < q_max ? 0.0 : std::abs(std::arg(w)) / turn_tol;
   }
-  const double f = 0.9 * (1.0 / std::max({q_chord, std::max(r_turn, 1e-12), q_pc}));
+  const double f = 0.9 * (1.0 / std::max(q_max, std::max(r_turn, 1e-12)));
   *factor = std::clamp(f, 0.2, 2.5);
   return r_chord <= 1.0 && r_turn <= 1.0 && r_pc <= 1.0;
 }
