@@ -5,7 +5,6 @@
 #include <cstring>
 #include <iterator>
 #include <limits>
-#include <numbers>
 
 #include "locus/core/detail/vector_math.hpp"
 #include "locus/core/tolerances.hpp"
@@ -31,82 +30,50 @@ double Abs2(Complex a) {
   return a.real() * a.real() + a.imag() * a.imag();
 }
 
-// Starting points: for each edge (k1, k2) of the upper convex hull of (k, log|q_k|), k2 - k1
-// points on the circle of radius (|q_k1| / |q_k2|)^(1/(k2 - k1)), angles offset so that no
-// point starts on the real axis or on a conjugate of another.
-std::vector<Complex> StartingPoints(std::span<const double> q) {
-  const int n = static_cast<int>(q.size());
-  auto coef = [&](int k) { return k == n ? 1.0 : std::abs(q[static_cast<std::size_t>(k)]); };
-  std::vector<int> hull;
-  for (int k = 0; k <= n; ++k) {
-    if (coef(k) == 0.0) continue;
-    const double lk = std::log(coef(k));
-    while (hull.size() >= 2) {
-      const int a = hull[hull.size() - 2];
-      const int b = hull.back();
-      const double la = std::log(coef(a));
-      const double lb = std::log(coef(b));
-      // Drop b when it lies on or below the chord from a to k.
-      if ((lb - la) * (k - a) <= (lk - la) * (b - a)) {
-        hull.pop_back();
-      } else {
-        break;
-      }
-    }
-    hull.push_back(k);
-  }
-  std::vector<Complex> z;
-  z.reserve(q.size());
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  for (std::size_t e = 0; e + 1 < hull.size(); ++e) {
-    const int k1 = hull[e];
-    const int k2 = hull[e + 1];
-    const int m = k2 - k1;
-    const double r = std::pow(coef(k1) / coef(k2), 1.0 / m);
-    for (int j = 0; j < m; ++j) {
-      const double angle = kTwoPi * j / m + kTwoPi * k1 / n + 0.7;
-      z.push_back(std::polar(r, angle));
-    }
-  }
-  return z;
-}
-
-// Real values snapped, the others paired with their mirror images into exact conjugates.
-bool MakeConjugateSymmetric(std::vector<Complex>* z) {
-  std::vector<Complex> upper;
-  std::vector<Complex> lower;
-  std::vector<Complex> out;
-  upper.reserve(z->size() / 2);
-  lower.reserve(z->size() / 2);
-  out.reserve(z->size());
-  for (const Complex& v : *z) {
+// Real values snapped, the others paired with their mirror images into exact conjugates: the
+// reals in their order, then each upper member (in its order) with its conjugate. In place (the
+// reals go to slots at or below their own, the others are set aside first); z is left in an
+// unspecified state when the pairing fails.
+bool MakeConjugateSymmetric(std::vector<Complex>* z_io) {
+  std::vector<Complex>& z = *z_io;
+  const std::size_t n = z.size();
+  SmallBuffer<Complex, 32> parts(n);  // the upper members from the front, the lower from the back
+  std::size_t uppers = 0;
+  std::size_t lowers = 0;
+  std::size_t reals = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Complex v = z[k];
     if (std::abs(v.imag()) <= tol::kRealRoot * Abs(v)) {
-      out.emplace_back(v.real(), 0.0);
+      z[reals++] = Complex(v.real(), 0.0);
+    } else if (v.imag() > 0.0) {
+      parts[uppers++] = v;
     } else {
-      (v.imag() > 0.0 ? upper : lower).push_back(v);
+      parts[n - 1 - lowers++] = v;
     }
   }
-  if (upper.size() != lower.size()) return false;
-  std::vector<bool> used(lower.size(), false);
+  if (uppers != lowers) return false;
+  // lower[j] = parts[n - 1 - j], in their order.
+  SmallBuffer<char, 32> used(lowers);
   constexpr double kPairing2 = tol::kAberthPairing * tol::kAberthPairing;
-  for (const Complex& u : upper) {
-    std::size_t best = lower.size();
+  std::size_t w = reals;
+  for (std::size_t t = 0; t < uppers; ++t) {
+    const Complex u = parts[t];
+    std::size_t best = lowers;
     double best_d2 = INFINITY;  // distances compared in squares: no hypot in the O(n^2) loop
-    for (std::size_t j = 0; j < lower.size(); ++j) {
+    for (std::size_t j = 0; j < lowers; ++j) {
       if (used[j]) continue;
-      const double d2 = Abs2(u - std::conj(lower[j]));
+      const double d2 = Abs2(u - std::conj(parts[n - 1 - j]));
       if (d2 < best_d2) {
         best_d2 = d2;
         best = j;
       }
     }
-    if (best == lower.size() || !(best_d2 <= kPairing2 * Abs2(u))) return false;
-    used[best] = true;
-    const Complex m = 0.5 * (u + std::conj(lower[best]));
-    out.push_back(m);
-    out.push_back(std::conj(m));
+    if (best == lowers || !(best_d2 <= kPairing2 * Abs2(u))) return false;
+    used[best] = 1;
+    const Complex m = 0.5 * (u + std::conj(parts[n - 1 - best]));
+    z[w++] = m;
+    z[w++] = std::conj(m);
   }
-  *z = std::move(out);
   return true;
 }
 
@@ -158,39 +125,85 @@ class SweepRatios {
   SmallBuffer<std::size_t, 32> which_;
 };
 
+// The lanes of AberthTerms' and SymmetricAberthSum's loops: their arrays are padded to a
+// multiple of them.
+constexpr std::size_t kSumLanes = 4;
+
+// The terms 1/(z - x_j) = (dr, -di) / (dr^2 + di^2), d = z - x_j, z = zr + j zim, for j < width,
+// into tr[j] + j ti[j], weighted by w[j] (1 for the terms wanted, 0 at the excluded j and the
+// padding: a term 0 / (its denominator + 1) = 0, an included one 1 / its denominator exactly,
+// as Iterate's sum took them one at a time). The terms are independent of each other, so they
+// vectorise (four divisions per instruction with AVX2); the caller adds them up in its own order.
+LOCUS_AVX2_CLONES void AberthTerms(std::ptrdiff_t width, const double* w, double zr, double zim,
+                                   const double* xr, const double* xi, double* tr, double* ti) {
+#pragma omp simd
+  for (std::ptrdiff_t j = 0; j < width; ++j) {
+    const double dr = zr - xr[j];
+    const double di = zim - xi[j];
+    const double inv = w[j] / (dr * dr + di * di + (1.0 - w[j]));
+    tr[j] = dr * inv;
+    ti[j] = -di * inv;
+  }
+}
+
 bool Iterate(std::span<const double> q, std::vector<Complex> z, std::vector<Complex>* roots) {
   const int n = static_cast<int>(q.size());
   if (n < 1 || q[0] == 0.0) return false;
   if (static_cast<int>(z.size()) != n) return false;
   SmallBuffer<char, 64> done_buffer(z.size());
   char* const done = done_buffer.data();
+  // z as arrays for AberthTerms, padded to whole vectors, its weights and its terms (the padding
+  // zero: value-initialized).
+  const std::size_t width = (z.size() + kSumLanes - 1) / kSumLanes * kSumLanes;
+  SmallBuffer<double, 160> parts(5 * width);
+  double* const xr = parts.data();
+  double* const xi = xr + width;
+  double* const weight = xi + width;
+  double* const tr = weight + width;
+  double* const ti = tr + width;
+  for (std::size_t j = 0; j < z.size(); ++j) {
+    xr[j] = z[j].real();
+    xi[j] = z[j].imag();
+    weight[j] = 1.0;
+  }
   const double stop = tol::kAberthStopFactor * n * std::numeric_limits<double>::epsilon();
   int remaining = n;
   SweepRatios ratios(z.size());
   for (int sweep = 0; sweep < tol::kAberthMaxSweeps && remaining > 0; ++sweep) {
     ratios.Compute(q, z, done);
     for (int i = 0; i < n; ++i) {
-      if (done[static_cast<std::size_t>(i)]) continue;
-      const Complex zi = z[static_cast<std::size_t>(i)];
-      const Newton& nr = ratios[static_cast<std::size_t>(i)];
+      const std::size_t ui = static_cast<std::size_t>(i);
+      if (done[ui]) continue;
+      const Complex zi = z[ui];
+      const Newton& nr = ratios[ui];
       if (nr.backward <= stop) {
-        done[static_cast<std::size_t>(i)] = true;
+        done[ui] = true;
         --remaining;
         continue;
       }
       if (!nr.ok) return false;
-      Complex sum = 0.0;
-      for (int j = 0; j < n; ++j) {
-        if (j == i) continue;
-        const Complex d = zi - z[static_cast<std::size_t>(j)];
-        const double inv = 1.0 / Abs2(d);
-        sum += Complex(d.real() * inv, -d.imag() * inv);
+      // sum over j != i of 1/(z_i - z_j), added up in the order of j.
+      weight[ui] = 0.0;
+      AberthTerms(static_cast<std::ptrdiff_t>(width), weight, zi.real(), zi.imag(), xr, xi, tr, ti);
+      weight[ui] = 1.0;
+      double sr = 0.0;
+      double si = 0.0;
+      for (std::size_t j = 0; j < ui; ++j) {
+        sr += tr[j];
+        si += ti[j];
       }
+      for (std::size_t j = ui + 1; j < z.size(); ++j) {
+        sr += tr[j];
+        si += ti[j];
+      }
+      const Complex sum(sr, si);
       const Complex denom = 1.0 - nr.ratio * sum;
       const Complex step = denom != 0.0 ? Div(nr.ratio, denom) : nr.ratio;
       const Complex next = zi - step;
       if (!std::isfinite(next.real()) || !std::isfinite(next.imag())) return false;
-      z[static_cast<std::size_t>(i)] = next;
+      z[ui] = next;
+      xr[ui] = next.real();
+      xi[ui] = next.imag();
     }
   }
   if (remaining > 0) return false;
@@ -198,9 +211,6 @@ bool Iterate(std::span<const double> q, std::vector<Complex> z, std::vector<Comp
   *roots = std::move(z);
   return true;
 }
-
-// The lanes of SymmetricAberthSum's loop: its arrays are padded to a multiple of them.
-constexpr std::size_t kSumLanes = 4;
 
 // sum over j != i of 1/(z - x_j) plus, for j >= reals, 1/(z - conj(x_j)) (an upper member's
 // mirror image, z's own one included), z = zr + j zim, x_j = xr[j] + j xi[j], over j < width (m

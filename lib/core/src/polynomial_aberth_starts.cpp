@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <numbers>
 
 namespace locus::detail {
 
@@ -122,6 +123,62 @@ bool RealPatternStarts(std::span<const double> q, std::span<const Complex> given
     out->push_back(std::conj(pairs[j]));
   }
   return true;
+}
+
+// Starting points: for each edge (k1, k2) of the upper convex hull of (k, log|q_k|), k2 - k1
+// points on the circle of radius (|q_k1| / |q_k2|)^(1/(k2 - k1)), angles offset so that no
+// point starts on the real axis or on a conjugate of another.
+std::vector<Complex> StartingPoints(std::span<const double> q) {
+  const int n = static_cast<int>(q.size());
+  auto coef = [&](int k) { return k == n ? 1.0 : std::abs(q[static_cast<std::size_t>(k)]); };
+  // log|q_k| once per k (the hull test below reads each several times).
+  const std::size_t points = q.size() + 1;
+  // On the stack up to degree 63 (a malloc/free pair costs more than the hull).
+  double logs_local[64];
+  int hull_local[64];
+  std::vector<double> logs_heap;
+  std::vector<int> hull_heap;
+  if (points > std::size(logs_local)) {
+    logs_heap.resize(points);
+    hull_heap.resize(points);
+  }
+  double* const logs = points > std::size(logs_local) ? logs_heap.data() : logs_local;
+  int* const hull = points > std::size(hull_local) ? hull_heap.data() : hull_local;
+  std::size_t size = 0;
+  for (int k = 0; k <= n; ++k) {
+    if (coef(k) == 0.0) continue;
+    const double lk = std::log(coef(k));
+    logs[static_cast<std::size_t>(k)] = lk;
+    while (size >= 2) {
+      const int a = hull[size - 2];
+      const int b = hull[size - 1];
+      const double la = logs[static_cast<std::size_t>(a)];
+      const double lb = logs[static_cast<std::size_t>(b)];
+      // Drop b when it lies on or below the chord from a to k.
+      if ((lb - la) * (k - a) <= (lk - la) * (b - a)) {
+        --size;
+      } else {
+        break;
+      }
+    }
+    hull[size++] = k;
+  }
+  std::vector<Complex> z;
+  z.reserve(q.size());
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  for (std::size_t e = 0; e + 1 < size; ++e) {
+    const int k1 = hull[e];
+    const int k2 = hull[e + 1];
+    const int m = k2 - k1;
+    // pow(x, 1) is x (glibc's pow errs by less than one unit in the last place, and x is exact).
+    const double ratio = coef(k1) / coef(k2);
+    const double r = m == 1 ? ratio : std::pow(ratio, 1.0 / m);
+    for (int j = 0; j < m; ++j) {
+      const double angle = kTwoPi * j / m + kTwoPi * k1 / n + 0.7;
+      z.push_back(std::polar(r, angle));
+    }
+  }
+  return z;
 }
 
 }  // namespace locus::detail

@@ -1,5 +1,5 @@
-// Starting points for the Aberth iteration from given approximations (detail of
-// Polynomial::Roots, polynomial_aberth.cpp): the conditioning constants both files use, and the
+// Starting points for the Aberth iteration (detail of Polynomial::Roots, polynomial_aberth.cpp):
+// the circles of the Newton polygon, the conditioning constants both files use, and the
 // real/complex pattern of a closed-loop polynomial's roots guessed from its open-loop poles.
 #pragma once
 
@@ -37,5 +37,11 @@ inline constexpr double kStartSame = 1e-8;
 /// than 64 real ones (or 32 new pairs) are left as given.
 bool RealPatternStarts(std::span<const double> q, std::span<const std::complex<double>> given,
                        std::vector<std::complex<double>>* out);
+
+/// Starting points for the monic q (q_0 .. q_{n-1}, ascending) without given ones: for each edge
+/// (k1, k2) of the upper convex hull of (k, log|q_k|), k2 - k1 points on the circle of radius
+/// (|q_k1| / |q_k2|)^(1/(k2 - k1)), angles offset so that no point starts on the real axis or on
+/// a conjugate of another.
+std::vector<std::complex<double>> StartingPoints(std::span<const double> q);
 
 }  // namespace locus::detail

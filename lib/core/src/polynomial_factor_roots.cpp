@@ -111,8 +111,11 @@ bool SmallRoots(std::span<const double> a, const RootsOptions& o, RootsResult* o
   } else {
     if (!QuadraticRoots(a[0], a[1], a[2], z)) return false;
     if (z[1].real() > z[0].real()) std::swap(z[0], z[1]);
-    const double big = std::max(SmallAbs(z[0]), SmallAbs(z[1]));
-    const double small = std::min(SmallAbs(z[0]), SmallAbs(z[1]));
+    // A conjugate pair's moduli are the same (the same squares).
+    const double a0 = SmallAbs(z[0]);
+    const double a1 = z[1] == std::conj(z[0]) ? a0 : SmallAbs(z[1]);
+    const double big = std::max(a0, a1);
+    const double small = std::min(a0, a1);
     if (!(SmallAbs(z[0] - z[1]) > o.cluster * big) || !(big <= 1e6 * small)) return false;
   }
   const double eps = std::numeric_limits<double>::epsilon();
