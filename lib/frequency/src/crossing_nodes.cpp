@@ -38,21 +38,6 @@ LOCUS_AVX2_CLONES void SumAllTerms(int n, const double* va, const double* vb, co
   sums[3] = dmax;
 }
 
-// The up and down sums of SumAllTerms / SumGainTerms alone (the same addends, summed in any
-// order): sums[0..1].
-LOCUS_AVX2_CLONES void SumSpread(int n, const double* va, const double* vb, double* sums) {
-  double up = 0.0;
-  double down = 0.0;
-#pragma omp simd reduction(+ : up, down)
-  for (int i = 0; i < n; ++i) {
-    const double d = vb[i] - va[i];
-    up += d < 0.0 ? 0.0 : d;      // std::max(d, 0), as SumGainTerms
-    down += -d < 0.0 ? 0.0 : -d;  // std::max(-d, 0)
-  }
-  sums[0] = up;
-  sums[1] = down;
-}
-
 // For NodeStore::TermPhaseBracket: d[i] = |vb[i] - va[i]|, and the sums of min(va[i], vb[i]) and
 // max(va[i], vb[i]) (in any order: a few ulp apart).
 LOCUS_AVX2_CLONES void SpreadSums(int n, const double* va, const double* vb, double* d,
@@ -379,21 +364,6 @@ Envelope NodeStore::DecreasingPhaseBounds(int a, int b) const {
   e.dmin = -std::numeric_limits<double>::infinity();
   e.dmax = -std::numeric_limits<double>::denorm_min();
   return e;
-}
-
-bool NodeStore::GainSurelyExcluded(int a, int b, double slack) const {
-  double sums[2];
-  SumSpread(np_, Lm(a), Lm(b), sums);
-  // Sums of the same np_ nonnegative addends (SumGainTerms': bit for bit) in two orders differ by
-  // at most 2 (np_ - 1) eps times the exact sum (each is within (np_ - 1) eps of it, to first
-  // order; np_ denormals more below the normal range): widened by about twice that, Bounds' term
-  // sums lie below these; the origin's part is added as Bounds adds it.
-  const double widen = 4.0 * np_ * std::numeric_limits<double>::epsilon() * (sums[0] + sums[1]) +
-                       np_ * std::numeric_limits<double>::denorm_min();
-  Envelope e{sums[0] + widen, sums[1] + widen, 0.0, 0.0};
-  AddOriginAndDelay(Kind::kGain, a, b, &e);
-  const double fa = LogMag(a);
-  return fa - e.down - slack > 0.0 || fa + e.up + slack < 0.0;  // NaN: false
 }
 
 Envelope NodeStore::TermBounds(Kind kind, int a, int b) const {

@@ -202,12 +202,6 @@ class NodeStore {
     AddOriginAndDelay(kind, a, b, &e);
     return e;
   }
-  // True when Bounds(kGain, a, b) certainly excludes |L| = 1 on [W(a), W(b)] (the search's test:
-  // LogMag(a) - down - slack > 0 or LogMag(a) + up + slack < 0), from the value rows alone: the
-  // sums of the increases and decreases in another order, widened by a bound on the difference
-  // that order makes (rounding is monotone, so Bounds' own up and down pass the test too). False
-  // says nothing (Bounds decides); the pass costs a fifth of Bounds'.
-  bool GainSurelyExcluded(int a, int b, double slack) const;
   // The per-root terms' part of Bounds (for the phase: the rational part's, without the delay).
   // The phase's is kept for the next call with the same nodes (Bounds(kPhase) over an interval,
   // then a crossing's refinement there asks for it again).

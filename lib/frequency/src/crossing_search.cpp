@@ -375,12 +375,6 @@ void Search::Process(Kind kind, const std::vector<int>& chain) {
       const Envelope g = nodes_.Bounds(Kind::kGain, a, b);
       if (nodes_.LogMag(a) + g.up < -slack) continue;
     }
-    // Most gain intervals are far from |L| = 1: proven so without the derivative bounds (not
-    // tried across a sign change of ln|L|, which no bound excludes).
-    if (kind == Kind::kGain && (nodes_.LogMag(a) > 0.0) == (nodes_.LogMag(b) > 0.0) &&
-        nodes_.GainSurelyExcluded(a, b, slack)) {
-      continue;
-    }
     const Envelope e = nodes_.Bounds(kind, a, b);
     const double fa = nodes_.Value(kind, a);
     const double fb = nodes_.Value(kind, b);
