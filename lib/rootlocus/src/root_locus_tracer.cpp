@@ -175,7 +175,12 @@ std::optional<Node> Tracer::CorrectWith(bool halley, Complex guess, double t, do
   if (!(residual <= set_.residual) &&
       !(Modulus(cv.f * Reciprocal(cv.f1)) <= 8.0 * tol::kEps * loop_.LocalScale(s)))
     return std::nullopt;
-  corrected_ = {cv.d, cv.kn, cv.exponent, true};
+  // Field by field: a brace-initialised temporary is assembled on the stack with 8-byte stores
+  // and copied with wider loads, which the processor cannot forward from them (a stall each).
+  corrected_.d = cv.d;
+  corrected_.kn = cv.kn;
+  corrected_.exponent = cv.exponent;
+  corrected_.known = true;
   return MakeNode(s, t, gain, real, cv, residual);
 }
 
