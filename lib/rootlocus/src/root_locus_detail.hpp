@@ -95,6 +95,15 @@ struct Factored {
   bool simple = false;  ///< set by Pair(): every factor of multiplicity 1
   /// Set by Pair(): every single is real (a pair's product and sums are then real at a real s).
   bool real_singles = false;
+  /// Set by Pair() when simple: the roots of singles and of pairs two at a time (the real parts
+  /// of roots k and k + 1, then their imaginary parts; an odd group's last lane a copy of its
+  /// other) for the evaluation of two factors at once (root_locus_eval.cpp).
+  struct alignas(16) RootLanes {
+    double re[2];
+    double im[2];
+  };
+  std::vector<RootLanes> single_lanes;  ///< set by Pair() when simple
+  std::vector<RootLanes> pair_lanes;    ///< set by Pair() when simple
 };
 
 /// Everything about the (reduced) loop G = N/D exp(-sT) the parts of the unit share.

@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -12,272 +13,10 @@
 #include "locus/core/format.hpp"
 #include "locus/rootlocus/tolerances.hpp"
 #include "root_locus_detail.hpp"
+#include "root_locus_eval_products.hpp"
+#include "root_locus_eval_real.hpp"
 
 namespace locus::detail {
-
-namespace {
-
-constexpr double kRenormHigh = 0x1p200;
-constexpr double kRenormLow = 0x1p-200;
-
-// Moves the binary exponent of max(|re|, |im|) into *exponent (the slow path, out of line, the
-// parts by value so that the caller's stay in registers): e as frexp gives it, read from the bits
-// of a normal mag, and the product by 2^-e exact (or correctly rounded where a part becomes
-// subnormal), as ldexp's, while 2^-e is a normal double; frexp and ldexp beyond (subnormal mag,
-// e > 1022).
-[[gnu::noinline]] Complex Rescale(double re, double im, int* exponent, double mag) {
-  if (!(mag > 0.0) || !std::isfinite(mag)) return {re, im};
-  if (mag >= std::numeric_limits<double>::min()) {
-    const int e = static_cast<int>((std::bit_cast<std::uint64_t>(mag) >> 52) & 0x7ff) - 1022;
-    if (e <= 1022) {
-      const double p = std::bit_cast<double>(static_cast<std::uint64_t>(1023 - e) << 52);
-      *exponent += e;
-      return {re * p, im * p};
-    }
-  }
-  int e = 0;
-  std::frexp(mag, &e);
-  *exponent += e;
-  return {std::ldexp(re, -e), std::ldexp(im, -e)};
-}
-
-// Keeps re + j im within [2^-200, 2^200] by moving a power of two into *exponent (inline: two
-// comparisons per factor on the common path).
-inline void Renormalize(double* re, double* im, int* exponent) {
-  const double mag = std::max(std::abs(*re), std::abs(*im));
-  if (mag > kRenormHigh || mag < kRenormLow) [[unlikely]] {
-    const Complex z = Rescale(*re, *im, exponent, mag);
-    *re = z.real();
-    *im = z.imag();
-  }
-}
-
-void Renormalize(ScaledComplex* z) {
-  double re = z->mantissa.real();
-  double im = z->mantissa.imag();
-  Renormalize(&re, &im, &z->exponent);
-  z->mantissa = Complex(re, im);
-}
-
-// (re + j im) *= (qr + j qi) in real arithmetic (no __muldc3), then renormalised.
-[[gnu::always_inline]] inline void Multiply(double* re, double* im, int* exponent, double qr,
-                                            double qi) {
-  const double r = *re * qr - *im * qi;
-  *im = *re * qi + *im * qr;
-  *re = r;
-  Renormalize(re, im, exponent);
-}
-
-// (re + j im) *= (qr + j qi)^m, then renormalised (inline; the simple factor, m = 1, is Multiply).
-inline void MultiplyPower(double* re, double* im, int* exponent, double qr, double qi, int m) {
-  if (m == 1) [[likely]] {
-    Multiply(re, im, exponent, qr, qi);
-    return;
-  }
-  double r = *re, i = *im;
-  for (int k = 0; k < m; ++k) {
-    const double t = r * qr - i * qi;
-    i = r * qi + i * qr;
-    r = t;
-  }
-  Renormalize(&r, &i, exponent);
-  *re = r;
-  *im = i;
-}
-
-Complex Ldexp(Complex z, int e) {
-  // z 2^e: a product by an exact power of two (one correctly rounded multiplication, as
-  // ldexp) while 2^e is a normal double; ldexp beyond.
-  if (e == 0) return z;
-  if (e >= -1022 && e <= 1023) {
-    const double p = std::bit_cast<double>(static_cast<std::uint64_t>(e + 1023) << 52);
-    return {z.real() * p, z.imag() * p};
-  }
-  return {std::ldexp(z.real(), e), std::ldexp(z.imag(), e)};
-}
-
-#if defined(__GNUC__) && !defined(__clang__)
-// GCC's SLP vectorizer packs pieces of the pair loop into vector registers with as many shuffles
-// as it saves (measured: 85 instructions per pair with it, fewer without).
-#define LOCUS_NO_SLP __attribute__((optimize("no-tree-slp-vectorize")))
-#else
-#define LOCUS_NO_SLP
-#endif
-
-// A paired Factored's product (mantissa re + j im times 2^exponent) and its log-derivative sums
-// sum m / (s - r) = a and sum m / (s - r)^2 = b.
-struct ProductSums {
-  double re = 0.0, im = 0.0;
-  int exponent = 0;
-  double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
-};
-
-// Factored::Evaluate's arithmetic for a paired f (inline: EvaluateCharacteristic forms D's and
-// N's in its own frame). A conjugate pair (r, conj r) is one factor (see Factored::Evaluate).
-LOCUS_NO_SLP [[gnu::always_inline]] inline void PairedProductSums(const Factored& f, double sr,
-                                                                  double si, ProductSums* out) {
-  double re = f.lead, im = 0.0;
-  int exponent = 0;
-  double ar = 0.0, ai = 0.0, br = 0.0, bi = 0.0;
-  if (f.simple) {
-    // Every factor simple: the loops below without multiplicities (the same arithmetic).
-    for (const Factor& x : f.singles) {
-      const double dr = sr - x.root.real(), di = si - x.root.imag();
-      Multiply(&re, &im, &exponent, dr, di);
-      const double inv = 1.0 / (dr * dr + di * di);
-      const double cr = dr * inv, ci = -di * inv;
-      ar += cr;
-      ai += ci;
-      const double tr = cr * cr - ci * ci, ti = 2.0 * cr * ci;
-      br += tr;
-      bi += ti;
-    }
-    for (const Factor& x : f.pairs) {
-      const double a = sr - x.root.real();
-      const double b = si - x.root.imag(), c = si + x.root.imag();
-      const double bc = b + c;
-      const double qr = a * a - b * c, qi = a * bc;
-      Multiply(&re, &im, &exponent, qr, qi);
-      const double inv = 1.0 / (qr * qr + qi * qi);
-      const double pr = qr * inv, pi = -qi * inv;
-      const double a2 = 2.0 * a;
-      const double lr = a2 * pr - bc * pi;
-      const double li = a2 * pi + bc * pr;
-      ar += lr;
-      ai += li;
-      const double tr = lr * lr - li * li - 2.0 * pr, ti = 2.0 * lr * li - 2.0 * pi;
-      br += tr;
-      bi += ti;
-    }
-  } else {
-    // Each term times its multiplicity (m * x = x exactly for a simple factor).
-    for (const Factor& x : f.singles) {
-      const double dr = sr - x.root.real(), di = si - x.root.imag();
-      MultiplyPower(&re, &im, &exponent, dr, di, x.multiplicity);
-      const double inv = 1.0 / (dr * dr + di * di);
-      const double cr = dr * inv, ci = -di * inv;
-      const double tr = cr * cr - ci * ci, ti = 2.0 * cr * ci;
-      const double m = static_cast<double>(x.multiplicity);
-      ar += m * cr;
-      ai += m * ci;
-      br += m * tr;
-      bi += m * ti;
-    }
-    for (const Factor& x : f.pairs) {
-      const double a = sr - x.root.real();
-      const double b = si - x.root.imag(), c = si + x.root.imag();
-      const double bc = b + c;
-      const double qr = a * a - b * c, qi = a * bc;  // (s - r)(s - conj r)
-      MultiplyPower(&re, &im, &exponent, qr, qi, x.multiplicity);
-      const double inv = 1.0 / (qr * qr + qi * qi);
-      const double pr = qr * inv, pi = -qi * inv;  // P = 1/q
-      const double a2 = 2.0 * a;
-      const double lr = a2 * pr - bc * pi;  // L = (2a + j(b + c)) P
-      const double li = a2 * pi + bc * pr;
-      const double tr = lr * lr - li * li - 2.0 * pr;  // L^2 - 2 P
-      const double ti = 2.0 * lr * li - 2.0 * pi;
-      const double m = static_cast<double>(x.multiplicity);
-      ar += m * lr;
-      ai += m * li;
-      br += m * tr;
-      bi += m * ti;
-    }
-  }
-  *out = {re, im, exponent, ar, ai, br, bi};
-}
-
-// Factored::Value's arithmetic for a paired f (inline, as PairedProductSums).
-[[gnu::always_inline]] inline void PairedProduct(const Factored& f, double sr, double si,
-                                                 double* re_out, double* im_out, int* exp_out) {
-  double re = f.lead, im = 0.0;
-  int exponent = 0;
-  if (f.simple) {
-    // Every factor simple: the loops below without multiplicities (the same arithmetic).
-    for (const Factor& x : f.singles) {
-      const double dr = sr - x.root.real(), di = si - x.root.imag();
-      Multiply(&re, &im, &exponent, dr, di);
-    }
-    for (const Factor& x : f.pairs) {
-      const double a = sr - x.root.real();
-      const double b = si - x.root.imag(), c = si + x.root.imag();
-      const double qr = a * a - b * c, qi = a * (b + c);
-      Multiply(&re, &im, &exponent, qr, qi);
-    }
-  } else {
-    for (const Factor& x : f.singles)
-      MultiplyPower(&re, &im, &exponent, sr - x.root.real(), si - x.root.imag(), x.multiplicity);
-    for (const Factor& x : f.pairs) {  // (s - r)(s - conj r), as in Evaluate
-      const double a = sr - x.root.real();
-      const double b = si - x.root.imag(), c = si + x.root.imag();
-      MultiplyPower(&re, &im, &exponent, a * a - b * c, a * (b + c), x.multiplicity);
-    }
-  }
-  *re_out = re;
-  *im_out = im;
-  *exp_out = exponent;
-}
-
-// PairedProductSums and PairedProduct at a real s (si = 0) of an f whose singles are all real
-// (Factored::real_singles): every imaginary part there is a zero (a single's s - r and a pair's
-// q = (s - r)(s - conj r) are real, b + c = 0 exactly), so these are the same operations on the
-// real parts with the terms that multiply or add those zeros left out (x - 0 = x, x * 0 = 0
-// exactly): the same doubles, at about half the cost (real-axis stretches of branches).
-inline void RenormalizeReal(double* re, int* exponent) {
-  const double mag = std::abs(*re);
-  if (mag > kRenormHigh || mag < kRenormLow) [[unlikely]]
-    *re = Rescale(*re, 0.0, exponent, mag).real();
-}
-
-LOCUS_NO_SLP [[gnu::always_inline]] inline void RealProductSums(const Factored& f, double sr,
-                                                                ProductSums* out) {
-  double re = f.lead;
-  int exponent = 0;
-  double ar = 0.0, br = 0.0;
-  for (const Factor& x : f.singles) {
-    const double dr = sr - x.root.real();
-    for (int k = 0; k < x.multiplicity; ++k) re *= dr;
-    RenormalizeReal(&re, &exponent);
-    const double cr = dr * (1.0 / (dr * dr));
-    const double m = static_cast<double>(x.multiplicity);
-    ar += m * cr;
-    br += m * (cr * cr);
-  }
-  for (const Factor& x : f.pairs) {
-    const double a = sr - x.root.real();
-    const double b = -x.root.imag(), c = x.root.imag();
-    const double qr = a * a - b * c;  // (s - r)(s - conj r), real
-    for (int k = 0; k < x.multiplicity; ++k) re *= qr;
-    RenormalizeReal(&re, &exponent);
-    const double pr = qr * (1.0 / (qr * qr));
-    const double lr = (2.0 * a) * pr;
-    const double m = static_cast<double>(x.multiplicity);
-    ar += m * lr;
-    br += m * (lr * lr - 2.0 * pr);
-  }
-  *out = {re, 0.0, exponent, ar, 0.0, br, 0.0};
-}
-
-[[gnu::always_inline]] inline void RealProduct(const Factored& f, double sr, double* re_out,
-                                               int* exp_out) {
-  double re = f.lead;
-  int exponent = 0;
-  for (const Factor& x : f.singles) {
-    const double dr = sr - x.root.real();
-    for (int k = 0; k < x.multiplicity; ++k) re *= dr;
-    RenormalizeReal(&re, &exponent);
-  }
-  for (const Factor& x : f.pairs) {
-    const double a = sr - x.root.real();
-    const double b = -x.root.imag(), c = x.root.imag();
-    const double qr = a * a - b * c;
-    for (int k = 0; k < x.multiplicity; ++k) re *= qr;
-    RenormalizeReal(&re, &exponent);
-  }
-  *re_out = re;
-  *exp_out = exponent;
-}
-
-}  // namespace
 
 void ScaledComplex::Rescale() {
   Renormalize(this);
@@ -362,6 +101,15 @@ void Factored::Pair() {
                        [](const Factor& f) { return f.multiplicity == 1; });
   real_singles = std::all_of(singles.begin(), singles.end(),
                              [](const Factor& f) { return f.root.imag() == 0.0; });
+  single_lanes.clear();
+  pair_lanes.clear();
+  if (!simple) return;
+  for (auto [group, lanes] : {std::pair{&singles, &single_lanes}, std::pair{&pairs, &pair_lanes}}) {
+    for (std::size_t i = 0; i < group->size(); i += 2) {
+      const Complex a = (*group)[i].root, b = (*group)[i + 1 < group->size() ? i + 1 : i].root;
+      lanes->push_back({{a.real(), b.real()}, {a.imag(), b.imag()}});
+    }
+  }
 }
 
 LOCUS_NO_SLP void Factored::Evaluate(Complex s, ScaledComplex* value, Complex* first,
