@@ -127,16 +127,25 @@ struct ProductSums {
 // so; order 30 1414 before, 1147 so.
 using V2 = double __attribute__((vector_size(16)));
 
-inline V2 LaneRe(const Factored::RootLanes& l) {
+// Two doubles at p, 16-byte aligned (RootLanes is): GCC is told so (one aligned load); clang 14
+// is not (its code generation for __builtin_assume_aligned crashes under
+// -fsanitize=alignment, the fuzzers' build).
+inline V2 LoadLanes(const double* p) {
   V2 v;
-  std::memcpy(&v, __builtin_assume_aligned(l.re, 16), sizeof v);
+#if defined(__clang__)
+  std::memcpy(&v, p, sizeof v);
+#else
+  std::memcpy(&v, __builtin_assume_aligned(p, 16), sizeof v);
+#endif
   return v;
 }
 
+inline V2 LaneRe(const Factored::RootLanes& l) {
+  return LoadLanes(l.re);
+}
+
 inline V2 LaneIm(const Factored::RootLanes& l) {
-  V2 v;
-  std::memcpy(&v, __builtin_assume_aligned(l.im, 16), sizeof v);
-  return v;
+  return LoadLanes(l.im);
 }
 
 // The range test of Renormalize on the bit patterns (shifted left by one: the sign bit out, the
