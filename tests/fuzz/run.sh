@@ -36,8 +36,13 @@ fi
 # Only the fuzzers and the modules they link (not every module of the library).
 targets=()
 for f in "$here"/*_fuzz.cpp; do targets+=("$(basename "$f" .cpp)"); done
-cmake --build "$build" --target "${targets[@]}" >/dev/null
 mkdir -p "$build/artifacts"
+cmake --build "$build" --target "${targets[@]}" >"$build/artifacts/build.log" 2>&1 || {
+  echo "fuzz: building the fuzzers failed; the end of $build/artifacts/build.log:" >&2
+  grep -E "error|Error|FAILED" "$build/artifacts/build.log" | head -n 20 >&2 || true
+  tail -n 20 "$build/artifacts/build.log" >&2
+  exit 1
+}
 status=0
 for fuzzer in "$build"/bin/*_fuzz; do
   name="$(basename "$fuzzer" _fuzz)"
