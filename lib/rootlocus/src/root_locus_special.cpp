@@ -140,62 +140,12 @@ long double JwGainInU(const LoopData& loop, double u) {
   return -(de * ne + uu * dodd * nodd) / (ne * ne + uu * nodd * nodd);
 }
 
-// The derivative of a as Polynomial::Derivative forms it (k a_k), exact trailing zeros dropped
-// (Polynomial's normalisation): its coefficients at d, their count returned.
-std::size_t DerivativeCoefficients(const std::vector<double>& a, double* d) {
-  std::size_t size = a.size() < 2 ? 0 : a.size() - 1;
-  for (std::size_t k = 1; k <= size; ++k) d[k - 1] = static_cast<double>(k) * a[k];
-  while (size > 0 && d[size - 1] == 0.0) --size;
-  return size;
-}
-
-// p q as operator* forms it (c[i + j] += p[i] q[j] from zeros, i outer; the zero polynomial for
-// a zero operand), exact trailing zeros dropped, into *c.
-void ProductCoefficients(const double* p, std::size_t np, const double* q, std::size_t nq,
-                         std::vector<double>* c) {
-  c->clear();
-  if (np == 0 || nq == 0) return;
-  c->assign(np + nq - 1, 0.0);
-  for (std::size_t i = 0; i < np; ++i) {
-    for (std::size_t j = 0; j < nq; ++j) (*c)[i + j] += p[i] * q[j];
-  }
-  while (!c->empty() && c->back() == 0.0) c->pop_back();
-}
-
-// N D' - N' D, delay-free, with the operations of `num * den.Derivative() - num.Derivative() *
-// den` (operator*, Derivative and operator-'s cancellation rule: a sum within kCancellation of
-// its terms' moduli is 0), without the intermediate Polynomials and their factor lists.
-// Nothing when a coefficient is not finite (FromAscending would reject it; the operators do not).
-std::optional<Polynomial> BreakawayPolynomial(const LoopData& loop) {
-  const std::vector<double>& num = loop.num.Ascending();
-  const std::vector<double>& den = loop.den.Ascending();
-  std::vector<double> d(num.size() + den.size());  // N', then D'
-  const std::size_t n1 = DerivativeCoefficients(num, d.data());
-  const std::size_t d1 = DerivativeCoefficients(den, d.data() + n1);
-  std::vector<double> c, q;
-  ProductCoefficients(num.data(), num.size(), d.data() + n1, d1, &c);  // N D'
-  ProductCoefficients(d.data(), n1, den.data(), den.size(), &q);       // N' D
-  const std::size_t np = c.size();
-  c.resize(std::max(np, q.size()), 0.0);
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    const double x = k < np ? c[k] : 0.0;
-    const double y = k < q.size() ? -1.0 * q[k] : 0.0;
-    const double sum = x + y;
-    if (!std::isfinite(sum)) return std::nullopt;
-    c[k] = std::abs(sum) <= locus::tol::kCancellation * (std::abs(x) + std::abs(y)) ? 0.0 : sum;
-  }
-  return Polynomial::FromAscending(std::move(c));
-}
-
 }  // namespace
 
 std::vector<BreakawayCandidate> FindBreakawayCandidates(const LoopData& loop) {
   std::vector<BreakawayCandidate> out;
   if (loop.n <= 0) return out;
-  std::optional<Polynomial> direct;
-  if (loop.delay_s == 0.0) direct = BreakawayPolynomial(loop);
-  Polynomial b = direct ? *std::move(direct)
-                        : loop.num * loop.den.Derivative() - loop.num.Derivative() * loop.den;
+  Polynomial b = loop.num * loop.den.Derivative() - loop.num.Derivative() * loop.den;
   if (loop.delay_s > 0.0) b = b + loop.delay_s * (loop.num * loop.den);
   if (b.Degree() <= 0) return out;
   // Roots of N D' - N' D, with the members of a multiple root that the eigenvalues left apart
