@@ -138,11 +138,7 @@ template <class Problem>
     int hits = 0, other = -1;
     for (std::size_t j = 0; j < z.size(); ++j) {
       if (j == i) continue;
-      // Modulus(d) >= max(|Re d|, |Im d|) (DiscsDisjoint): the square root only when needed.
-      const Complex d = m - z[j];
-      const double reach = (radius[i] + radius[j]) * (1.0 + 4.0 * kEps);
-      if (std::max(std::abs(d.real()), std::abs(d.imag())) > reach) continue;
-      if (Modulus(d) <= reach) {
+      if (ModulusAtMost(m - z[j], (radius[i] + radius[j]) * (1.0 + 4.0 * kEps))) {
         ++hits;
         other = static_cast<int>(j);
       }

@@ -24,6 +24,13 @@ inline double Modulus(Complex z) {
   return std::abs(z);
 }
 
+/// Modulus(d) <= r, without the square root where a component alone exceeds r (Modulus rounds to
+/// at least max(|Re d|, |Im d|): sqrt(fl(x^2) + y^2) >= |x|). False for a NaN, as Modulus's test.
+inline bool ModulusAtMost(Complex d, double r) {
+  if (std::max(std::abs(d.real()), std::abs(d.imag())) > r) return false;
+  return Modulus(d) <= r;
+}
+
 /// |z|^2 (no hypot).
 inline double Norm2(Complex z) {
   return z.real() * z.real() + z.imag() * z.imag();

@@ -23,12 +23,8 @@ constexpr double kPi = std::numbers::pi;
 bool AtPoleOrZero(const LoopData& loop, Complex s) {
   const double tolerance = 1e-9 * loop.LocalScale(s);
   for (const Factored* f : {&loop.fden, &loop.fnum}) {
-    for (const Factor& r : f->factors) {
-      // Modulus(d) >= max(|Re d|, |Im d|) (DiscsDisjoint): the square root only when needed.
-      const Complex d = s - r.root;
-      if (std::max(std::abs(d.real()), std::abs(d.imag())) > tolerance) continue;
-      if (Modulus(d) <= tolerance) return true;
-    }
+    for (const Factor& r : f->factors)
+      if (ModulusAtMost(s - r.root, tolerance)) return true;
   }
   return false;
 }
@@ -162,11 +158,8 @@ std::vector<BreakawayCandidate> FindBreakawayCandidates(const LoopData& loop) {
   for (const Root& r : roots) {
     bool joined = false;
     for (Root& m : merged) {
-      // Modulus(d) >= max(|Re d|, |Im d|) (DiscsDisjoint): the square root only when needed.
-      const Complex d = m.value - r.value;
-      const double cluster = tol::kRootCluster * loop.LocalScale(m.value);
-      if (std::max(std::abs(d.real()), std::abs(d.imag())) > cluster) continue;
-      if (Modulus(d) <= cluster && IsMultipleRoot(loop, 0.5 * (m.value + r.value))) {
+      if (ModulusAtMost(m.value - r.value, tol::kRootCluster * loop.LocalScale(m.value)) &&
+          IsMultipleRoot(loop, 0.5 * (m.value + r.value))) {
         const double wm = m.multiplicity, wr = r.multiplicity;
         m.value = (wm * m.value + wr * r.value) / (wm + wr);
         m.multiplicity += r.multiplicity;
