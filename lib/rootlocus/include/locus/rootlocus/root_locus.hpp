@@ -15,9 +15,10 @@
 // the geometric chord error (curvature * chord^2 / 8 and the Hermite mid-point deviation, relative
 // to max(R, |s|), R the radius of the pole/zero constellation), the turning angle between
 // tangents, and the predictor-corrector distance; the step grows or shrinks by the usual power
-// laws. A branch starts exactly at an open-loop pole (K = 0); the m branches of an m-fold pole p
-// leave along s = p + (-K c)^(1/m), c = N(p) / D_1(p), D = (s - p)^m D_1. Multiple roots of D + K N
-// at K > 0 (breakaway points) are crossed with the local expansion
+// laws, the chord's with the growth of curvature * |ds/dt|^2 over the last step carried on to
+// the next. A branch starts exactly at an open-loop pole (K = 0); the m branches of an m-fold
+// pole p leave along s = p + (-K c)^(1/m), c = N(p) / D_1(p), D = (s - p)^m D_1. Multiple roots
+// of D + K N at K > 0 (breakaway points) are crossed with the local expansion
 //   s = s_b + (-(K - K_b) c_b)^(1/mu),   c_b = mu! N(s_b) / C_Kb^(mu)(s_b),
 // never by Newton through the singular Jacobian: every branch stops exactly at K_b - dK, the mu
 // incoming branches (those nearest s_b) get the exact point (K_b, s_b), and leave from the mu
