@@ -115,6 +115,33 @@ TEST(Polynomial, FromRootsWithConjugatePairs) {
   EXPECT_EQ(p, Polynomial::FromAscending({30.0, 22.0, 10.0, 2.0}));
 }
 
+TEST(Polynomial, WithFactorsOfKeepsTheseCoefficientsAndThatFactorisation) {
+  // Coefficients a little off the product (s + 1)(s + 2)(s + 3): their own roots are off too,
+  // and WithFactorsOf's result roots the factors of `exact` instead, keeping these coefficients.
+  const std::vector<Complex> roots = {-1.0, -2.0, -3.0};
+  const Polynomial exact = Polynomial::FromRoots(roots);
+  std::vector<double> c = exact.Ascending();
+  c[0] *= 1.0 + 1e-6;
+  const Polynomial off = Polynomial::FromAscending(c);
+  const Polynomial with = off.WithFactorsOf(exact);
+  EXPECT_EQ(with.Ascending(), c);
+  std::vector<Complex> got = with.Roots().All();
+  ASSERT_EQ(got.size(), 3u);
+  for (Complex z : got) EXPECT_LE(NearestRelative(z, roots), 1e-15) << z;
+  // The coefficients' own roots differ (by about 1e-6 relative at s = -1).
+  double worst = 0.0;
+  for (Complex z : off.Roots().All()) worst = std::max(worst, NearestRelative(z, roots));
+  EXPECT_GT(worst, 1e-8);
+  // A factorisation of another degree is an InputError naming it.
+  try {
+    (void)off.WithFactorsOf(Polynomial::FromRoots(std::vector<Complex>{-1.0, -2.0}));
+    ADD_FAILURE() << "no InputError for a degree-2 factorisation of a cubic";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().input, "factored");
+    EXPECT_NE(std::string(e.what()).find("degree 3"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Polynomial, RootsOfLowDegrees) {
   EXPECT_TRUE(Polynomial::Constant(3.0).Roots().roots.empty());
   EXPECT_THROW(Polynomial().Roots(), InputError);
