@@ -175,9 +175,34 @@ void Tracer::Start(double first_sync_mag) {
   const double radius = tol::kLocusStartRadius * std::sqrt(set_.chord);
   const auto& poles = loop_.fden.factors;
   branches_.reserve(branches_.size() + static_cast<std::size_t>(std::max(loop_.n, 0)));
+  // The branch a simple pole above the real axis started from its corrected expansion: its
+  // conjugate pole's branch is that one's mirror image (PairMirrors pairs the two and SyncMirror
+  // copies the upper one's nodes conjugated, those of the start among them), so it starts at the
+  // conjugated node instead of correcting the conjugated expansion again.
+  std::vector<std::size_t> upper_start(poles.size(), std::numeric_limits<std::size_t>::max());
   for (std::size_t i = 0; i < poles.size(); ++i) {
     const Complex p = poles[i].root;
     const int mu = poles[i].multiplicity;
+    if (!mirrors_off_ && mu == 1 && p.imag() < 0.0) {
+      std::size_t j = 0;
+      while (j < i && !(poles[j].multiplicity == 1 && poles[j].root.real() == p.real() &&
+                        poles[j].root.imag() == -p.imag()))
+        ++j;
+      if (j < i && upper_start[j] < branches_.size()) {
+        const Branch& up = branches_[upper_start[j]];
+        Branch b;
+        b.nodes.reserve(kNodesReserved);
+        b.nodes.push_back(up.nodes[0]);
+        b.nodes[0].s = p;
+        b.nodes.push_back(Conjugated(up.nodes[1]));
+        b.pole = static_cast<int>(i);
+        b.leave = Law{p, 0.0, 1.0};
+        b.leave_reach = up.leave_reach;
+        b.leave_limit = up.leave_limit;
+        branches_.push_back(std::move(b));
+        continue;
+      }
+    }
     double d = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < poles.size(); ++j)
       if (j != i) d = std::min(d, Modulus(p - poles[j].root));
@@ -222,6 +247,7 @@ void Tracer::Start(double first_sync_mag) {
     for (Complex rt : MuthRoots(-gain0 * c, mu, real_input)) {
       const bool real = real_input && rt.imag() == 0.0;
       std::optional<Node> n = Correct(p + rt, t0, gain0, real, 0.5 * std::abs(rt));
+      if (n && mu == 1 && p.imag() > 0.0) upper_start[i] = branches_.size();
       if (!n) {
         Note("the start of a branch at the pole " + locus::Format(p) +
              " needed a full re-solve (the local expansion did not converge)");
