@@ -99,7 +99,7 @@ PlantSpectrum DenseSpectrum(const SparseStateSpace& g) {
   std::optional<detail::EigenvalueConditioner> conditioner;  // analysed at the first candidate
   for (const Complex& l : values) {
     const double axis_tol = tol::kSparseAxisEigenvalue * std::max(std::abs(l), 1.0);
-    bool zero = std::abs(l) <= 1e3 * tol::kEps * top;
+    bool zero = std::abs(l) <= tol::kSparseZeroEigenvalue * tol::kEps * top;  // kappa = 1
     if (!zero && std::abs(l) <= tol::kSparseZeroCandidate * top) {
       if (!conditioner) conditioner.emplace(g, top);
       const double kappa = conditioner->Condition(l);
@@ -189,7 +189,8 @@ PlantSpectrum SparseSpectrum(const SparseStateSpace& g) {
   try {
     const EigenvaluesNear near = NearestEigenvalues(g, Complex(-1e-5 * top, 0.0), no);
     for (const Complex& l : near.values) {
-      if (std::abs(l) > 1e-6 * top) out.natural_rad_s.push_back(std::abs(l));
+      if (std::abs(l) > tol::kSparseNearZeroFrequency * top)
+        out.natural_rad_s.push_back(std::abs(l));
     }
   } catch (const std::exception&) {
     return out;

@@ -42,6 +42,15 @@ inline constexpr double kSparseZeroEigenvalue = 1e3;
 /// (eps)^(1/k) ||A||, and this covers k <= 3).
 inline constexpr double kSparseZeroCandidate = 1e-4;
 
+/// Natural frequencies of a plant above kSparseDenseEigenMaxStates states (SparseSpectrum: the
+/// six eigenvalues nearest 0 by shift-and-invert, and the largest modulus by power iteration,
+/// which set the default frequency range): an eigenvalue with |lambda| <= this * max |lambda| is
+/// taken as a zero one (a rigid-body mode) and gives no frequency. Without the eigenvectors that
+/// kSparseZeroEigenvalue's test needs, the cut is fixed: about two decades above the spread
+/// sqrt(eps) ||A|| of a 2 x 2 Jordan block at 0, below which no mode of a model scaled within
+/// double precision is resolved anyway.
+inline constexpr double kSparseNearZeroFrequency = 1e-6;
+
 /// Frequency responses (SparseFrequencyEvaluator): the LU factors of jwE - A are recomputed at w
 /// with the pivots (and the patterns of L and U) of KLU's partial pivoting at the anchor
 /// frequency of w's bucket only while every multiplier of the row-scaled factorization obeys
