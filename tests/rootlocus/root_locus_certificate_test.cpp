@@ -106,23 +106,27 @@ TEST(RootLocusCertificate, BreakawayRootsFromTheFactors) {
 }
 
 TEST(RootLocusCertificate, TracerStillCatchesAForcedJump) {
-  // The loose settings of RootLocusTrace.JumpsAreDetectedAndRepaired land two branches of the
-  // tenth-order loop on one root: the certificate must reject that checkpoint (its two points
+  // The loose settings of RootLocusTrace.JumpsAreDetectedAndRepaired land two branches of its
+  // fourth-order loop on one root: the certificate must reject that checkpoint (its two points
   // share a root) and the distinctness test must report the jump.
-  const TransferFunction g = TransferFunction::FromZpk(
-      {-1.5, {-0.8, 0.6}, {-0.8, -0.6}, -4.0},
-      {0.0, -0.5, {-1, 2}, {-1, -2}, {-2, 0.5}, {-2, -0.5}, -3.0, {-0.2, 1}, {-0.2, -1}, -5.0},
-      1.0);
+  const TransferFunction jumpy =
+      TransferFunction::FromZpk({-2.5}, {{-2.3, 1.4}, {-2.3, -1.4}, -3.2, -1.0}, 1.0);
   RootLocusOptions o;
   o.chord_tolerance = 0.05;
   o.max_turn_deg = 80.0;
   o.predictor_tolerance = 100.0;
-  const RootLocusResult loose = RootLocus(g, o);
+  const RootLocusResult loose = RootLocus(jumpy, o);
   EXPECT_GE(loose.diagnostics.jumps_detected, 1);
   EXPECT_LT(loose.diagnostics.certified, loose.diagnostics.checkpoints);
   EXPECT_GE(loose.diagnostics.resolves, 1);
-  // With the default settings every checkpoint is certified, and the certified distance bound
-  // agrees with the closed-loop poles of an independent solve at the last gain.
+  // With the default settings every checkpoint of the tenth-order loop is certified, and the
+  // certified distance bound agrees with the closed-loop poles of an independent solve at the
+  // last gain.
+  const TransferFunction g = TransferFunction::FromZpk(
+      {-1.5, {-0.8, 0.6}, {-0.8, -0.6}, -4.0},
+      {0.0, -0.5, {-1, 2}, {-1, -2}, {-2, 0.5}, {-2, -0.5}, -3.0, {-0.2, 1}, {-0.2, -1}, -5.0},
+      1.0);
+  EXPECT_EQ(RootLocus(jumpy).diagnostics.jumps_detected, 0);
   const RootLocusResult r = RootLocus(g);
   EXPECT_EQ(r.diagnostics.jumps_detected, 0);
   EXPECT_EQ(r.diagnostics.certified, r.diagnostics.checkpoints);

@@ -498,11 +498,19 @@ TEST(RootLocusTrace, NegativeLocus) {
   }
 }
 
+// A fourth-order loop whose trace with loose steps (chord 5%, turns up to 80 degrees, the
+// predictor allowed to miss by 100x the step) lands two branches on one root, and with the default
+// steps does not (found by a search of loops with one-decimal poles and zeros; the tenth-order
+// loop of Loops() did this until session 21's first step after a breakaway point).
+TransferFunction LooseJumpLoop() {
+  return TransferFunction::FromZpk({-2.5}, {{-2.3, 1.4}, {-2.3, -1.4}, -3.2, -1.0}, 1.0);
+}
+
 TEST(RootLocusTrace, JumpsAreDetectedAndRepaired) {
-  // With loose steps (chord 5%, turns up to 80 degrees, the predictor allowed to miss by 100x the
-  // step) the tenth-order loop's trace lands two branches on one root near K = 25.6; the
-  // checkpoints must see it and the re-trace with tighter steps must repair it.
-  const TransferFunction g = Loops()[7].g;
+  // The checkpoints must see the jump and the re-trace with tighter steps must repair it.
+  const TransferFunction g = LooseJumpLoop();
+  const RootLocusResult fine = RootLocus(g, AllPoints());
+  EXPECT_EQ(fine.diagnostics.jumps_detected, 0);
   RootLocusOptions o = AllPoints();
   o.chord_tolerance = 0.05;
   o.max_turn_deg = 80.0;
@@ -511,8 +519,8 @@ TEST(RootLocusTrace, JumpsAreDetectedAndRepaired) {
   EXPECT_GE(r.diagnostics.jumps_detected, 1);
   EXPECT_EQ(r.diagnostics.jumps_repaired, r.diagnostics.jumps_detected);
   EXPECT_EQ(r.diagnostics.discontinuities, 0);
-  ExpectOnLocus("tenth-loose", g, r, 1e-9L);
-  ExpectSeparated("tenth-loose", g, r);
+  ExpectOnLocus("loose-jump", g, r, 1e-9L);
+  ExpectSeparated("loose-jump", g, r);
 }
 
 TEST(RootLocusTrace, WorkBoundStopsTheTraceAndSaysSo) {

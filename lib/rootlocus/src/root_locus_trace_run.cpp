@@ -423,7 +423,13 @@ void Tracer::ProcessEvent(const Event& e) {
       b.nodes.push_back(special);
       b.nodes.push_back(outs[j]);
       b.law_failed_at = std::numeric_limits<std::size_t>::max();
-      b.h = 0.5;
+      // The first Taylor step: s(t) about the way-out point is a series in t that converges
+      // only within the distance ln(K_post / K_b) to the branch point behind it, so the step is
+      // three quarters of that (at most 0.5). On the 266-locus corpus: 47,977 corrected steps
+      // (3,919 rejected) -> 47,408 (2,883), and 6 branch jumps (repaired) -> 1 (a first step
+      // beyond that distance had landed on another way out).
+      const double radius = std::log(e.PostMag()) - std::log(std::abs(e.gain));
+      b.h = radius > 0.0 ? std::min(0.5, 0.75 * radius) : 0.5;
       b.leave = Law{p.s, e.gain, 1.0 / p.mu};
       b.leave_reach = p.reach / 3.0;
       b.leave_limit = 0.0;
