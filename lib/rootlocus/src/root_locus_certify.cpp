@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <memory>
 #include <optional>
 #include <vector>
 
@@ -87,6 +86,16 @@ double Scale2(double r, int k) {
   return std::ldexp(r, k);
 }
 
+// Whether f.Value(conj z) is conj(f.Value(z)) (up to the signs of zeros) for every z: its
+// arithmetic takes each pair of conjugate roots as one real quadratic factor and every other
+// root is real, so that each operation on the mirrored operands gives the mirrored result
+// (round to nearest is symmetric under negation; the renormalisations read magnitudes only).
+bool MirrorsValues(const Factored& f) {
+  const std::vector<Factor>& rest = f.paired ? f.singles : f.factors;
+  return std::all_of(rest.begin(), rest.end(),
+                     [](const Factor& x) { return x.root.imag() == 0.0; });
+}
+
 }  // namespace
 
 std::optional<double> Tracer::Certify(double mag, const std::vector<Complex>& at,
@@ -107,35 +116,60 @@ std::optional<double> Tracer::Certify(double mag, const std::vector<Complex>& at
   // |lead| = lead_m 2^lead_e, lead_m in [0.5, 1).
   int lead_e = 0;
   const double lead_m = std::frexp(std::abs(lead), &lead_e);
-  // One allocation: the n x n squared distances, the products' mantissas, exponents and radii.
+  // One array, kept from call to call: the n x n squared distances, the products' mantissas,
+  // exponents and radii, and per point evaluated here its bound on |C| and exponent (NaN: not
+  // evaluated here).
   const std::size_t size = at.size();
-  const auto scratch = std::make_unique_for_overwrite<double[]>(size * size + 3 * size);
-  double* q = scratch.get();
+  std::vector<double>& scratch = Scratch().certify;
+  if (scratch.size() < size * size + 5 * size) scratch.resize(size * size + 5 * size);
+  double* q = scratch.data();
   double* prod_m = q + size * size;
   double* prod_e = prod_m + size;
   double* radius = prod_e + size;
+  double* num_at = radius + size;
+  double* e_at = num_at + size;
   double closest = 0.0;
   const bool pairs = PairProducts(at, q, prod_m, prod_e, &closest);
+  int mirrors = -1;  // MirrorsValues of D and N (formed when a point first asks)
   for (std::size_t i = 0; i < at.size(); ++i) {
     const Complex z = at[i];
     // D(z) and K N(z) over 2^e: the corrector's values at z where it located z (the same
-    // numbers up to an exact power of two), else evaluated here.
-    Complex d, k;
+    // numbers up to an exact power of two), else evaluated here; num bounds |C(z)| 2^-e.
+    double num = 0.0;
     int e = 0;
+    e_at[i] = std::numeric_limits<double>::quiet_NaN();
     if (values && i < values->size() && (*values)[i].known) {
-      d = (*values)[i].d;
-      k = (*values)[i].kn;
+      const Complex d = (*values)[i].d, k = (*values)[i].kn;
       e = (*values)[i].exponent;
+      num = Modulus(d + k) + 4.0 * (n + 2) * eps * (Modulus(d) + Modulus(k));
     } else {
-      const ScaledComplex dv = loop_.fden.Value(z);
-      ScaledComplex kv = loop_.fnum.Value(z);
-      kv.mantissa *= gain;
-      e = dv.exponent;
-      if (kv.mantissa != 0.0) e = dv.mantissa != 0.0 ? std::max(e, kv.exponent) : kv.exponent;
-      d = dv.mantissa * Pow2(dv.exponent - e);
-      k = kv.mantissa == 0.0 ? Complex(0.0) : kv.mantissa * Pow2(kv.exponent - e);
+      // The mirror image conj(z) of a point evaluated here (a mirrored branch's node at a sync
+      // checkpoint): where D and N evaluate symmetrically, its D and K N are z's conjugated,
+      // whose moduli (all that num takes) are z's, and its exponent is z's.
+      std::size_t j = i;  // (none)
+      if (mirrors != 0 && z.imag() != 0.0) {
+        j = 0;
+        while (j < i &&
+               !(!std::isnan(e_at[j]) && at[j].real() == z.real() && -at[j].imag() == z.imag()))
+          ++j;
+        if (j < i && mirrors < 0) mirrors = MirrorsValues(loop_.fden) && MirrorsValues(loop_.fnum);
+      }
+      if (j < i && mirrors == 1) {
+        num = num_at[j];
+        e = static_cast<int>(e_at[j]);
+      } else {
+        const ScaledComplex dv = loop_.fden.Value(z);
+        ScaledComplex kv = loop_.fnum.Value(z);
+        kv.mantissa *= gain;
+        e = dv.exponent;
+        if (kv.mantissa != 0.0) e = dv.mantissa != 0.0 ? std::max(e, kv.exponent) : kv.exponent;
+        const Complex d = dv.mantissa * Pow2(dv.exponent - e);
+        const Complex k = kv.mantissa == 0.0 ? Complex(0.0) : kv.mantissa * Pow2(kv.exponent - e);
+        num = Modulus(d + k) + 4.0 * (n + 2) * eps * (Modulus(d) + Modulus(k));
+        num_at[i] = num;
+        e_at[i] = e;
+      }
     }
-    const double num = Modulus(d + k) + 4.0 * (n + 2) * eps * (Modulus(d) + Modulus(k));
     if (pairs) {
       // n |C(z)| / (|lead| |prod|): the mantissas' quotient (all in moderate ranges) times the
       // power of two; an underflow to below the smallest normal double is bounded by it.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -43,15 +44,25 @@ bool MirrorNode(const Node& x, const Node& y) {
 }
 
 // The nodes of b that Locate(b, t) reads: from the first node Interpolate may take (back over
-// special nodes from the first node after t) to that node, [lo, hi].
-std::pair<std::size_t, std::size_t> LocateWindow(const std::vector<Node>& n, double t) {
-  const auto after = static_cast<std::size_t>(
-      std::upper_bound(n.begin(), n.end(), t, [](double x, const Node& m) { return x < m.t; }) -
-      n.begin());
+// special nodes from the first node after t) to that node, [lo, hi]; `after`: the first node
+// after t. `guess`: where that node may be (taken if nodes[guess - 1].t <= t < nodes[guess].t,
+// the one index the binary search can find in ascending nodes; else searched).
+struct Window {
+  std::size_t lo = 0, hi = 0, after = 0;
+};
+Window LocateWindow(const std::vector<Node>& n, double t, std::size_t guess) {
+  const bool hit = guess <= n.size() && (guess == 0 || n[guess - 1].t <= t) &&
+                   (guess == n.size() || t < n[guess].t);
+  const std::size_t after =
+      hit ? guess
+          : static_cast<std::size_t>(
+                std::upper_bound(n.begin(), n.end(), t,
+                                 [](double x, const Node& m) { return x < m.t; }) -
+                n.begin());
   std::size_t lo = after;
   while (lo > 0 && n[lo - 1].special) --lo;
   lo = lo > 0 ? lo - 1 : 0;
-  return {lo, std::min(after, n.size() - 1)};
+  return {lo, std::min(after, n.size() - 1), after};
 }
 
 // Whether Locate(b, t) reads of b exactly the mirror images of what it reads of a: windows
@@ -64,29 +75,90 @@ std::pair<std::size_t, std::size_t> LocateWindow(const std::vector<Node>& n, dou
 // loci.) The windows are found in each branch (a mirror's nodes before its base are its own).
 bool MirrorAt(const Branch& a, const Branch& b, double t) {
   if (a.nodes.empty() || b.nodes.empty()) return false;
-  const auto [lo_a, hi_a] = LocateWindow(a.nodes, t);
-  const auto [lo_b, hi_b] = LocateWindow(b.nodes, t);
-  if (hi_a - lo_a != hi_b - lo_b) return false;
-  for (std::size_t k = 0; lo_a + k <= hi_a; ++k)
-    if (!MirrorNode(a.nodes[lo_a + k], b.nodes[lo_b + k])) return false;
+  // a's first node after t: none at a sync checkpoint (every branch ends there), else searched;
+  // b's where a's is if b's last nodes mirror a's (as a mirror's do).
+  const Window wa = LocateWindow(a.nodes, t, a.nodes.size());
+  const Window wb = LocateWindow(b.nodes, t, wa.after + b.nodes.size() - a.nodes.size());
+  if (wa.hi - wa.lo != wb.hi - wb.lo) return false;
+  for (std::size_t k = 0; wa.lo + k <= wa.hi; ++k)
+    if (!MirrorNode(a.nodes[wa.lo + k], b.nodes[wb.lo + k])) return false;
   return true;
 }
 
+// A vector whose first N elements live in the object (VerifySegment's checkpoints: a segment
+// spans a few decades; no allocation unless it spans more than N).
+template <class T, std::size_t N>
+class SmallVector {
+ public:
+  std::size_t size() const { return size_; }
+  void push_back(T x) {
+    if (size_ < N) {
+      inline_[size_++] = x;
+      return;
+    }
+    if (heap_.empty()) heap_.assign(inline_, inline_ + N);
+    heap_.push_back(x);
+    ++size_;
+  }
+  T& operator[](std::size_t i) { return size_ <= N ? inline_[i] : heap_[i]; }
+
+ private:
+  T inline_[N];
+  std::vector<T> heap_;
+  std::size_t size_ = 0;
+};
+
 }  // namespace
+
+// The storage of the last tracer of this thread, kept for the next one (its vectors keep their
+// capacity). Nothing in it carries over: each call forms what it reads.
+std::unique_ptr<Tracer::CheckScratch>& Tracer::CheckScratchDeleter::Spare() {
+  thread_local std::unique_ptr<CheckScratch> spare;
+  return spare;
+}
+
+void Tracer::CheckScratchDeleter::operator()(CheckScratch* s) const {
+  std::unique_ptr<CheckScratch>& spare = Spare();
+  if (!spare) {
+    spare.reset(s);
+  } else {
+    delete s;
+  }
+}
+
+Tracer::CheckScratch& Tracer::Scratch() const {
+  if (!check_) {
+    std::unique_ptr<CheckScratch>& spare = CheckScratchDeleter::Spare();
+    check_.reset(spare ? spare.release() : new CheckScratch);
+  }
+  return *check_;
+}
 
 std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
     double mag, std::vector<PointValue>* values) const {
+  std::vector<std::pair<std::size_t, Complex>> out;
+  LocateInto(mag, &out, values);
+  return out;
+}
+
+void Tracer::LocateInto(double mag, std::vector<std::pair<std::size_t, Complex>>* out,
+                        std::vector<PointValue>* values) const {
   const double t = std::log(mag);
   const std::size_t nb = branches_.size();
-  std::vector<std::pair<std::size_t, Complex>> out;
-  out.reserve(nb);
-  if (values) values->clear();
-  std::vector<char>& done = check_.done;  // located or mirrored: every branch that reaches t
-  std::vector<std::optional<Complex>>& located = check_.located;
-  std::vector<PointValue>& found = check_.found;
+  out->clear();
+  out->reserve(nb);
+  if (values) {
+    values->clear();
+    values->reserve(nb);
+  }
+  CheckScratch& sc = Scratch();
+  std::vector<char>& done = sc.done;  // located or mirrored: every branch that reaches t
+  std::vector<std::optional<Complex>>& located = sc.located;
+  std::vector<PointValue>& found = sc.found;
   done.assign(nb, 0);
-  located.assign(nb, std::nullopt);
-  found.assign(nb, PointValue{});
+  // Entry i of located and found is read only once done[i] is set (and written before that).
+  if (located.size() < nb) located.resize(nb);
+  if (found.size() < nb) found.resize(nb);
   // A branch that mirrors another (a mirror of mirror tracing, or a conjugate pair of branches
   // traced alike) takes that branch's located point and values conjugated: what its own Locate
   // gives (MirrorAt), for half the work. The primaries of mirror tracing first (a mirror can
@@ -97,8 +169,9 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
     found[i] = {std::conj(w.d), std::conj(w.kn), w.exponent, w.known};
     done[i] = 1;
   };
-  std::vector<std::size_t>& pending = check_.pending;  // located branches no later branch has
-  pending.clear();                                     // mirrored yet
+  std::vector<std::size_t>& pending = sc.pending;  // located branches no later branch has
+  pending.clear();                                 // mirrored yet
+  pending.reserve(nb);
   for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t i = 0; i < nb; ++i) {
       const Branch& b = branches_[i];
@@ -117,6 +190,7 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
         }
       }
       if (done[i]) continue;
+      found[i] = PointValue{};  // (what Locate does not set: not known)
       located[i] = Locate(b, t, mag, &found[i]);
       done[i] = 1;
       if (pass == 0 && b.mirrored_by < 0 && b.nodes.size() >= 2 && b.nodes[1].s.imag() != 0.0)
@@ -125,24 +199,22 @@ std::vector<std::pair<std::size_t, Complex>> Tracer::LocateAll(
   }
   for (std::size_t i = 0; i < nb; ++i) {
     if (!done[i] || !located[i]) continue;
-    out.emplace_back(i, *located[i]);
+    out->emplace_back(i, *located[i]);
     if (values) values->push_back(found[i]);
   }
-  return out;
 }
 
 std::vector<std::size_t> Tracer::Check(double mag, bool resolve, int decade) {
-  std::vector<PointValue>& values = check_.values;
-  const std::vector<std::pair<std::size_t, Complex>> located = LocateAll(mag, &values);
-  if (decade != kNoDecade) marks_[decade] = located;
-  std::vector<std::size_t>& who = check_.who;
-  std::vector<Complex>& at = check_.at;
-  who.clear();
-  at.clear();
-  for (const auto& [i, s] : located) {
-    who.push_back(i);
-    at.push_back(s);
-  }
+  CheckScratch& sc = Scratch();
+  std::vector<PointValue>& values = sc.values;
+  // A decade's points are located straight into its marks (replacing the last check's there).
+  std::vector<std::pair<std::size_t, Complex>>& located =
+      decade != kNoDecade ? marks_[decade] : sc.located_at;
+  LocateInto(mag, &located, &values);
+  // The located points (of the branches located[k].first).
+  std::vector<Complex>& at = sc.at;
+  at.resize(located.size());
+  for (std::size_t k = 0; k < located.size(); ++k) at[k] = located[k].second;
   ++diag_->checkpoints;
   // The inclusion certificate: each located point in its own disc that provably holds exactly
   // one root of D + K N, so the branches sit on n distinct roots; the radii bound the distance
@@ -152,7 +224,7 @@ std::vector<std::size_t> Tracer::Check(double mag, bool resolve, int decade) {
     diag_->max_match_distance = std::max(diag_->max_match_distance, *bound);
     return {};
   }
-  std::vector<char> dup(who.size(), 0);
+  std::vector<char> dup(at.size(), 0);
   for (std::size_t i = 0; i < at.size(); ++i) {
     for (std::size_t j = i + 1; j < at.size(); ++j) {
       const double scale = std::max(loop_.LocalScale(at[i]), loop_.LocalScale(at[j]));
@@ -184,8 +256,8 @@ std::vector<std::size_t> Tracer::Check(double mag, bool resolve, int decade) {
     }
   }
   std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < who.size(); ++i)
-    if (dup[i]) out.push_back(who[i]);
+  for (std::size_t i = 0; i < at.size(); ++i)
+    if (dup[i]) out.push_back(located[i].first);
   if (out.empty()) diag_->max_match_distance = std::max(diag_->max_match_distance, match);
   return out;
 }
@@ -249,18 +321,13 @@ void Tracer::HardRepair(const std::vector<std::size_t>& dups, double t_prev, dou
 
 void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from) {
   const double t_to = std::log(mag_to);
-  std::vector<double> cps;
-  std::vector<int> decades;
+  // The checkpoints: every decade mark in (t_from, t_to), then mag_to.
+  SmallVector<double, 32> cps;
+  SmallVector<int, 32> decades;
   const double ln10 = std::numbers::ln10;
   // The decade marks start no lower than the smallest normal double: a t_from of -inf (a
   // start at gain 0) would never end this loop.
   const double t_lo = std::max(t_from, std::log(std::numeric_limits<double>::min()));
-  // Room for every decade mark and the end at once (t_to may be +inf: then no estimate).
-  const double span = std::floor(t_to / ln10) - std::floor(t_lo / ln10) + 2.0;
-  if (span > 0.0 && span < 64.0) {
-    cps.reserve(static_cast<std::size_t>(span));
-    decades.reserve(static_cast<std::size_t>(span));
-  }
   for (double j = std::floor(t_lo / ln10) + 1.0; j * ln10 < t_to; j += 1.0) {
     const double mag = std::pow(10.0, j);
     if (std::log(mag) > t_from && std::log(mag) < t_to) {
@@ -273,7 +340,8 @@ void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from)
   decades.push_back(std::abs(j_to) < 400.0 && std::pow(10.0, j_to) == mag_to
                         ? static_cast<int>(j_to)
                         : kNoDecade);
-  std::vector<int> rounds(cps.size(), 0);
+  SmallVector<int, 32> rounds;
+  for (std::size_t c = 0; c < cps.size(); ++c) rounds.push_back(0);
   for (std::size_t c = 0; c < cps.size();) {
     if (Spend(1, Gain(cps[c]))) break;
     const bool sync = c + 1 == cps.size();
@@ -314,7 +382,7 @@ void Tracer::VerifySegment(double t_from, double mag_to, double t_separate_from)
     }
     HardRepair(dups, t_prev, cps[c], t_to, mag_to);
     // The repaired branches moved: their marks are located again.
-    if (decades[c] != kNoDecade) marks_[decades[c]] = LocateAll(cps[c]);
+    if (decades[c] != kNoDecade) LocateInto(cps[c], &marks_[decades[c]], nullptr);
     rounds[c] = 0;
     ++c;
   }

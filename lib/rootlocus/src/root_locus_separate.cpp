@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -41,69 +42,6 @@ constexpr std::size_t kMaxSlabs = 64;
 // for the rounding of these tests.
 constexpr double kReach = 1.5625 * (1.0 + 1e-9);
 
-// Where every branch is indexed for one Separate call: the slabs of gain, per branch its nodes'
-// gains (for the cursors), the box of each of its steps that can hold a tested gain, and the
-// union of those boxes per slab.
-enum class SpanKind : unsigned char { kUnknown, kNone, kHermite, kLaw };
-
-struct Span {
-  Box box;
-  SpanKind kind = SpanKind::kUnknown;
-};
-
-// Per slab of the tested branch: the box of its steps' first points, their longest step and
-// lowest gain.
-struct Slab {
-  Box reach;
-  double ell = 0.0;
-  double t = kInf;
-};
-
-struct SpanIndex {
-  const std::vector<Node>* nodes = nullptr;
-  std::size_t first = 0;    // the first node whose t exceeds the lowest tested gain
-  std::vector<Span> span;   // span[m - first]: the step (nodes[m - 1], nodes[m]), formed once
-  double cover_lo = kInf;   // the first non-special node's t
-  double cover_hi = -kInf;  // the last node's t
-  // Below this t the branch is on its start expansion from its pole (not started yet: the
-  // special start node and a pole); -inf for any other branch.
-  double start_t = -kInf;
-  double chord = 0.0, scale_floor = 0.0;
-  // The branch's box over the segment, the steps tested (from .. to - 1: nodes[from].t is the
-  // last at or below t_from, nodes[to].t the last at or below t_to), the cursor (the first node
-  // after the tested n0's t) and the stamps of its interpolant and located point at that n0.
-  Box box;
-  std::size_t from = 0, to = 0;
-  std::size_t after = 0;
-  unsigned ip_stamp = 0, at_stamp = 0;
-  Slab whole;  // the slab of a single-slab call (a branch not mirrored)
-  const Span& Of(std::size_t m) {
-    Span& sp = span[m - first];
-    if (sp.kind != SpanKind::kUnknown) return sp;
-    sp.kind = SpanKind::kNone;
-    const std::vector<Node>& n = *nodes;
-    if (!PlainPair(n, m)) return sp;
-    if (!n[m].law) {
-      sp = {HermiteBox(n[m - 1], n[m], chord, scale_floor), SpanKind::kHermite};
-    } else if (const std::optional<Box> law = LawBox(n[m - 1], n[m], chord, scale_floor)) {
-      sp = {*law, SpanKind::kLaw};
-    }
-    return sp;
-  }
-  const Span* At(std::size_t after_node) {
-    return after_node >= first && after_node < nodes->size() ? &Of(after_node) : nullptr;
-  }
-  bool Covers(double at) const { return cover_hi >= at && cover_lo <= at; }
-};
-
-// FarBetween's test (see there), inlined in Separate's loop.
-[[gnu::always_inline]] inline bool FarBetweenNodes(const std::vector<Node>& nodes,
-                                                   std::size_t after, Complex s, double d,
-                                                   double chord, double scale_floor) {
-  if (!PlainPair(nodes, after) || nodes[after].law) return false;
-  return HermiteBox(nodes[after - 1], nodes[after], chord, scale_floor).FartherBetween(s, d);
-}
-
 }  // namespace
 
 // Separate's storage, kept from one call to the next (no allocation once it has grown).
@@ -122,8 +60,18 @@ struct Tracer::SeparateScratch {
   unsigned stamp = 0;
 };
 
+// The storage of this thread's last tracer, kept for the next one (no allocation once grown);
+// nothing carries over (ips and ats are read under the current call's stamps only).
+std::unique_ptr<Tracer::SeparateScratch>& Tracer::SeparateScratchDeleter::Spare() {
+  thread_local std::unique_ptr<SeparateScratch> spare;
+  return spare;
+}
+
 void Tracer::SeparateScratchDeleter::operator()(SeparateScratch* s) const {
-  delete s;
+  if (Spare())
+    delete s;
+  else
+    Spare().reset(s);
 }
 
 bool Tracer::FarBetween(const Branch& b, std::size_t after, Complex s, double d) const {
@@ -143,7 +91,9 @@ void Tracer::Separate(double t_from, double t_to) {
   constexpr double kNearSlack = 0.1;
   const std::size_t nb = branches_.size();
   if (nb == 0) return;
-  if (!separate_) separate_.reset(new SeparateScratch);
+  if (!separate_)
+    separate_.reset(SeparateScratchDeleter::Spare() ? SeparateScratchDeleter::Spare().release()
+                                                    : new SeparateScratch);
   SeparateScratch& sc = *separate_;
   std::vector<SpanIndex>& index = sc.index;
   if (index.size() < nb) index.resize(nb);
@@ -242,7 +192,7 @@ void Tracer::Separate(double t_from, double t_to) {
   }
   const std::size_t slabs = bound.size();
   // slab_of's value at a finite t (always 0 for a single slab).
-  auto slab_of = [&](double t) -> std::size_t {
+  auto slab_of = [&](double t) __attribute__((always_inline))->std::size_t {
     if (slabs == 1) return 0;
     const auto it = std::upper_bound(bound.begin() + 1, bound.end(), t);
     return static_cast<std::size_t>(it - bound.begin()) - 1;
@@ -374,6 +324,12 @@ void Tracer::Separate(double t_from, double t_to) {
       }
     }
     std::size_t cand_slab = slabs;
+    // A single slab without candidates: a step it qualifies meets no branch (dmin infinite)
+    // and is not split. Until a split moves the nodes, it qualifies each step from .. to - 1
+    // with a finite t and |step|^2 in Mod's range (the slab is formed from them); once the
+    // candidates are found empty (at the first qualified step), those steps are only counted.
+    bool no_candidates = false;
+    const std::size_t slab_to = index[i].to;
     bool qualified = false;
     std::size_t cached_k = std::numeric_limits<std::size_t>::max();
     for (std::size_t k = first; k + 1 < b.nodes.size() && b.nodes[k + 1].t <= t_to;) {
@@ -381,6 +337,15 @@ void Tracer::Separate(double t_from, double t_to) {
       // References: b.nodes changes only by the insertion that ends a split's iteration.
       const Node& n0 = b.nodes[k];
       const Node& n1 = b.nodes[k + 1];
+      if (no_candidates && k < slab_to && std::isfinite(n0.t)) {
+        const Complex d = n1.s - n0.s;
+        const double n = d.real() * d.real() + d.imag() * d.imag();
+        if (n > 1e-290 && n < 1e290) {
+          ++k;
+          splits = 0;
+          continue;
+        }
+      }
       const double ell = Mod(n1.s - n0.s);
       if (k != cached_k) {
         if (++sc.stamp == 0) {  // wrapped: no stamp may match a new one
@@ -408,6 +373,7 @@ void Tracer::Separate(double t_from, double t_to) {
               continue;
             candidates.push_back(j);
           }
+          no_candidates = slabs == 1 && candidates.empty() && !split_any;
         }
       }
       if (n0.special || n1.special || n1.jump || ell == 0.0 || splits >= kMaxSplits) {
@@ -562,6 +528,7 @@ void Tracer::Separate(double t_from, double t_to) {
       fresh.insert(fresh.begin() + static_cast<long>(k) + 1, 1);
       ++splits;
       split_any = true;
+      no_candidates = false;  // the nodes moved
     }
     if (split_any) {
       // The index serves the primaries after i only.

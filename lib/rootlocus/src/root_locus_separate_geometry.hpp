@@ -1,5 +1,5 @@
 // The boxes of Separate's tests (root_locus_separate.cpp): bounding boxes of nodes, of Hermite
-// and law steps, and where a split of a law step goes.
+// and law steps, where a split of a law step goes, and the index of every branch's step boxes.
 #pragma once
 
 #include <algorithm>
@@ -213,5 +213,68 @@ struct HermiteGap {
     return -1;
   }
 };
+
+// Where every branch is indexed for one Separate call: the slabs of gain, per branch its nodes'
+// gains (for the cursors), the box of each of its steps that can hold a tested gain, and the
+// union of those boxes per slab.
+enum class SpanKind : unsigned char { kUnknown, kNone, kHermite, kLaw };
+
+struct Span {
+  Box box;
+  SpanKind kind = SpanKind::kUnknown;
+};
+
+// Per slab of the tested branch: the box of its steps' first points, their longest step and
+// lowest gain.
+struct Slab {
+  Box reach;
+  double ell = 0.0;
+  double t = kInf;
+};
+
+struct SpanIndex {
+  const std::vector<Node>* nodes = nullptr;
+  std::size_t first = 0;    // the first node whose t exceeds the lowest tested gain
+  std::vector<Span> span;   // span[m - first]: the step (nodes[m - 1], nodes[m]), formed once
+  double cover_lo = kInf;   // the first non-special node's t
+  double cover_hi = -kInf;  // the last node's t
+  // Below this t the branch is on its start expansion from its pole (not started yet: the
+  // special start node and a pole); -inf for any other branch.
+  double start_t = -kInf;
+  double chord = 0.0, scale_floor = 0.0;
+  // The branch's box over the segment, the steps tested (from .. to - 1: nodes[from].t is the
+  // last at or below t_from, nodes[to].t the last at or below t_to), the cursor (the first node
+  // after the tested n0's t) and the stamps of its interpolant and located point at that n0.
+  Box box;
+  std::size_t from = 0, to = 0;
+  std::size_t after = 0;
+  unsigned ip_stamp = 0, at_stamp = 0;
+  Slab whole;  // the slab of a single-slab call (a branch not mirrored)
+  const Span& Of(std::size_t m) {
+    Span& sp = span[m - first];
+    if (sp.kind != SpanKind::kUnknown) return sp;
+    sp.kind = SpanKind::kNone;
+    const std::vector<Node>& n = *nodes;
+    if (!PlainPair(n, m)) return sp;
+    if (!n[m].law) {
+      sp = {HermiteBox(n[m - 1], n[m], chord, scale_floor), SpanKind::kHermite};
+    } else if (const std::optional<Box> law = LawBox(n[m - 1], n[m], chord, scale_floor)) {
+      sp = {*law, SpanKind::kLaw};
+    }
+    return sp;
+  }
+  const Span* At(std::size_t after_node) {
+    return after_node >= first && after_node < nodes->size() ? &Of(after_node) : nullptr;
+  }
+  bool Covers(double at) const { return cover_hi >= at && cover_lo <= at; }
+};
+
+// FarBetween's test (see there), inlined in Separate's loop.
+[[gnu::always_inline]] inline bool FarBetweenNodes(const std::vector<Node>& nodes,
+                                                   std::size_t after, Complex s, double d,
+                                                   double chord, double scale_floor) {
+  if (!PlainPair(nodes, after) || nodes[after].law) return false;
+  return HermiteBox(nodes[after - 1], nodes[after], chord, scale_floor).FartherBetween(s, d);
+}
 
 }  // namespace locus::detail::trace::separation

@@ -264,6 +264,9 @@ class Tracer {
   /// Every branch that reaches |K| = mag, located there: (branch index, point).
   std::vector<std::pair<std::size_t, Complex>> LocateAll(
       double mag, std::vector<PointValue>* values = nullptr) const;
+  /// LocateAll into *out (cleared first; its storage kept).
+  void LocateInto(double mag, std::vector<std::pair<std::size_t, Complex>>* out,
+                  std::vector<PointValue>* values) const;
   /// The output points of branch b: every node, or (keep_all_points false) without the interior
   /// nodes of straight real-axis stretches.
   std::vector<LocusPoint> OutputPoints(const Branch& b);
@@ -292,6 +295,8 @@ class Tracer {
   struct SeparateScratch;
   struct SeparateScratchDeleter {
     void operator()(SeparateScratch* s) const;
+    /// The thread's spare storage (kept from one tracer to the next).
+    static std::unique_ptr<SeparateScratch>& Spare();
   };
   void HardRepair(const std::vector<std::size_t>& dups, double t_prev, double mag_cp, double t_to,
                   double mag_to);
@@ -321,16 +326,25 @@ class Tracer {
   std::map<std::string, int> note_count_;
   mutable std::vector<Complex> asym_unit_;  // unit directions of the asymptotes (OnAsymptote)
   mutable PointValue corrected_;  // the last successful corrector's D and K N at its point
-  // LocateAll's and Check's working arrays, kept from call to call (no allocation per
-  // checkpoint; neither is re-entered).
+  // LocateAll's, Check's and Certify's working arrays, kept from call to call (no allocation
+  // per checkpoint; none is re-entered) and from one tracer of a thread to the next
+  // (root_locus_checkpoints.cpp).
   struct CheckScratch {
     std::vector<char> done;
     std::vector<std::optional<Complex>> located;
     std::vector<PointValue> found, values;
-    std::vector<std::size_t> pending, who;
+    std::vector<std::size_t> pending;
     std::vector<Complex> at;
+    std::vector<std::pair<std::size_t, Complex>> located_at;  // Check's points off a decade
+    std::vector<double> certify;                              // Certify's working array
   };
-  mutable CheckScratch check_;
+  struct CheckScratchDeleter {
+    void operator()(CheckScratch* s) const;
+    /// The thread's spare storage (kept from one tracer to the next).
+    static std::unique_ptr<CheckScratch>& Spare();
+  };
+  mutable std::unique_ptr<CheckScratch, CheckScratchDeleter> check_;
+  CheckScratch& Scratch() const;  // check_, made (or taken from the thread's spare) at first use
   std::vector<const Node*> output_in_;  // OutputPoints' kept nodes, from branch to branch
   std::unique_ptr<SeparateScratch, SeparateScratchDeleter> separate_;
 };
