@@ -40,6 +40,25 @@ struct AberthProblem {
 template <class Evaluate, class Weierstrass>
 AberthProblem(int, Evaluate, Weierstrass) -> AberthProblem<Evaluate, Weierstrass>;
 
+// An AberthProblem that also evaluates two points at once, `evaluate2(a, b, &va, &vb)` (va =
+// evaluate(a), vb = evaluate(b): the same values), and bounds two |W_i| at once,
+// `weierstrass2(z, i, j, vi, vj, &wi, &wj)` (wi = weierstrass(z, i, vi), wj likewise), for an f
+// whose evaluation is cheaper two points at a time (the two in the lanes of a vector of two
+// doubles). SolveCertified pairs the evaluations that do not depend on each other: two points of
+// a sweep (the evaluation at z_j does not depend on the step of z_i, only the step's sum does),
+// the discs' evaluations and bounds, the real roots' first polish evaluations.
+template <class Evaluate, class Evaluate2, class Weierstrass, class Weierstrass2>
+struct AberthPairProblem {
+  int degree = 0;
+  Evaluate evaluate;
+  Evaluate2 evaluate2;
+  Weierstrass weierstrass;
+  Weierstrass2 weierstrass2;
+};
+template <class Evaluate, class Evaluate2, class Weierstrass, class Weierstrass2>
+AberthPairProblem(int, Evaluate, Evaluate2, Weierstrass, Weierstrass2)
+    -> AberthPairProblem<Evaluate, Evaluate2, Weierstrass, Weierstrass2>;
+
 // The points' disc radii and the evaluations at the points.
 template <class Value>
 struct Solved {
@@ -90,6 +109,9 @@ template <class Problem>
 [[gnu::noinline]] auto SolveCertified(const Problem& p, std::vector<Complex>* zp)
     -> std::optional<Solved<decltype(p.evaluate(Complex()))>> {
   using Value = decltype(p.evaluate(Complex()));
+  constexpr bool kPairs = requires {
+    p.evaluate2;
+  };
   std::vector<Complex>& z = *zp;
   const int n = p.degree;
   if (static_cast<int>(z.size()) != n || n < 2) return std::nullopt;
@@ -98,21 +120,41 @@ template <class Problem>
   std::vector<int> flags(3 * z.size(), 0);
   int* const done = flags.data();
   int left = n;
+  // The step of z_i from the evaluation v there; false when the iteration fails.
+  auto step_at = [&](std::size_t i, const Value& v) __attribute__((always_inline)) {
+    if (!v.ok) return false;
+    const Complex ratio = v.ratio;
+    double sr = 0.0, si = 0.0;  // sum_{j != i} 1 / (z_i - z_j), in real arithmetic
+    AddReciprocals(z[i], z.data(), i, &sr, &si);
+    AddReciprocals(z[i], z.data() + i + 1, z.size() - i - 1, &sr, &si);
+    const Complex step = ratio / (1.0 - ratio * Complex(sr, si));
+    if (!std::isfinite(step.real()) || !std::isfinite(step.imag())) return false;
+    z[i] -= step;
+    if (v.converged || Modulus(step) <= 2.0 * kEps * Modulus(z[i])) {
+      done[i] = 1;
+      --left;
+    }
+    return true;
+  };
+  // The first point not done from i on.
+  auto next_open = [&](std::size_t i) __attribute__((always_inline)) {
+    while (i < z.size() && done[i]) ++i;
+    return i;
+  };
   for (int sweep = 0; sweep < kAberthSweeps && left > 0; ++sweep) {
-    for (std::size_t i = 0; i < z.size(); ++i) {
-      if (done[i]) continue;
-      const Value v = p.evaluate(z[i]);
-      if (!v.ok) return std::nullopt;
-      const Complex ratio = v.ratio;
-      double sr = 0.0, si = 0.0;  // sum_{j != i} 1 / (z_i - z_j), in real arithmetic
-      AddReciprocals(z[i], z.data(), i, &sr, &si);
-      AddReciprocals(z[i], z.data() + i + 1, z.size() - i - 1, &sr, &si);
-      const Complex step = ratio / (1.0 - ratio * Complex(sr, si));
-      if (!std::isfinite(step.real()) || !std::isfinite(step.imag())) return std::nullopt;
-      z[i] -= step;
-      if (v.converged || Modulus(step) <= 2.0 * kEps * Modulus(z[i])) {
-        done[i] = 1;
-        --left;
+    for (std::size_t i = next_open(0); i < z.size();) {
+      if constexpr (kPairs) {
+        // z_i and the next point not done, j, evaluated together (z_j is not moved by z_i's step).
+        const std::size_t j = next_open(i + 1);
+        Value vi, vj;
+        p.evaluate2(z[i], z[j < z.size() ? j : i], &vi, &vj);
+        if (!step_at(i, vi)) return std::nullopt;
+        if (j >= z.size()) break;
+        if (!step_at(j, vj)) return std::nullopt;
+        i = next_open(j + 1);
+      } else {
+        if (!step_at(i, p.evaluate(z[i]))) return std::nullopt;
+        i = next_open(i + 1);
       }
     }
   }
@@ -121,10 +163,21 @@ template <class Problem>
   std::vector<double>& radius = out.radius;
   std::vector<Value>& at = out.at;
   radius.resize(z.size());
-  at.reserve(z.size());
-  for (std::size_t i = 0; i < z.size(); ++i) {
-    at.push_back(p.evaluate(z[i]));
-    radius[i] = n * p.weierstrass(z, i, at[i]);
+  if constexpr (kPairs) {
+    at.resize(z.size());
+    for (std::size_t i = 0; i < z.size(); i += 2) {
+      const std::size_t j = i + 1 < z.size() ? i + 1 : i;
+      p.evaluate2(z[i], z[j], &at[i], &at[j]);
+      p.weierstrass2(z, i, j, at[i], at[j], &radius[i], &radius[j]);
+      radius[i] *= n;
+      radius[j] = j == i ? radius[i] : n * radius[j];
+    }
+  } else {
+    at.reserve(z.size());
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      at.push_back(p.evaluate(z[i]));
+      radius[i] = n * p.weierstrass(z, i, at[i]);
+    }
   }
   if (!DiscsDisjoint(z, radius)) return std::nullopt;
   // Real coefficients: the conjugate of the root in disc i lies in the mirrored disc. A disc
@@ -177,16 +230,102 @@ template <class Problem>
   };
   int* const mirror = flags.data() + 2 * z.size();  // z[i] = conj(z[mirror[i]]) exactly, when >= 0
   std::fill(mirror, mirror + z.size(), -1);
-  for (std::size_t i = 0; i < z.size(); ++i) {
-    if (partner[i] == -1) {
-      const Complex x = z[i].real();
-      polish(x, p.evaluate(x), true, &z[i], &at[i]);
-    } else if (z[i].imag() > 0.0) {
-      polish(z[i], at[i], false, &z[i], &at[i]);
-      mirror[i] = -1;
+  if constexpr (kPairs) {
+    // The same polish of each point, two points in step (their evaluations in one call): the
+    // real points (from their real parts, evaluated there first, two at a time) and the upper
+    // points of the pairs (still above the axis after the polish), in the order of the points;
+    // then the lower points set to the conjugates.
+    struct Polished {
+      std::size_t i = 0;
+      Complex x;
+      Value v;
+      bool real = false, live = false;
+      int it = 0;
+    };
+    auto job = [&](std::size_t i) __attribute__((always_inline)) {
+      while (i < z.size() && partner[i] != -1 && !(partner[i] >= 0 && z[i].imag() > 0.0)) ++i;
+      return i;
+    };
+    auto start = [&](Polished * s, std::size_t i) __attribute__((always_inline)) {
+      s->i = i;
+      s->live = i < z.size();
+      if (!s->live) return;
+      s->real = partner[i] == -1;
+      s->x = s->real ? Complex(z[i].real()) : z[i];
+      s->it = 0;
+    };
+    // The point to evaluate next, or false when the polish of s stops.
+    auto propose = [&](Polished * s, Complex * x) __attribute__((always_inline)) {
+      if (!s->live) return false;
+      if (!(s->it < 3 && s->v.backward > 0.0) || !s->v.ok) {
+        s->live = false;
+        return false;
+      }
+      *x = s->real ? Complex(s->x.real() - s->v.ratio.real()) : s->x - s->v.ratio;
+      if (!s->real && !(x->imag() > 0.0)) {
+        s->live = false;
+        return false;
+      }
+      return true;
+    };
+    auto take = [&](Polished * s, Complex x, const Value& v) __attribute__((always_inline)) {
+      if (!(v.backward < s->v.backward)) {
+        s->live = false;
+        return;
+      }
+      s->x = x;
+      s->v = v;
+      ++s->it;
+    };
+    for (std::size_t i = job(0); i < z.size();) {
+      Polished a, b;
+      start(&a, i);
+      start(&b, job(i + 1));
+      if (a.real && b.live && b.real) {
+        p.evaluate2(a.x, b.x, &a.v, &b.v);
+      } else {
+        a.v = a.real ? p.evaluate(a.x) : at[a.i];
+        if (b.live) b.v = b.real ? p.evaluate(b.x) : at[b.i];
+      }
+      while (a.live || b.live) {
+        Complex xa, xb;
+        const bool ea = propose(&a, &xa), eb = propose(&b, &xb);
+        if (ea && eb) {
+          Value va, vb;
+          p.evaluate2(xa, xb, &va, &vb);
+          take(&a, xa, va);
+          take(&b, xb, vb);
+        } else if (ea) {
+          take(&a, xa, p.evaluate(xa));
+        } else if (eb) {
+          take(&b, xb, p.evaluate(xb));
+        }
+      }
+      z[a.i] = a.x;
+      at[a.i] = a.v;
+      if (b.i >= z.size()) break;
+      z[b.i] = b.x;
+      at[b.i] = b.v;
+      i = job(b.i + 1);
+    }
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      if (partner[i] < 0 || !(z[i].imag() > 0.0)) continue;
       const std::size_t k = static_cast<std::size_t>(partner[i]);
       z[k] = std::conj(z[i]);
       mirror[k] = static_cast<int>(i);
+    }
+  } else {
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      if (partner[i] == -1) {
+        const Complex x = z[i].real();
+        polish(x, p.evaluate(x), true, &z[i], &at[i]);
+      } else if (z[i].imag() > 0.0) {
+        polish(z[i], at[i], false, &z[i], &at[i]);
+        mirror[i] = -1;
+        const std::size_t k = static_cast<std::size_t>(partner[i]);
+        z[k] = std::conj(z[i]);
+        mirror[k] = static_cast<int>(i);
+      }
     }
   }
   // The discs at the values returned. These points are closed under conjugation (each real or
@@ -197,9 +336,22 @@ template <class Problem>
   // partner's radius (and evaluation, whose moduli are the same) without an evaluation of its own.
   // Every other point's at[i] is the evaluation at z[i]: the polish returns the point with the
   // evaluation there, and a point neither polished nor mirrored is where it was evaluated above.
-  for (std::size_t i = 0; i < z.size(); ++i) {
-    if (mirror[i] >= 0) continue;
-    radius[i] = n * p.weierstrass(z, i, at[i]);
+  if constexpr (kPairs) {
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      if (mirror[i] >= 0) continue;
+      std::size_t j = i + 1;
+      while (j < z.size() && mirror[j] >= 0) ++j;
+      const std::size_t k = j < z.size() ? j : i;
+      p.weierstrass2(z, i, k, at[i], at[k], &radius[i], &radius[k]);
+      radius[i] *= n;
+      if (k != i) radius[k] *= n;
+      i = j;
+    }
+  } else {
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      if (mirror[i] >= 0) continue;
+      radius[i] = n * p.weierstrass(z, i, at[i]);
+    }
   }
   for (std::size_t i = 0; i < z.size(); ++i) {
     if (mirror[i] < 0) continue;

@@ -1,7 +1,8 @@
 // The roots of the breakaway polynomial B = N D' - N' D of a delay-free loop, certified from
 // its factored form B = N D (D'/D - N'/N) by the Aberth-Ehrlich core (root_locus_aberth.hpp):
-// the start points, the evaluation of B'/B and of the |W_i| bound from the factors, and the
-// fallback from one start rule to the other.
+// the start points, the evaluation of B'/B and of the |W_i| bound from the factors (two points
+// at a time), the fallback from one start rule to the other, and the values at the roots that
+// FindBreakawayCandidates reuses (root_locus_breakaway_roots.hpp).
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -10,11 +11,12 @@
 #include <numbers>
 
 #include "root_locus_aberth.hpp"
+#include "root_locus_breakaway_roots.hpp"
 #include "root_locus_detail.hpp"
 
 namespace locus::detail {
 
-using aberth::AberthProblem;
+using aberth::AberthPairProblem;
 using aberth::kCertifiedMinDegree;
 using aberth::kEps;
 using aberth::SolveCertified;
@@ -143,13 +145,13 @@ inline PairTerm Pair(Complex z, Complex root) {
           2.0 * std::abs(a) + std::abs(bi) + std::abs(ci)};
 }
 
-// Every factor simple and paired (CertifiedBreakawayRootsFrom): the terms two at a time, one in
-// each lane of a vector of two doubles (the same operations on each lane as on the scalars, so
-// the same doubles), summed in the order of the factors. The roots of each group (D's singles,
-// D's pairs, N's singles, N's pairs) as {Re r_k, Re r_k+1}, {Im r_k, Im r_k+1}, an odd group's
-// last lane a copy of its other (computed, not summed). Single and Pair above are the general
-// path's. On row 6 an evaluation took 485 instructions with GCC's own vectorisation of the scalar
-// loops over the Factors, 390 so.
+// Every factor simple and paired (CertifiedBreakawayRootsFrom): the terms at two points at once,
+// one point in each lane of a vector of two doubles (the same operations on each lane as on the
+// scalars, so the same doubles), summed in the order of the factors, each lane a sum of its own.
+// The roots of each group (D's singles, D's pairs, N's singles, N's pairs) as {Re r, Re r},
+// {Im r, Im r}. Single and Pair above are the general path's. On row 6 an evaluation (with its
+// B'/B) took 538 instructions with two factors in the lanes and the sums taken lane by lane
+// (b9ca0fd), 430 a point so (860 a call of two points).
 using V2i = std::int64_t __attribute__((vector_size(16)));
 
 inline V2 Abs(V2 x) {
@@ -158,64 +160,71 @@ inline V2 Abs(V2 x) {
   return std::bit_cast<V2>(std::bit_cast<V2i>(x) & mask);
 }
 
+// The same doubles (the signs of zeros too).
+inline bool SameBits(Complex a, Complex b) {
+  return std::bit_cast<std::uint64_t>(a.real()) == std::bit_cast<std::uint64_t>(b.real()) &&
+         std::bit_cast<std::uint64_t>(a.imag()) == std::bit_cast<std::uint64_t>(b.imag());
+}
+
+// L, (N D)'/(N D), -L' and the bound of sum |terms| at the two points.
 struct TermSums {
-  V2 l = {0.0, 0.0};   // L
-  V2 s = {0.0, 0.0};   // (N D)'/(N D)
-  V2 q = {0.0, 0.0};   // -L'
-  double bound = 0.0;  // the bound of sum |terms|
-  // One term x (its real and imaginary parts), t, b: L += sign x (an addition or a
-  // subtraction), (N D)'/(N D) += x, -L' += sign t, the bound += b.
+  V2 lr = {0.0, 0.0}, li = {0.0, 0.0};
+  V2 sr = {0.0, 0.0}, si = {0.0, 0.0};
+  V2 qr = {0.0, 0.0}, qi = {0.0, 0.0};
+  V2 bound = {0.0, 0.0};
+  // One term (xr, xi), (tr, ti), b: L += sign x (an addition or a subtraction),
+  // (N D)'/(N D) += x, -L' += sign t, the bound += b.
   template <bool kPlus>
-  void Add(V2 x, V2 t, double b) {
-    l = kPlus ? l + x : l - x;
-    s += x;
-    q = kPlus ? q + t : q - t;
+  void Add(V2 xr, V2 xi, V2 tr, V2 ti, V2 b) {
+    lr = kPlus ? lr + xr : lr - xr;
+    li = kPlus ? li + xi : li - xi;
+    sr += xr;
+    si += xi;
+    qr = kPlus ? qr + tr : qr - tr;
+    qi = kPlus ? qi + ti : qi - ti;
     bound += b;
   }
 };
 
 struct SimpleRoots {
-  std::vector<V2> v;  // per group and two roots: {Re, Re}, {Im, Im}
+  std::vector<V2> v;  // per group and root: {Re, Re}, {Im, Im}
   std::size_t count[4] = {0, 0, 0, 0};
   SimpleRoots() = default;
   explicit SimpleRoots(const LoopData& loop) {
     const std::vector<Factor>* groups[4] = {&loop.fden.singles, &loop.fden.pairs,
                                             &loop.fnum.singles, &loop.fnum.pairs};
     std::size_t size = 0;
-    for (const std::vector<Factor>* g : groups) size += g->size() + 1;
+    for (const std::vector<Factor>* g : groups) size += 2 * g->size();
     v.reserve(size);
     for (int k = 0; k < 4; ++k) {
       const std::vector<Factor>& g = *groups[k];
       count[k] = g.size();
-      for (std::size_t i = 0; i < g.size(); i += 2) {
-        const Complex a = g[i].root, b = g[i + 1 < g.size() ? i + 1 : i].root;
-        v.push_back(V2{a.real(), b.real()});
-        v.push_back(V2{a.imag(), b.imag()});
+      for (const Factor& f : g) {
+        v.push_back(V2{f.root.real(), f.root.real()});
+        v.push_back(V2{f.root.imag(), f.root.imag()});
       }
     }
   }
 };
 
-// Single's terms of two roots: 1/(s - r) = (cr, ci), its square (tr, ti), |cr| + |ci|.
+// Single's terms: 1/(s - r) = (cr, ci), its square (tr, ti), |cr| + |ci|.
 template <bool kPlus>
 inline const V2* AddSingles(const V2* r, std::size_t count, V2 zr, V2 zi, TermSums* s) {
-  for (std::size_t k = 0; k < count; k += 2, r += 2) {
+  for (std::size_t k = 0; k < count; ++k, r += 2) {
     const V2 dr = zr - r[0], di = zi - r[1];
     const V2 inv = 1.0 / (dr * dr + di * di);
     const V2 cr = dr * inv, ci = -di * inv;
     const V2 tr = cr * cr - ci * ci, ti = 2.0 * cr * ci;
-    const V2 b = Abs(cr) + Abs(ci);
-    s->Add<kPlus>(V2{cr[0], ci[0]}, V2{tr[0], ti[0]}, b[0]);
-    if (k + 1 < count) s->Add<kPlus>(V2{cr[1], ci[1]}, V2{tr[1], ti[1]}, b[1]);
+    s->Add<kPlus>(cr, ci, tr, ti, Abs(cr) + Abs(ci));
   }
   return r;
 }
 
-// Pair's terms of two conjugate pairs: the reciprocals' sum (er, ei), the squares' sum minus 2 P
-// (tr, ti), the moduli's bound.
+// Pair's terms: the reciprocals' sum (er, ei), the squares' sum minus 2 P (tr, ti), the moduli's
+// bound.
 template <bool kPlus>
 inline const V2* AddPairs(const V2* r, std::size_t count, V2 zr, V2 zi, TermSums* s) {
-  for (std::size_t k = 0; k < count; k += 2, r += 2) {
+  for (std::size_t k = 0; k < count; ++k, r += 2) {
     const V2 a = zr - r[0];
     const V2 bi = zi - r[1], ci = zi + r[1];
     const V2 bc = bi + ci;
@@ -225,9 +234,7 @@ inline const V2* AddPairs(const V2* r, std::size_t count, V2 zr, V2 zi, TermSums
     const V2 er = 2.0 * a * pr - bc * pi, ei = 2.0 * a * pi + bc * pr;
     const V2 tr = er * er - ei * ei - 2.0 * pr, ti = 2.0 * er * ei - 2.0 * pi;
     const V2 scale = 2.0 * Abs(a) + Abs(bi) + Abs(ci);
-    const V2 b = scale * (Abs(pr) + Abs(pi));
-    s->Add<kPlus>(V2{er[0], ei[0]}, V2{tr[0], ti[0]}, b[0]);
-    if (k + 1 < count) s->Add<kPlus>(V2{er[1], ei[1]}, V2{tr[1], ti[1]}, b[1]);
+    s->Add<kPlus>(er, ei, tr, ti, scale * (Abs(pr) + Abs(pi)));
   }
   return r;
 }
@@ -243,57 +250,60 @@ inline const V2* AddPairs(const V2* r, std::size_t count, V2 zr, V2 zi, TermSums
   return s;
 }
 
-struct Product {
-  double re = 1.0, im = 0.0;
-  int exponent = 0;
-  void Multiply(double qr, double qi) {
-    const double r = re * qr - im * qi;
-    const double i = re * qi + im * qr;
+// Two such products, one in each lane (each lane renormalised as the scalar product is).
+struct Product2 {
+  V2 re, im = {0.0, 0.0};
+  int exponent[2] = {0, 0};
+  explicit Product2(double start) : re{start, start} {}
+  void Multiply(V2 qr, V2 qi) {
+    const V2 r = re * qr - im * qi;
+    const V2 i = re * qi + im * qr;
     re = r;
     im = i;
-    const double mag = std::max(std::abs(r), std::abs(i));
-    if (mag > 0x1p200 || mag < 0x1p-200) [[unlikely]] {
-      const ScaledComplex s = Renormalized(re, im, exponent);
-      re = s.mantissa.real();
-      im = s.mantissa.imag();
-      exponent = s.exponent;
+    for (int k = 0; k < 2; ++k) {
+      const double mag = std::max(std::abs(r[k]), std::abs(i[k]));
+      if (mag > 0x1p200 || mag < 0x1p-200) [[unlikely]] {
+        const ScaledComplex s = Renormalized(r[k], i[k], exponent[k]);
+        re[k] = s.mantissa.real();
+        im[k] = s.mantissa.imag();
+        exponent[k] = s.exponent;
+      }
     }
   }
-  ScaledComplex Scaled() const {
+  ScaledComplex Scaled(int k) const {
     ScaledComplex s;
-    s.mantissa = Complex(re, im);
-    s.exponent = exponent;
+    s.mantissa = Complex(re[k], im[k]);
+    s.exponent = exponent[k];
     return s;
   }
 };
 
 // Factored::Value of D or N (every factor simple and paired) from its groups in SimpleRoots: the
-// same factors s - r and q = (s - r)(s - conj r), formed two at a time, multiplied in the same
-// order with the same renormalisation (Factored::Value's step is ScaledComplex::Multiply's).
-inline const V2* MultiplySingles(const V2* r, std::size_t count, V2 zr, V2 zi, Product* p) {
-  for (std::size_t k = 0; k < count; k += 2, r += 2) {
-    const V2 dr = zr - r[0], di = zi - r[1];
-    p->Multiply(dr[0], di[0]);
-    if (k + 1 < count) p->Multiply(dr[1], di[1]);
-  }
+// same factors s - r and q = (s - r)(s - conj r), multiplied in the same order with the same
+// renormalisation (Factored::Value's step is ScaledComplex::Multiply's), at the two points.
+inline const V2* MultiplySingles(const V2* r, std::size_t count, V2 zr, V2 zi, Product2* p) {
+  for (std::size_t k = 0; k < count; ++k, r += 2) p->Multiply(zr - r[0], zi - r[1]);
   return r;
 }
 
-inline const V2* MultiplyPairs(const V2* r, std::size_t count, V2 zr, V2 zi, Product* p) {
-  for (std::size_t k = 0; k < count; k += 2, r += 2) {
+inline const V2* MultiplyPairs(const V2* r, std::size_t count, V2 zr, V2 zi, Product2* p) {
+  for (std::size_t k = 0; k < count; ++k, r += 2) {
     const V2 a = zr - r[0];
     const V2 b = zi - r[1], c = zi + r[1];
-    const V2 qr = a * a - b * c, qi = a * (b + c);
-    p->Multiply(qr[0], qi[0]);
-    if (k + 1 < count) p->Multiply(qr[1], qi[1]);
+    p->Multiply(a * a - b * c, a * (b + c));
   }
   return r;
 }
 
 }  // namespace
 
-std::optional<std::vector<Complex>> CertifiedBreakawayRootsFrom(const LoopData& loop,
-                                                                std::vector<Complex> starts) {
+namespace {
+
+// CertifiedBreakawayRootsFrom; with `values`, also what the last Weierstrass bounds computed at
+// each point (values->size() == starts.size()).
+std::optional<std::vector<Complex>> SolveBreakaway(const LoopData& loop,
+                                                   std::vector<Complex> starts,
+                                                   std::vector<BreakawayRootValue>* values) {
   // B = N D' - N' D = N D L with L = D'/D - N'/N = sum m/(s - p) - sum m/(s - z), evaluated from
   // the factors (full relative accuracy where the expanded B has lost digits); lead(B) =
   // (n - m) lead(N) lead(D), degree n + m - 1.
@@ -314,28 +324,8 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRootsFrom(const LoopData& 
   // same doubles without the multiplications), in the same order (D's singles and pairs, then N's).
   const bool simple = loop.fden.paired && loop.fnum.paired && loop.fden.simple && loop.fnum.simple;
   const SimpleRoots roots = simple ? SimpleRoots(loop) : SimpleRoots();
-  // Inlined into `evaluate`, which is kept out of line (one copy of it: GCC otherwise inlines
-  // each evaluation into SolveCertified, and the sweeps took about 8k instructions more a call on
-  // row 6).
-  auto simple_terms = [&](Complex z, Complex * l, Complex * l1, double* abs_sum, Complex* log_b1)
-      __attribute__((always_inline)) {
-    TermSums s;
-    const V2 zr = {z.real(), z.real()}, zi = {z.imag(), z.imag()};
-    const V2* r = roots.v.data();
-    r = AddSingles<true>(r, roots.count[0], zr, zi, &s);
-    r = AddPairs<true>(r, roots.count[1], zr, zi, &s);
-    r = AddSingles<false>(r, roots.count[2], zr, zi, &s);
-    AddPairs<false>(r, roots.count[3], zr, zi, &s);
-    *l = Complex(s.l[0], s.l[1]);
-    *l1 = Complex(-s.q[0], -s.q[1]);
-    *abs_sum = s.bound;
-    *log_b1 = Complex(s.s[0], s.s[1]);
-  };
-  auto terms = [&](Complex z, Complex* l, Complex* l1, double* abs_sum, Complex* log_b1) {
-    if (simple) {
-      simple_terms(z, l, l1, abs_sum, log_b1);
-      return;
-    }
+  // The general path: the terms one factor at a time, with the multiplicities.
+  auto general_terms = [&](Complex z, Complex* l, Complex* l1, double* abs_sum, Complex* log_b1) {
     double lr = 0.0, li = 0.0, sr = 0.0, si = 0.0, qr = 0.0, qi = 0.0, bound = 0.0;
     for (const Factored* f : {&loop.fden, &loop.fnum}) {
       const double sign = f == &loop.fden ? 1.0 : -1.0;
@@ -376,12 +366,12 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRootsFrom(const LoopData& 
     Complex l;
     double abs_sum = 0.0;
   };
-  auto evaluate = [&](Complex z) __attribute__((noinline)) {
+  // The value from L, L', the bound of L's terms and (N D)'/(N D) at a point.
+  auto finish = [&](Complex l, Complex l1, double abs_sum, Complex nd1)
+      __attribute__((always_inline)) {
     Value v;
-    Complex l1, nd1;
-    terms(z, &v.l, &l1, &v.abs_sum, &nd1);
-    const Complex l = v.l;
-    const double abs_sum = v.abs_sum;
+    v.l = l;
+    v.abs_sum = abs_sum;
     v.backward = abs_sum > 0.0 && std::isfinite(abs_sum) ? Modulus(l) / abs_sum : 0.0;
     if (!std::isfinite(abs_sum) || l == 0.0) return v;
     const Complex inv = nd1 + l1 / l;  // B'/B
@@ -391,23 +381,46 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRootsFrom(const LoopData& 
     v.ok = std::isfinite(v.ratio.real()) && std::isfinite(v.ratio.imag());
     return v;
   };
-  auto weierstrass = [&](const std::vector<Complex>& z, std::size_t i, const Value& v) {
-    if (!std::isfinite(v.abs_sum)) return std::numeric_limits<double>::infinity();
-    ScaledComplex nd, dv;
+  auto general = [&](Complex z) {
+    Complex l, l1, nd1;
+    double abs_sum = 0.0;
+    general_terms(z, &l, &l1, &abs_sum, &nd1);
+    return finish(l, l1, abs_sum, nd1);
+  };
+  // Every factor simple and paired: the two points a and b in the lanes.
+  auto simple_pair = [&](Complex a, Complex b, Value * va, Value * vb)
+      __attribute__((always_inline)) {
+    TermSums s;
+    const V2 zr = {a.real(), b.real()}, zi = {a.imag(), b.imag()};
+    const V2* r = roots.v.data();
+    r = AddSingles<true>(r, roots.count[0], zr, zi, &s);
+    r = AddPairs<true>(r, roots.count[1], zr, zi, &s);
+    r = AddSingles<false>(r, roots.count[2], zr, zi, &s);
+    AddPairs<false>(r, roots.count[3], zr, zi, &s);
+    *va = finish(Complex(s.lr[0], s.li[0]), Complex(-s.qr[0], -s.qi[0]), s.bound[0],
+                 Complex(s.sr[0], s.si[0]));
+    *vb = finish(Complex(s.lr[1], s.li[1]), Complex(-s.qr[1], -s.qi[1]), s.bound[1],
+                 Complex(s.sr[1], s.si[1]));
+  };
+  // Kept out of line (one copy each: GCC otherwise inlines each evaluation into SolveCertified,
+  // and the sweeps took about 8k instructions more a call on row 6).
+  auto evaluate = [&](Complex z) __attribute__((noinline)) {
+    if (!simple) return general(z);
+    Value v, w;
+    simple_pair(z, z, &v, &w);
+    return v;
+  };
+  auto evaluate2 = [&](Complex a, Complex b, Value * va, Value * vb) __attribute__((noinline)) {
     if (simple) {
-      const V2 zr = {z[i].real(), z[i].real()}, zi = {z[i].imag(), z[i].imag()};
-      const V2* r = roots.v.data();
-      Product dp{loop.fden.lead}, np{loop.fnum.lead};
-      r = MultiplySingles(r, roots.count[0], zr, zi, &dp);
-      r = MultiplyPairs(r, roots.count[1], zr, zi, &dp);
-      r = MultiplySingles(r, roots.count[2], zr, zi, &np);
-      MultiplyPairs(r, roots.count[3], zr, zi, &np);
-      dv = dp.Scaled();
-      nd = np.Scaled();
-    } else {
-      nd = loop.fnum.Value(z[i]);
-      dv = loop.fden.Value(z[i]);
+      simple_pair(a, b, va, vb);
+      return;
     }
+    *va = general(a);
+    *vb = general(b);
+  };
+  // The bound of |W_i| from |N D| at z_i (nd, the product of N's and D's values) and v there.
+  auto bound = [&](ScaledComplex nd, const ScaledComplex& dv, const Value& v, const Product2& prod,
+                   int k) __attribute__((always_inline)) {
     nd.mantissa *= dv.mantissa;
     nd.exponent += dv.exponent;
     // |B| bound: |N D| (|L| + error of L) with the product's rounding.
@@ -415,23 +428,114 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRootsFrom(const LoopData& 
     num.mantissa = Modulus(nd.mantissa) * (Modulus(v.l) + 8.0 * (deg + 2) * kEps * v.abs_sum) *
                    (1.0 + 4.0 * (deg + 2) * kEps);
     num.exponent = nd.exponent;
-    Product prod{lead};
+    if (prod.re[k] == 0.0 && prod.im[k] == 0.0) return std::numeric_limits<double>::infinity();
+    return Modulus(num.Ratio(prod.Scaled(k))) * (1.0 + 8.0 * deg * kEps);
+  };
+  // The point each values entry was computed at (the last bound at a point is the one at the
+  // root returned, except at a mirrored point, which has no bound of its own).
+  std::vector<Complex> values_at;
+  if (values) values_at.assign(starts.size(), Complex(std::numeric_limits<double>::quiet_NaN()));
+  auto record = [&](Complex at, std::size_t i, const ScaledComplex& dv, const ScaledComplex& nd,
+                    const Value& v) {
+    values_at[i] = at;
+    (*values)[i] = {true, dv, nd, v.l, v.abs_sum};
+  };
+  auto weierstrass = [&](const std::vector<Complex>& z, std::size_t i, const Value& v) {
+    if (!std::isfinite(v.abs_sum)) return std::numeric_limits<double>::infinity();
+    const ScaledComplex nd = loop.fnum.Value(z[i]), dv = loop.fden.Value(z[i]);
+    if (values) record(z[i], i, dv, nd, v);
+    Product2 prod{lead};
     for (std::size_t j = 0; j < z.size(); ++j) {
       if (j == i) continue;
       const Complex d = z[i] - z[j];
       if (d == 0.0) return std::numeric_limits<double>::infinity();
-      prod.Multiply(d.real(), d.imag());
+      prod.Multiply(V2{d.real(), d.real()}, V2{d.imag(), d.imag()});
     }
-    if (prod.re == 0.0 && prod.im == 0.0) return std::numeric_limits<double>::infinity();
-    return Modulus(num.Ratio(prod.Scaled())) * (1.0 + 8.0 * deg * kEps);
+    return bound(nd, dv, v, prod, 0);
   };
-  const AberthProblem prob{deg, evaluate, weierstrass};
+  // The bounds at z_i and z_j (every factor simple and paired: the products in the lanes).
+  auto weierstrass2 = [&](const std::vector<Complex>& z, std::size_t i, std::size_t j,
+                          const Value& vi, const Value& vj, double* wi, double* wj) {
+    if (!simple) {
+      *wi = weierstrass(z, i, vi);
+      *wj = weierstrass(z, j, vj);
+      return;
+    }
+    const V2 zr = {z[i].real(), z[j].real()}, zi = {z[i].imag(), z[j].imag()};
+    const V2* r = roots.v.data();
+    Product2 dp{loop.fden.lead}, np{loop.fnum.lead};
+    r = MultiplySingles(r, roots.count[0], zr, zi, &dp);
+    r = MultiplyPairs(r, roots.count[1], zr, zi, &dp);
+    r = MultiplySingles(r, roots.count[2], zr, zi, &np);
+    MultiplyPairs(r, roots.count[3], zr, zi, &np);
+    // prod_{k != i} (z_i - z_k) in lane 0, prod_{k != j} (z_j - z_k) in lane 1, in that order.
+    Product2 prod{lead};
+    bool coincide[2] = {false, false};
+    for (std::size_t t = 0; t + 1 < z.size(); ++t) {
+      const Complex a = z[t + (t >= i ? 1 : 0)], b = z[t + (t >= j ? 1 : 0)];
+      V2 dr = zr - V2{a.real(), b.real()}, di = zi - V2{a.imag(), b.imag()};
+      const V2i zero = (dr == 0.0) & (di == 0.0);
+      if (zero[0] | zero[1]) [[unlikely]] {
+        for (int k = 0; k < 2; ++k) {
+          if (!zero[k]) continue;
+          coincide[k] = true;
+          dr[k] = 1.0;  // the bound is infinite; the lane's product goes on finite
+          di[k] = 0.0;
+        }
+      }
+      prod.Multiply(dr, di);
+    }
+    const Value* v[2] = {&vi, &vj};
+    if (values) {
+      record(z[i], i, dp.Scaled(0), np.Scaled(0), vi);
+      record(z[j], j, dp.Scaled(1), np.Scaled(1), vj);
+    }
+    double w[2];
+    for (int k = 0; k < 2; ++k) {
+      w[k] = !std::isfinite(v[k]->abs_sum) || coincide[k]
+                 ? std::numeric_limits<double>::infinity()
+                 : bound(np.Scaled(k), dp.Scaled(k), *v[k], prod, k);
+    }
+    *wi = w[0];
+    *wj = w[1];
+  };
+  const AberthPairProblem prob{deg, evaluate, evaluate2, weierstrass, weierstrass2};
   if (!SolveCertified(prob, &starts)) return std::nullopt;
+  if (values) {
+    // A mirrored root, conj of another's: where every factor is real or one of a pair (taken as
+    // one factor q = (s - r)(s - conj r)), D, N and L there are the conjugates of the values at
+    // the other, the same doubles (each factor's value and term has its parts' signs flipped,
+    // and the products and sums take them in the same order), and the bound is the same.
+    const bool mirrored =
+        loop.fden.paired && loop.fnum.paired && loop.fden.real_singles && loop.fnum.real_singles;
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+      if (SameBits(values_at[k], starts[k])) continue;
+      (*values)[k].known = false;
+      if (!mirrored) continue;
+      for (std::size_t i = 0; i < starts.size(); ++i) {
+        if (!SameBits(starts[k], std::conj(starts[i])) || !SameBits(values_at[i], starts[i]))
+          continue;
+        const BreakawayRootValue& w = (*values)[i];
+        ScaledComplex d = w.d, n = w.n;
+        d.mantissa = std::conj(d.mantissa);
+        n.mantissa = std::conj(n.mantissa);
+        (*values)[k] = {true, d, n, std::conj(w.l), w.abs_sum};
+        break;
+      }
+    }
+  }
   return starts;  // the roots
 }
 
-std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop,
-                                                            const Polynomial& b) {
+}  // namespace
+
+std::optional<std::vector<Complex>> CertifiedBreakawayRootsFrom(const LoopData& loop,
+                                                                std::vector<Complex> starts) {
+  return SolveBreakaway(loop, std::move(starts), nullptr);
+}
+
+std::optional<BreakawayRoots> CertifiedBreakawayRootValues(const LoopData& loop,
+                                                           const Polynomial& b) {
   const int deg = loop.n + loop.m - 1;
   if (loop.delay_s > 0.0 || loop.n <= loop.m || deg < 2 || b.Degree() != deg) return std::nullopt;
   if (deg < kCertifiedMinDegree) return std::nullopt;
@@ -440,14 +544,26 @@ std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop
   // operations, except that the polish now stops before a step across the real axis), so that a
   // loop certified before is certified still. Either way every root returned is certified by its
   // disc (root_locus_aberth.hpp): deg B disjoint discs, one root of B each, so none is missed.
+  BreakawayRoots out;
+  out.values.resize(static_cast<std::size_t>(deg));
   std::vector<Complex> z = BreakawayStarts(loop, deg, true);
-  if (static_cast<int>(z.size()) == deg) {
-    if (std::optional<std::vector<Complex>> r = CertifiedBreakawayRootsFrom(loop, std::move(z)))
-      return r;
+  std::optional<std::vector<Complex>> r;
+  if (static_cast<int>(z.size()) == deg) r = SolveBreakaway(loop, std::move(z), &out.values);
+  if (!r) {
+    z = BreakawayStarts(loop, deg, false);
+    if (static_cast<int>(z.size()) != deg) z = StartPoints(b.Ascending());
+    r = SolveBreakaway(loop, std::move(z), &out.values);
   }
-  z = BreakawayStarts(loop, deg, false);
-  if (static_cast<int>(z.size()) != deg) z = StartPoints(b.Ascending());
-  return CertifiedBreakawayRootsFrom(loop, std::move(z));
+  if (!r) return std::nullopt;
+  out.roots = std::move(*r);
+  return out;
+}
+
+std::optional<std::vector<Complex>> CertifiedBreakawayRoots(const LoopData& loop,
+                                                            const Polynomial& b) {
+  std::optional<BreakawayRoots> r = CertifiedBreakawayRootValues(loop, b);
+  if (!r) return std::nullopt;
+  return std::move(r->roots);
 }
 
 }  // namespace locus::detail

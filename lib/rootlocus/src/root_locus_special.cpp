@@ -2,7 +2,9 @@
 // angles, crossings of a ray from the origin (the j omega axis, a damping-ratio line), for
 // delay-free loops from real polynomials and for loops with delay from the phase condition.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -11,6 +13,7 @@
 #include "locus/core/error.hpp"
 #include "locus/core/tolerances.hpp"
 #include "locus/rootlocus/tolerances.hpp"
+#include "root_locus_breakaway_roots.hpp"
 #include "root_locus_detail.hpp"
 
 namespace locus::detail {
@@ -27,6 +30,25 @@ bool AtPoleOrZero(const LoopData& loop, Complex s) {
       if (ModulusAtMost(s - r.root, tolerance)) return true;
   }
   return false;
+}
+
+// The same doubles (the signs of zeros too).
+bool SameDoubles(Complex a, Complex b) {
+  return std::bit_cast<std::uint64_t>(a.real()) == std::bit_cast<std::uint64_t>(b.real()) &&
+         std::bit_cast<std::uint64_t>(a.imag()) == std::bit_cast<std::uint64_t>(b.imag());
+}
+
+// IsMultipleRoot(loop, s) of a delay-free loop is true where the certificate's L at s (v) is at
+// most kLocusMultipleRoot / 1000 of its bound of the terms' moduli: IsMultipleRoot forms the
+// same sum L term by term (each term with a relative error of a few eps, as the certificate's: a
+// conjugate pair's q = (s - r)(s - conj r) as accurately as the product of the two differences)
+// and compares |L| with kLocusMultipleRoot times the sum S of the terms' moduli. The bound is at
+// most 2 S (up to rounding: |Re x| + |Im x| <= sqrt(2) |x|, and a pair's 2|a| + |b| + |c| <=
+// sqrt(2) (|s - r| + |s - conj r|)), so IsMultipleRoot's |L| is at most 2e-3 kLocusMultipleRoot S
+// plus rounding errors of order deg eps S: true. Where this is false IsMultipleRoot decides.
+bool IsSurelyMultipleRoot(const BreakawayRootValue* v) {
+  return v && std::isfinite(v->abs_sum) &&
+         Modulus(v->l) <= 1e-3 * tol::kLocusMultipleRoot * v->abs_sum;
 }
 
 RootsOptions NoTrim() {
@@ -145,32 +167,43 @@ std::vector<BreakawayCandidate> FindBreakawayCandidates(const LoopData& loop) {
   if (loop.delay_s > 0.0) b = b + loop.delay_s * (loop.num * loop.den);
   if (b.Degree() <= 0) return out;
   // Roots of N D' - N' D, with the members of a multiple root that the eigenvalues left apart
-  // merged back (their multiplicities add).
+  // merged back (their multiplicities add). source[k]: the certified root merged[k] is (-1: none
+  // or a merged one).
   std::vector<Root> roots;
-  if (const std::optional<std::vector<Complex>> z = CertifiedBreakawayRoots(loop, b)) {
-    roots.reserve(z->size());
-    for (Complex r : *z) roots.push_back({r, 1, 0.0, false});
+  std::optional<BreakawayRoots> certified = CertifiedBreakawayRootValues(loop, b);
+  if (certified) {
+    roots.reserve(certified->roots.size());
+    for (Complex r : certified->roots) roots.push_back({r, 1, 0.0, false});
   } else {
     roots = b.Roots(NoTrim()).roots;
   }
   std::vector<Root> merged;
+  std::vector<int> source;
   merged.reserve(roots.size());
-  for (const Root& r : roots) {
+  if (certified) source.reserve(roots.size());
+  for (std::size_t k = 0; k < roots.size(); ++k) {
+    const Root& r = roots[k];
     bool joined = false;
-    for (Root& m : merged) {
+    for (std::size_t i = 0; i < merged.size(); ++i) {
+      Root& m = merged[i];
       if (ModulusAtMost(m.value - r.value, tol::kRootCluster * loop.LocalScale(m.value)) &&
           IsMultipleRoot(loop, 0.5 * (m.value + r.value))) {
         const double wm = m.multiplicity, wr = r.multiplicity;
         m.value = (wm * m.value + wr * r.value) / (wm + wr);
         m.multiplicity += r.multiplicity;
+        if (certified) source[i] = -1;
         joined = true;
         break;
       }
     }
-    if (!joined) merged.push_back(r);
+    if (!joined) {
+      merged.push_back(r);
+      if (certified) source.push_back(static_cast<int>(k));
+    }
   }
   out.reserve(merged.size());
-  for (const Root& r : merged) {
+  for (std::size_t k = 0; k < merged.size(); ++k) {
+    const Root& r = merged[k];
     BreakawayCandidate c;
     c.s = r.value;
     if (std::abs(c.s.imag()) <= tol::kRealRoot * std::abs(c.s) ||
@@ -180,8 +213,23 @@ std::vector<BreakawayCandidate> FindBreakawayCandidates(const LoopData& loop) {
     }
     c.multiplicity = r.multiplicity;
     c.at_pole_or_zero = AtPoleOrZero(loop, c.s);
-    c.gain = c.at_pole_or_zero ? Complex(0.0) : loop.GainAt(c.s);
-    c.multiple_root = !c.at_pole_or_zero && IsMultipleRoot(loop, c.s);
+    // At a certified root kept as it is, D(s), N(s) and L(s) from its certificate (the same
+    // doubles as Factored::Value's D and N: GainAt's gain -D/N of a delay-free loop).
+    const BreakawayRootValue* v = nullptr;
+    if (certified && source[k] >= 0) {
+      const std::size_t i = static_cast<std::size_t>(source[k]);
+      if (certified->values[i].known && SameDoubles(c.s, certified->roots[i]))
+        v = &certified->values[i];
+    }
+    if (c.at_pole_or_zero) {
+      c.gain = Complex(0.0);
+    } else if (v) {
+      c.gain = v->n.mantissa == 0.0 ? Complex(std::numeric_limits<double>::infinity(), 0.0)
+                                    : -v->d.Ratio(v->n);
+    } else {
+      c.gain = loop.GainAt(c.s);
+    }
+    c.multiple_root = !c.at_pole_or_zero && (IsSurelyMultipleRoot(v) || IsMultipleRoot(loop, c.s));
     out.push_back(c);
   }
   return out;

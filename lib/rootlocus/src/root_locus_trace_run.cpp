@@ -96,6 +96,8 @@ std::optional<std::vector<Complex>> Tracer::OtherRoots(
 
 void Tracer::BuildEvents(const std::vector<BreakawayPoint>& breakaways, double gain_min) {
   const double radius = tol::kLocusStartRadius * std::sqrt(set_.chord);
+  const Polynomial num1 = breakaways.empty() ? Polynomial() : loop_.num.Derivative();  // N'
+  std::vector<double> dist;
   for (std::size_t i = 0; i < breakaways.size();) {
     std::size_t j = i + 1;
     const double k0 = std::abs(breakaways[i].gain);
@@ -110,15 +112,18 @@ void Tracer::BuildEvents(const std::vector<BreakawayPoint>& breakaways, double g
     const std::vector<Complex> roots = others ? *others : Resolve(std::abs(e.gain), true);
     for (std::size_t k = i; k < j; ++k) {
       const BreakawayPoint& bp = breakaways[k];
-      const Complex cmu = c.Derivative(bp.multiplicity).Evaluate(bp.s);
-      Complex coeff = Factorial(bp.multiplicity) * loop_.num.Evaluate(bp.s) / cmu;
+      // C^(mu) and its derivative C^(mu+1) (the same passes as c.Derivative(mu + 1)), N at s_b.
+      const Polynomial cd = c.Derivative(bp.multiplicity);
+      const Complex cmu = cd.Evaluate(bp.s);
+      const Complex nv = loop_.num.Evaluate(bp.s);
+      Complex coeff = Factorial(bp.multiplicity) * nv / cmu;
       if (!std::isfinite(coeff.real()) || coeff == 0.0) {
         Note("the breakaway point " + locus::Format(bp.s) +
              " has no usable local expansion; the branches are traced through it");
         continue;
       }
       if (bp.s.imag() == 0.0) coeff = coeff.real();
-      std::vector<double> dist;
+      dist.clear();
       for (Complex r : roots) dist.push_back(std::abs(r - bp.s));
       std::sort(dist.begin(), dist.end());
       // The nearest root outside bp's own cluster: bp itself is in `others` once, at distance
@@ -126,10 +131,8 @@ void Tracer::BuildEvents(const std::vector<BreakawayPoint>& breakaways, double g
       const std::size_t own = others ? 1 : static_cast<std::size_t>(bp.multiplicity);
       const double d = dist.size() > own ? dist[own] : loop_.scale;
       // The branches through s_b: u = s - s_b with u^mu = -(K - K_b) coeff to first order.
-      const Complex gamma =
-          c.Derivative(bp.multiplicity + 1).Evaluate(bp.s) / Factorial(bp.multiplicity + 1);
-      const Complex q = gamma / (cmu / Factorial(bp.multiplicity)) -
-                        loop_.num.Derivative().Evaluate(bp.s) / loop_.num.Evaluate(bp.s);
+      const Complex gamma = cd.Derivative().Evaluate(bp.s) / Factorial(bp.multiplicity + 1);
+      const Complex q = gamma / (cmu / Factorial(bp.multiplicity)) - num1.Evaluate(bp.s) / nv;
       const double r = SegmentRadius(q, bp.multiplicity, {coeff, -coeff}, d, radius * d, set_.chord,
                                      loop_.LocalScale(bp.s));
       e.delta = std::min(e.delta, std::pow(r, bp.multiplicity) / std::abs(coeff));
