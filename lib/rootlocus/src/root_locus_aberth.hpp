@@ -214,119 +214,100 @@ template <class Problem>
   // the step from it, and the one at the point kept serves the discs below. A complex root's
   // point stays above the real axis (its disc does not meet the axis), so that its partner,
   // set to its conjugate, is below it and not polished in turn: the upper points reach the
-  // polish at their own round-one evaluation (at[i] is evaluate(z[i]) there).
-  auto polish = [&](Complex x, Value v, bool real, Complex* x_out, Value* v_out) {
-    for (int it = 0; it < 3 && v.backward > 0.0; ++it) {
-      if (!v.ok) break;
-      const Complex next = real ? Complex(x.real() - v.ratio.real()) : x - v.ratio;
-      if (!real && !(next.imag() > 0.0)) break;
-      const Value vn = p.evaluate(next);
-      if (!(vn.backward < v.backward)) break;
-      x = next;
-      v = vn;
-    }
-    *x_out = x;
-    *v_out = v;
-  };
+  // polish at their own round-one evaluation (at[i] is evaluate(z[i]) there). Two points are
+  // polished in step, their evaluations in one call where the problem evaluates pairs
+  // (AberthPairProblem; each point's steps and stopping tests are its own either way): the real
+  // points (from their real parts, evaluated there first) and the upper points of the pairs, in
+  // the order of the points; then the lower points are set to the conjugates.
   int* const mirror = flags.data() + 2 * z.size();  // z[i] = conj(z[mirror[i]]) exactly, when >= 0
   std::fill(mirror, mirror + z.size(), -1);
-  if constexpr (kPairs) {
-    // The same polish of each point, two points in step (their evaluations in one call): the
-    // real points (from their real parts, evaluated there first, two at a time) and the upper
-    // points of the pairs (still above the axis after the polish), in the order of the points;
-    // then the lower points set to the conjugates.
-    struct Polished {
-      std::size_t i = 0;
-      Complex x;
-      Value v;
-      bool real = false, live = false;
-      int it = 0;
-    };
-    auto job = [&](std::size_t i) __attribute__((always_inline)) {
-      while (i < z.size() && partner[i] != -1 && !(partner[i] >= 0 && z[i].imag() > 0.0)) ++i;
-      return i;
-    };
-    auto start = [&](Polished * s, std::size_t i) __attribute__((always_inline)) {
-      s->i = i;
-      s->live = i < z.size();
-      if (!s->live) return;
-      s->real = partner[i] == -1;
-      s->x = s->real ? Complex(z[i].real()) : z[i];
-      s->it = 0;
-    };
-    // The point to evaluate next, or false when the polish of s stops.
-    auto propose = [&](Polished * s, Complex * x) __attribute__((always_inline)) {
-      if (!s->live) return false;
-      if (!(s->it < 3 && s->v.backward > 0.0) || !s->v.ok) {
-        s->live = false;
-        return false;
-      }
-      *x = s->real ? Complex(s->x.real() - s->v.ratio.real()) : s->x - s->v.ratio;
-      if (!s->real && !(x->imag() > 0.0)) {
-        s->live = false;
-        return false;
-      }
-      return true;
-    };
-    auto take = [&](Polished * s, Complex x, const Value& v) __attribute__((always_inline)) {
-      if (!(v.backward < s->v.backward)) {
-        s->live = false;
-        return;
-      }
-      s->x = x;
-      s->v = v;
-      ++s->it;
-    };
-    for (std::size_t i = job(0); i < z.size();) {
-      Polished a, b;
-      start(&a, i);
-      start(&b, job(i + 1));
-      if (a.real && b.live && b.real) {
-        p.evaluate2(a.x, b.x, &a.v, &b.v);
-      } else {
-        a.v = a.real ? p.evaluate(a.x) : at[a.i];
-        if (b.live) b.v = b.real ? p.evaluate(b.x) : at[b.i];
-      }
-      while (a.live || b.live) {
-        Complex xa, xb;
-        const bool ea = propose(&a, &xa), eb = propose(&b, &xb);
-        if (ea && eb) {
-          Value va, vb;
-          p.evaluate2(xa, xb, &va, &vb);
-          take(&a, xa, va);
-          take(&b, xb, vb);
-        } else if (ea) {
-          take(&a, xa, p.evaluate(xa));
-        } else if (eb) {
-          take(&b, xb, p.evaluate(xb));
-        }
-      }
-      z[a.i] = a.x;
-      at[a.i] = a.v;
-      if (b.i >= z.size()) break;
-      z[b.i] = b.x;
-      at[b.i] = b.v;
-      i = job(b.i + 1);
+  auto evaluate2 = [&](Complex a, Complex b, Value * va, Value * vb)
+      __attribute__((always_inline)) {
+    if constexpr (kPairs) {
+      p.evaluate2(a, b, va, vb);
+    } else {
+      *va = p.evaluate(a);
+      *vb = p.evaluate(b);
     }
-    for (std::size_t i = 0; i < z.size(); ++i) {
-      if (partner[i] < 0 || !(z[i].imag() > 0.0)) continue;
-      const std::size_t k = static_cast<std::size_t>(partner[i]);
-      z[k] = std::conj(z[i]);
-      mirror[k] = static_cast<int>(i);
+  };
+  struct Polished {
+    std::size_t i = 0;
+    Complex x;
+    Value v;
+    bool real = false, live = false;
+    int it = 0;
+  };
+  auto job = [&](std::size_t i) __attribute__((always_inline)) {
+    while (i < z.size() && partner[i] != -1 && !(partner[i] >= 0 && z[i].imag() > 0.0)) ++i;
+    return i;
+  };
+  auto start = [&](Polished * s, std::size_t i) __attribute__((always_inline)) {
+    s->i = i;
+    s->live = i < z.size();
+    if (!s->live) return;
+    s->real = partner[i] == -1;
+    s->x = s->real ? Complex(z[i].real()) : z[i];
+    s->it = 0;
+  };
+  // The point to evaluate next, or false when the polish of s stops.
+  auto propose = [&](Polished * s, Complex * x) __attribute__((always_inline)) {
+    if (!s->live) return false;
+    if (!(s->it < 3 && s->v.backward > 0.0) || !s->v.ok) {
+      s->live = false;
+      return false;
     }
-  } else {
-    for (std::size_t i = 0; i < z.size(); ++i) {
-      if (partner[i] == -1) {
-        const Complex x = z[i].real();
-        polish(x, p.evaluate(x), true, &z[i], &at[i]);
-      } else if (z[i].imag() > 0.0) {
-        polish(z[i], at[i], false, &z[i], &at[i]);
-        mirror[i] = -1;
-        const std::size_t k = static_cast<std::size_t>(partner[i]);
-        z[k] = std::conj(z[i]);
-        mirror[k] = static_cast<int>(i);
+    *x = s->real ? Complex(s->x.real() - s->v.ratio.real()) : s->x - s->v.ratio;
+    if (!s->real && !(x->imag() > 0.0)) {
+      s->live = false;
+      return false;
+    }
+    return true;
+  };
+  auto take = [&](Polished * s, Complex x, const Value& v) __attribute__((always_inline)) {
+    if (!(v.backward < s->v.backward)) {
+      s->live = false;
+      return;
+    }
+    s->x = x;
+    s->v = v;
+    ++s->it;
+  };
+  for (std::size_t i = job(0); i < z.size();) {
+    Polished a, b;
+    start(&a, i);
+    start(&b, job(i + 1));
+    if (a.real && b.live && b.real) {
+      evaluate2(a.x, b.x, &a.v, &b.v);
+    } else {
+      a.v = a.real ? p.evaluate(a.x) : at[a.i];
+      if (b.live) b.v = b.real ? p.evaluate(b.x) : at[b.i];
+    }
+    while (a.live || b.live) {
+      Complex xa, xb;
+      const bool ea = propose(&a, &xa), eb = propose(&b, &xb);
+      if (ea && eb) {
+        Value va, vb;
+        evaluate2(xa, xb, &va, &vb);
+        take(&a, xa, va);
+        take(&b, xb, vb);
+      } else if (ea) {
+        take(&a, xa, p.evaluate(xa));
+      } else if (eb) {
+        take(&b, xb, p.evaluate(xb));
       }
     }
+    z[a.i] = a.x;
+    at[a.i] = a.v;
+    if (b.i >= z.size()) break;
+    z[b.i] = b.x;
+    at[b.i] = b.v;
+    i = job(b.i + 1);
+  }
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    if (partner[i] < 0 || !(z[i].imag() > 0.0)) continue;
+    const std::size_t k = static_cast<std::size_t>(partner[i]);
+    z[k] = std::conj(z[i]);
+    mirror[k] = static_cast<int>(i);
   }
   // The discs at the values returned. These points are closed under conjugation (each real or
   // the exact conjugate of its partner), and f is real, so for z_k = conj(z_i)
