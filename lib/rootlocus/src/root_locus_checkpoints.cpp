@@ -15,6 +15,7 @@
 #include "locus/core/limits.hpp"
 #include "locus/core/tolerances.hpp"
 #include "locus/rootlocus/tolerances.hpp"
+#include "root_locus_thread_spare.hpp"
 #include "root_locus_tracer.hpp"
 
 namespace locus::detail::trace {
@@ -110,27 +111,10 @@ class SmallVector {
 
 }  // namespace
 
-// The storage of the last tracer of this thread, kept for the next one (its vectors keep their
-// capacity). Nothing in it carries over: each call forms what it reads.
-std::unique_ptr<Tracer::CheckScratch>& Tracer::CheckScratchDeleter::Spare() {
-  thread_local std::unique_ptr<CheckScratch> spare;
-  return spare;
-}
-
-void Tracer::CheckScratchDeleter::operator()(CheckScratch* s) const {
-  std::unique_ptr<CheckScratch>& spare = Spare();
-  if (!spare) {
-    spare.reset(s);
-  } else {
-    delete s;
-  }
-}
+template struct ThreadSpare<Tracer::CheckScratch>;
 
 Tracer::CheckScratch& Tracer::Scratch() const {
-  if (!check_) {
-    std::unique_ptr<CheckScratch>& spare = CheckScratchDeleter::Spare();
-    check_.reset(spare ? spare.release() : new CheckScratch);
-  }
+  if (!check_) check_.reset(ThreadSpare<CheckScratch>::Take());
   return *check_;
 }
 

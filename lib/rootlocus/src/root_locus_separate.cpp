@@ -22,6 +22,7 @@
 #include "locus/core/format.hpp"
 #include "locus/core/tolerances.hpp"
 #include "root_locus_separate_geometry.hpp"
+#include "root_locus_thread_spare.hpp"
 #include "root_locus_tracer.hpp"
 
 namespace locus::detail::trace {
@@ -60,19 +61,9 @@ struct Tracer::SeparateScratch {
   unsigned stamp = 0;
 };
 
-// The storage of this thread's last tracer, kept for the next one (no allocation once grown);
-// nothing carries over (ips and ats are read under the current call's stamps only).
-std::unique_ptr<Tracer::SeparateScratch>& Tracer::SeparateScratchDeleter::Spare() {
-  thread_local std::unique_ptr<SeparateScratch> spare;
-  return spare;
-}
-
-void Tracer::SeparateScratchDeleter::operator()(SeparateScratch* s) const {
-  if (Spare())
-    delete s;
-  else
-    Spare().reset(s);
-}
+// Kept per thread from one tracer to the next: nothing carries over (ips and ats are read
+// under the current call's stamps only).
+template struct ThreadSpare<Tracer::SeparateScratch>;
 
 bool Tracer::FarBetween(const Branch& b, std::size_t after, Complex s, double d) const {
   // The nodes n0, n1 around t that Interpolate would take (a law or exact node: not decided
@@ -91,9 +82,7 @@ void Tracer::Separate(double t_from, double t_to) {
   constexpr double kNearSlack = 0.1;
   const std::size_t nb = branches_.size();
   if (nb == 0) return;
-  if (!separate_)
-    separate_.reset(SeparateScratchDeleter::Spare() ? SeparateScratchDeleter::Spare().release()
-                                                    : new SeparateScratch);
+  if (!separate_) separate_.reset(ThreadSpare<SeparateScratch>::Take());
   SeparateScratch& sc = *separate_;
   std::vector<SpanIndex>& index = sc.index;
   if (index.size() < nb) index.resize(nb);

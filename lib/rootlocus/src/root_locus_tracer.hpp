@@ -162,6 +162,17 @@ inline std::vector<Complex> MuthRoots(Complex w, int mu, bool real_input) {
   return out;
 }
 
+/// The deleter of a tracer's working storage: it keeps the last T freed on a thread for the next
+/// Take() there (the storage keeps its capacity from one tracer to the next; nothing in it carries
+/// over, each call forms what it reads), and deletes the others. Defined in
+/// root_locus_thread_spare.hpp and instantiated where T is complete.
+template <class T>
+struct ThreadSpare {
+  void operator()(T* p) const;
+  /// The thread's spare, or a new T.
+  static T* Take();
+};
+
 class Tracer {
  public:
   Tracer(const LoopData& loop, const LocusAsymptotes& asymptotes, const TraceSettings& settings,
@@ -293,11 +304,6 @@ class Tracer {
   void Separate(double t_from, double t_to);
   /// Separate's storage, kept from one call to the next (root_locus_separate.cpp).
   struct SeparateScratch;
-  struct SeparateScratchDeleter {
-    void operator()(SeparateScratch* s) const;
-    /// The thread's spare storage (kept from one tracer to the next).
-    static std::unique_ptr<SeparateScratch>& Spare();
-  };
   void HardRepair(const std::vector<std::size_t>& dups, double t_prev, double mag_cp, double t_to,
                   double mag_to);
   void Rollback(Branch& b, double t_keep);
@@ -338,15 +344,16 @@ class Tracer {
     std::vector<std::pair<std::size_t, Complex>> located_at;  // Check's points off a decade
     std::vector<double> certify;                              // Certify's working array
   };
-  struct CheckScratchDeleter {
-    void operator()(CheckScratch* s) const;
-    /// The thread's spare storage (kept from one tracer to the next).
-    static std::unique_ptr<CheckScratch>& Spare();
-  };
-  mutable std::unique_ptr<CheckScratch, CheckScratchDeleter> check_;
+  mutable std::unique_ptr<CheckScratch, ThreadSpare<CheckScratch>> check_;
   CheckScratch& Scratch() const;  // check_, made (or taken from the thread's spare) at first use
   std::vector<const Node*> output_in_;  // OutputPoints' kept nodes, from branch to branch
-  std::unique_ptr<SeparateScratch, SeparateScratchDeleter> separate_;
+  std::unique_ptr<SeparateScratch, ThreadSpare<SeparateScratch>> separate_;  // made at first use
 };
+
+// Instantiated in root_locus_checkpoints.cpp and root_locus_separate.cpp, where each T is
+// complete (an implicit instantiation where SeparateScratch is not would delete an incomplete
+// type).
+extern template struct ThreadSpare<Tracer::CheckScratch>;
+extern template struct ThreadSpare<Tracer::SeparateScratch>;
 
 }  // namespace locus::detail::trace
